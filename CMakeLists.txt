@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(fractal_engine VERSION 0.1.0 LANGUAGES C CXX)
+
+# A scene-graph rendering engine whose capabilities are plugins (see README.md).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ENGINE_WERROR "Treat compiler warnings as errors" OFF)
+option(ENGINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ENGINE_BUILD_TESTS "Build the test suite" ON)
+option(ENGINE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
+
+# Every binary lands in build/bin, every plugin in build/plugins: the binaries find
+# their plugins at ../plugins relative to themselves.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(ENGINE_PLUGIN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CompilerSettings)
+include(EnginePlugin)
+
+find_package(embree 3.13 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(Threads REQUIRED)
+# Later capabilities add their packages here: glfw3 and OSMesa (viewer),
+# OpenSubdiv (subdivision), OpenVDB (solid modelling).
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+
+if(ENGINE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(ENGINE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

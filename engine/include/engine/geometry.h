@@ -1,0 +1,114 @@
+#pragma once
+
+// Geometry as plugins provide it, for every backend.
+//
+// A Geometry is what the scene file declares ("type": "mesh", ...). Evaluating it at a time t
+// gives a Shape, an immutable snapshot the backends consume: the Embree renderer takes its
+// triangles or calls its ray-intersection methods (as Embree user geometry), and the OpenGL
+// viewer draws triangles or tessellate()s. Geometry that changes with time (skinning, cloth)
+// returns a new Shape for each t; static geometry returns the same one, so backends can keep
+// their buffers and BVHs when the pointer has not changed.
+//
+// Plugins never include Embree or OpenGL headers.
+
+#include <engine/api.h>
+#include <engine/math.h>
+#include <engine/registry.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+class Material;
+
+// An indexed triangle mesh in the shape's local space. normals and uvs are either empty or
+// one per position. faceMaterials is empty (every face uses slot 0) or one slot per triangle.
+struct TriangleMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec2> uvs;
+    std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise seen from outside
+    std::vector<std::uint32_t> faceMaterials;
+
+    std::size_t triangleCount() const { return indices.size() / 3; }
+    Bounds3 bounds() const;
+};
+
+// The hit record a procedural shape fills, in the shape's local space.
+struct ShapeHit {
+    float t = kInfinity;
+    glm::vec3 geometricNormal{0.0f};  // need not be unit length; faces the outside
+    glm::vec3 shadingNormal{0.0f};    // unit; zero means "use the geometric normal"
+    glm::vec2 uv{0.0f};
+    std::uint32_t materialSlot = 0;
+};
+
+// A geometry evaluated at one time.
+class ENGINE_API Shape {
+public:
+    virtual ~Shape();
+
+    virtual Bounds3 bounds() const = 0;
+
+    // Triangle shapes return their mesh: backends use it directly (and the engine interpolates
+    // normals and uvs). Procedural shapes return nullptr and implement the methods below.
+    virtual const TriangleMesh* triangles() const { return nullptr; }
+
+    // Procedural interface. The ray is in local space; a hit must satisfy
+    // ray.tMin < t < ray.tMax. Methods are called concurrently from many threads.
+    virtual std::uint32_t primitiveCount() const { return 0; }
+    virtual Bounds3 primitiveBounds(std::uint32_t primitive) const;
+    virtual bool intersect(const Ray& ray, std::uint32_t primitive, ShapeHit& hit) const;
+    virtual bool occluded(const Ray& ray, std::uint32_t primitive) const;
+
+    // Triangles for backends that cannot ray-cast this shape (the OpenGL viewer).
+    // `tolerance` is the allowed distance to the true surface in local units.
+    virtual TriangleMesh tessellate(float tolerance) const;
+
+    // Materials this shape brings (e.g. from an MTL file), by slot. A scene node's "material"
+    // overrides them; a slot without a material falls back to the scene default.
+    std::vector<std::shared_ptr<const Material>> materials;
+    std::vector<std::string> materialNames;
+};
+
+class ENGINE_API Geometry : public SceneObject {
+public:
+    static constexpr Category kCategory = Category::Geometry;
+
+    // True if evaluate() gives different shapes at different times.
+    virtual bool isAnimated() const { return false; }
+    // Must be cheap for static geometry (return a cached shape). Called from one thread.
+    virtual std::shared_ptr<const Shape> evaluate(double time) const = 0;
+};
+
+// A shape made from a fixed triangle mesh: what most plugins return.
+class ENGINE_API MeshShape : public Shape {
+public:
+    explicit MeshShape(TriangleMesh mesh);
+    Bounds3 bounds() const override { return bounds_; }
+    const TriangleMesh* triangles() const override { return &mesh_; }
+    TriangleMesh tessellate(float) const override { return mesh_; }
+
+private:
+    TriangleMesh mesh_;
+    Bounds3 bounds_;
+};
+
+// A geometry whose shape never changes.
+class ENGINE_API StaticGeometry : public Geometry {
+public:
+    explicit StaticGeometry(std::shared_ptr<const Shape> shape) : shape_(std::move(shape)) {}
+    std::shared_ptr<const Shape> evaluate(double) const override { return shape_; }
+
+private:
+    std::shared_ptr<const Shape> shape_;
+};
+
+// Checks a mesh a plugin built: index range, counts of normals/uvs/faceMaterials, finite
+// positions. Throws engine::Error with `what` (e.g. the file name) in the message.
+ENGINE_API void validateMesh(const TriangleMesh& mesh, const std::string& what);
+
+}  // namespace engine

@@ -1,0 +1,50 @@
+#pragma once
+
+// Float RGBA images, and all image files in and out through OpenImageIO.
+
+#include <engine/api.h>
+#include <engine/math.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+// Largest image the engine allocates (per side and in pixels), checked before allocating.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t(8192) * 8192;
+// Throws engine::Error naming the limit if width x height is not allowed.
+ENGINE_API void checkImageSize(int width, int height);
+
+// A linear-light image with `channels` floats per pixel, rows top to bottom.
+struct Image {
+    int width = 0;
+    int height = 0;
+    int channels = 0;
+    std::vector<float> pixels;
+    std::vector<std::string> channelNames;  // e.g. R, G, B, A; Z; N.x, N.y, N.z
+
+    Image() = default;
+    Image(int width, int height, int channels);
+    float* at(int x, int y) { return &pixels[(std::size_t(y) * width + x) * channels]; }
+    const float* at(int x, int y) const { return &pixels[(std::size_t(y) * width + x) * channels]; }
+};
+
+enum class PixelFormat { Auto, UInt8, UInt16, Half, Float };
+
+struct WriteOptions {
+    // Auto: 8-bit for PNG/JPEG, half for EXR. Integer formats are sRGB-encoded (colour
+    // channels only), float formats stay linear.
+    PixelFormat format = PixelFormat::Auto;
+    bool srgb = true;  // false: write integer formats without the sRGB curve (masks, ids)
+};
+
+// Writes through a temporary file in the same folder and renames it into place, so a
+// crash or Ctrl-C never leaves a half-written image. Throws engine::Error on failure.
+ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options = {});
+// Reads any format OIIO knows, converted to linear float (8/16-bit sRGB files are decoded).
+ENGINE_API Image readImage(const std::filesystem::path& path);
+
+}  // namespace engine

@@ -1,0 +1,56 @@
+#pragma once
+
+// Materials: how light scatters at a surface. All vectors are world space and unit length;
+// wo points from the surface towards the viewer, wi towards the light.
+
+#include <engine/api.h>
+#include <engine/math.h>
+#include <engine/registry.h>
+#include <engine/texture.h>
+
+#include <optional>
+
+namespace engine {
+
+// A point on a surface as the integrators see it.
+struct SurfaceInteraction {
+    glm::vec3 position{0.0f};
+    glm::vec3 geometricNormal{0.0f, 0.0f, 1.0f};  // unit, points out of the shape
+    glm::vec3 shadingNormal{0.0f, 0.0f, 1.0f};    // unit, same side as geometricNormal
+    glm::vec2 uv{0.0f};
+    glm::vec2 duvdx{0.0f}, duvdy{0.0f};           // pixel footprint in uv (texture filtering)
+    const class Material* material = nullptr;
+    std::uint32_t objectId = 0;                    // index of the scene node that was hit
+    int lightIndex = -1;                           // >= 0 when the surface is an area light
+
+    TextureCoord textureCoord() const { return {uv, position, duvdx, duvdy}; }
+};
+
+struct BsdfSample {
+    glm::vec3 wi{0.0f};
+    glm::vec3 weight{0.0f};  // f * |cos(theta_i)| / pdf
+    float pdf = 0.0f;        // solid-angle density; for delta lobes, the lobe's probability
+    bool delta = false;      // chosen from a mirror or refraction lobe
+};
+
+class ENGINE_API Material : public SceneObject {
+public:
+    static constexpr Category kCategory = Category::Material;
+
+    // f(wo, wi) * |cos(theta_i)|, without delta lobes.
+    virtual glm::vec3 eval(const SurfaceInteraction& si, const glm::vec3& wo, const glm::vec3& wi) const = 0;
+    // Density sample() has for wi, without delta lobes.
+    virtual float pdf(const SurfaceInteraction& si, const glm::vec3& wo, const glm::vec3& wi) const = 0;
+    // u and uLobe are uniform in [0, 1). Returns nothing when the sample is absorbed.
+    virtual std::optional<BsdfSample> sample(const SurfaceInteraction& si, const glm::vec3& wo,
+                                             glm::vec2 u, float uLobe) const = 0;
+
+    // Radiance the surface emits towards wo.
+    virtual glm::vec3 emitted(const SurfaceInteraction&, const glm::vec3&) const { return glm::vec3(0.0f); }
+    // True if every lobe is a delta (mirror, glass): light sampling cannot help there.
+    virtual bool isDelta() const { return false; }
+    // The reflectance colour at the point, for the albedo AOV.
+    virtual glm::vec3 albedo(const SurfaceInteraction& si) const = 0;
+};
+
+}  // namespace engine

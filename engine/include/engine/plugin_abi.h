@@ -1,0 +1,41 @@
+#pragma once
+
+/* The binary contract between the engine and a plugin library.
+ *
+ * A plugin exports exactly one C symbol, ENGINE_PLUGIN_ENTRY_NAME, returning a pointer to a
+ * static descriptor. The host checks abi_version and interface_id before it calls anything
+ * else, so a plugin built against another engine is refused with a message instead of
+ * crashing. Only fixed-width integers, C strings and function pointers cross this boundary.
+ * Plugins normally use ENGINE_PLUGIN() from <engine/plugin.h> rather than this header. */
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ENGINE_PLUGIN_ABI_VERSION 1u
+#define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
+#define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
+
+/* Opaque handle to the host's registrar, valid only during register_types. */
+typedef struct EngineRegistrarHandle EngineRegistrarHandle;
+
+/* Registers the plugin's factories. Returns 0 on success; on failure it returns non-zero
+ * after writing a NUL-terminated reason into error (at most error_size bytes). */
+typedef int (*EngineRegisterTypesFn)(EngineRegistrarHandle* registrar, char* error,
+                                     uint32_t error_size);
+
+typedef struct EnginePluginDescriptor {
+    uint32_t abi_version;        /* ENGINE_PLUGIN_ABI_VERSION the plugin was built with */
+    const char* interface_id;    /* ENGINE_PLUGIN_INTERFACE_ID */
+    const char* name;            /* the plugin's name, e.g. "mesh" */
+    const char* description;     /* one line for --list-plugins */
+    EngineRegisterTypesFn register_types;
+} EnginePluginDescriptor;
+
+typedef const EnginePluginDescriptor* (*EnginePluginEntryFn)(void);
+
+#ifdef __cplusplus
+}
+#endif

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <engine/api.h>
+#include <engine/math.h>
+#include <engine/registry.h>
+
+namespace engine {
+
+// Where a texture is looked up, with the footprint of one pixel in uv space so that image
+// textures can pick a MIP level and filter.
+struct TextureCoord {
+    glm::vec2 uv{0.0f};
+    glm::vec3 position{0.0f};    // world space, for solid (3D) textures
+    glm::vec2 duvdx{0.0f};       // change of uv across one pixel, x and y
+    glm::vec2 duvdy{0.0f};
+};
+
+// A colour that varies over a surface. Values are linear RGB.
+class ENGINE_API Texture : public SceneObject {
+public:
+    static constexpr Category kCategory = Category::Texture;
+    virtual glm::vec3 eval(const TextureCoord& coord) const = 0;
+    // The mean colour, for quick previews and the albedo of untextured fallbacks.
+    virtual glm::vec3 average() const = 0;
+};
+
+class ENGINE_API ConstantTexture : public Texture {
+public:
+    explicit ConstantTexture(glm::vec3 value) : value_(value) {}
+    glm::vec3 eval(const TextureCoord&) const override { return value_; }
+    glm::vec3 average() const override { return value_; }
+
+private:
+    glm::vec3 value_;
+};
+
+}  // namespace engine
