@@ -1,0 +1,89 @@
+#include <engine/registry.h>
+
+#include <algorithm>
+
+namespace engine {
+
+SceneObject::~SceneObject() = default;
+HostServices::~HostServices() = default;
+
+const char* categoryName(Category category) {
+    switch (category) {
+        case Category::Geometry: return "geometry";
+        case Category::Material: return "material";
+        case Category::Texture: return "texture";
+        case Category::Light: return "light";
+        case Category::Environment: return "environment";
+        case Category::Camera: return "camera";
+        case Category::Integrator: return "integrator";
+        case Category::Accelerator: return "accelerator";
+    }
+    return "unknown";
+}
+
+void Registry::add(TypeInfo info) {
+    auto key = std::make_pair(info.category, info.type);
+    if (auto it = types_.find(key); it != types_.end()) {
+        throw Error(std::string(categoryName(info.category)) + " type \"" + info.type + "\" from " +
+                    info.library + " is already registered by " + it->second.library);
+    }
+    types_.emplace(std::move(key), std::move(info));
+}
+
+const TypeInfo* Registry::find(Category category, std::string_view type) const {
+    auto it = types_.find(std::make_pair(category, std::string(type)));
+    return it == types_.end() ? nullptr : &it->second;
+}
+
+std::vector<const TypeInfo*> Registry::types(Category category) const {
+    std::vector<const TypeInfo*> result;
+    for (const auto& [key, info] : types_)
+        if (key.first == category) result.push_back(&info);
+    return result;  // the map orders by (category, name)
+}
+
+std::vector<const TypeInfo*> Registry::all() const {
+    std::vector<const TypeInfo*> result;
+    for (const auto& [key, info] : types_) result.push_back(&info);
+    return result;
+}
+
+std::shared_ptr<SceneObject> Registry::create(Category category, const Properties& properties,
+                                              HostServices& services) const {
+    const std::string type = properties.getRequired<std::string>("type");
+    return create(category, type, properties, services);
+}
+
+std::shared_ptr<SceneObject> Registry::create(Category category, const std::string& type,
+                                              const Properties& properties, HostServices& services) const {
+    const TypeInfo* info = find(category, type);
+    if (!info) {
+        std::string available;
+        for (const TypeInfo* t : types(category)) available += (available.empty() ? "" : ", ") + t->type;
+        if (available.empty()) available = "none (is the plugin path right?)";
+        throw properties.error(properties.has("type") ? "type" : "",
+                               std::string("unknown ") + categoryName(category) + " type \"" + type +
+                                   "\"; available: " + available);
+    }
+    std::shared_ptr<SceneObject> object;
+    try {
+        object = info->factory(properties, services);
+    } catch (const SceneError&) {
+        throw;  // already located
+    } catch (const std::exception& e) {
+        throw properties.error(std::string(categoryName(category)) + " \"" + type + "\" (" + info->library +
+                               "): " + e.what());
+    }
+    if (!object) {
+        throw properties.error(std::string(categoryName(category)) + " \"" + type + "\" (" + info->library +
+                               ") created nothing");
+    }
+    properties.checkAllUsed();
+    return object;
+}
+
+void Registrar::addFactory(Category category, std::string type, std::string description, Factory factory) {
+    staged_.push_back({category, std::move(type), std::move(description), library_, std::move(factory)});
+}
+
+}  // namespace engine
