@@ -1,0 +1,54 @@
+#include <engine/geometry.h>
+#include <engine/material.h>
+
+#include <cmath>
+#include <string>
+
+namespace engine {
+
+Bounds3 TriangleMesh::bounds() const {
+    Bounds3 b;
+    for (const glm::vec3& p : positions) b.extend(p);
+    return b;
+}
+
+Shape::~Shape() = default;
+
+Bounds3 Shape::primitiveBounds(std::uint32_t) const { return bounds(); }
+
+bool Shape::intersect(const Ray&, std::uint32_t, ShapeHit&) const { return false; }
+
+bool Shape::occluded(const Ray& ray, std::uint32_t primitive) const {
+    ShapeHit hit;
+    return intersect(ray, primitive, hit);
+}
+
+TriangleMesh Shape::tessellate(float) const {
+    if (const TriangleMesh* mesh = triangles()) return *mesh;
+    return {};
+}
+
+MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)), bounds_(mesh_.bounds()) {}
+
+void validateMesh(const TriangleMesh& mesh, const std::string& what) {
+    auto fail = [&](const std::string& reason) { throw Error(what + ": " + reason); };
+    if (mesh.positions.empty() || mesh.indices.empty()) fail("the mesh has no triangles");
+    if (mesh.indices.size() % 3 != 0) fail("the index count is not a multiple of 3");
+    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+        fail("normals and positions differ in count");
+    if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size()) fail("uvs and positions differ in count");
+    if (!mesh.faceMaterials.empty() && mesh.faceMaterials.size() != mesh.triangleCount())
+        fail("there is not one material slot per triangle");
+    for (std::size_t i = 0; i < mesh.indices.size(); ++i) {
+        if (mesh.indices[i] >= mesh.positions.size())
+            fail("triangle " + std::to_string(i / 3) + " refers to vertex " + std::to_string(mesh.indices[i]) +
+                 " of " + std::to_string(mesh.positions.size()));
+    }
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::vec3& p = mesh.positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            fail("vertex " + std::to_string(i) + " is not finite");
+    }
+}
+
+}  // namespace engine
