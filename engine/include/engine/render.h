@@ -1,0 +1,57 @@
+#pragma once
+
+// Offline rendering of one frame: the evaluated scene, an accelerator and an integrator,
+// run over image tiles on all cores. Deterministic: every pixel sample has its own random
+// stream, so any thread count gives the same image.
+
+#include <engine/accelerator.h>
+#include <engine/api.h>
+#include <engine/image.h>
+#include <engine/registry.h>
+#include <engine/scene.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace engine {
+
+// Extra images on request (render --aov).
+enum class Aov { Depth, Normal, Albedo, ObjectId, Coverage };
+ENGINE_API const char* aovName(Aov aov);                 // "depth", "normal", ...
+ENGINE_API Aov parseAov(const std::string& name);        // throws engine::Error listing the names
+
+struct RenderRequest {
+    RenderSettings settings;                // size, samples, integrator, filter
+    double time = 0.0;                      // seconds
+    std::vector<Aov> aovs;
+    int threads = 0;                        // 0: every core
+    const std::atomic<bool>* cancel = nullptr;  // polled between tiles
+    std::function<void(int tilesDone, int tilesTotal)> progress;  // called from worker threads, serialized
+};
+
+struct RenderResult {
+    Image color;                            // RGB, linear
+    Image mask;                             // 1 channel: 1 where the pixel-centre camera ray hits geometry
+    std::vector<std::pair<Aov, Image>> aovs;
+    AcceleratorStats accelerator;
+    double seconds = 0.0;                   // tracing time, excluding the accelerator build
+    bool cancelled = false;
+};
+
+class ENGINE_API Renderer {
+public:
+    Renderer(const Scene& scene, const Registry& registry);
+    ~Renderer();
+
+    // Evaluates the scene at request.time, (re)builds the accelerator and renders.
+    RenderResult render(const RenderRequest& request);
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+}  // namespace engine

@@ -1,0 +1,132 @@
+#include <engine/error.h>
+#include <engine/image.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+#include <unistd.h>
+
+namespace engine {
+
+void checkImageSize(int width, int height) {
+    if (width <= 0 || height <= 0)
+        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + " must be positive");
+    if (width > kMaxImageSide || height > kMaxImageSide ||
+        std::int64_t(width) * height > kMaxImagePixels) {
+        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " exceeds the limit of " + std::to_string(kMaxImageSide) + " pixels per side and " +
+                    std::to_string(kMaxImagePixels) + " pixels in all");
+    }
+}
+
+Image::Image(int w, int h, int c) : width(w), height(h), channels(c) {
+    checkImageSize(w, h);
+    pixels.assign(std::size_t(w) * h * c, 0.0f);
+}
+
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    return ext;
+}
+
+bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff"; }
+
+float linearToSrgb(float x) {
+    x = std::clamp(x, 0.0f, 1.0f);
+    return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
+bool isColourChannel(const std::string& name) { return name == "R" || name == "G" || name == "B"; }
+
+}  // namespace
+
+void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+    const std::string ext = lowerExtension(path);
+    PixelFormat format = options.format;
+    if (format == PixelFormat::Auto) format = isFloatFormat(ext) ? PixelFormat::Half : PixelFormat::UInt8;
+    const bool integer = format == PixelFormat::UInt8 || format == PixelFormat::UInt16;
+    if (integer && ext == ".exr") throw Error(path.string() + ": OpenEXR files hold half or float pixels");
+    if (!integer && (ext == ".png" || ext == ".jpg" || ext == ".jpeg"))
+        throw Error(path.string() + ": " + ext + " files hold 8- or 16-bit pixels, not float");
+
+    OIIO::TypeDesc type = format == PixelFormat::UInt8    ? OIIO::TypeDesc::UINT8
+                          : format == PixelFormat::UInt16 ? OIIO::TypeDesc::UINT16
+                          : format == PixelFormat::Half   ? OIIO::TypeDesc::HALF
+                                                          : OIIO::TypeDesc::FLOAT;
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+    if (!image.channelNames.empty()) spec.channelnames = image.channelNames;
+    if (image.channels == 4) spec.alpha_channel = 3;
+    const bool srgb = integer && options.srgb;
+    spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+
+    // Integer files hold display values: encode colour channels with the sRGB curve ourselves,
+    // so the result does not depend on OIIO's colour configuration.
+    std::vector<float> encoded;
+    const float* data = image.pixels.data();
+    if (integer) {
+        encoded = image.pixels;
+        for (std::size_t i = 0; i < encoded.size(); ++i) {
+            const int c = int(i % std::size_t(image.channels));
+            const bool colour = image.channelNames.empty() ? (c < 3 && image.channels >= 3)
+                                                           : isColourChannel(image.channelNames[c]);
+            encoded[i] = srgb && colour ? linearToSrgb(encoded[i]) : std::clamp(encoded[i], 0.0f, 1.0f);
+        }
+        data = encoded.data();
+    }
+
+    std::filesystem::path folder = path.parent_path();
+    if (folder.empty()) folder = ".";
+    if (!std::filesystem::is_directory(folder)) throw Error(path.string() + ": folder does not exist");
+    // The temporary keeps the real extension last so that OIIO picks the right writer.
+    const std::filesystem::path temporary =
+        folder / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
+
+    auto out = OIIO::ImageOutput::create(temporary.string());
+    if (!out) throw Error(path.string() + ": no image writer for \"" + ext + "\" (" + OIIO::geterror() + ")");
+    bool ok = out->open(temporary.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data) && out->close();
+    if (!ok) {
+        const std::string reason = out->geterror();
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw Error(path.string() + ": cannot write image: " + reason);
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+        std::filesystem::remove(temporary, error);
+        throw Error(path.string() + ": cannot move the finished image into place: " + error.message());
+    }
+}
+
+Image readImage(const std::filesystem::path& path) {
+    if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    checkImageSize(spec.width, spec.height);
+    Image image(spec.width, spec.height, spec.nchannels);
+    image.channelNames = spec.channelnames;
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
+        throw Error(path.string() + ": cannot read image: " + in->geterror());
+    }
+    const bool integer = !spec.format.is_floating_point();
+    const std::string colorSpace = spec.get_string_attribute("oiio:ColorSpace", integer ? "sRGB" : "Linear");
+    if (integer && colorSpace != "Linear") {
+        for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+            const int c = int(i % std::size_t(spec.nchannels));
+            if (c == spec.alpha_channel || c >= 3) continue;
+            float& v = image.pixels[i];
+            v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+        }
+    }
+    return image;
+}
+
+}  // namespace engine
