@@ -30,6 +30,23 @@ include(EnginePlugin)
 
 find_package(embree 3.13 REQUIRED)
 find_package(OpenImageIO REQUIRED)
+# Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include folder although
+# libopenimageio-dev does not depend on OpenCV; drop folders that do not exist so that a
+# machine without OpenCV can configure.
+foreach(oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  if(TARGET ${oiio_target})
+    get_target_property(oiio_includes ${oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(oiio_includes)
+      set(oiio_existing_includes)
+      foreach(dir ${oiio_includes})
+        if(EXISTS "${dir}")
+          list(APPEND oiio_existing_includes "${dir}")
+        endif()
+      endforeach()
+      set_target_properties(${oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${oiio_existing_includes}")
+    endif()
+  endif()
+endforeach()
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -1,0 +1,2 @@
+// A valid shared library that does not export engine_plugin_entry_v1.
+extern "C" __attribute__((visibility("default"))) int engine_plugin_entry_v0(void) { return 0; }
