@@ -1,7 +1,7 @@
 # Engine unit tests: one GoogleTest binary from tests/unit/*.cpp.
 file(GLOB ENGINE_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(engine_tests ${ENGINE_UNIT_TEST_SOURCES})
-target_link_libraries(engine_tests PRIVATE engine::core GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE engine::core render_options GTest::gtest_main)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(engine_tests PRIVATE
   ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

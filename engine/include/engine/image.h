@@ -41,6 +41,10 @@ struct WriteOptions {
     bool srgb = true;  // false: write integer formats without the sRGB curve (masks, ids)
 };
 
+// Throws engine::Error if writeImage(path, ..., options) could not succeed because of the
+// path: no writer for the extension, a pixel format the file type cannot hold, or a missing
+// folder. Lets a renderer refuse a bad output name before spending minutes on the image.
+ENGINE_API void checkImageOutput(const std::filesystem::path& path, const WriteOptions& options = {});
 // Writes through a temporary file in the same folder and renames it into place, so a
 // crash or Ctrl-C never leaves a half-written image. Throws engine::Error on failure.
 ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options = {});

@@ -11,6 +11,7 @@
 #include <engine/scene.h>
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -27,6 +28,7 @@ struct RenderRequest {
     RenderSettings settings;                // size, samples, integrator, filter
     double time = 0.0;                      // seconds
     std::vector<Aov> aovs;
+    bool mask = false;                      // also produce RenderResult::mask
     int threads = 0;                        // 0: every core
     const std::atomic<bool>* cancel = nullptr;  // polled between tiles
     std::function<void(int tilesDone, int tilesTotal)> progress;  // called from worker threads, serialized
@@ -38,6 +40,7 @@ struct RenderResult {
     std::vector<std::pair<Aov, Image>> aovs;
     AcceleratorStats accelerator;
     double seconds = 0.0;                   // tracing time, excluding the accelerator build
+    std::uint64_t discardedSamples = 0;     // samples dropped because their radiance was not finite
     bool cancelled = false;
 };
 

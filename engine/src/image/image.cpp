@@ -47,14 +47,35 @@ bool isColourChannel(const std::string& name) { return name == "R" || name == "G
 
 }  // namespace
 
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+PixelFormat resolvedFormat(const std::filesystem::path& path, const WriteOptions& options) {
     const std::string ext = lowerExtension(path);
     PixelFormat format = options.format;
     if (format == PixelFormat::Auto) format = isFloatFormat(ext) ? PixelFormat::Half : PixelFormat::UInt8;
     const bool integer = format == PixelFormat::UInt8 || format == PixelFormat::UInt16;
-    if (integer && ext == ".exr") throw Error(path.string() + ": OpenEXR files hold half or float pixels");
+    if (integer && (ext == ".exr" || ext == ".hdr"))
+        throw Error(path.string() + ": " + ext + " files hold half or float pixels, not 8- or 16-bit");
     if (!integer && (ext == ".png" || ext == ".jpg" || ext == ".jpeg"))
-        throw Error(path.string() + ": " + ext + " files hold 8- or 16-bit pixels, not float");
+        throw Error(path.string() + ": " + ext + " files hold 8- or 16-bit pixels, not half or float");
+    if ((ext == ".jpg" || ext == ".jpeg") && format == PixelFormat::UInt16)
+        throw Error(path.string() + ": JPEG files hold 8-bit pixels only");
+    return format;
+}
+
+void checkImageOutput(const std::filesystem::path& path, const WriteOptions& options) {
+    if (path.filename().empty()) throw Error(path.string() + ": not a file name");
+    resolvedFormat(path, options);
+    std::filesystem::path folder = path.parent_path();
+    if (folder.empty()) folder = ".";
+    if (!std::filesystem::is_directory(folder)) throw Error(path.string() + ": folder " + folder.string() + " does not exist");
+    if (!OIIO::ImageOutput::create(path.string()))
+        throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" files");
+}
+
+void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+    checkImageOutput(path, options);
+    const std::string ext = lowerExtension(path);
+    const PixelFormat format = resolvedFormat(path, options);
+    const bool integer = format == PixelFormat::UInt8 || format == PixelFormat::UInt16;
 
     OIIO::TypeDesc type = format == PixelFormat::UInt8    ? OIIO::TypeDesc::UINT8
                           : format == PixelFormat::UInt16 ? OIIO::TypeDesc::UINT16
@@ -83,7 +104,6 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
 
     std::filesystem::path folder = path.parent_path();
     if (folder.empty()) folder = ".";
-    if (!std::filesystem::is_directory(folder)) throw Error(path.string() + ": folder does not exist");
     // The temporary keeps the real extension last so that OIIO picks the right writer.
     const std::filesystem::path temporary =
         folder / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());

@@ -1,0 +1,177 @@
+#include "options.h"
+
+#include <charconv>
+#include <cstdio>
+
+namespace render_cli {
+
+namespace {
+
+int parseInt(const std::string& flag, const std::string& text) {
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, error] = std::from_chars(text.data(), end, value);
+    if (error == std::errc::result_out_of_range) throw UsageError(flag + ": " + text + " is out of range");
+    if (error != std::errc() || ptr != end || text.empty())
+        throw UsageError(flag + ": expected an integer, got '" + text + "'");
+    return value;
+}
+
+int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
+    const int value = parseInt(flag, text);
+    if (value < min || value > max)
+        throw UsageError(flag + ": " + text + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return value;
+}
+
+std::vector<std::string> splitList(const std::string& text, char separator) {
+    std::vector<std::string> items;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t end = text.find(separator, start);
+        items.push_back(text.substr(start, end - start));
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    return items;
+}
+
+engine::PixelFormat parsePixelFormat(const std::string& text) {
+    if (text == "uint8") return engine::PixelFormat::UInt8;
+    if (text == "uint16") return engine::PixelFormat::UInt16;
+    if (text == "half") return engine::PixelFormat::Half;
+    if (text == "float") return engine::PixelFormat::Float;
+    throw UsageError("--pixel-format: unknown format '" + text + "' (choose from uint8, uint16, half, float)");
+}
+
+}  // namespace
+
+std::vector<int> FrameRange::frames() const {
+    std::vector<int> result;
+    for (long long frame = first; frame <= last; frame += step) result.push_back(int(frame));
+    return result;
+}
+
+FrameRange parseFrameRange(const std::string& text) {
+    const std::string flag = "--frames";
+    FrameRange range;
+    std::string span = text;
+    if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
+        span = text.substr(0, colon);
+        range.step = parseBoundedInt(flag + " step", text.substr(colon + 1), 1, 1 << 20);
+    }
+    // The separator is the first '-' after the first character, so "-5--2" reads as -5 to -2.
+    const std::size_t dash = span.find('-', 1);
+    if (dash == std::string::npos) {
+        range.first = range.last = parseInt(flag, span);
+    } else {
+        range.first = parseInt(flag, span.substr(0, dash));
+        range.last = parseInt(flag, span.substr(dash + 1));
+    }
+    if (range.last < range.first)
+        throw UsageError(flag + ": the range " + text + " ends before it starts");
+    constexpr long long kMaxFrames = 1000000;
+    if ((static_cast<long long>(range.last) - range.first) / range.step + 1 > kMaxFrames)
+        throw UsageError(flag + ": " + text + " has more than " + std::to_string(kMaxFrames) + " frames");
+    return range;
+}
+
+std::filesystem::path framePath(const std::filesystem::path& path, int frame) {
+    char digits[16];
+    std::snprintf(digits, sizeof digits, "%04d", frame);
+    std::filesystem::path result = path;
+    result.replace_filename(path.stem().string() + "." + digits + path.extension().string());
+    return result;
+}
+
+std::filesystem::path taggedPath(const std::filesystem::path& path, const std::string& tag, const std::string& extension) {
+    std::filesystem::path result = path;
+    result.replace_filename(path.stem().string() + "." + tag + extension);
+    return result;
+}
+
+Options parseOptions(const std::vector<std::string>& arguments) {
+    Options options;
+    for (std::size_t i = 1; i < arguments.size(); ++i) {
+        const std::string& argument = arguments[i];
+        auto value = [&]() -> const std::string& {
+            if (i + 1 >= arguments.size()) throw UsageError(argument + ": missing value");
+            return arguments[++i];
+        };
+        if (argument == "-h" || argument == "--help") {
+            options.help = true;
+        } else if (argument == "-o" || argument == "--output") {
+            options.output = value();
+        } else if (argument == "--spp") {
+            options.samplesPerPixel = parseBoundedInt(argument, value(), 1, kMaxSamplesPerPixel);
+        } else if (argument == "--width") {
+            options.width = parseBoundedInt(argument, value(), 1, engine::kMaxImageSide);
+        } else if (argument == "--height") {
+            options.height = parseBoundedInt(argument, value(), 1, engine::kMaxImageSide);
+        } else if (argument == "--frames") {
+            options.frames = parseFrameRange(value());
+        } else if (argument == "--threads") {
+            options.threads = parseBoundedInt(argument, value(), 1, kMaxThreads);
+        } else if (argument == "--integrator") {
+            options.integrator = value();
+        } else if (argument == "--aov") {
+            for (const std::string& name : splitList(value(), ',')) {
+                try {
+                    options.aovs.push_back(engine::parseAov(name));
+                } catch (const engine::Error& e) {
+                    throw UsageError(std::string("--aov: ") + e.what());
+                }
+            }
+        } else if (argument == "--mask") {
+            options.mask = value();
+        } else if (argument == "--plugin-path") {
+            for (const std::string& folder : splitList(value(), ':'))
+                if (!folder.empty()) options.pluginPaths.emplace_back(folder);
+        } else if (argument == "--pixel-format") {
+            options.pixelFormat = parsePixelFormat(value());
+        } else if (argument == "-q" || argument == "--quiet") {
+            options.quiet = true;
+        } else if (argument == "--list-plugins") {
+            options.listPlugins = true;
+        } else if (!argument.empty() && argument[0] == '-') {
+            throw UsageError("unknown option " + argument);
+        } else if (options.scene.empty()) {
+            options.scene = argument;
+        } else {
+            throw UsageError("more than one scene file given ('" + options.scene.string() + "' and '" + argument + "')");
+        }
+    }
+    if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");
+    return options;
+}
+
+std::string usage() {
+    return R"(usage: render SCENE [-o OUT] [options]
+
+Renders a scene file with Embree and writes the image through OpenImageIO.
+
+  -o, --output OUT       image to write (.png, .exr, ...); default: SCENE's name with .png
+      --spp N            samples per pixel (1..65536), overrides render.spp
+      --width W          image width in pixels (1..16384), overrides render.width
+      --height H         image height in pixels (1..16384), overrides render.height
+      --frames A-B[:S]   render frames A to B every S frames to OUT.####.ext; a frame's time
+                         is frame / render.fps seconds
+      --threads N        worker threads (default: every core); the image does not depend on it
+      --integrator NAME  path, whitted or normals (or a plugin's), overrides render.integrator
+      --aov LIST         comma-separated extra images written as OUT.<name>.exr:
+                         depth, normal, albedo, objectid, coverage
+      --mask MASK        8-bit mask: 255 where the pixel-centre camera ray hits geometry
+      --pixel-format F   uint8 or uint16 for PNG (default uint8), half or float for EXR
+                         (default half)
+      --plugin-path DIRS ':'-separated plugin folders (default: $ENGINE_PLUGIN_PATH, else the
+                         plugins folder beside the executable's folder)
+  -q, --quiet            no progress bar and no summary
+      --list-plugins     list the loaded plugin libraries and the types they register
+  -h, --help             show this text
+
+Exit status: 0 on success, 1 on an error in the scene or while rendering, 2 on a wrong
+command line, 130 when interrupted (Ctrl-C); an interrupted frame writes no file.
+)";
+}
+
+}  // namespace render_cli

@@ -1,0 +1,68 @@
+#pragma once
+
+// The render command line, parsed into options without side effects so that tests can check
+// every flag and every refusal.
+
+#include <engine/error.h>
+#include <engine/image.h>
+#include <engine/render.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace render_cli {
+
+// A wrong command line: main prints it with a hint to --help and exits with status 2.
+class UsageError : public engine::Error {
+public:
+    using engine::Error::Error;
+};
+
+// Frames first..last (inclusive) every `step`, from "A-B", "A-B:STEP" or a single "A".
+struct FrameRange {
+    int first = 0;
+    int last = 0;
+    int step = 1;
+
+    std::vector<int> frames() const;
+};
+FrameRange parseFrameRange(const std::string& text);  // throws UsageError
+
+// "out/name.png" at frame 7 -> "out/name.0007.png" (at least four digits; negative frames
+// keep their sign: "name.-0003.png").
+std::filesystem::path framePath(const std::filesystem::path& path, int frame);
+// "out/name.png" with tag "depth" and extension ".exr" -> "out/name.depth.exr".
+std::filesystem::path taggedPath(const std::filesystem::path& path, const std::string& tag,
+                                 const std::string& extension);
+
+// The largest samples-per-pixel and thread counts accepted; larger requests are refused.
+inline constexpr int kMaxSamplesPerPixel = 1 << 16;
+inline constexpr int kMaxThreads = 1024;
+
+struct Options {
+    std::filesystem::path scene;
+    std::filesystem::path output;  // empty: <scene stem>.png in the current folder
+    std::optional<int> samplesPerPixel;
+    std::optional<int> width;
+    std::optional<int> height;
+    std::optional<FrameRange> frames;
+    std::optional<int> threads;
+    std::optional<std::string> integrator;
+    std::vector<engine::Aov> aovs;
+    std::optional<std::filesystem::path> mask;
+    std::vector<std::filesystem::path> pluginPaths;
+    engine::PixelFormat pixelFormat = engine::PixelFormat::Auto;
+    bool quiet = false;
+    bool listPlugins = false;
+    bool help = false;
+};
+
+// argv[0] is skipped. Throws UsageError for unknown flags, missing or malformed values,
+// non-positive sizes or sample counts and a missing scene (unless --help or --list-plugins).
+Options parseOptions(const std::vector<std::string>& arguments);
+
+std::string usage();
+
+}  // namespace render_cli

@@ -1,0 +1,319 @@
+// The offline renderer: tiles of pixels on a TBB task arena, one random stream per pixel, and
+// filter importance sampling so that every sample lands in exactly one pixel with weight 1.
+// Together these make the image independent of the thread count and of the tile order.
+
+#include <engine/integrator.h>
+#include <engine/render.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+namespace engine {
+
+const char* aovName(Aov aov) {
+    switch (aov) {
+        case Aov::Depth: return "depth";
+        case Aov::Normal: return "normal";
+        case Aov::Albedo: return "albedo";
+        case Aov::ObjectId: return "objectid";
+        case Aov::Coverage: return "coverage";
+    }
+    return "?";
+}
+
+Aov parseAov(const std::string& name) {
+    for (Aov aov : {Aov::Depth, Aov::Normal, Aov::Albedo, Aov::ObjectId, Aov::Coverage})
+        if (name == aovName(aov)) return aov;
+    throw Error("unknown AOV '" + name + "' (choose from depth, normal, albedo, objectid, coverage)");
+}
+
+namespace {
+
+constexpr int kTileSize = 32;
+
+// Inverse CDF of the pixel filter along one axis, tabulated. Sampling offsets from the filter
+// (instead of weighting splatted samples) keeps every sample inside one pixel's estimate.
+class FilterSampler {
+public:
+    FilterSampler(PixelFilter filter, float radius) : radius_(radius), box_(filter == PixelFilter::Box) {
+        if (box_) return;
+        // Truncated Gaussian, sigma = radius / 3, minus its value at the radius so it reaches 0.
+        const float sigma = radius / 3.0f;
+        const float edge = std::exp(-radius * radius / (2.0f * sigma * sigma));
+        std::vector<double> cdf(kCells + 1, 0.0);
+        for (int i = 0; i < kCells; ++i) {
+            const float x = -radius + (i + 0.5f) * (2.0f * radius / kCells);
+            cdf[i + 1] = cdf[i] + std::max(0.0f, std::exp(-x * x / (2.0f * sigma * sigma)) - edge);
+        }
+        cdf_.resize(cdf.size());
+        for (std::size_t i = 0; i < cdf.size(); ++i) cdf_[i] = float(cdf[i] / cdf.back());
+    }
+
+    // An offset from the pixel centre, in pixels, for u in [0, 1).
+    float sample(float u) const {
+        if (box_) return (2.0f * u - 1.0f) * radius_;
+        const auto cell = std::size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1;
+        const std::size_t i = std::min<std::size_t>(cell, kCells - 1);
+        const float width = cdf_[i + 1] - cdf_[i];
+        const float within = width > 0.0f ? (u - cdf_[i]) / width : 0.5f;
+        return -radius_ + (float(i) + within) * (2.0f * radius_ / kCells);
+    }
+
+private:
+    static constexpr int kCells = 256;
+    float radius_;
+    bool box_;
+    std::vector<float> cdf_;
+};
+
+// A 64-bit mix (splitmix64's finalizer) so neighbouring pixels get unrelated streams.
+std::uint64_t mix(std::uint64_t x) {
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ULL;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebULL;
+    x ^= x >> 31;
+    return x;
+}
+
+std::uint64_t pixelSeed(int x, int y, double time) {
+    std::uint64_t timeBits;
+    static_assert(sizeof timeBits == sizeof time);
+    std::memcpy(&timeBits, &time, sizeof time);
+    return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits));
+}
+
+// Factories of integrators and accelerators take no parameters from a scene block; this is
+// all the host they need.
+class RendererServices final : public HostServices {
+public:
+    explicit RendererServices(const Registry& registry) : registry_(registry) {}
+    std::shared_ptr<SceneObject> create(Category category, const std::string& type,
+                                        const Properties& properties) override {
+        return registry_.create(category, type, properties, *this);
+    }
+    std::shared_ptr<Texture> getTexture(const Properties&, std::string_view, glm::vec3 defaultValue) override {
+        return std::make_shared<ConstantTexture>(defaultValue);
+    }
+
+private:
+    const Registry& registry_;
+};
+
+Properties emptyProperties(const std::string& keyPath) { return Properties(Value::makeObject(), keyPath, {}); }
+
+Image makeAovImage(Aov aov, int width, int height) {
+    switch (aov) {
+        case Aov::Normal:
+        case Aov::Albedo: {
+            Image image(width, height, 3);
+            image.channelNames = aov == Aov::Normal ? std::vector<std::string>{"N.x", "N.y", "N.z"}
+                                                    : std::vector<std::string>{"R", "G", "B"};
+            return image;
+        }
+        case Aov::Depth: {
+            Image image(width, height, 1);
+            image.channelNames = {"Z"};
+            return image;
+        }
+        case Aov::ObjectId: {
+            Image image(width, height, 1);
+            image.channelNames = {"id"};
+            return image;
+        }
+        case Aov::Coverage: {
+            Image image(width, height, 1);
+            image.channelNames = {"A"};
+            return image;
+        }
+    }
+    return {};
+}
+
+}  // namespace
+
+struct Renderer::State {
+    const Scene& scene;
+    const Registry& registry;
+    RendererServices services;
+    std::shared_ptr<Accelerator> accelerator;
+    std::string acceleratorType;
+    std::shared_ptr<Integrator> integrator;
+    std::string integratorType;
+    // The accelerator keeps pointers into the evaluated scene, so it lives here until the
+    // next frame replaces both.
+    EvaluatedScene evaluated;
+
+    State(const Scene& s, const Registry& r) : scene(s), registry(r), services(r) {}
+};
+
+Renderer::Renderer(const Scene& scene, const Registry& registry) : state_(std::make_unique<State>(scene, registry)) {}
+Renderer::~Renderer() = default;
+
+RenderResult Renderer::render(const RenderRequest& request) {
+    const RenderSettings& settings = request.settings;
+    checkImageSize(settings.width, settings.height);
+    if (settings.samplesPerPixel < 1) throw Error("samples per pixel must be at least 1");
+    if (settings.maxDepth < 1) throw Error("max depth must be at least 1");
+    if (!(settings.filterRadius > 0.0f)) throw Error("filter radius must be > 0");
+
+    State& state = *state_;
+    if (!state.integrator || state.integratorType != settings.integrator) {
+        state.integrator = std::static_pointer_cast<Integrator>(state.registry.create(
+            Category::Integrator, settings.integrator, emptyProperties("render.integrator"), state.services));
+        state.integratorType = settings.integrator;
+    }
+    if (!state.accelerator || state.acceleratorType != settings.accelerator) {
+        state.accelerator = std::static_pointer_cast<Accelerator>(state.registry.create(
+            Category::Accelerator, settings.accelerator, emptyProperties("render.accelerator"), state.services));
+        state.acceleratorType = settings.accelerator;
+    }
+
+    state.evaluated = state.scene.evaluate(request.time, settings.camera);
+    const EvaluatedScene& scene = state.evaluated;
+    state.accelerator->build(scene);
+
+    const int width = settings.width, height = settings.height;
+    const float aspect = float(width) / float(height);
+    const Camera& camera = *scene.camera;
+    const glm::mat4 worldFromCamera = scene.worldFromCamera;
+    const glm::mat3 cameraLinear(worldFromCamera);
+
+    RenderContext context;
+    context.scene = &scene;
+    context.accelerator = state.accelerator.get();
+    context.maxDepth = settings.maxDepth;
+    context.imageHeight = height;
+    context.pixelSpreadAngle = camera.pixelSpreadAngle(height);
+
+    RenderResult result;
+    result.color = Image(width, height, 3);
+    result.color.channelNames = {"R", "G", "B"};
+    if (request.mask) {
+        result.mask = Image(width, height, 1);
+        result.mask.channelNames = {"A"};
+    }
+    auto aovImage = [&](Aov aov) -> Image* {
+        for (auto& [kind, image] : result.aovs)
+            if (kind == aov) return &image;
+        return nullptr;
+    };
+    for (Aov aov : request.aovs)
+        if (!aovImage(aov)) result.aovs.emplace_back(aov, makeAovImage(aov, width, height));
+    Image* depthImage = aovImage(Aov::Depth);
+    Image* normalImage = aovImage(Aov::Normal);
+    Image* albedoImage = aovImage(Aov::Albedo);
+    Image* idImage = aovImage(Aov::ObjectId);
+    Image* coverageImage = aovImage(Aov::Coverage);
+    const bool needCentreRay = request.mask || depthImage || normalImage || albedoImage || idImage;
+
+    const FilterSampler filter(settings.filter, settings.filterRadius);
+    const Integrator& integrator = *state.integrator;
+    const Accelerator& accelerator = *state.accelerator;
+
+    auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens) {
+        const Ray local = camera.generateRay({filmPixels / glm::vec2(width, height), lens}, aspect);
+        Ray ray;
+        ray.origin = glm::vec3(worldFromCamera * glm::vec4(local.origin, 1.0f));
+        ray.direction = glm::normalize(cameraLinear * local.direction);
+        ray.tMin = local.tMin;
+        ray.time = float(request.time);
+        return ray;
+    };
+
+    const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
+    const int tileCount = tilesX * tilesY;
+    std::atomic<int> tilesDone{0};
+    std::atomic<std::uint64_t> discarded{0};
+    std::atomic<bool> cancelled{false};
+    std::mutex progressMutex;
+
+    auto renderTile = [&](int tile) {
+        if (request.cancel && request.cancel->load(std::memory_order_relaxed)) {
+            cancelled = true;
+            return;
+        }
+        const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        std::uint64_t tileDiscarded = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                Rng rng(pixelSeed(x, y, request.time));
+                const glm::vec2 centre(x + 0.5f, y + 0.5f);
+                glm::dvec3 sum(0.0);
+                int kept = 0, covered = 0;
+                for (int s = 0; s < settings.samplesPerPixel; ++s) {
+                    const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
+                    const glm::vec2 lens = rng.next2D();
+                    const Ray ray = cameraRay(centre + offset, lens);
+                    if (coverageImage) {
+                        Hit coverageHit;
+                        covered += accelerator.intersect(ray, coverageHit) ? 1 : 0;
+                    }
+                    const glm::vec3 radiance = integrator.radiance(ray, context, rng);
+                    // One NaN or infinity would ruin the pixel: drop the sample and count it.
+                    if (!std::isfinite(radiance.x) || !std::isfinite(radiance.y) || !std::isfinite(radiance.z)) {
+                        ++tileDiscarded;
+                        continue;
+                    }
+                    sum += glm::dvec3(radiance);
+                    ++kept;
+                }
+                float* color = result.color.at(x, y);
+                const glm::dvec3 mean = kept > 0 ? sum / double(kept) : glm::dvec3(0.0);
+                color[0] = float(mean.x), color[1] = float(mean.y), color[2] = float(mean.z);
+                if (coverageImage) coverageImage->at(x, y)[0] = float(covered) / float(settings.samplesPerPixel);
+
+                if (!needCentreRay) continue;
+                const Ray ray = cameraRay(centre, glm::vec2(0.5f));
+                Hit hit;
+                const bool isHit = accelerator.intersect(ray, hit);
+                if (request.mask) result.mask.at(x, y)[0] = isHit ? 1.0f : 0.0f;
+                if (!isHit) {
+                    if (depthImage) depthImage->at(x, y)[0] = kInfinity;
+                    continue;
+                }
+                const SurfaceInteraction si = context.interaction(ray, hit);
+                if (depthImage) depthImage->at(x, y)[0] = hit.t;
+                if (normalImage) {
+                    float* n = normalImage->at(x, y);
+                    n[0] = si.shadingNormal.x, n[1] = si.shadingNormal.y, n[2] = si.shadingNormal.z;
+                }
+                if (albedoImage) {
+                    const glm::vec3 albedo = si.material->albedo(si);
+                    float* a = albedoImage->at(x, y);
+                    a[0] = albedo.r, a[1] = albedo.g, a[2] = albedo.b;
+                }
+                if (idImage) idImage->at(x, y)[0] = float(si.objectId);
+            }
+        }
+        discarded += tileDiscarded;
+        const int done = ++tilesDone;
+        if (request.progress) {
+            std::lock_guard lock(progressMutex);
+            request.progress(done, tileCount);
+        }
+    };
+
+    const auto start = std::chrono::steady_clock::now();
+    tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& range) {
+            for (int tile = range.begin(); tile != range.end(); ++tile) renderTile(tile);
+        });
+    });
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.accelerator = state.accelerator->stats();
+    result.discardedSamples = discarded.load();
+    result.cancelled = cancelled.load();
+    return result;
+}
+
+}  // namespace engine
