@@ -57,6 +57,13 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+# Building an application builds every plugin it loads by default.
+get_property(engine_shipped_plugins GLOBAL PROPERTY ENGINE_PLUGINS)
+add_custom_target(engine_plugins)
+if(engine_shipped_plugins)
+  add_dependencies(engine_plugins ${engine_shipped_plugins})
+endif()
+add_dependencies(render engine_plugins)
 
 if(ENGINE_BUILD_TESTS)
   enable_testing()

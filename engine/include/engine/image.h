@@ -51,4 +51,18 @@ ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image
 // Reads any format OIIO knows, converted to linear float (8/16-bit sRGB files are decoded).
 ENGINE_API Image readImage(const std::filesystem::path& path);
 
+// The result of comparing two images pixel by pixel, as `idiff -fail T -failpercent P` does.
+struct ImageComparison {
+    std::size_t failingPixels = 0;  // pixels where some channel differs by more than the threshold
+    std::size_t pixels = 0;
+    double maxError = 0.0;
+    double meanError = 0.0;
+    double failingFraction() const { return pixels ? double(failingPixels) / double(pixels) : 0.0; }
+};
+// Compares through OIIO's ImageBufAlgo::compare. Throws engine::Error if sizes or channel
+// counts differ.
+ENGINE_API ImageComparison compareImages(const Image& actual, const Image& reference, float failThreshold);
+// |actual - reference| * scale per channel, for looking at where two images differ.
+ENGINE_API Image differenceImage(const Image& actual, const Image& reference, float scale = 1.0f);
+
 }  // namespace engine

@@ -149,4 +149,42 @@ Image readImage(const std::filesystem::path& path) {
     return image;
 }
 
+namespace {
+
+void checkComparable(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height || a.channels != b.channels)
+        throw Error("cannot compare a " + std::to_string(a.width) + "x" + std::to_string(a.height) + "x" +
+                    std::to_string(a.channels) + " image with a " + std::to_string(b.width) + "x" +
+                    std::to_string(b.height) + "x" + std::to_string(b.channels) + " image");
+}
+
+OIIO::ImageBuf wrap(const Image& image) {
+    const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
+    return OIIO::ImageBuf(spec, const_cast<float*>(image.pixels.data()));
+}
+
+}  // namespace
+
+ImageComparison compareImages(const Image& actual, const Image& reference, float failThreshold) {
+    checkComparable(actual, reference);
+    const OIIO::ImageBuf a = wrap(actual), b = wrap(reference);
+    const auto result = OIIO::ImageBufAlgo::compare(a, b, failThreshold, failThreshold);
+    if (result.error) throw Error("image comparison failed: " + OIIO::geterror());
+    ImageComparison comparison;
+    comparison.failingPixels = std::size_t(result.nfail);
+    comparison.pixels = std::size_t(actual.width) * std::size_t(actual.height);
+    comparison.maxError = result.maxerror;
+    comparison.meanError = result.meanerror;
+    return comparison;
+}
+
+Image differenceImage(const Image& actual, const Image& reference, float scale) {
+    checkComparable(actual, reference);
+    Image difference(actual.width, actual.height, actual.channels);
+    difference.channelNames = actual.channelNames;
+    for (std::size_t i = 0; i < difference.pixels.size(); ++i)
+        difference.pixels[i] = std::abs(actual.pixels[i] - reference.pixels[i]) * scale;
+    return difference;
+}
+
 }  // namespace engine
