@@ -104,6 +104,21 @@ private:
     std::vector<TypeInfo> staged_;
 };
 
+// Host services without a scene around them: creates through a registry, and takes colour
+// parameters as constants or inline texture objects (there are no named textures). For
+// objects made outside a scene file: integrators, accelerators, programmatic scenes.
+class ENGINE_API BasicHostServices : public HostServices {
+public:
+    explicit BasicHostServices(const Registry& registry) : registry_(registry) {}
+    std::shared_ptr<SceneObject> create(Category category, const std::string& type,
+                                        const Properties& properties) override;
+    std::shared_ptr<Texture> getTexture(const Properties& properties, std::string_view key,
+                                        glm::vec3 defaultValue) override;
+
+private:
+    const Registry& registry_;
+};
+
 // Registers the types the engine core itself provides (materials, textures, lights, cameras,
 // integrators, the Embree accelerator) under library "<builtin>".
 ENGINE_API void registerBuiltinTypes(Registry& registry);

@@ -1,4 +1,5 @@
 #include <engine/registry.h>
+#include <engine/texture.h>
 
 #include <algorithm>
 
@@ -84,6 +85,21 @@ std::shared_ptr<SceneObject> Registry::create(Category category, const std::stri
 
 void Registrar::addFactory(Category category, std::string type, std::string description, Factory factory) {
     staged_.push_back({category, std::move(type), std::move(description), library_, std::move(factory)});
+}
+
+std::shared_ptr<SceneObject> BasicHostServices::create(Category category, const std::string& type,
+                                                      const Properties& properties) {
+    return registry_.create(category, type, properties, *this);
+}
+
+std::shared_ptr<Texture> BasicHostServices::getTexture(const Properties& properties, std::string_view key,
+                                                       glm::vec3 defaultValue) {
+    const Value* value = properties.has(key) ? properties.getValue(key) : nullptr;
+    if (value && value->isObject())
+        return std::static_pointer_cast<Texture>(registry_.create(Category::Texture, properties.getObject(key), *this));
+    if (value && value->isString())
+        throw properties.error(key, "named textures exist only in scene files; give a colour or a texture object");
+    return std::make_shared<ConstantTexture>(properties.getColor(key, defaultValue));
 }
 
 }  // namespace engine

@@ -90,23 +90,6 @@ std::uint64_t pixelSeed(int x, int y, double time) {
     return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits));
 }
 
-// Factories of integrators and accelerators take no parameters from a scene block; this is
-// all the host they need.
-class RendererServices final : public HostServices {
-public:
-    explicit RendererServices(const Registry& registry) : registry_(registry) {}
-    std::shared_ptr<SceneObject> create(Category category, const std::string& type,
-                                        const Properties& properties) override {
-        return registry_.create(category, type, properties, *this);
-    }
-    std::shared_ptr<Texture> getTexture(const Properties&, std::string_view, glm::vec3 defaultValue) override {
-        return std::make_shared<ConstantTexture>(defaultValue);
-    }
-
-private:
-    const Registry& registry_;
-};
-
 Properties emptyProperties(const std::string& keyPath) { return Properties(Value::makeObject(), keyPath, {}); }
 
 Image makeAovImage(Aov aov, int width, int height) {
@@ -142,7 +125,7 @@ Image makeAovImage(Aov aov, int width, int height) {
 struct Renderer::State {
     const Scene& scene;
     const Registry& registry;
-    RendererServices services;
+    BasicHostServices services;
     std::shared_ptr<Accelerator> accelerator;
     std::string acceleratorType;
     std::shared_ptr<Integrator> integrator;
