@@ -110,6 +110,7 @@ private:
 class ENGINE_API BasicHostServices : public HostServices {
 public:
     explicit BasicHostServices(const Registry& registry) : registry_(registry) {}
+    using HostServices::create;
     std::shared_ptr<SceneObject> create(Category category, const std::string& type,
                                         const Properties& properties) override;
     std::shared_ptr<Texture> getTexture(const Properties& properties, std::string_view key,
