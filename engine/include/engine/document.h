@@ -18,7 +18,8 @@ class ENGINE_API Value {
 public:
     enum class Kind { Null, Bool, Number, String, Array, Object };
 
-    Value() = default;
+    Value() = default;  // null, location unknown
+    static Value makeNull(FileLoc loc = {});
     static Value makeBool(bool b, FileLoc loc = {});
     static Value makeNumber(double x, FileLoc loc = {});
     static Value makeString(std::string s, FileLoc loc = {});

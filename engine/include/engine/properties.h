@@ -25,7 +25,7 @@
 namespace engine {
 
 // An allowed interval for numbers (applied to each component of a vector).
-struct Range {
+struct ENGINE_API Range {
     double min = -std::numeric_limits<double>::infinity();
     double max = std::numeric_limits<double>::infinity();
     bool minExclusive = false;  // true: value must be > min (e.g. a radius)
