@@ -48,7 +48,7 @@ template <>
 inline glm::quat Track<glm::quat>::evaluate(double time) const { return evaluateTrack(*this, time); }
 
 // An animated TRS transform; an empty track leaves that part at the node's rest value.
-struct TransformAnimation {
+struct ENGINE_API TransformAnimation {
     Track<glm::vec3> translation;
     Track<glm::quat> rotation;
     Track<glm::vec3> scale;
