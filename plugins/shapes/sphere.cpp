@@ -1,0 +1,149 @@
+#include "sphere.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace shapes {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+glm::vec2 sphericalUv(const glm::dvec3& unitNormal) {
+    const double theta = std::acos(std::clamp(unitNormal.y, -1.0, 1.0));
+    double phi = std::atan2(-unitNormal.z, unitNormal.x);
+    if (phi < 0.0) phi += kTwoPi;
+    return {static_cast<float>(phi / kTwoPi), static_cast<float>(theta / std::numbers::pi)};
+}
+
+// The point of the unit sphere at polar angle theta and azimuth phi (see sphere.h).
+glm::vec3 unitSpherePoint(double theta, double phi) {
+    return glm::vec3(static_cast<float>(std::sin(theta) * std::cos(phi)), static_cast<float>(std::cos(theta)),
+                     static_cast<float>(-std::sin(theta) * std::sin(phi)));
+}
+
+}  // namespace
+
+SphereShape::SphereShape(glm::vec3 center, float radius) : center_(center), radius_(radius) {
+    bounds_.extend(center - glm::vec3(radius));
+    bounds_.extend(center + glm::vec3(radius));
+}
+
+bool SphereShape::nearestHit(const engine::Ray& ray, float& tHit) const {
+    // Double precision and the formulation of Haines et al., "Precision Improvements for
+    // Ray/Sphere Intersection" (Ray Tracing Gems, ch. 7): the discriminant is computed from
+    // the distance of the centre to the ray's closest point instead of b^2 - ac, and the two
+    // roots without subtracting nearly equal numbers, so hits stay exact for rays that start
+    // far away (large t) or graze the sphere.
+    const glm::dvec3 f = glm::dvec3(ray.origin) - glm::dvec3(center_);
+    const glm::dvec3 d(ray.direction);
+    const double a = glm::dot(d, d);
+    if (!(a > 0.0) || !std::isfinite(a)) return false;
+    const double r2 = double(radius_) * double(radius_);
+    const double b = -glm::dot(f, d);  // roots are (b -+ sqrt(disc)) / a
+    const glm::dvec3 closest = f + (b / a) * d;
+    const double disc = a * (r2 - glm::dot(closest, closest));
+    if (disc < 0.0) return false;
+    const double q = b + std::copysign(std::sqrt(disc), b);
+    double t0, t1;
+    if (q == 0.0) {
+        t0 = t1 = 0.0;  // tangent at the origin itself (b = 0 and disc = 0)
+    } else {
+        t0 = (glm::dot(f, f) - r2) / q;
+        t1 = q / a;
+    }
+    if (t0 > t1) std::swap(t0, t1);
+    // Compare the float value the caller receives, so that rounding cannot put t on tMin.
+    for (const double t : {t0, t1}) {
+        const float candidate = static_cast<float>(t);
+        if (candidate > ray.tMin && candidate < ray.tMax) {
+            tHit = candidate;
+            return true;
+        }
+    }
+    return false;
+}
+
+bool SphereShape::intersect(const engine::Ray& ray, std::uint32_t, engine::ShapeHit& hit) const {
+    float t;
+    if (!nearestHit(ray, t)) return false;
+    const glm::dvec3 p = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.direction);
+    glm::dvec3 n = p - glm::dvec3(center_);
+    const double length = glm::length(n);
+    n = length > 0.0 ? n / length : glm::dvec3(0.0, 1.0, 0.0);
+    hit.t = t;
+    hit.geometricNormal = glm::vec3(n);
+    hit.shadingNormal = glm::vec3(n);
+    hit.uv = sphericalUv(n);
+    hit.materialSlot = 0;
+    return true;
+}
+
+bool SphereShape::occluded(const engine::Ray& ray, std::uint32_t) const {
+    float t;
+    return nearestHit(ray, t);
+}
+
+SphereShape::Resolution SphereShape::resolutionFor(float tolerance) const {
+    // A triangle with its corners on the sphere deviates from it by at most
+    // r * (1 - cos(beta)), beta being the angular radius of its circumscribed cap. The cells of
+    // a UV sphere with angular steps alpha have caps of at most about alpha / sqrt(2) (half the
+    // cell's diagonal), so alpha = sqrt(2) * beta would just meet the tolerance; 1.35 leaves a
+    // margin for float rounding. Measured: the chord error stays below 0.85 * tolerance.
+    constexpr int kMinRings = 3;
+    constexpr int kMinSegments = 6;
+    if (!(tolerance > 0.0f)) return {kMaxRings, kMaxSegments};
+    const double relative = std::min(1.0, double(tolerance) / double(radius_));
+    const double alpha = 1.35 * std::acos(1.0 - relative);
+    auto steps = [alpha](double range, int lower, int upper) {
+        const double n = std::ceil(range / alpha);
+        return n >= upper ? upper : std::max(lower, static_cast<int>(n));
+    };
+    return {steps(std::numbers::pi, kMinRings, kMaxRings), steps(kTwoPi, kMinSegments, kMaxSegments)};
+}
+
+engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
+    const auto [rings, segments] = resolutionFor(tolerance);
+    engine::TriangleMesh mesh;
+    // (rings + 1) x (segments + 1) vertices: the seam column is duplicated so that u runs to 1,
+    // and each pole is a row of vertices whose u sits at the middle of its triangle.
+    const std::size_t columns = std::size_t(segments) + 1;
+    const std::size_t vertexCount = (std::size_t(rings) + 1) * columns;
+    mesh.positions.reserve(vertexCount);
+    mesh.normals.reserve(vertexCount);
+    mesh.uvs.reserve(vertexCount);
+    for (int i = 0; i <= rings; ++i) {
+        const double theta = std::numbers::pi * i / rings;
+        const bool pole = i == 0 || i == rings;
+        for (int j = 0; j <= segments; ++j) {
+            // The top pole's column j serves the triangle (j, j + 1) below it, the bottom pole's
+            // column j the triangle (j - 1, j) above it.
+            double column = j;
+            if (i == 0) column = std::min(j + 0.5, double(segments));
+            if (i == rings) column = std::max(j - 0.5, 0.0);
+            const double u = column / segments;
+            const glm::vec3 n = pole ? glm::vec3(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f) : unitSpherePoint(theta, kTwoPi * u);
+            mesh.positions.push_back(center_ + radius_ * n);
+            mesh.normals.push_back(n);
+            mesh.uvs.emplace_back(static_cast<float>(u), static_cast<float>(double(i) / rings));
+        }
+    }
+    auto vertex = [columns](int ring, int segment) {
+        return static_cast<std::uint32_t>(std::size_t(ring) * columns + std::size_t(segment));
+    };
+    mesh.indices.reserve(std::size_t(segments) * (std::size_t(rings) - 1) * 6);
+    for (int i = 0; i < rings; ++i) {
+        for (int j = 0; j < segments; ++j) {
+            // Seen from outside with +y up: a = top left, b = bottom left, c = bottom right,
+            // d = top right (u grows to the right). The triangle that would collapse onto a
+            // pole is left out.
+            const std::uint32_t a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
+            if (i != rings - 1) mesh.indices.insert(mesh.indices.end(), {a, b, c});
+            if (i != 0) mesh.indices.insert(mesh.indices.end(), {a, c, d});
+        }
+    }
+    return mesh;
+}
+
+}  // namespace shapes

@@ -1,0 +1,47 @@
+#pragma once
+
+// An exact sphere: a procedural shape for ray tracing, tessellated only for backends that
+// cannot ray-cast it.
+//
+// Parameterisation (shared by intersect() and tessellate() so textures match in every
+// backend): theta is the polar angle from +y (the engine's up axis), phi the azimuth
+// phi = atan2(-z, x) in [0, 2pi), so that u grows to the right when the sphere is seen from
+// outside with +y up. u = phi / 2pi, v = theta / pi (v = 0 at the north pole).
+
+#include <engine/geometry.h>
+
+namespace shapes {
+
+class SphereShape final : public engine::Shape {
+public:
+    // Limits of tessellate(): above them the tolerance is not met, but the mesh stays a
+    // reasonable size (about one million triangles).
+    static constexpr int kMaxRings = 512;
+    static constexpr int kMaxSegments = 1024;
+
+    SphereShape(glm::vec3 center, float radius);
+
+    engine::Bounds3 bounds() const override { return bounds_; }
+    std::uint32_t primitiveCount() const override { return 1; }
+    engine::Bounds3 primitiveBounds(std::uint32_t) const override { return bounds_; }
+    bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
+    bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
+    engine::TriangleMesh tessellate(float tolerance) const override;
+
+    // The ring and segment counts tessellate() uses for a tolerance.
+    struct Resolution {
+        int rings;     // divisions of theta
+        int segments;  // divisions of phi
+    };
+    Resolution resolutionFor(float tolerance) const;
+
+private:
+    // The smallest root t of the ray-sphere equation with tMin < t < tMax, in float.
+    bool nearestHit(const engine::Ray& ray, float& t) const;
+
+    glm::vec3 center_;
+    float radius_;
+    engine::Bounds3 bounds_;
+};
+
+}  // namespace shapes
