@@ -3,7 +3,8 @@
 #include <engine/error.h>
 
 #include <algorithm>
-#include <numeric>
+#include <cmath>
+#include <string>
 
 namespace engine::sampling {
 
@@ -33,9 +34,14 @@ glm::vec3 uniformSphere(glm::vec2 u) {
     return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-glm::vec3 uniformCone(glm::vec2 u, float cosThetaMax) {
-    const float cosTheta = (1.0f - u.x) + u.x * cosThetaMax;
-    const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
+glm::vec3 uniformCone(glm::vec2 u, float cosThetaMax) { return uniformCone(u, cosThetaMax, 1.0f - cosThetaMax); }
+
+glm::vec3 uniformCone(glm::vec2 u, float, float oneMinusCosThetaMax) {
+    // Work with 1 - cos(theta) throughout: sin^2 = (1 - cos)(1 + cos) stays accurate near the
+    // axis, where 1 - cos^2 would cancel.
+    const float oneMinusCos = u.x * oneMinusCosThetaMax;
+    const float cosTheta = 1.0f - oneMinusCos;
+    const float sinTheta = std::sqrt(std::max(0.0f, oneMinusCos * (2.0f - oneMinusCos)));
     const float phi = 2.0f * kPi * u.y;
     return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta};
 }
@@ -104,18 +110,19 @@ bool refract(const glm::vec3& w, const glm::vec3& n, float eta, glm::vec3& trans
 
 Distribution1D::Distribution1D(std::vector<float> weights) : weights_(std::move(weights)) {
     if (weights_.empty()) throw Error("Distribution1D: no weights");
-    cdf_.resize(weights_.size() + 1);
-    cdf_[0] = 0.0f;
-    double sum = 0.0;
+    // Partial sums in double and normalised before rounding, so that cells of zero weight get
+    // exactly equal cdf bounds (zero width: never sampled), trailing ones included.
+    std::vector<double> partial(weights_.size() + 1, 0.0);
     for (std::size_t i = 0; i < weights_.size(); ++i) {
         if (!(weights_[i] >= 0.0f) || !std::isfinite(weights_[i]))
             throw Error("Distribution1D: weight " + std::to_string(i) + " is negative or not finite");
-        sum += weights_[i];
-        cdf_[i + 1] = float(sum);
+        partial[i + 1] = partial[i] + double(weights_[i]);
     }
+    const double sum = partial.back();
     integral_ = float(sum / double(weights_.size()));
-    for (std::size_t i = 1; i < cdf_.size(); ++i)
-        cdf_[i] = sum > 0.0 ? float(cdf_[i] / sum) : float(i) / float(weights_.size());
+    cdf_.resize(partial.size());
+    for (std::size_t i = 0; i < cdf_.size(); ++i)
+        cdf_[i] = sum > 0.0 ? float(partial[i] / sum) : float(double(i) / double(weights_.size()));
     cdf_.back() = 1.0f;
 }
 
@@ -126,7 +133,13 @@ float Distribution1D::sample(float u, float& pdf, std::size_t& cell) const {
     const float width = cdf_[cell + 1] - cdf_[cell];
     const float offset = width > 0.0f ? std::clamp((u - cdf_[cell]) / width, 0.0f, 1.0f) : 0.5f;
     pdf = integral_ > 0.0f ? weights_[cell] / integral_ : 0.0f;
-    return std::min((float(cell) + offset) / float(weights_.size()), 1.0f - 0x1p-24f);
+    // Rounding can carry the point across a cell boundary; keep it inside the cell whose
+    // density is returned, by the same arithmetic pdf() uses to find the cell.
+    const float n = float(weights_.size());
+    float x = std::min((float(cell) + offset) / n, 1.0f - 0x1p-24f);
+    while (x > 0.0f && std::size_t(x * n) > cell) x = std::nextafter(x, 0.0f);
+    while (std::size_t(x * n) < cell) x = std::nextafter(x, 1.0f);
+    return x;
 }
 
 float Distribution1D::pdf(float x) const {

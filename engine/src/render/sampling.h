@@ -24,6 +24,9 @@ inline constexpr float kUniformSpherePdf = 1.0f / (4.0f * kPi);
 
 // Uniform over the cone of directions around +z with cos(theta) >= cosThetaMax.
 ENGINE_API glm::vec3 uniformCone(glm::vec2 u, float cosThetaMax);
+// The same with 1 - cosThetaMax given exactly (e.g. as sin^2 / (1 + cos)), which keeps small
+// cones (distant sphere lights) accurate where 1 - cosThetaMax would round to a few ulps.
+ENGINE_API glm::vec3 uniformCone(glm::vec2 u, float cosThetaMax, float oneMinusCosThetaMax);
 // 1 / (solid angle of the cone). oneMinusCosThetaMax is passed separately because computing
 // it as 1 - cos loses all precision for small, distant lights.
 inline float uniformConePdf(float oneMinusCosThetaMax) { return 1.0f / (2.0f * kPi * oneMinusCosThetaMax); }
