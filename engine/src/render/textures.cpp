@@ -1,8 +1,180 @@
+// Built-in textures: "constant", "checker" and "image".
+
 #include "builtins.h"
+#include "render/image_map.h"
+
+#include <engine/image.h>
+#include <engine/texture.h>
+
+#include <cmath>
+#include <string>
 
 namespace engine {
 
-// Placeholder until this module lands.
-void registerBuiltinTextures(Registrar&) {}
+// ---------------------------------------------------------------------------------------------
+// ImageMap
+
+ImageMap ImageMap::load(const std::filesystem::path& path) {
+    const Image image = readImage(path);
+    if (image.channels < 1) throw Error(path.string() + ": image has no channels");
+    std::vector<glm::vec3> pixels(std::size_t(image.width) * std::size_t(image.height));
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const float* p = image.at(x, y);
+            // One or two channels: grey (and alpha); three or more: RGB (and alpha or others).
+            glm::vec3 rgb = image.channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
+            if (!std::isfinite(rgb.r) || !std::isfinite(rgb.g) || !std::isfinite(rgb.b)) {
+                throw Error(path.string() + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                            ") is not a finite number");
+            }
+            pixels[std::size_t(y) * std::size_t(image.width) + std::size_t(x)] = glm::max(rgb, glm::vec3(0.0f));
+        }
+    }
+    return ImageMap(image.width, image.height, std::move(pixels));
+}
+
+ImageMap::ImageMap(int width, int height, std::vector<glm::vec3> pixels)
+    : width_(width), height_(height), pixels_(std::move(pixels)) {
+    if (width <= 0 || height <= 0 || pixels_.size() != std::size_t(width) * std::size_t(height))
+        throw Error("ImageMap: " + std::to_string(pixels_.size()) + " pixels for " + std::to_string(width) + "x" +
+                    std::to_string(height));
+    glm::dvec3 sum(0.0);
+    for (const glm::vec3& p : pixels_) sum += glm::dvec3(p);
+    average_ = glm::vec3(sum / double(pixels_.size()));
+}
+
+namespace {
+
+// The two texels around continuous texel coordinate x (texel centres at i + 0.5) and the
+// weight of the second one.
+struct TexelPair {
+    int first, second;
+    float weight;
+};
+
+TexelPair texelPair(float coord, int size, ImageMap::Wrap wrap) {
+    if (!std::isfinite(coord)) coord = 0.0f;
+    if (wrap == ImageMap::Wrap::Repeat) {
+        coord -= std::floor(coord);
+    } else {
+        coord = std::clamp(coord, 0.0f, 1.0f);
+    }
+    const float x = coord * float(size) - 0.5f;
+    const float x0 = std::floor(x);
+    int first = int(x0), second = first + 1;
+    if (wrap == ImageMap::Wrap::Repeat) {
+        first = (first % size + size) % size;
+        second = second % size;
+    } else {
+        first = std::clamp(first, 0, size - 1);
+        second = std::clamp(second, 0, size - 1);
+    }
+    return {first, second, x - x0};
+}
+
+}  // namespace
+
+glm::vec3 ImageMap::bilinear(glm::vec2 st, Wrap wrapS, Wrap wrapT) const {
+    const TexelPair s = texelPair(st.x, width_, wrapS);
+    const TexelPair t = texelPair(st.y, height_, wrapT);
+    const glm::vec3 top = glm::mix(texel(s.first, t.first), texel(s.second, t.first), s.weight);
+    const glm::vec3 bottom = glm::mix(texel(s.first, t.second), texel(s.second, t.second), s.weight);
+    return glm::mix(top, bottom, t.weight);
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Checker
+
+// Alternating squares of two textures, box-filtered over the pixel footprint (pbrt's
+// closed-form integral) so that distant checkerboards fade to the mean instead of aliasing.
+class CheckerTexture final : public Texture {
+public:
+    CheckerTexture(std::shared_ptr<Texture> even, std::shared_ptr<Texture> odd, float scale)
+        : even_(std::move(even)), odd_(std::move(odd)), scale_(scale) {}
+
+    glm::vec3 eval(const TextureCoord& coord) const override {
+        const glm::vec2 st = scale_ * coord.uv;
+        const float ds = scale_ * std::max(std::abs(coord.duvdx.x), std::abs(coord.duvdy.x));
+        const float dt = scale_ * std::max(std::abs(coord.duvdx.y), std::abs(coord.duvdy.y));
+        if (std::floor(st.x - ds) == std::floor(st.x + ds) && std::floor(st.y - dt) == std::floor(st.y + dt)) {
+            return isOdd(std::floor(st.x) + std::floor(st.y)) ? odd_->eval(coord) : even_->eval(coord);
+        }
+        float oddFraction = 0.5f;  // footprints over a whole check see the mean
+        if (ds <= 1.0f && dt <= 1.0f) {
+            const float s = oddCellFraction(st.x, ds), t = oddCellFraction(st.y, dt);
+            // Cells where exactly one of the two coordinates is odd have odd parity.
+            oddFraction = s + t - 2.0f * s * t;
+        }
+        return (1.0f - oddFraction) * even_->eval(coord) + oddFraction * odd_->eval(coord);
+    }
+
+    glm::vec3 average() const override { return 0.5f * (even_->average() + odd_->average()); }
+
+private:
+    static bool isOdd(float integer) { return std::fmod(integer, 2.0f) != 0.0f; }
+
+    // Integral of [floor(y) is odd] for y from 0 to x.
+    static float oddCellIntegral(float x) {
+        const float half = std::floor(x / 2.0f);
+        return half + 2.0f * std::max(x / 2.0f - half - 0.5f, 0.0f);
+    }
+
+    // Fraction of [x - d, x + d] that lies in odd cells.
+    static float oddCellFraction(float x, float d) {
+        if (d <= 0.0f) return isOdd(std::floor(x)) ? 1.0f : 0.0f;
+        return std::clamp((oddCellIntegral(x + d) - oddCellIntegral(x - d)) / (2.0f * d), 0.0f, 1.0f);
+    }
+
+    std::shared_ptr<Texture> even_, odd_;
+    float scale_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Image
+
+// Bilinear lookups into an image file; uv (0, 0) is the bottom-left corner of the image.
+class ImageTexture final : public Texture {
+public:
+    ImageTexture(ImageMap image, ImageMap::Wrap wrap) : image_(std::move(image)), wrap_(wrap) {}
+
+    glm::vec3 eval(const TextureCoord& coord) const override {
+        return image_.bilinear({coord.uv.x, 1.0f - coord.uv.y}, wrap_, wrap_);
+    }
+    glm::vec3 average() const override { return image_.average(); }
+
+private:
+    ImageMap image_;
+    ImageMap::Wrap wrap_;
+};
+
+}  // namespace
+
+void registerBuiltinTextures(Registrar& registrar) {
+    registrar.add<Texture>("constant", "one colour everywhere", [](const Properties& p, HostServices&) {
+        if (!p.has("value")) throw p.error("value", "missing: a constant texture needs a \"value\" colour");
+        return std::make_shared<ConstantTexture>(p.getColor("value", glm::vec3(0.0f)));
+    });
+    registrar.add<Texture>("checker", "checkerboard of two colours or textures in uv",
+                           [](const Properties& p, HostServices& s) {
+                               auto even = s.getTexture(p, "color0", glm::vec3(0.8f));
+                               auto odd = s.getTexture(p, "color1", glm::vec3(0.2f));
+                               const float scale = p.get<float>("scale", 8.0f, Range::positive());
+                               return std::make_shared<CheckerTexture>(std::move(even), std::move(odd), scale);
+                           });
+    registrar.add<Texture>("image", "image file with bilinear filtering", [](const Properties& p, HostServices&) {
+        const std::filesystem::path file = p.getPath("file");
+        const ImageMap::Wrap wrap =
+            p.getEnum("wrap", "repeat", {"repeat", "clamp"}) == "clamp" ? ImageMap::Wrap::Clamp : ImageMap::Wrap::Repeat;
+        try {
+            return std::make_shared<ImageTexture>(ImageMap::load(file), wrap);
+        } catch (const SceneError&) {
+            throw;
+        } catch (const Error& e) {
+            throw p.error("file", e.what());
+        }
+    });
+}
 
 }  // namespace engine
