@@ -218,15 +218,20 @@ RenderResult Renderer::render(const RenderRequest& request) {
     std::atomic<bool> cancelled{false};
     std::mutex progressMutex;
 
+    // Polled once per tile row, so that Ctrl-C is felt within a fraction of a second even
+    // at thousands of samples per pixel.
+    auto cancelRequested = [&] {
+        if (!request.cancel || !request.cancel->load(std::memory_order_relaxed)) return false;
+        cancelled = true;
+        return true;
+    };
     auto renderTile = [&](int tile) {
-        if (request.cancel && request.cancel->load(std::memory_order_relaxed)) {
-            cancelled = true;
-            return;
-        }
+        if (cancelRequested()) return;
         const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
         const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
         std::uint64_t tileDiscarded = 0;
         for (int y = y0; y < y1; ++y) {
+            if (cancelRequested()) return;
             for (int x = x0; x < x1; ++x) {
                 Rng rng(pixelSeed(x, y, request.time));
                 const glm::vec2 centre(x + 0.5f, y + 0.5f);

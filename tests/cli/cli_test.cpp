@@ -1,0 +1,225 @@
+// Runs build/bin/render as a user would and checks exit codes, messages and outputs.
+
+#include <engine/image.h>
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fcntl.h>
+#include <fstream>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+    int status = -1;  // exit code, or 128 + signal
+    std::string output;  // stdout and stderr together
+};
+
+fs::path outputFolder(const std::string& test) {
+    const fs::path folder = fs::path(CLI_TEST_OUTPUT) / test;
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    return folder;
+}
+
+// Starts render with `arguments`, its output going to a file; returns the child's pid.
+pid_t start(const std::vector<std::string>& arguments, const fs::path& log) {
+    std::vector<std::string> argv = {RENDER_BINARY};
+    argv.insert(argv.end(), arguments.begin(), arguments.end());
+    std::vector<char*> raw;
+    for (std::string& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    pid_t pid = -1;
+    const int error = posix_spawn(&pid, RENDER_BINARY, &actions, nullptr, raw.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    EXPECT_EQ(error, 0) << "cannot start " << RENDER_BINARY;
+    return pid;
+}
+
+Run finish(pid_t pid, const fs::path& log) {
+    Run run;
+    int status = 0;
+    waitpid(pid, &status, 0);
+    run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    run.output = text.str();
+    return run;
+}
+
+Run render(const std::vector<std::string>& arguments, const fs::path& folder) {
+    const fs::path log = folder / "log.txt";
+    return finish(start(arguments, log), log);
+}
+
+fs::path writeScene(const fs::path& folder, const std::string& name, const std::string& text) {
+    const fs::path path = folder / name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+const std::string kSmallScene = R"({"version": 1,
+  "render": {"width": 32, "height": 24, "spp": 2, "fps": 10},
+  "geometries": {"ball": {"type": "sphere", "radius": 1}},
+  "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0]}],
+  "environment": {"type": "constant", "radiance": 0.5},
+  "nodes": [{"name": "ball", "geometry": "ball",
+             "animation": {"translation": {"keys": [{"time": 0, "value": [-1, 0, 0]}, {"time": 1, "value": [1, 0, 0]}]}}}]})";
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::vector<fs::path> filesIn(const fs::path& folder) {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(folder))
+        if (entry.path().filename() != "log.txt") files.push_back(entry.path().filename());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+}  // namespace
+
+TEST(RenderCli, HelpPrintsUsage) {
+    const Run run = render({"--help"}, outputFolder("help"));
+    EXPECT_EQ(run.status, 0);
+    EXPECT_TRUE(contains(run.output, "usage: render SCENE")) << run.output;
+}
+
+TEST(RenderCli, WrongCommandLinesExitWithStatusTwo) {
+    const fs::path folder = outputFolder("usage");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    for (const std::vector<std::string>& arguments :
+         {std::vector<std::string>{}, {scene, "--spp", "0"}, {scene, "--width", "-4"}, {scene, "--height", "0"},
+          {scene, "--width", "20000"}, {scene, "--frames", "3-1"}, {scene, "--bogus"}, {scene, "--aov", "colour"}}) {
+        const Run run = render(arguments, folder);
+        EXPECT_EQ(run.status, 2) << run.output;
+        EXPECT_TRUE(contains(run.output, "render: ")) << run.output;
+        EXPECT_TRUE(contains(run.output, "--help")) << run.output;
+    }
+}
+
+TEST(RenderCli, ListsPluginsAndTheirTypes) {
+    const Run run = render({"--list-plugins"}, outputFolder("list"));
+    EXPECT_EQ(run.status, 0) << run.output;
+    EXPECT_TRUE(contains(run.output, "shapes (")) << run.output;
+    EXPECT_TRUE(contains(run.output, "geometry sphere")) << run.output;
+    EXPECT_TRUE(contains(run.output, "mesh (")) << run.output;
+    EXPECT_TRUE(contains(run.output, "integrator path")) << run.output;
+}
+
+TEST(RenderCli, RendersAStillWithMaskAndAovs) {
+    const fs::path folder = outputFolder("still");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    const Run run = render({scene, "-o", folder / "out.png", "--mask", folder / "mask.png", "--aov", "depth,normal",
+                            "--quiet"},
+                           folder);
+    ASSERT_EQ(run.status, 0) << run.output;
+    EXPECT_EQ(run.output, "");  // --quiet, and stderr is not a terminal: no progress bar
+    EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"mask.png", "out.depth.exr", "out.normal.exr", "out.png", "s.json"}));
+    const engine::Image mask = engine::readImage(folder / "mask.png");
+    ASSERT_EQ(mask.width, 32);
+    int on = 0;
+    for (float v : mask.pixels) {
+        EXPECT_TRUE(v == 0.0f || v == 1.0f);  // 0 or 255 exactly
+        on += v == 1.0f;
+    }
+    EXPECT_GT(on, 0);
+    EXPECT_LT(on, 32 * 24);
+}
+
+TEST(RenderCli, RendersFrameSequencesWithNumberedNames) {
+    const fs::path folder = outputFolder("frames");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    const Run run = render({scene, "-o", folder / "anim.png", "--frames", "0-4:2"}, folder);
+    ASSERT_EQ(run.status, 0) << run.output;
+    EXPECT_TRUE(contains(run.output, "wrote ")) << run.output;
+    EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"anim.0000.png", "anim.0002.png", "anim.0004.png", "s.json"}));
+    // The ball moves between frames, so the images differ.
+    const engine::Image a = engine::readImage(folder / "anim.0000.png"), b = engine::readImage(folder / "anim.0004.png");
+    EXPECT_NE(a.pixels, b.pixels);
+}
+
+TEST(RenderCli, SceneErrorsNameFileLineColumnAndKey) {
+    const fs::path folder = outputFolder("scene_error");
+    const fs::path scene = writeScene(folder, "bad.json", "{\"version\": 1,\n  \"render\": {\"spp\": \"many\"}}\n");
+    const Run run = render({scene, "-o", folder / "out.png"}, folder);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_TRUE(contains(run.output, "bad.json:2:22: render.spp:")) << run.output;
+    EXPECT_FALSE(fs::exists(folder / "out.png"));
+}
+
+TEST(RenderCli, MissingSceneFileIsAnError) {
+    const fs::path folder = outputFolder("missing");
+    const Run run = render({folder / "nowhere.json"}, folder);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_TRUE(contains(run.output, "nowhere.json")) << run.output;
+}
+
+TEST(RenderCli, RefusesOversizedImagesBeforeRendering) {
+    const fs::path folder = outputFolder("oversized");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    const Run run = render({scene, "--width", "16384", "--height", "16384", "-o", folder / "out.png"}, folder);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_TRUE(contains(run.output, "exceeds the limit")) << run.output;
+    EXPECT_FALSE(fs::exists(folder / "out.png"));
+}
+
+TEST(RenderCli, RefusesAnOutputItCannotWriteBeforeRendering) {
+    const fs::path folder = outputFolder("bad_output");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    Run run = render({scene, "-o", folder / "no-such-folder" / "out.png"}, folder);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_TRUE(contains(run.output, "does not exist")) << run.output;
+    run = render({scene, "-o", folder / "out.exr", "--pixel-format", "uint8"}, folder);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_TRUE(contains(run.output, "half or float")) << run.output;
+}
+
+TEST(RenderCli, BadMeshFilesAreClearErrors) {
+    const fs::path folder = outputFolder("bad_mesh");
+    std::ofstream(folder / "empty.obj") << "";
+    std::ofstream(folder / "corrupt.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n";
+    for (const std::string& file : {"missing.obj", "empty.obj", "corrupt.ply"}) {
+        const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
+          "geometries": {"m": {"type": "mesh", "file": ")" + file + R"("}},
+          "cameras": [{"name": "c", "type": "perspective"}],
+          "nodes": [{"name": "m", "geometry": "m"}]})");
+        const Run run = render({scene, "-o", folder / "out.png"}, folder);
+        EXPECT_EQ(run.status, 1) << file;
+        EXPECT_TRUE(contains(run.output, file)) << run.output;
+        EXPECT_TRUE(contains(run.output, "geometries.m")) << run.output;
+        EXPECT_FALSE(fs::exists(folder / "out.png"));
+    }
+}
+
+TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
+    const fs::path folder = outputFolder("interrupt");
+    const fs::path scene = writeScene(folder, "slow.json", R"({"version": 1,
+      "render": {"width": 1024, "height": 1024, "spp": 1024, "max_depth": 16},
+      "geometries": {"ball": {"type": "sphere", "radius": 1}, "floor": {"type": "quad", "size": [10, 10]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 1, 5], "to": [0, 0, 0]}],
+      "environment": {"type": "constant", "radiance": 1},
+      "nodes": [{"name": "ball", "geometry": "ball"}, {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0],
+                 "translate": [0, -1, 0]}]})");
+    const fs::path log = folder / "log.txt";
+    const pid_t pid = start({scene, "-o", folder / "out.png"}, log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    kill(pid, SIGINT);
+    const Run run = finish(pid, log);
+    EXPECT_EQ(run.status, 130) << run.output;
+    EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
+    EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
+}
