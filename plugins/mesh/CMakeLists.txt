@@ -1,0 +1,3 @@
+engine_add_plugin(mesh
+  SOURCES mesh.cpp obj_loader.cpp ply_reader.cpp
+  LIBRARIES tinyobjloader::tinyobjloader)
