@@ -4,8 +4,10 @@
 //   build/bin/ray_bench [--width W] [--height H] [--repeats N] [--grid N]
 //
 // Primary: the engine renders 1 sample per pixel with an integrator that returns the hit's
-// shading normal (camera ray, accelerator query, surface interaction); the bare loop
-// generates the same pixel-centre camera rays and calls rtcIntersect1, normalizing Ng.
+// unit normal, so the engine side pays for its render loop (tiles, per-pixel random
+// streams, filter sampling, camera transform, accumulation) and the accelerator interface;
+// the bare loop generates the same pixel-centre camera rays and calls rtcIntersect1,
+// normalizing Ng.
 // Shadow: each primary hit also casts one shadow ray towards a point light (rtcOccluded1).
 // Both loops run over the same 32x32 tiles with TBB on every core. Each figure is the best
 // of N repeats. The last line is engine_vs_embree_primary_ratio=<engine / bare>.
@@ -97,26 +99,31 @@ private:
 
 const glm::vec3 kLightPosition(0.6f, 2.0f, 0.4f);
 
-// The engine's primary-ray work: hit, then the shading normal of the surface interaction.
+// The engine's primary-ray work, the same as the bare loop's: the nearest hit through the
+// accelerator interface and its unit geometric normal.
 class HitNormalIntegrator final : public engine::Integrator {
 public:
     glm::vec3 radiance(const engine::Ray& ray, const engine::RenderContext& context, engine::Rng&) const override {
         engine::Hit hit;
         if (!context.accelerator->intersect(ray, hit)) return glm::vec3(0.0f);
-        return context.interaction(ray, hit).shadingNormal;
+        return glm::normalize(hit.geometricNormal);
     }
 };
 
-// Primary work plus one shadow ray towards a point light.
+// Primary work plus one shadow ray towards a point light, offset as the bare loop does.
 class ShadowIntegrator final : public engine::Integrator {
 public:
     glm::vec3 radiance(const engine::Ray& ray, const engine::RenderContext& context, engine::Rng&) const override {
         engine::Hit hit;
         if (!context.accelerator->intersect(ray, hit)) return glm::vec3(0.0f);
-        const engine::SurfaceInteraction si = context.interaction(ray, hit);
-        const glm::vec3 toLight = kLightPosition - si.position;
+        const glm::vec3 n = glm::normalize(hit.geometricNormal);
+        engine::Ray shadow;
+        shadow.origin = ray.at(hit.t) + 1e-4f * n;
+        const glm::vec3 toLight = kLightPosition - shadow.origin;
         const float distance = glm::length(toLight);
-        return context.visible(si, toLight / distance, distance) ? si.shadingNormal : glm::vec3(0.0f);
+        shadow.direction = toLight / distance;
+        shadow.tMax = distance * (1.0f - 1e-4f);
+        return context.accelerator->occluded(shadow) ? glm::vec3(0.0f) : n;
     }
 };
 
@@ -136,7 +143,7 @@ double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const Ben
                          std::vector<float>& sink) {
     const int w = options.width, h = options.height, tilesX = (w + 31) / 32, tiles = tilesX * ((h + 31) / 32);
     const float aspect = float(w) / float(h);
-    return bestSeconds(options.repeats, [&] {
+    return bestSeconds(1, [&] {
         tbb::parallel_for(0, tiles, [&](int tile) {
             const int x0 = (tile % tilesX) * 32, y0 = (tile / tilesX) * 32;
             for (int y = y0; y < std::min(y0 + 32, h); ++y)
@@ -211,16 +218,6 @@ int main(int argc, char** argv) {
     request.settings.filterRadius = 1e-3f;  // pixel-centre rays, as in the bare loop
     request.settings.maxDepth = 1;
 
-    request.settings.integrator = "bench_hit_normal";
-    engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
-    const double engineBuild = first.accelerator.buildSeconds;
-    const std::size_t engineBytes = first.accelerator.memoryBytes;
-    double enginePrimary = first.seconds;
-    for (int r = 1; r < options.repeats; ++r) enginePrimary = std::min(enginePrimary, renderer.render(request).seconds);
-    request.settings.integrator = "bench_shadow";
-    double engineShadow = 1e30;
-    for (int r = 0; r < options.repeats; ++r) engineShadow = std::min(engineShadow, renderer.render(request).seconds);
-
     // The bare side: the same triangles in one Embree scene of the same build quality.
     RTCDevice device = rtcNewDevice("threads=0");
     RTCScene bare = rtcNewScene(device);
@@ -238,8 +235,23 @@ int main(int argc, char** argv) {
     rtcCommitScene(bare);
     const double bareBuild = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
     std::vector<float> sink(std::size_t(options.width) * options.height);
-    const double barePrimary = bareEmbreeSeconds(bare, *camera, options, false, sink);
-    const double bareShadow = bareEmbreeSeconds(bare, *camera, options, true, sink);
+
+    // Engine and bare runs alternate, so that a change in machine load during the benchmark
+    // affects both sides alike.
+    request.settings.integrator = "bench_hit_normal";
+    const engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
+    const double engineBuild = first.accelerator.buildSeconds;
+    const std::size_t engineBytes = first.accelerator.memoryBytes;
+    bareEmbreeSeconds(bare, *camera, options, false, sink);  // warms up
+    double enginePrimary = 1e30, barePrimary = 1e30, engineShadow = 1e30, bareShadow = 1e30;
+    for (int r = 0; r < options.repeats; ++r) {
+        request.settings.integrator = "bench_hit_normal";
+        enginePrimary = std::min(enginePrimary, renderer.render(request).seconds);
+        barePrimary = std::min(barePrimary, bareEmbreeSeconds(bare, *camera, options, false, sink));
+        request.settings.integrator = "bench_shadow";
+        engineShadow = std::min(engineShadow, renderer.render(request).seconds);
+        bareShadow = std::min(bareShadow, bareEmbreeSeconds(bare, *camera, options, true, sink));
+    }
     rtcReleaseScene(bare);
     rtcReleaseDevice(device);
 

@@ -19,7 +19,7 @@ inline constexpr std::int64_t kMaxImagePixels = std::int64_t(8192) * 8192;
 ENGINE_API void checkImageSize(int width, int height);
 
 // A linear-light image with `channels` floats per pixel, rows top to bottom.
-struct Image {
+struct ENGINE_API Image {
     int width = 0;
     int height = 0;
     int channels = 0;

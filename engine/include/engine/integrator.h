@@ -27,7 +27,7 @@ private:
 };
 
 // What an integrator needs to trace rays through one evaluated frame.
-struct RenderContext {
+struct ENGINE_API RenderContext {
     const EvaluatedScene* scene = nullptr;
     const Accelerator* accelerator = nullptr;
     int maxDepth = 8;

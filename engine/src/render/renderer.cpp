@@ -174,7 +174,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
     context.accelerator = state.accelerator.get();
     context.maxDepth = settings.maxDepth;
     context.imageHeight = height;
-    context.pixelSpreadAngle = camera.pixelSpreadAngle(height);
+    context.pixelSpreadAngle = camera.pixelSpreadAngleForImage(width, height);
 
     RenderResult result;
     result.color = Image(width, height, 3);
@@ -291,12 +291,17 @@ RenderResult Renderer::render(const RenderRequest& request) {
     };
 
     const auto start = std::chrono::steady_clock::now();
-    tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
+    auto renderAllTiles = [&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& range) {
             for (int tile = range.begin(); tile != range.end(); ++tile) renderTile(tile);
         });
-    });
+    };
+    if (request.threads > 0) {
+        tbb::task_arena arena(request.threads);
+        arena.execute(renderAllTiles);
+    } else {
+        renderAllTiles();
+    }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.accelerator = state.accelerator->stats();
     result.discardedSamples = discarded.load();

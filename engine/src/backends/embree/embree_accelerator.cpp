@@ -196,6 +196,7 @@ private:
         auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                             3 * sizeof(std::uint32_t), mesh.triangleCount()));
         std::memcpy(indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+        rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
         rtcCommitGeometry(geometry);
         const unsigned id = rtcAttachGeometry(target, geometry);
         rtcReleaseGeometry(geometry);
