@@ -249,12 +249,7 @@ private:
             document = parseJsonFile(path);
         } catch (const SceneError& e) {
             if (!includedFrom) throw;  // nothing to show without the main file
-            if (!fs::exists(path, ec)) {
-                report(Diagnostic{includedFrom->loc, includedFrom->keyPath,
-                                  "included file not found: " + path.string()});
-            } else {
-                report(e);
-            }
+            report(e);
             return;
         }
         if (!document.isObject()) {
@@ -284,8 +279,15 @@ private:
                 report(Diagnostic{item.loc(), keyPath, "expected a file name, " + got(item)});
                 continue;
             }
+            const fs::path resolved = (stored.dir / item.asString()).lexically_normal();
+            std::error_code ec;
+            if (!fs::is_regular_file(resolved, ec)) {
+                report(Diagnostic{item.loc(), keyPath, "included file \"" + item.asString() + "\" not found (looked for " +
+                                                           resolved.string() + ")"});
+                continue;
+            }
             const Diagnostic here{item.loc(), keyPath, {}};
-            readFile((stored.dir / item.asString()).lexically_normal(), stack, &here);
+            readFile(resolved, stack, &here);
         }
     }
 
