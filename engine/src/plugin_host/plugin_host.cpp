@@ -142,9 +142,12 @@ std::vector<LoadResult> PluginHost::loadDirectory(const fs::path& folder) {
     if (!fs::is_directory(folder, error)) {
         return {{LoadStatus::NotFound, folder, folder.string() + ": no such plugin folder"}};
     }
+    // The non-throwing increment: a folder that fails while being listed is a refusal like any
+    // other, not a std::filesystem_error escaping to the caller.
     std::vector<fs::path> files;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
-        if (entry.path().extension() == ".so" && entry.is_regular_file(error)) files.push_back(entry.path());
+    for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+        std::error_code typeError;
+        if (it->path().extension() == ".so" && it->is_regular_file(typeError)) files.push_back(it->path());
     }
     if (error) return {{LoadStatus::NotFound, folder, folder.string() + ": cannot list plugin folder: " + error.message()}};
     std::sort(files.begin(), files.end());
