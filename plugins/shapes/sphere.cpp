@@ -30,7 +30,7 @@ SphereShape::SphereShape(glm::vec3 center, float radius) : center_(center), radi
     bounds_.extend(center + glm::vec3(radius));
 }
 
-bool SphereShape::nearestHit(const engine::Ray& ray, float& tHit) const {
+bool SphereShape::nearestHit(const engine::Ray& ray, double& tRoot, float& tHit) const {
     // Double precision and the formulation of Haines et al., "Precision Improvements for
     // Ray/Sphere Intersection" (Ray Tracing Gems, ch. 7): the discriminant is computed from
     // the distance of the centre to the ray's closest point instead of b^2 - ac, and the two
@@ -58,6 +58,7 @@ bool SphereShape::nearestHit(const engine::Ray& ray, float& tHit) const {
     for (const double t : {t0, t1}) {
         const float candidate = static_cast<float>(t);
         if (candidate > ray.tMin && candidate < ray.tMax) {
+            tRoot = t;
             tHit = candidate;
             return true;
         }
@@ -66,9 +67,10 @@ bool SphereShape::nearestHit(const engine::Ray& ray, float& tHit) const {
 }
 
 bool SphereShape::intersect(const engine::Ray& ray, std::uint32_t, engine::ShapeHit& hit) const {
+    double root;
     float t;
-    if (!nearestHit(ray, t)) return false;
-    const glm::dvec3 p = glm::dvec3(ray.origin) + double(t) * glm::dvec3(ray.direction);
+    if (!nearestHit(ray, root, t)) return false;
+    const glm::dvec3 p = glm::dvec3(ray.origin) + root * glm::dvec3(ray.direction);
     glm::dvec3 n = p - glm::dvec3(center_);
     const double length = glm::length(n);
     n = length > 0.0 ? n / length : glm::dvec3(0.0, 1.0, 0.0);
@@ -81,8 +83,9 @@ bool SphereShape::intersect(const engine::Ray& ray, std::uint32_t, engine::Shape
 }
 
 bool SphereShape::occluded(const engine::Ray& ray, std::uint32_t) const {
+    double root;
     float t;
-    return nearestHit(ray, t);
+    return nearestHit(ray, root, t);
 }
 
 SphereShape::Resolution SphereShape::resolutionFor(float tolerance) const {

@@ -26,7 +26,7 @@ class Material;
 
 // An indexed triangle mesh in the shape's local space. normals and uvs are either empty or
 // one per position. faceMaterials is empty (every face uses slot 0) or one slot per triangle.
-struct TriangleMesh {
+struct ENGINE_API TriangleMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
