@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct Outcome {
     int status = -1;  // exit code, or 128 + signal
     std::string output;  // stdout and stderr together
 };
@@ -49,8 +49,8 @@ pid_t start(const std::vector<std::string>& arguments, const fs::path& log) {
     return pid;
 }
 
-Run finish(pid_t pid, const fs::path& log) {
-    Run run;
+Outcome finish(pid_t pid, const fs::path& log) {
+    Outcome run;
     int status = 0;
     waitpid(pid, &status, 0);
     run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -61,7 +61,7 @@ Run finish(pid_t pid, const fs::path& log) {
     return run;
 }
 
-Run render(const std::vector<std::string>& arguments, const fs::path& folder) {
+Outcome render(const std::vector<std::string>& arguments, const fs::path& folder) {
     const fs::path log = folder / "log.txt";
     return finish(start(arguments, log), log);
 }
@@ -93,7 +93,7 @@ std::vector<fs::path> filesIn(const fs::path& folder) {
 }  // namespace
 
 TEST(RenderCli, HelpPrintsUsage) {
-    const Run run = render({"--help"}, outputFolder("help"));
+    const Outcome run = render({"--help"}, outputFolder("help"));
     EXPECT_EQ(run.status, 0);
     EXPECT_TRUE(contains(run.output, "usage: render SCENE")) << run.output;
 }
@@ -104,7 +104,7 @@ TEST(RenderCli, WrongCommandLinesExitWithStatusTwo) {
     for (const std::vector<std::string>& arguments :
          {std::vector<std::string>{}, {scene, "--spp", "0"}, {scene, "--width", "-4"}, {scene, "--height", "0"},
           {scene, "--width", "20000"}, {scene, "--frames", "3-1"}, {scene, "--bogus"}, {scene, "--aov", "colour"}}) {
-        const Run run = render(arguments, folder);
+        const Outcome run = render(arguments, folder);
         EXPECT_EQ(run.status, 2) << run.output;
         EXPECT_TRUE(contains(run.output, "render: ")) << run.output;
         EXPECT_TRUE(contains(run.output, "--help")) << run.output;
@@ -112,7 +112,7 @@ TEST(RenderCli, WrongCommandLinesExitWithStatusTwo) {
 }
 
 TEST(RenderCli, ListsPluginsAndTheirTypes) {
-    const Run run = render({"--list-plugins"}, outputFolder("list"));
+    const Outcome run = render({"--list-plugins"}, outputFolder("list"));
     EXPECT_EQ(run.status, 0) << run.output;
     EXPECT_TRUE(contains(run.output, "shapes (")) << run.output;
     EXPECT_TRUE(contains(run.output, "geometry sphere")) << run.output;
@@ -123,7 +123,7 @@ TEST(RenderCli, ListsPluginsAndTheirTypes) {
 TEST(RenderCli, RendersAStillWithMaskAndAovs) {
     const fs::path folder = outputFolder("still");
     const fs::path scene = writeScene(folder, "s.json", kSmallScene);
-    const Run run = render({scene, "-o", folder / "out.png", "--mask", folder / "mask.png", "--aov", "depth,normal",
+    const Outcome run = render({scene, "-o", folder / "out.png", "--mask", folder / "mask.png", "--aov", "depth,normal",
                             "--quiet"},
                            folder);
     ASSERT_EQ(run.status, 0) << run.output;
@@ -143,7 +143,7 @@ TEST(RenderCli, RendersAStillWithMaskAndAovs) {
 TEST(RenderCli, RendersFrameSequencesWithNumberedNames) {
     const fs::path folder = outputFolder("frames");
     const fs::path scene = writeScene(folder, "s.json", kSmallScene);
-    const Run run = render({scene, "-o", folder / "anim.png", "--frames", "0-4:2"}, folder);
+    const Outcome run = render({scene, "-o", folder / "anim.png", "--frames", "0-4:2"}, folder);
     ASSERT_EQ(run.status, 0) << run.output;
     EXPECT_TRUE(contains(run.output, "wrote ")) << run.output;
     EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"anim.0000.png", "anim.0002.png", "anim.0004.png", "s.json"}));
@@ -155,7 +155,7 @@ TEST(RenderCli, RendersFrameSequencesWithNumberedNames) {
 TEST(RenderCli, SceneErrorsNameFileLineColumnAndKey) {
     const fs::path folder = outputFolder("scene_error");
     const fs::path scene = writeScene(folder, "bad.json", "{\"version\": 1,\n  \"render\": {\"spp\": \"many\"}}\n");
-    const Run run = render({scene, "-o", folder / "out.png"}, folder);
+    const Outcome run = render({scene, "-o", folder / "out.png"}, folder);
     EXPECT_EQ(run.status, 1);
     EXPECT_TRUE(contains(run.output, "bad.json:2:22: render.spp:")) << run.output;
     EXPECT_FALSE(fs::exists(folder / "out.png"));
@@ -163,7 +163,7 @@ TEST(RenderCli, SceneErrorsNameFileLineColumnAndKey) {
 
 TEST(RenderCli, MissingSceneFileIsAnError) {
     const fs::path folder = outputFolder("missing");
-    const Run run = render({folder / "nowhere.json"}, folder);
+    const Outcome run = render({folder / "nowhere.json"}, folder);
     EXPECT_EQ(run.status, 1);
     EXPECT_TRUE(contains(run.output, "nowhere.json")) << run.output;
 }
@@ -171,7 +171,7 @@ TEST(RenderCli, MissingSceneFileIsAnError) {
 TEST(RenderCli, RefusesOversizedImagesBeforeRendering) {
     const fs::path folder = outputFolder("oversized");
     const fs::path scene = writeScene(folder, "s.json", kSmallScene);
-    const Run run = render({scene, "--width", "16384", "--height", "16384", "-o", folder / "out.png"}, folder);
+    const Outcome run = render({scene, "--width", "16384", "--height", "16384", "-o", folder / "out.png"}, folder);
     EXPECT_EQ(run.status, 1);
     EXPECT_TRUE(contains(run.output, "exceeds the limit")) << run.output;
     EXPECT_FALSE(fs::exists(folder / "out.png"));
@@ -180,7 +180,7 @@ TEST(RenderCli, RefusesOversizedImagesBeforeRendering) {
 TEST(RenderCli, RefusesAnOutputItCannotWriteBeforeRendering) {
     const fs::path folder = outputFolder("bad_output");
     const fs::path scene = writeScene(folder, "s.json", kSmallScene);
-    Run run = render({scene, "-o", folder / "no-such-folder" / "out.png"}, folder);
+    Outcome run = render({scene, "-o", folder / "no-such-folder" / "out.png"}, folder);
     EXPECT_EQ(run.status, 1);
     EXPECT_TRUE(contains(run.output, "does not exist")) << run.output;
     run = render({scene, "-o", folder / "out.exr", "--pixel-format", "uint8"}, folder);
@@ -192,12 +192,12 @@ TEST(RenderCli, BadMeshFilesAreClearErrors) {
     const fs::path folder = outputFolder("bad_mesh");
     std::ofstream(folder / "empty.obj") << "";
     std::ofstream(folder / "corrupt.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n";
-    for (const std::string& file : {"missing.obj", "empty.obj", "corrupt.ply"}) {
+    for (const std::string file : {"missing.obj", "empty.obj", "corrupt.ply"}) {
         const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
           "geometries": {"m": {"type": "mesh", "file": ")" + file + R"("}},
           "cameras": [{"name": "c", "type": "perspective"}],
           "nodes": [{"name": "m", "geometry": "m"}]})");
-        const Run run = render({scene, "-o", folder / "out.png"}, folder);
+        const Outcome run = render({scene, "-o", folder / "out.png"}, folder);
         EXPECT_EQ(run.status, 1) << file;
         EXPECT_TRUE(contains(run.output, file)) << run.output;
         EXPECT_TRUE(contains(run.output, "geometries.m")) << run.output;
@@ -218,7 +218,7 @@ TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
     const pid_t pid = start({scene, "-o", folder / "out.png"}, log);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     kill(pid, SIGINT);
-    const Run run = finish(pid, log);
+    const Outcome run = finish(pid, log);
     EXPECT_EQ(run.status, 130) << run.output;
     EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
     EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
