@@ -157,7 +157,7 @@ TEST(RenderCli, SceneErrorsNameFileLineColumnAndKey) {
     const fs::path scene = writeScene(folder, "bad.json", "{\"version\": 1,\n  \"render\": {\"spp\": \"many\"}}\n");
     const Outcome run = render({scene, "-o", folder / "out.png"}, folder);
     EXPECT_EQ(run.status, 1);
-    EXPECT_TRUE(contains(run.output, "bad.json:2:22: render.spp:")) << run.output;
+    EXPECT_TRUE(contains(run.output, "bad.json:2:21: render.spp:")) << run.output;
     EXPECT_FALSE(fs::exists(folder / "out.png"));
 }
 
