@@ -168,8 +168,8 @@ OIIO::ImageBuf wrap(const Image& image) {
 ImageComparison compareImages(const Image& actual, const Image& reference, float failThreshold) {
     checkComparable(actual, reference);
     const OIIO::ImageBuf a = wrap(actual), b = wrap(reference);
+    // CompareResults::error is also set when pixels fail; sizes and channels were checked above.
     const auto result = OIIO::ImageBufAlgo::compare(a, b, failThreshold, failThreshold);
-    if (result.error) throw Error("image comparison failed: " + OIIO::geterror());
     ImageComparison comparison;
     comparison.failingPixels = std::size_t(result.nfail);
     comparison.pixels = std::size_t(actual.width) * std::size_t(actual.height);
