@@ -280,7 +280,6 @@ private:
                 continue;
             }
             const fs::path resolved = (stored.dir / item.asString()).lexically_normal();
-            std::error_code ec;
             if (!fs::is_regular_file(resolved, ec)) {
                 report(Diagnostic{item.loc(), keyPath, "included file \"" + item.asString() + "\" not found (looked for " +
                                                            resolved.string() + ")"});
