@@ -192,3 +192,25 @@ TEST(RenderChecks, RefusesImagesOverTheLimitBeforeAllocating) {
     settings.height = 16384;  // each side allowed, the pixel count is not
     EXPECT_THROW(renderScene(*scene, settings), engine::Error);
 }
+
+TEST(RenderChecks, PassesOfSamplesAverageToOneRenderOfAllOfThem) {
+    const auto scene = loadSceneText(R"({"version": 1,
+      "render": {"width": 24, "height": 16, "spp": 2, "max_depth": 3},
+      "geometries": {"ball": {"type": "sphere", "radius": 0.8}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 4], "to": [0, 0, 0]}],
+      "environment": {"type": "constant", "radiance": 1},
+      "nodes": [{"name": "ball", "geometry": "ball"}]})",
+                                     "progressive");
+    engine::Renderer renderer(*scene, engine_test::fullRegistry());
+    engine::RenderRequest request;
+    request.settings = scene->settings;
+    const engine::Image first = renderer.render(request).color;
+    request.firstSample = 2;
+    const engine::Image second = renderer.render(request).color;
+    request.firstSample = 0;
+    request.settings.samplesPerPixel = 4;
+    const engine::Image all = renderer.render(request).color;
+    EXPECT_NE(first.pixels, second.pixels);  // the passes really draw different samples
+    for (std::size_t i = 0; i < all.pixels.size(); ++i)
+        ASSERT_NEAR(all.pixels[i], 0.5f * (first.pixels[i] + second.pixels[i]), 1e-5f) << i;
+}

@@ -29,6 +29,13 @@ struct RenderRequest {
     double time = 0.0;                      // seconds
     std::vector<Aov> aovs;
     bool mask = false;                      // also produce RenderResult::mask
+    // Index of the first sample: passes of N samples starting at 0, N, 2N, ... average to
+    // the image one pass of all the samples gives (progressive rendering).
+    std::int64_t firstSample = 0;
+    // Renders through this camera instead of the scene's (an interactive view), placed by
+    // worldFromCamera.
+    std::shared_ptr<const Camera> camera;
+    glm::mat4 worldFromCamera{1.0f};
     int threads = 0;                        // 0: every core
     const std::atomic<bool>* cancel = nullptr;  // polled between tiles
     std::function<void(int tilesDone, int tilesTotal)> progress;  // called from worker threads, serialized

@@ -165,8 +165,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
 
     const int width = settings.width, height = settings.height;
     const float aspect = float(width) / float(height);
-    const Camera& camera = *scene.camera;
-    const glm::mat4 worldFromCamera = scene.worldFromCamera;
+    const Camera& camera = request.camera ? *request.camera : *scene.camera;
+    const glm::mat4 worldFromCamera = request.camera ? request.worldFromCamera : scene.worldFromCamera;
     const glm::mat3 cameraLinear(worldFromCamera);
 
     RenderContext context;
@@ -233,11 +233,14 @@ RenderResult Renderer::render(const RenderRequest& request) {
         for (int y = y0; y < y1; ++y) {
             if (cancelRequested()) return;
             for (int x = x0; x < x1; ++x) {
-                Rng rng(pixelSeed(x, y, request.time));
+                const std::uint64_t seed = pixelSeed(x, y, request.time);
                 const glm::vec2 centre(x + 0.5f, y + 0.5f);
                 glm::dvec3 sum(0.0);
                 int kept = 0, covered = 0;
                 for (int s = 0; s < settings.samplesPerPixel; ++s) {
+                    // One stream per sample index: samples [a, b) are the same whether
+                    // rendered at once or in passes (progressive rendering).
+                    Rng rng(seed, std::uint64_t(request.firstSample) + std::uint64_t(s));
                     const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
                     const glm::vec2 lens = rng.next2D();
                     const Ray ray = cameraRay(centre + offset, lens);
