@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -382,7 +383,9 @@ private:
 
     static float toFloat(double x, const char* what) {
         if (!(std::fabs(x) <= double(std::numeric_limits<float>::max()))) {
-            throw DataFailure{std::string(what) + " " + std::to_string(x) + " is not a finite float"};
+            char shown[32];
+            std::snprintf(shown, sizeof shown, "%g", x);
+            throw DataFailure{std::string(what) + " " + shown + " is not a finite float"};
         }
         return static_cast<float>(x);
     }
