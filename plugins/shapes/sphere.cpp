@@ -14,7 +14,7 @@ glm::vec2 sphericalUv(const glm::dvec3& unitNormal) {
     const double theta = std::acos(std::clamp(unitNormal.y, -1.0, 1.0));
     double phi = std::atan2(-unitNormal.z, unitNormal.x);
     if (phi < 0.0) phi += kTwoPi;
-    return {static_cast<float>(phi / kTwoPi), static_cast<float>(theta / std::numbers::pi)};
+    return {static_cast<float>(phi / kTwoPi), static_cast<float>(1.0 - theta / std::numbers::pi)};
 }
 
 // The point of the unit sphere at polar angle theta and azimuth phi (see sphere.h).
@@ -129,7 +129,7 @@ engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
             const glm::vec3 n = pole ? glm::vec3(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f) : unitSpherePoint(theta, kTwoPi * u);
             mesh.positions.push_back(center_ + radius_ * n);
             mesh.normals.push_back(n);
-            mesh.uvs.emplace_back(static_cast<float>(u), static_cast<float>(double(i) / rings));
+            mesh.uvs.emplace_back(static_cast<float>(u), static_cast<float>(1.0 - double(i) / rings));
         }
     }
     auto vertex = [columns](int ring, int segment) {

@@ -6,7 +6,9 @@
 // Parameterisation (shared by intersect() and tessellate() so textures match in every
 // backend): theta is the polar angle from +y (the engine's up axis), phi the azimuth
 // phi = atan2(-z, x) in [0, 2pi), so that u grows to the right when the sphere is seen from
-// outside with +y up. u = phi / 2pi, v = theta / pi (v = 0 at the north pole).
+// outside with +y up. u = phi / 2pi, v = 1 - theta / pi: v = 1 at the north pole, so that
+// an equirectangular image (uv (0, 0) = its bottom-left corner, as the image texture reads
+// it) appears upright, as on the engine's sphere lights and the other shapes.
 
 #include <engine/geometry.h>
 

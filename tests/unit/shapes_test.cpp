@@ -122,7 +122,7 @@ long double analyticT(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, double r) {
 glm::vec2 expectedUv(glm::dvec3 n) {
     double phi = std::atan2(-n.z, n.x);
     if (phi < 0) phi += 2 * std::numbers::pi;
-    return {float(phi / (2 * std::numbers::pi)), float(std::acos(std::clamp(n.y, -1.0, 1.0)) / std::numbers::pi)};
+    return {float(phi / (2 * std::numbers::pi)), float(1.0 - std::acos(std::clamp(n.y, -1.0, 1.0)) / std::numbers::pi)};
 }
 
 }  // namespace
@@ -203,7 +203,7 @@ TEST_F(ShapesPlugin, SphereUvAtKnownPoints) {
                           Case{{10, 0, 0}, {-1, 0, 0}, {0.0f, 0.5f}},    // +x
                           Case{{0, 0, -10}, {0, 0, 1}, {0.25f, 0.5f}},   // back (-z)
                           Case{{-10, 0, 0}, {1, 0, 0}, {0.5f, 0.5f}},    // -x
-                          Case{{0, -10, 0}, {0, 1, 0}, {0.0f, 1.0f}}}) {  // south pole
+                          Case{{0, -10, 0}, {0, 1, 0}, {0.0f, 0.0f}}}) {  // south pole: v = 0
         Ray ray;
         ray.origin = c.origin;
         ray.direction = c.direction;
@@ -247,7 +247,7 @@ TEST_F(ShapesPlugin, SphereFromInsideHitsTheFarSide) {
     ShapeHit hit;
     ASSERT_TRUE(sphere->intersect(ray, 0, hit));
     EXPECT_FLOAT_EQ(hit.t, 4.0f);
-    EXPECT_NEAR(hit.uv.y, 0.0f, 1e-6);
+    EXPECT_NEAR(hit.uv.y, 1.0f, 1e-6) << "the north pole";
 }
 
 TEST_F(ShapesPlugin, SphereStaysExactForDistantAndGrazingRays) {
