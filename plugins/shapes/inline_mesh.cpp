@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace shapes {
@@ -19,9 +20,12 @@ using engine::Value;
 
 float toFloat(const Properties& properties, std::string_view key, std::size_t index, const Value& item) {
     if (!item.isNumber()) failAt(properties, key, index, item, std::string("expected a number, got ") + item.describe());
-    const float x = static_cast<float>(item.asNumber());
-    if (!std::isfinite(x)) failAt(properties, key, index, item, "the number does not fit a float");
-    return x;
+    const double x = item.asNumber();
+    // Checked before the conversion, which is undefined for values beyond the float range.
+    if (!(std::fabs(x) <= double(std::numeric_limits<float>::max()))) {
+        failAt(properties, key, index, item, "the number does not fit a float");
+    }
+    return static_cast<float>(x);
 }
 
 // An array of N-tuples written either nested ([[x, y, z], ...]) or flat ([x, y, z, ...]).

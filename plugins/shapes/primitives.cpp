@@ -30,8 +30,8 @@ void addFace(engine::TriangleMesh& mesh, glm::vec3 origin, glm::vec3 right, glm:
     mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
 }
 
-// A fan of `segments` triangles around `center` in the plane y = center.y (for cylinder caps)
-// or z = 0 (for disks), facing `normal`. `point(phi)` gives the rim, `uv(p)` the uv of a point.
+// A fan of `segments` triangles from `center` to the rim points `point(phi)`, all with normal
+// `normal` and uvs `uv(p)`. The triangles follow increasing phi, or the reverse if `reverse`.
 template <class Rim, class Uv>
 void addFan(engine::TriangleMesh& mesh, glm::vec3 center, glm::vec3 normal, int segments, Rim point, Uv uv,
             bool reverse) {
