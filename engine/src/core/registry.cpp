@@ -1,6 +1,8 @@
 #include <engine/registry.h>
 #include <engine/texture.h>
 
+#include "suggest.h"
+
 #include <algorithm>
 
 namespace engine {
@@ -59,12 +61,12 @@ std::shared_ptr<SceneObject> Registry::create(Category category, const std::stri
                                               const Properties& properties, HostServices& services) const {
     const TypeInfo* info = find(category, type);
     if (!info) {
-        std::string available;
-        for (const TypeInfo* t : types(category)) available += (available.empty() ? "" : ", ") + t->type;
-        if (available.empty()) available = "none (is the plugin path right?)";
+        std::vector<std::string> available;
+        for (const TypeInfo* t : types(category)) available.push_back(t->type);
         throw properties.error(properties.has("type") ? "type" : "",
-                               std::string("unknown ") + categoryName(category) + " type \"" + type +
-                                   "\"; available: " + available);
+                               std::string("unknown ") + categoryName(category) + " type \"" + type + "\"; available: " +
+                                   joinNames(available, "none (is the plugin path right?)") +
+                                   didYouMean(type, available));
     }
     std::shared_ptr<SceneObject> object;
     try {
