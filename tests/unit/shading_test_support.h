@@ -5,12 +5,15 @@
 // densities.
 
 #include <engine/document.h>
+#include <engine/image.h>
 #include <engine/integrator.h>
 #include <engine/properties.h>
 #include <engine/registry.h>
 #include <engine/texture.h>
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -69,6 +72,39 @@ std::string sceneErrorOf(F&& f) {
     }
     ADD_FAILURE() << "no SceneError";
     return {};
+}
+
+// A fresh folder under the system's temporary folder, removed with its contents at the end.
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = std::filesystem::temp_directory_path() /
+                (std::string("engine_test_") + info->test_suite_name() + "_" + info->name() + "_" +
+                 std::to_string(::getpid()));
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ignored;
+        std::filesystem::remove_all(path_, ignored);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+// A black image (Image's sized constructor is internal to the engine library).
+inline Image blankImage(int width, int height, int channels) {
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.channels = channels;
+    image.pixels.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), 0.0f);
+    return image;
 }
 
 #define EXPECT_CONTAINS(haystack, needle) \

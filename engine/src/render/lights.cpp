@@ -311,7 +311,8 @@ public:
 
     float pdf(const glm::vec3&, const glm::vec3& wi, const glm::vec3&) const override {
         const glm::vec3 local = glm::transpose(worldFromEnvironment_) * wi;
-        const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - local.y * local.y));
+        // From the horizontal components: 1 - y^2 rounds to 0 near the poles.
+        const float sinTheta = std::sqrt(local.x * local.x + local.z * local.z);
         if (!(sinTheta > 0.0f)) return 0.0f;
         // d omega = sin(theta) d theta d phi = 2 pi^2 sin(theta) ds dt.
         return distribution_.pdf(imageCoordinates(local)) / (2.0f * kPi * kPi * sinTheta);
@@ -325,10 +326,13 @@ public:
 private:
     // s = phi / (2 pi) across, t = theta / pi down from +y.
     static glm::vec2 imageCoordinates(const glm::vec3& d) {
-        const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
+        // atan2 rather than acos(y), which is inaccurate near the poles; both coordinates stay
+        // inside [0, 1) as the distribution's cells require.
+        const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
         float phi = std::atan2(-d.x, d.z);
         if (phi < 0.0f) phi += 2.0f * kPi;
-        return {std::min(phi / (2.0f * kPi), 1.0f - 0x1p-24f), theta * kInvPi};
+        constexpr float kBelowOne = 1.0f - 0x1p-24f;
+        return {std::min(phi / (2.0f * kPi), kBelowOne), std::min(theta * kInvPi, kBelowOne)};
     }
     static glm::vec3 direction(glm::vec2 st) {
         const float theta = kPi * st.y, phi = 2.0f * kPi * st.x;
@@ -336,21 +340,24 @@ private:
         return {-sinTheta * std::sin(phi), std::cos(theta), sinTheta * std::cos(phi)};
     }
 
-    // Luminance times sin(theta) per pixel. Bilinear lookups spread a pixel's value into its
-    // neighbours' cells, so each cell takes the brightest of its 3x3 neighbourhood: the
-    // density is then positive wherever the looked-up radiance is.
+    // Per pixel cell: the mean luminance of the bilinearly interpolated image over the cell,
+    // times sin(theta). In each axis a cell sees its own texel with weight 3/4 and each
+    // neighbour with 1/8, so the density is close to proportional to what the lookups return
+    // and positive wherever they are.
     static std::vector<float> samplingWeights(const ImageMap& image) {
+        static constexpr float kKernel[3] = {0.125f, 0.75f, 0.125f};
         const int w = image.width(), h = image.height();
         std::vector<float> weights(std::size_t(w) * std::size_t(h));
         for (int y = 0; y < h; ++y) {
             const float sinTheta = std::sin(kPi * (float(y) + 0.5f) / float(h));
             for (int x = 0; x < w; ++x) {
-                float brightest = 0.0f;
+                float mean = 0.0f;
                 for (int dy = -1; dy <= 1; ++dy) {
-                    const int yy = std::clamp(y + dy, 0, h - 1);
-                    for (int dx = -1; dx <= 1; ++dx) brightest = std::max(brightest, luminance(image.texel((x + dx + w) % w, yy)));
+                    const int yy = std::clamp(y + dy, 0, h - 1);  // as the lookups clamp vertically
+                    for (int dx = -1; dx <= 1; ++dx)
+                        mean += kKernel[dx + 1] * kKernel[dy + 1] * luminance(image.texel((x + dx + w) % w, yy));
                 }
-                weights[std::size_t(y) * std::size_t(w) + std::size_t(x)] = brightest * sinTheta;
+                weights[std::size_t(y) * std::size_t(w) + std::size_t(x)] = mean * sinTheta;
             }
         }
         return weights;
