@@ -1,0 +1,167 @@
+// Built-in textures: constant, checker (point and filtered lookups) and image (orientation,
+// bilinear filtering, wrap modes, colour decoding, bad files).
+
+#include "shading_test_support.h"
+
+#include <engine/image.h>
+#include <engine/texture.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace engine;
+using engine::test::blankImage;
+using engine::test::make;
+using engine::test::sceneErrorOf;
+using engine::test::TempDir;
+
+namespace {
+
+TextureCoord at(float u, float v) {
+    TextureCoord c;
+    c.uv = {u, v};
+    return c;
+}
+
+void expectNear(const glm::vec3& a, const glm::vec3& b, float tolerance = 1e-5f) {
+    EXPECT_NEAR(a.r, b.r, tolerance);
+    EXPECT_NEAR(a.g, b.g, tolerance);
+    EXPECT_NEAR(a.b, b.b, tolerance);
+}
+
+// 2 x 2 pixels, rows top to bottom: red, green / blue, white.
+void writeQuadImage(const std::filesystem::path& path, PixelFormat format = PixelFormat::Float) {
+    Image image = blankImage(2, 2, 3);
+    const glm::vec3 colours[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    for (int i = 0; i < 4; ++i) {
+        float* p = image.at(i % 2, i / 2);
+        p[0] = colours[i].r, p[1] = colours[i].g, p[2] = colours[i].b;
+    }
+    writeImage(path, image, {format});
+}
+
+}  // namespace
+
+TEST(ConstantTexture, ValueEverywhere) {
+    const auto t = make<Texture>(R"({"type": "constant", "value": [0.1, 0.2, 0.3]})");
+    EXPECT_EQ(t->eval(at(0.7f, -3.0f)), glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(t->average(), glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(make<Texture>(R"({"type": "constant", "value": 0.5})")->eval(at(0, 0)), glm::vec3(0.5f));
+    EXPECT_CONTAINS(sceneErrorOf([] { make<Texture>(R"({"type": "constant"})"); }), "value");
+    EXPECT_CONTAINS(sceneErrorOf([] { make<Texture>(R"({"type": "constant", "value": -1})"); }), "value");
+}
+
+TEST(CheckerTexture, AlternatesPerCheck) {
+    const auto t = make<Texture>(R"({"type": "checker", "color0": [1, 0, 0], "color1": [0, 0, 1], "scale": 4})");
+    const glm::vec3 red(1, 0, 0), blue(0, 0, 1);
+    EXPECT_EQ(t->eval(at(0.1f, 0.1f)), red);    // check (0, 0)
+    EXPECT_EQ(t->eval(at(0.3f, 0.1f)), blue);   // (1, 0)
+    EXPECT_EQ(t->eval(at(0.3f, 0.3f)), red);    // (1, 1)
+    EXPECT_EQ(t->eval(at(0.1f, 0.6f)), red);    // (0, 2)
+    EXPECT_EQ(t->eval(at(-0.1f, 0.1f)), blue);  // (-1, 0): continues past the unit square
+    EXPECT_EQ(t->eval(at(1.1f, 0.1f)), red);    // (4, 0)
+    expectNear(t->average(), glm::vec3(0.5f, 0.0f, 0.5f));
+}
+
+TEST(CheckerTexture, DefaultScaleIsEightChecksPerUnit) {
+    const auto t = make<Texture>(R"({"type": "checker", "color0": 1, "color1": 0})");
+    EXPECT_EQ(t->eval(at(0.06f, 0.06f)), glm::vec3(1.0f));
+    EXPECT_EQ(t->eval(at(0.19f, 0.06f)), glm::vec3(0.0f));
+}
+
+TEST(CheckerTexture, WideFootprintsFilterTowardsTheMean) {
+    const auto t = make<Texture>(R"({"type": "checker", "color0": 1, "color1": 0, "scale": 4})");
+    TextureCoord c = at(0.1f, 0.1f);
+    c.duvdx = {2.0f, 0.0f};  // the pixel covers many checks
+    c.duvdy = {0.0f, 2.0f};
+    expectNear(t->eval(c), glm::vec3(0.5f));
+    // Half a check wide in u, centred on a border between a white and a black check: grey.
+    c = at(0.25f, 0.1f);
+    c.duvdx = {0.0625f, 0.0f};
+    expectNear(t->eval(c), glm::vec3(0.5f), 1e-4f);
+    // A footprint inside one check gives that check's colour exactly.
+    c = at(0.125f, 0.125f);
+    c.duvdx = {0.05f, 0.0f};
+    c.duvdy = {0.0f, 0.05f};
+    EXPECT_EQ(t->eval(c), glm::vec3(1.0f));
+}
+
+TEST(CheckerTexture, NestedTextures) {
+    const auto t = make<Texture>(
+        R"({"type": "checker", "scale": 1, "color0": {"type": "checker", "scale": 4, "color0": 1, "color1": 0.5},
+            "color1": 0})");
+    EXPECT_EQ(t->eval(at(0.1f, 0.1f)), glm::vec3(1.0f));
+    EXPECT_EQ(t->eval(at(0.3f, 0.1f)), glm::vec3(0.5f));
+    EXPECT_EQ(t->eval(at(1.3f, 0.1f)), glm::vec3(0.0f));
+}
+
+TEST(ImageTexture, VZeroIsTheBottomRow) {
+    TempDir dir;
+    writeQuadImage(dir.path() / "quad.exr");
+    const auto t = make<Texture>(R"({"type": "image", "file": "quad.exr"})", dir.path());
+    // Texel centres at u, v in {0.25, 0.75}.
+    expectNear(t->eval(at(0.25f, 0.75f)), {1, 0, 0});  // top-left
+    expectNear(t->eval(at(0.75f, 0.75f)), {0, 1, 0});  // top-right
+    expectNear(t->eval(at(0.25f, 0.25f)), {0, 0, 1});  // bottom-left
+    expectNear(t->eval(at(0.75f, 0.25f)), {1, 1, 1});  // bottom-right
+    expectNear(t->eval(at(0.5f, 0.75f)), {0.5f, 0.5f, 0});  // bilinear between the top two
+    expectNear(t->eval(at(0.5f, 0.5f)), {0.5f, 0.5f, 0.5f});
+    expectNear(t->average(), {0.5f, 0.5f, 0.5f});
+}
+
+TEST(ImageTexture, WrapModes) {
+    TempDir dir;
+    writeQuadImage(dir.path() / "quad.exr");
+    const auto repeat = make<Texture>(R"({"type": "image", "file": "quad.exr"})", dir.path());
+    const auto clamp = make<Texture>(R"({"type": "image", "file": "quad.exr", "wrap": "clamp"})", dir.path());
+    // At the left edge, repeat blends with the right column; clamp holds the left one.
+    expectNear(repeat->eval(at(0.0f, 0.75f)), {0.5f, 0.5f, 0});
+    expectNear(clamp->eval(at(0.0f, 0.75f)), {1, 0, 0});
+    expectNear(repeat->eval(at(1.25f, 2.75f)), {1, 0, 0});  // a whole period away
+    expectNear(repeat->eval(at(-0.75f, -0.25f)), {1, 0, 0});
+    expectNear(clamp->eval(at(5.0f, -5.0f)), {1, 1, 1});
+    EXPECT_CONTAINS(
+        sceneErrorOf([&] { make<Texture>(R"({"type": "image", "file": "quad.exr", "wrap": "mirror"})", dir.path()); }),
+        "wrap");
+}
+
+TEST(ImageTexture, EightBitFilesAreDecodedFromSrgb) {
+    TempDir dir;
+    Image image = blankImage(1, 1, 3);
+    image.at(0, 0)[0] = 0.2f, image.at(0, 0)[1] = 0.5f, image.at(0, 0)[2] = 1.0f;
+    writeImage(dir.path() / "pixel.png", image);  // sRGB-encoded 8-bit
+    const auto t = make<Texture>(R"({"type": "image", "file": "pixel.png"})", dir.path());
+    expectNear(t->eval(at(0.5f, 0.5f)), {0.2f, 0.5f, 1.0f}, 0.01f);
+}
+
+TEST(ImageTexture, GreyImagesAreGrey) {
+    TempDir dir;
+    Image image = blankImage(2, 1, 1);
+    image.at(0, 0)[0] = 0.25f;
+    image.at(1, 0)[0] = 0.75f;
+    writeImage(dir.path() / "grey.exr", image, {PixelFormat::Float});
+    const auto t = make<Texture>(R"({"type": "image", "file": "grey.exr", "wrap": "clamp"})", dir.path());
+    expectNear(t->eval(at(0.25f, 0.5f)), glm::vec3(0.25f));
+    expectNear(t->eval(at(0.75f, 0.5f)), glm::vec3(0.75f));
+}
+
+TEST(ImageTexture, BadFilesAreErrorsAtTheKey) {
+    TempDir dir;
+    EXPECT_CONTAINS(sceneErrorOf([&] { make<Texture>(R"({"type": "image", "file": "none.png"})", dir.path()); }),
+                    "test.file");
+    EXPECT_CONTAINS(sceneErrorOf([&] { make<Texture>(R"({"type": "image"})", dir.path()); }), "test.file");
+    {
+        std::ofstream out(dir.path() / "huge.pgm", std::ios::binary);
+        out << "P5\n20000 20000\n255\n" << std::string(64, '\x10');
+    }
+    const std::string huge = sceneErrorOf([&] { make<Texture>(R"({"type": "image", "file": "huge.pgm"})", dir.path()); });
+    EXPECT_CONTAINS(huge, "test.file");
+    EXPECT_CONTAINS(huge, "exceeds the limit");
+    {
+        std::ofstream out(dir.path() / "garbage.png", std::ios::binary);
+        out << "this is not a png";
+    }
+    EXPECT_CONTAINS(sceneErrorOf([&] { make<Texture>(R"({"type": "image", "file": "garbage.png"})", dir.path()); }),
+                    "test.file");
+}
