@@ -97,10 +97,18 @@ SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) co
 bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& direction, float distance) const {
     Ray shadow;
     shadow.origin = offsetOrigin(from.position, from.geometricNormal, direction);
-    shadow.direction = direction;
     shadow.tMin = 0.0f;
-    // Stop short of the light's own surface.
-    shadow.tMax = std::isinf(distance) ? kInfinity : distance * (1.0f - 1e-4f);
+    if (std::isinf(distance)) {
+        shadow.direction = direction;
+        shadow.tMax = kInfinity;
+        return !accelerator->occluded(shadow);
+    }
+    // Aim from the offset origin at the sampled point itself (t = 1 there) and stop just short
+    // of it. A ray parallel to `direction` from the offset origin would meet a curved light
+    // elsewhere, up to the offset times tan(incidence) earlier, and the light would shadow
+    // itself wherever it is seen obliquely.
+    shadow.direction = from.position + distance * direction - shadow.origin;
+    shadow.tMax = 1.0f - 1e-4f;
     return !accelerator->occluded(shadow);
 }
 
