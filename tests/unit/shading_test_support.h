@@ -97,7 +97,7 @@ private:
     std::filesystem::path path_;
 };
 
-// A black image (Image's sized constructor is internal to the engine library).
+// A black image, built field by field so that the tests need nothing of Image but its layout.
 inline Image blankImage(int width, int height, int channels) {
     Image image;
     image.width = width;
