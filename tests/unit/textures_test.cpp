@@ -165,3 +165,23 @@ TEST(ImageTexture, BadFilesAreErrorsAtTheKey) {
     EXPECT_CONTAINS(sceneErrorOf([&] { make<Texture>(R"({"type": "image", "file": "garbage.png"})", dir.path()); }),
                     "test.file");
 }
+
+TEST(ImageTexture, FootprintsSelectFilteredMipLevelsInLinearLight) {
+    // A 64 x 64 8-bit board of single black and white texels: a point lookup sees one texel,
+    // a footprint spanning many texels sees their linear mean (0.5, not the sRGB mean 0.21).
+    TempDir dir;
+    Image image = blankImage(64, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) image.at(x, y)[c] = float((x + y) % 2);
+    writeImage(dir.path() / "board.png", image);
+    const auto t = make<Texture>(R"({"type": "image", "file": "board.png"})", dir.path());
+    const float texel = 1.0f / 64.0f;
+    const glm::vec3 point = t->eval(at(0.5f * texel, 1.0f - 0.5f * texel));  // top-left texel: black
+    expectNear(point, {0, 0, 0}, 1e-3f);
+    TextureCoord wide = at(0.5f, 0.5f);
+    wide.duvdx = {8.0f * texel, 0.0f};
+    wide.duvdy = {0.0f, 8.0f * texel};
+    expectNear(t->eval(wide), {0.5f, 0.5f, 0.5f}, 0.02f);
+    expectNear(t->average(), {0.5f, 0.5f, 0.5f}, 0.01f);
+}

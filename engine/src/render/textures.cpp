@@ -6,8 +6,16 @@
 #include <engine/image.h>
 #include <engine/texture.h>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
+#include <unistd.h>
 
 namespace engine {
 
@@ -134,19 +142,95 @@ private:
 // ---------------------------------------------------------------------------------------------
 // Image
 
-// Bilinear lookups into an image file; uv (0, 0) is the bottom-left corner of the image.
+// OpenImageIO's TextureSystem filters the texel values a file stores, and 8- and 16-bit files
+// store sRGB-encoded values, which must not be averaged. So each image is decoded to linear
+// light once (readImage) and converted into a tiled, MIP-mapped half-float OpenEXR in the
+// texture cache folder; the TextureSystem then does the MIP selection and anisotropic
+// filtering from the pixel footprint. The cache file is named by the source's path, size and
+// modification time, so an edited image is converted again.
+std::filesystem::path textureCacheFolder() {
+    if (const char* folder = std::getenv("ENGINE_TEXTURE_CACHE"); folder && *folder) return folder;
+    return std::filesystem::temp_directory_path() / ("fractal-engine-textures-" + std::to_string(::getuid()));
+}
+
+std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
+    std::error_code error;
+    const auto absolute = std::filesystem::absolute(source, error);
+    const auto size = std::filesystem::file_size(source, error);
+    const auto modified = std::filesystem::last_write_time(source, error).time_since_epoch().count();
+    const std::size_t key = std::hash<std::string>()(absolute.string() + "|" + std::to_string(size) + "|" + std::to_string(modified));
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016zx", key);
+    const std::filesystem::path folder = textureCacheFolder();
+    const std::filesystem::path cached = folder / (source.stem().string() + "-" + hex + ".exr");
+    if (std::filesystem::exists(cached)) return cached;
+
+    const ImageMap image = ImageMap::load(source);  // linear RGB, finite, non-negative
+    OIIO::ImageBuf linear(OIIO::ImageSpec(image.width(), image.height(), 3, OIIO::TypeDesc::FLOAT));
+    linear.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, &image.texel(0, 0));
+
+    std::filesystem::create_directories(folder, error);
+    if (error) throw Error(folder.string() + ": cannot create the texture cache folder: " + error.message());
+    OIIO::ImageSpec config;
+    config.format = OIIO::TypeDesc::HALF;
+    config.tile_width = config.tile_height = 64;
+    config.attribute("compression", "zip");
+    // Written under a temporary name and renamed, so that a concurrent or interrupted
+    // conversion never leaves a truncated texture behind.
+    const std::filesystem::path temporary = folder / (cached.stem().string() + ".tmp" + std::to_string(::getpid()) + ".exr");
+    if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, linear, temporary.string(), config)) {
+        std::filesystem::remove(temporary, error);
+        throw Error(source.string() + ": cannot make a MIP-mapped texture: " + OIIO::geterror());
+    }
+    std::filesystem::rename(temporary, cached, error);
+    if (error) throw Error(cached.string() + ": cannot move the texture into the cache: " + error.message());
+    return cached;
+}
+
+OIIO::TextureSystem& textureSystem() {
+    // The process-wide shared TextureSystem, owned by OIIO.
+    static OIIO::TextureSystem* system = [] {
+        OIIO::TextureSystem* ts = OIIO::TextureSystem::create(true);
+        ts->attribute("max_memory_MB", 512.0f);
+        return ts;
+    }();
+    return *system;
+}
+
+// uv (0, 0) is the bottom-left corner of the image; the TextureSystem's t runs downwards.
 class ImageTexture final : public Texture {
 public:
-    ImageTexture(ImageMap image, ImageMap::Wrap wrap) : image_(std::move(image)), wrap_(wrap) {}
+    ImageTexture(const std::filesystem::path& file, OIIO::TextureOpt::Wrap wrap) : wrap_(wrap) {
+        const std::filesystem::path cached = mipmappedCopy(file);
+        handle_ = textureSystem().get_texture_handle(OIIO::ustring(cached.string()));
+        if (!handle_) throw Error(file.string() + ": the texture system cannot open " + cached.string());
+        // The mean is the top MIP level: a 1x1 lookup with a footprint covering the image.
+        float mean[3] = {0.0f, 0.0f, 0.0f};
+        lookup(0.5f, 0.5f, 1.0f, 0.0f, 0.0f, 1.0f, mean);
+        average_ = {mean[0], mean[1], mean[2]};
+    }
 
     glm::vec3 eval(const TextureCoord& coord) const override {
-        return image_.bilinear({coord.uv.x, 1.0f - coord.uv.y}, wrap_, wrap_);
+        float rgb[3] = {0.0f, 0.0f, 0.0f};
+        lookup(coord.uv.x, 1.0f - coord.uv.y, coord.duvdx.x, -coord.duvdx.y, coord.duvdy.x, -coord.duvdy.y, rgb);
+        return {rgb[0], rgb[1], rgb[2]};
     }
-    glm::vec3 average() const override { return image_.average(); }
+    glm::vec3 average() const override { return average_; }
 
 private:
-    ImageMap image_;
-    ImageMap::Wrap wrap_;
+    void lookup(float s, float t, float dsdx, float dtdx, float dsdy, float dtdy, float* rgb) const {
+        OIIO::TextureSystem& ts = textureSystem();
+        OIIO::TextureOpt options;
+        options.swrap = options.twrap = wrap_;
+        // Bilinear within a MIP level (bicubic B-splines would blur texel values even for
+        // a point lookup); the MIP levels and anisotropic probes come from the footprint.
+        options.interpmode = OIIO::TextureOpt::InterpBilinear;
+        ts.texture(handle_, ts.get_perthread_info(), options, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb);
+    }
+
+    OIIO::TextureSystem::TextureHandle* handle_ = nullptr;
+    OIIO::TextureOpt::Wrap wrap_;
+    glm::vec3 average_{0.0f};
 };
 
 }  // namespace
@@ -163,12 +247,13 @@ void registerBuiltinTextures(Registrar& registrar) {
                                const float scale = p.get<float>("scale", 8.0f, Range::positive());
                                return std::make_shared<CheckerTexture>(std::move(even), std::move(odd), scale);
                            });
-    registrar.add<Texture>("image", "image file with bilinear filtering", [](const Properties& p, HostServices&) {
+    registrar.add<Texture>("image", "image file, MIP-mapped and filtered by OIIO's TextureSystem",
+                           [](const Properties& p, HostServices&) {
         const std::filesystem::path file = p.getPath("file");
-        const ImageMap::Wrap wrap =
-            p.getEnum("wrap", "repeat", {"repeat", "clamp"}) == "clamp" ? ImageMap::Wrap::Clamp : ImageMap::Wrap::Repeat;
+        const auto wrap = p.getEnum("wrap", "repeat", {"repeat", "clamp"}) == "clamp" ? OIIO::TextureOpt::WrapClamp
+                                                                                    : OIIO::TextureOpt::WrapPeriodic;
         try {
-            return std::make_shared<ImageTexture>(ImageMap::load(file), wrap);
+            return std::make_shared<ImageTexture>(file, wrap);
         } catch (const SceneError&) {
             throw;
         } catch (const Error& e) {
