@@ -1,5 +1,8 @@
 # Warnings, -Werror and sanitizers applied to every target of the project.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# Nothing here relies on interposing symbols, so let calls between the engine library's own
+# exported functions be direct (and inlinable) instead of going through the PLT.
+add_compile_options(-fno-semantic-interposition)
 if(ENGINE_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -14,10 +14,23 @@ namespace engine {
 
 // PCG32 (O'Neill 2014): a small, specified generator, so images are the same on every
 // machine and compiler.
-class ENGINE_API Rng {
+// Inline: it runs several times per sample, and a call across the library boundary would
+// cost more than the generator itself.
+class Rng {
 public:
-    explicit Rng(std::uint64_t seed, std::uint64_t stream = 0x853c49e6748fea9bULL);
-    std::uint32_t nextUInt();
+    explicit Rng(std::uint64_t seed, std::uint64_t stream = 0x853c49e6748fea9bULL)
+        : state_(0), increment_((stream << 1u) | 1u) {
+        nextUInt();
+        state_ += seed;
+        nextUInt();
+    }
+    std::uint32_t nextUInt() {
+        const std::uint64_t old = state_;
+        state_ = old * 6364136223846793005ULL + increment_;
+        const auto xorShifted = std::uint32_t(((old >> 18u) ^ old) >> 27u);
+        const auto rotation = std::uint32_t(old >> 59u);
+        return (xorShifted >> rotation) | (xorShifted << ((~rotation + 1u) & 31u));
+    }
     float next1D() { return float(nextUInt() >> 8) * 0x1p-24f; }  // [0, 1)
     glm::vec2 next2D() { float x = next1D(); return {x, next1D()}; }
 

@@ -12,23 +12,6 @@
 namespace engine {
 
 // ---------------------------------------------------------------------------------------------
-// Random numbers
-
-Rng::Rng(std::uint64_t seed, std::uint64_t stream) : state_(0), increment_((stream << 1u) | 1u) {
-    nextUInt();
-    state_ += seed;
-    nextUInt();
-}
-
-std::uint32_t Rng::nextUInt() {
-    const std::uint64_t old = state_;
-    state_ = old * 6364136223846793005ULL + increment_;
-    const auto xorShifted = std::uint32_t(((old >> 18u) ^ old) >> 27u);
-    const auto rotation = std::uint32_t(old >> 59u);
-    return (xorShifted >> rotation) | (xorShifted << ((~rotation + 1u) & 31u));
-}
-
-// ---------------------------------------------------------------------------------------------
 // Surfaces behind hits
 
 glm::vec3 RenderContext::offsetOrigin(const glm::vec3& p, const glm::vec3& ng, const glm::vec3& direction) {

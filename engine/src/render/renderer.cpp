@@ -168,6 +168,14 @@ RenderResult Renderer::render(const RenderRequest& request) {
     const Camera& camera = request.camera ? *request.camera : *scene.camera;
     const glm::mat4 worldFromCamera = request.camera ? request.worldFromCamera : scene.worldFromCamera;
     const glm::mat3 cameraLinear(worldFromCamera);
+    // Cameras give unit directions; only a scaled or sheared camera node needs renormalizing.
+    const bool cameraKeepsLengths = [&] {
+        const glm::mat3 gram = glm::transpose(cameraLinear) * cameraLinear;
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r)
+                if (std::abs(gram[c][r] - (c == r ? 1.0f : 0.0f)) > 1e-6f) return false;
+        return true;
+    }();
 
     RenderContext context;
     context.scene = &scene;
@@ -201,12 +209,15 @@ RenderResult Renderer::render(const RenderRequest& request) {
     const Integrator& integrator = *state.integrator;
     const Accelerator& accelerator = *state.accelerator;
 
+    const bool cameraInWorld = worldFromCamera == glm::mat4(1.0f);  // not attached to a node
+    const glm::vec2 inverseSize(1.0f / float(width), 1.0f / float(height));
     auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens) {
-        const Ray local = camera.generateRay({filmPixels / glm::vec2(width, height), lens}, aspect);
-        Ray ray;
-        ray.origin = glm::vec3(worldFromCamera * glm::vec4(local.origin, 1.0f));
-        ray.direction = glm::normalize(cameraLinear * local.direction);
-        ray.tMin = local.tMin;
+        Ray ray = camera.generateRay({filmPixels * inverseSize, lens}, aspect);
+        if (!cameraInWorld) {
+            ray.origin = glm::vec3(worldFromCamera * glm::vec4(ray.origin, 1.0f));
+            ray.direction = cameraLinear * ray.direction;
+            if (!cameraKeepsLengths) ray.direction = glm::normalize(ray.direction);
+        }
         ray.time = float(request.time);
         return ray;
     };
@@ -258,7 +269,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
                     ++kept;
                 }
                 float* color = result.color.at(x, y);
-                const glm::dvec3 mean = kept > 0 ? sum / double(kept) : glm::dvec3(0.0);
+                const glm::dvec3 mean = kept > 0 ? sum * (1.0 / double(kept)) : glm::dvec3(0.0);
                 color[0] = float(mean.x), color[1] = float(mean.y), color[2] = float(mean.z);
                 if (coverageImage) coverageImage->at(x, y)[0] = float(covered) / float(settings.samplesPerPixel);
 
