@@ -90,7 +90,7 @@ public:
         ray.direction = glm::normalize(forward + sx * right + sy * up);
         return ray;
     }
-    float pixelSpreadAngle(int imageHeight) const override { return engine::radians(45.0f) / float(imageHeight); }
+    float pixelSpreadAngle(int, int imageHeight) const override { return engine::radians(45.0f) / float(imageHeight); }
 
 private:
     glm::vec3 eye_{0.0f, 1.3f, 1.7f};

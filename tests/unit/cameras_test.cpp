@@ -128,15 +128,14 @@ TEST(PerspectiveCamera, PixelSpreadAngleMatchesNeighbouringRays) {
     const float measured =
         angleBetween(rayAt(*camera, {0.5f, 0.5f - 0.5f * step}, aspect).direction,
                      rayAt(*camera, {0.5f, 0.5f + 0.5f * step}, aspect).direction);
-    EXPECT_NEAR(camera->pixelSpreadAngle(height), measured, 1e-3f * measured);
-    EXPECT_NEAR(camera->pixelSpreadAngleForImage(width, height), measured, 1e-3f * measured);
+    EXPECT_NEAR(camera->pixelSpreadAngle(width, height), measured, 1e-3f * measured);
 
     // Horizontal fov: the angle depends on the aspect ratio, which only the width gives.
     const auto horizontal = make<Camera>(R"({"type": "perspective", "fov": 50, "fov_axis": "x"})");
     const float measuredX =
         angleBetween(rayAt(*horizontal, {0.5f, 0.5f - 0.5f * step}, aspect).direction,
                      rayAt(*horizontal, {0.5f, 0.5f + 0.5f * step}, aspect).direction);
-    EXPECT_NEAR(horizontal->pixelSpreadAngleForImage(width, height), measuredX, 1e-3f * measuredX);
+    EXPECT_NEAR(horizontal->pixelSpreadAngle(width, height), measuredX, 1e-3f * measuredX);
     EXPECT_EQ(camera->pixelWidth(height), 0.0f);
 }
 
@@ -164,7 +163,7 @@ TEST(OrthographicCamera, ParallelRaysOverTheImageHeight) {
     EXPECT_EQ(topLeft.direction, centre.direction);
     const Ray bottomRight = rayAt(*camera, {1.0f, 1.0f}, aspect);
     EXPECT_NEAR(glm::distance(bottomRight.origin, glm::vec3(4, -2, 10)), 0.0f, 1e-6f);
-    EXPECT_EQ(camera->pixelSpreadAngle(100), 0.0f);
+    EXPECT_EQ(camera->pixelSpreadAngle(100, 100), 0.0f);
     EXPECT_FLOAT_EQ(camera->pixelWidth(100), 0.04f);
     EXPECT_CONTAINS(sceneErrorOf([] { make<Camera>(R"({"type": "orthographic", "height": 0})"); }), "test.height");
     EXPECT_CONTAINS(sceneErrorOf([] { make<Camera>(R"({"type": "orthographic", "to": [0, 0, 5]})"); }), "test.to");

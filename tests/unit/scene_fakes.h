@@ -65,7 +65,7 @@ struct FakeEnvironment : Environment {
 struct FakeCamera : Camera {
     explicit FakeCamera(float f) : fov(f) {}
     Ray generateRay(const CameraSample&, float) const override { return {}; }
-    float pixelSpreadAngle(int) const override { return 0; }
+    float pixelSpreadAngle(int, int) const override { return 0; }
     float fov;
 };
 

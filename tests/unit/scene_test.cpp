@@ -22,7 +22,7 @@ struct FakeMaterial : Material {
 
 struct FakeCamera : Camera {
     Ray generateRay(const CameraSample&, float) const override { return {}; }
-    float pixelSpreadAngle(int) const override { return 0; }
+    float pixelSpreadAngle(int, int) const override { return 0; }
 };
 
 // A light with a unit-square surface that records the bounds it was prepared with.

@@ -18,13 +18,10 @@ public:
     // A ray in the camera's parent space (world space unless the camera follows a node),
     // with unit direction. aspect = width / height.
     virtual Ray generateRay(const CameraSample& sample, float aspect) const = 0;
-    // Angle between the rays of neighbouring pixels, for texture footprints (0: orthographic).
-    virtual float pixelSpreadAngle(int imageHeight) const = 0;
-    // The same for an image of known width. Cameras whose field of view is measured across
-    // the width or the diagonal need the aspect ratio for this; renderers should call this one.
-    virtual float pixelSpreadAngleForImage(int /*imageWidth*/, int imageHeight) const {
-        return pixelSpreadAngle(imageHeight);
-    }
+    // Angle between the rays of neighbouring pixels at the image centre, for texture
+    // footprints (0: orthographic). The width matters to cameras whose field of view is
+    // measured across the width or the diagonal.
+    virtual float pixelSpreadAngle(int imageWidth, int imageHeight) const = 0;
     // Width in world units of one pixel at distance 0 (orthographic cameras; else 0).
     virtual float pixelWidth(int /*imageHeight*/) const { return 0.0f; }
 };

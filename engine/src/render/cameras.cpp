@@ -66,9 +66,7 @@ public:
         return ray;
     }
 
-    float pixelSpreadAngle(int imageHeight) const override { return pixelSpreadAngleForImage(imageHeight, imageHeight); }
-
-    float pixelSpreadAngleForImage(int imageWidth, int imageHeight) const override {
+    float pixelSpreadAngle(int imageWidth, int imageHeight) const override {
         if (imageWidth <= 0 || imageHeight <= 0) return 0.0f;
         const float tanHalfY = tanHalfExtent(float(imageWidth) / float(imageHeight)).y;
         return std::atan(2.0f * tanHalfY / float(imageHeight));
@@ -107,7 +105,7 @@ public:
         return ray;
     }
 
-    float pixelSpreadAngle(int) const override { return 0.0f; }
+    float pixelSpreadAngle(int, int) const override { return 0.0f; }
     float pixelWidth(int imageHeight) const override { return imageHeight > 0 ? height_ / float(imageHeight) : 0.0f; }
 
 private:

@@ -182,7 +182,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
     context.accelerator = state.accelerator.get();
     context.maxDepth = settings.maxDepth;
     context.imageHeight = height;
-    context.pixelSpreadAngle = camera.pixelSpreadAngleForImage(width, height);
+    context.pixelSpreadAngle = camera.pixelSpreadAngle(width, height);
 
     RenderResult result;
     result.color = Image(width, height, 3);
