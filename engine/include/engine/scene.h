@@ -28,7 +28,7 @@ struct RenderSettings {
     int maxDepth = 8;                  // path vertices / recursion depth
     std::string integrator = "path";
     PixelFilter filter = PixelFilter::Gaussian;
-    float filterRadius = 1.5f;         // pixels (gaussian: support radius, sigma = radius / 3)
+    float filterRadius = 1.5f;         // pixels: gaussian support radius (sigma = radius / 3), box half-width
     std::string accelerator = "embree";
     std::string camera;                // name of the camera to render; empty: the first
     double framesPerSecond = 24.0;

@@ -396,8 +396,10 @@ private:
         attempt(loc, "render.filter", [&] {
             s.filter = p.getEnum("filter", "gaussian", {"gaussian", "box"}) == "box" ? PixelFilter::Box : PixelFilter::Gaussian;
         });
+        // A box of half-width 0.5 is the pixel itself; a Gaussian needs a wider support.
+        const float defaultRadius = s.filter == PixelFilter::Box ? 0.5f : 1.5f;
         attempt(loc, "render.filter_radius",
-                [&] { s.filterRadius = p.get<float>("filter_radius", s.filterRadius, Range{0.0, 4.0, true}); });
+                [&] { s.filterRadius = p.get<float>("filter_radius", defaultRadius, Range{0.0, 4.0, true}); });
         attempt(loc, "render.accelerator", [&] {
             s.accelerator = p.get<std::string>("accelerator", s.accelerator);
             checkRegistered(p, "accelerator", Category::Accelerator, s.accelerator);
