@@ -71,6 +71,16 @@ void expectConsistentSampling(const Material& m, const SurfaceInteraction& si, c
     EXPECT_GT(returned, 1000);
 }
 
+// Do the directions sample() draws follow the density pdf() reports?
+engine::test::ChiSquareResult chiSquareMaterial(const Material& m, const SurfaceInteraction& si, const glm::vec3& wo) {
+    return chiSquareDirections(
+        [&](glm::vec2 u, float l) -> std::optional<glm::vec3> {
+            const auto s = m.sample(si, wo, u, l);
+            return s ? std::optional<glm::vec3>(s->wi) : std::nullopt;
+        },
+        [&](const glm::vec3& wi) { return double(m.pdf(si, wo, wi)); });
+}
+
 }  // namespace
 
 TEST(DiffuseMaterial, WhiteFurnace) {
@@ -101,12 +111,7 @@ TEST(DiffuseMaterial, SamplesMatchPdfAndCosineDensity) {
     const SurfaceInteraction si = flatSurface();
     const glm::vec3 wo = sphericalDirection(0.6f, 2.0f);
     expectConsistentSampling(*m, si, wo);
-    const auto result = chiSquareDirections(
-        [&](glm::vec2 u, float l) -> std::optional<glm::vec3> {
-            const auto s = m->sample(si, wo, u, l);
-            return s ? std::optional<glm::vec3>(s->wi) : std::nullopt;
-        },
-        [&](const glm::vec3& wi) { return double(m->pdf(si, wo, wi)); });
+    const auto result = chiSquareMaterial(*m, si, wo);
     EXPECT_TRUE(result.passed) << "chi2 " << result.statistic << " dof " << result.degreesOfFreedom;
     EXPECT_NEAR(result.densityIntegral, 1.0, 2e-3);
 }
@@ -165,12 +170,7 @@ TEST(GlossyMaterial, SamplesMatchPdfAndDensity) {
         for (float cosO : {0.9f, 0.4f}) {
             const glm::vec3 wo = sphericalDirection(cosO, 0.7f);
             expectConsistentSampling(*m, si, wo);
-            const auto result = chiSquareDirections(
-                [&](glm::vec2 u, float l) -> std::optional<glm::vec3> {
-                    const auto s = m->sample(si, wo, u, l);
-                    return s ? std::optional<glm::vec3>(s->wi) : std::nullopt;
-                },
-                [&](const glm::vec3& wi) { return double(m->pdf(si, wo, wi)); });
+            const auto result = chiSquareMaterial(*m, si, wo);
             EXPECT_TRUE(result.passed) << json << " cos " << cosO << ": chi2 " << result.statistic << " dof "
                                        << result.degreesOfFreedom;
             // Directions the microfacet lobe sends below the horizon are absorbed: the
