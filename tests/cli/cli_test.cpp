@@ -223,3 +223,27 @@ TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
     EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
     EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
 }
+
+TEST(RenderCli, WritesEightAndSixteenBitPngAndFloatExr) {
+    const fs::path folder = outputFolder("formats");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    ASSERT_EQ(render({scene, "-o", folder / "shallow.png", "--quiet"}, folder).status, 0);
+    ASSERT_EQ(render({scene, "-o", folder / "deep.png", "--pixel-format", "uint16", "--quiet"}, folder).status, 0);
+    ASSERT_EQ(render({scene, "-o", folder / "linear.exr", "--pixel-format", "float", "--quiet"}, folder).status, 0);
+    const engine::Image shallow = engine::readImage(folder / "shallow.png");
+    const engine::Image deep = engine::readImage(folder / "deep.png");
+    const engine::Image linear = engine::readImage(folder / "linear.exr");
+    ASSERT_EQ(shallow.pixels.size(), linear.pixels.size());
+    ASSERT_EQ(deep.pixels.size(), linear.pixels.size());
+    // All three hold the same image (the PNGs sRGB-encoded, decoded again by readImage); the
+    // 16-bit file is far closer to the float one than 8 bits can be.
+    double shallowError = 0.0, deepError = 0.0;
+    for (std::size_t i = 0; i < linear.pixels.size(); ++i) {
+        const float exact = std::clamp(linear.pixels[i], 0.0f, 1.0f);
+        shallowError = std::max(shallowError, double(std::abs(shallow.pixels[i] - exact)));
+        deepError = std::max(deepError, double(std::abs(deep.pixels[i] - exact)));
+    }
+    EXPECT_LT(shallowError, 0.01);
+    EXPECT_GT(shallowError, 1e-4);
+    EXPECT_LT(deepError, 1e-4);
+}
