@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace engine {
@@ -21,6 +22,10 @@ struct ENGINE_API FileLoc {
 
 // One user-facing problem: "file:line:column: key.path: message".
 struct ENGINE_API Diagnostic {
+    Diagnostic() = default;
+    Diagnostic(FileLoc where, std::string key, std::string text)
+        : loc(std::move(where)), keyPath(std::move(key)), message(std::move(text)) {}
+
     FileLoc loc;
     std::string keyPath;  // e.g. "objects[2].radius"; empty when the error concerns the file
     std::string message;

@@ -105,8 +105,11 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
     std::filesystem::path folder = path.parent_path();
     if (folder.empty()) folder = ".";
     // The temporary keeps the real extension last so that OIIO picks the right writer.
-    const std::filesystem::path temporary =
-        folder / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
+    std::string temporaryName = ".";
+    temporaryName += path.stem().string();
+    temporaryName += ".tmp" + std::to_string(::getpid());
+    temporaryName += path.extension().string();
+    const std::filesystem::path temporary = folder / temporaryName;
 
     auto out = OIIO::ImageOutput::create(temporary.string());
     if (!out) throw Error(path.string() + ": no image writer for \"" + ext + "\" (" + OIIO::geterror() + ")");
