@@ -57,6 +57,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+add_subdirectory(tools/terrain-gen)
 # Building an application builds every plugin it loads by default.
 get_property(engine_shipped_plugins GLOBAL PROPERTY ENGINE_PLUGINS)
 add_custom_target(engine_plugins)
