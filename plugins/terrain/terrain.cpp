@@ -2,6 +2,8 @@
 // altitude and slope (see docs/terrain.md for every key).
 
 #include "altitude_material.h"
+#include "heightfield_shape.h"
+#include "planet.h"
 #include "surface.h"
 #include "terrain_params.h"
 
@@ -9,7 +11,9 @@
 #include <engine/plugin.h>
 #include <engine/properties.h>
 
+#include <cmath>
 #include <memory>
+#include <optional>
 
 namespace terrain {
 
@@ -18,9 +22,27 @@ namespace {
 std::shared_ptr<engine::Geometry> createFractal(const engine::Properties& properties, engine::HostServices&) {
     const HeightFieldConfig config = readHeightFieldConfig(properties);
     const float extent = properties.get<float>("extent", 64.0f, engine::Range::positive());
+    const bool heightField = properties.getEnum("representation", "mesh", {"mesh", "heightfield"}) == "heightfield";
     auto grid = std::make_shared<HeightGrid>(buildHeightGrid(config, properties));
-    const Surface surface(std::move(grid), extent, config.fractal.boundary == Boundary::Wrap);
+    Surface surface(std::move(grid), extent, config.fractal.boundary == Boundary::Wrap);
+    if (heightField) return std::make_shared<engine::StaticGeometry>(std::make_shared<HeightFieldShape>(std::move(surface)));
     return std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(surface.fullMesh()));
+}
+
+std::shared_ptr<engine::Geometry> createPlanet(const engine::Properties& properties, engine::HostServices&) {
+    PlanetParams params;
+    params.radius = properties.get<float>("radius", params.radius, engine::Range::positive());
+    params.subdivisions = properties.get<int>("subdivisions", params.subdivisions, engine::Range{0, kMaxPlanetSubdivisions});
+    params.H = properties.get<double>("H", params.H, engine::Range::positive());
+    params.d = properties.get<double>("d", params.d, engine::Range::nonNegative());
+    const double seed = properties.get<double>("seed", 1.0, engine::Range{0.0, 9007199254740992.0});
+    if (seed != std::floor(seed)) throw properties.error("seed", "must be a whole number");
+    params.seed = std::uint64_t(seed);
+    if (const std::optional<float> seaLevel = properties.getOptional<float>("sea_level")) {
+        params.ocean = true;
+        params.seaLevel = *seaLevel;
+    }
+    return std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(buildPlanet(params)));
 }
 
 std::shared_ptr<engine::Material> createAltitude(const engine::Properties& properties, engine::HostServices&) {
@@ -31,6 +53,9 @@ void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>("terrain.fractal",
                                     "diamond-square / fBm / ridged height field {size, H, d, seed, extent, boundary, ...}",
                                     &createFractal);
+    registrar.add<engine::Geometry>("terrain.planet",
+                                    "midpoint displacement on a subdivided icosahedron {radius, subdivisions, H, d, seed, sea_level}",
+                                    &createPlanet);
     registrar.add<engine::Material>("terrain.altitude", "colour by altitude and slope {sea_level, peak, ...}",
                                     &createAltitude);
 }

@@ -1,0 +1,51 @@
+#pragma once
+
+// The height field as a procedural shape ("representation": "heightfield"): Embree sees one
+// user primitive per tile of kTileCells x kTileCells cells, bounded by the tile's lowest and
+// highest height, and intersect() walks the ray through the tile's cells (a 2D DDA), testing
+// the same two triangles per cell that the mesh has. About 4 bytes per height instead of the
+// ~60 bytes per height of a triangle mesh with its BVH.
+//
+// tessellate(tolerance) gives the LOD quadtree's patches within `tolerance` of every height,
+// so backends without ray casting (the viewer) draw a mesh whose size follows the tolerance.
+
+#include "lod.h"
+#include "surface.h"
+
+#include <engine/geometry.h>
+
+#include <vector>
+
+namespace terrain {
+
+class HeightFieldShape final : public engine::Shape {
+public:
+    static constexpr int kTileCells = 16;
+    // Cap on tessellate(): a tolerance so small that the mesh would exceed this many triangles
+    // gives the full-resolution patches of the largest error that fits.
+    static constexpr std::size_t kMaxTessellatedTriangles = std::size_t(1) << 25;
+
+    explicit HeightFieldShape(Surface surface);
+
+    engine::Bounds3 bounds() const override { return bounds_; }
+    std::uint32_t primitiveCount() const override { return std::uint32_t(tiles_ * tiles_); }
+    engine::Bounds3 primitiveBounds(std::uint32_t primitive) const override;
+    bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
+    bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
+    engine::TriangleMesh tessellate(float tolerance) const override;
+
+    const TerrainLod& lod() const { return lod_; }
+
+private:
+    // Nearest hit in the tile; fills hit if `hit` is not null, else returns at the first.
+    bool trace(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit* hit) const;
+
+    Surface surface_;
+    TerrainLod lod_;
+    int tileCells_;
+    int tiles_;  // per side
+    std::vector<float> tileLow_, tileHigh_;
+    engine::Bounds3 bounds_;
+};
+
+}  // namespace terrain
