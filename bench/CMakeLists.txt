@@ -1,3 +1,7 @@
 # Benchmarks print their figures; see docs/benchmarks.md.
 add_executable(ray_bench ray_bench.cpp)
 target_link_libraries(ray_bench PRIVATE engine::core embree TBB::tbb)
+
+add_executable(terrain_bench terrain_bench.cpp)
+target_link_libraries(terrain_bench PRIVATE terrain_core engine::core)
+add_dependencies(terrain_bench engine_plugins)

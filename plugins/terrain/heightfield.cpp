@@ -74,8 +74,9 @@ void forRows(tbb::task_arena& arena, int rows, const Body& body) {
     });
 }
 
-float displacement(std::uint64_t seed, std::size_t index, double deviation) {
-    SplitMix64 stream = pointStream(seed, index);
+// r for one point; `base` is streamBase(seed).
+float displacement(std::uint64_t base, std::size_t index, double deviation) {
+    SplitMix64 stream = pointStreamFromBase(base, index);
     return float(deviation * standardNormal(stream));
 }
 
@@ -85,16 +86,17 @@ void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_aren
     const int exponent = grid.exponent();
     const bool wrap = params.boundary == Boundary::Wrap;
     float* h = grid.heights.data();
+    const std::uint64_t base = streamBase(params.seed);
     auto index = [size](int x, int y) { return std::size_t(y) * std::size_t(size) + std::size_t(x); };
 
     // Stage 0: the corners (one shared value when the terrain wraps).
     const double d0 = stageDeviation(params, 0);
     if (wrap) {
-        const float corner = displacement(params.seed, 0, d0);
+        const float corner = displacement(base, 0, d0);
         h[index(0, 0)] = h[index(n, 0)] = h[index(0, n)] = h[index(n, n)] = corner;
     } else {
         for (const int y : {0, n})
-            for (const int x : {0, n}) h[index(x, y)] = displacement(params.seed, index(x, y), d0);
+            for (const int x : {0, n}) h[index(x, y)] = displacement(base, index(x, y), d0);
     }
 
     for (int stage = 1; stage <= exponent; ++stage) {
@@ -112,7 +114,7 @@ void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_aren
                 float* centre = h + index(0, y);
                 for (int x = half; x < n; x += step) {
                     const float mean = (above[x - half] + above[x + half] + below[x - half] + below[x + half]) * 0.25f;
-                    centre[x] = mean + displacement(params.seed, index(x, y), deviation);
+                    centre[x] = mean + displacement(base, index(x, y), deviation);
                 }
             }
         });
@@ -129,9 +131,13 @@ void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_aren
                 for (int x = onSquareRow ? half : 0; x <= xEnd; x += step) {
                     float sum = 0.0f;
                     int count = 0;
-                    if (wrap) {
-                        sum = (h[index((x - half + n) % n, y)] + h[index((x + half) % n, y)]) +
-                              (h[index(x, (y - half + n) % n)] + h[index(x, (y + half) % n)]);
+                    if (x > 0 && x < n && y > 0 && y < n) {
+                        // Inside: the same sum, in the same order, as the border code below.
+                        sum = ((h[index(x - half, y)] + h[index(x + half, y)]) + h[index(x, y - half)]) + h[index(x, y + half)];
+                        count = 4;
+                    } else if (wrap) {
+                        sum = ((h[index((x - half + n) % n, y)] + h[index((x + half) % n, y)]) +
+                               h[index(x, (y - half + n) % n)]) + h[index(x, (y + half) % n)];
                         count = 4;
                     } else {
                         // Left, right, up, down in that order so that the float sum is the
@@ -142,7 +148,7 @@ void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_aren
                         if (y + half <= n) sum += h[index(x, y + half)], ++count;
                     }
                     const float mean = count == 4 ? sum * 0.25f : sum / float(count);
-                    h[index(x, y)] = mean + displacement(params.seed, index(x, y), deviation);
+                    h[index(x, y)] = mean + displacement(base, index(x, y), deviation);
                 }
             }
         });

@@ -35,10 +35,13 @@ private:
     std::uint64_t state_;
 };
 
-// The stream of one grid point: distinct (seed, key) pairs give unrelated streams.
-inline SplitMix64 pointStream(std::uint64_t seed, std::uint64_t key) {
-    return SplitMix64(SplitMix64::mix(seed ^ 0x5851F42D4C957F2Dull) + key * 0xD1B54A32D192ED03ull);
+// The stream of one grid point: distinct (seed, key) pairs give unrelated streams. The
+// seed's part can be computed once per grid with streamBase().
+inline std::uint64_t streamBase(std::uint64_t seed) { return SplitMix64::mix(seed ^ 0x5851F42D4C957F2Dull); }
+inline SplitMix64 pointStreamFromBase(std::uint64_t base, std::uint64_t key) {
+    return SplitMix64(base + key * 0xD1B54A32D192ED03ull);
 }
+inline SplitMix64 pointStream(std::uint64_t seed, std::uint64_t key) { return pointStreamFromBase(streamBase(seed), key); }
 
 // A double uniform in the open interval (0, 1) from the top 53 bits of a word.
 inline double uniformOpen(std::uint64_t bits) { return (double(bits >> 11) + 0.5) * 0x1.0p-53; }
