@@ -14,15 +14,23 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace terrain {
 
 namespace {
 
+constexpr int kAutoMeshMaxExponent = 10;  // 1025^2
+
 std::shared_ptr<engine::Geometry> createFractal(const engine::Properties& properties, engine::HostServices&) {
     const HeightFieldConfig config = readHeightFieldConfig(properties);
     const float extent = properties.get<float>("extent", 64.0f, engine::Range::positive());
-    const bool heightField = properties.getEnum("representation", "mesh", {"mesh", "heightfield"}) == "heightfield";
+    // "auto": a mesh up to 1025^2, where it is as fast and the viewer can draw it directly;
+    // above, the height field, whose BVH builds in milliseconds instead of minutes and which
+    // needs ~4 instead of ~160 bytes per height (docs/benchmarks.md).
+    const std::string representation = properties.getEnum("representation", "auto", {"auto", "mesh", "heightfield"});
+    const bool heightField = representation == "heightfield" ||
+                             (representation == "auto" && config.fractal.exponent > kAutoMeshMaxExponent);
     auto grid = std::make_shared<HeightGrid>(buildHeightGrid(config, properties));
     Surface surface(std::move(grid), extent, config.fractal.boundary == Boundary::Wrap);
     if (heightField) return std::make_shared<engine::StaticGeometry>(std::make_shared<HeightFieldShape>(std::move(surface)));

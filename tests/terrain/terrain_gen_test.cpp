@@ -1,0 +1,101 @@
+// terrain-gen end to end: the file it writes holds the generator's heights, and bad options
+// fail with exit code 2 and a message naming the option.
+
+#include "heightfield.h"
+
+#include <engine/image.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+struct RunResult {
+    int exitCode = -1;
+    std::string output;  // stdout and stderr
+};
+
+RunResult run(const std::string& arguments) {
+    RunResult result;
+    const std::string command = std::string(TERRAIN_GEN_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 512> buffer{};
+    while (fgets(buffer.data(), int(buffer.size()), pipe)) result.output += buffer.data();
+    const int status = pclose(pipe);
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::filesystem::path outputFolder() {
+    const std::filesystem::path folder = std::filesystem::path(TERRAIN_TEST_OUTPUT);
+    std::filesystem::create_directories(folder);
+    return folder;
+}
+
+TEST(TerrainGen, WritesTheGeneratorsHeightsAsFloatExr) {
+    const std::filesystem::path file = outputFolder() / "heights.exr";
+    const RunResult r = run("--size 129 --H 0.9 --d 12 --seed 5 --boundary wrap -o " + file.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const engine::Image image = engine::readImage(file);
+    ASSERT_EQ(image.width, 129);
+    ASSERT_EQ(image.height, 129);
+    ASSERT_EQ(image.channels, 1);
+    terrain::FractalParams p;
+    p.exponent = 7;
+    p.H = 0.9;
+    p.d = 12.0;
+    p.seed = 5;
+    p.boundary = terrain::Boundary::Wrap;
+    const terrain::HeightGrid grid = terrain::generate(p);
+    for (std::size_t i = 0; i < grid.heights.size(); ++i) ASSERT_EQ(image.pixels[i], grid.heights[i]) << "height " << i;
+}
+
+TEST(TerrainGen, Writes16BitPngSpanningTheHeights) {
+    const std::filesystem::path file = outputFolder() / "heights.png";
+    const RunResult r = run("--size 65 --seed 2 -o " + file.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("heights"), std::string::npos);
+    const engine::Image image = engine::readImage(file);
+    ASSERT_EQ(image.width, 65);
+    float lowest = 1.0f, highest = 0.0f;
+    for (const float v : image.pixels) lowest = std::min(lowest, v), highest = std::max(highest, v);
+    EXPECT_EQ(lowest, 0.0f);
+    EXPECT_EQ(highest, 1.0f);
+}
+
+TEST(TerrainGen, BadOptionsNameTheOption) {
+    const std::string out = " -o " + (outputFolder() / "never.exr").string();
+    struct Case {
+        std::string arguments;
+        std::string message;
+    };
+    const Case cases[] = {
+        {"--size 100" + out, "--size: must be 2^n + 1"},
+        {"--exponent 14" + out, "--exponent: a grid of exponent 14 would exceed the memory limit"},
+        {"--H 0" + out, "--H: must be > 0"},
+        {"--H nan" + out, "--H:"},
+        {"--d -3" + out, "--d: must be >= 0"},
+        {"--H abc" + out, "--H: expected a number"},
+        {"--frobnicate 3" + out, "unknown option \"--frobnicate\""},
+        {"--size 65", "no output file"},
+        {"--size 65 -o", "-o: missing value"},
+    };
+    for (const Case& c : cases) {
+        const RunResult r = run(c.arguments);
+        EXPECT_EQ(r.exitCode, 2) << c.arguments << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << c.arguments << "\n" << r.output;
+    }
+    EXPECT_FALSE(std::filesystem::exists(outputFolder() / "never.exr"));
+    // An output the writer cannot produce fails before generating (exit code 1).
+    const RunResult r = run("--size 65 -o " + (outputFolder() / "missing-folder" / "x.exr").string());
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+}
+
+}  // namespace
