@@ -4,7 +4,7 @@
 // user primitive per tile of kTileCells x kTileCells cells, bounded by the tile's lowest and
 // highest height, and intersect() walks the ray through the tile's cells (a 2D DDA), testing
 // the same two triangles per cell that the mesh has. About 4 bytes per height instead of the
-// ~60 bytes per height of a triangle mesh with its BVH.
+// about 220 bytes per height of a triangle mesh with its Embree BVH (docs/benchmarks.md).
 //
 // tessellate(tolerance) gives the LOD quadtree's patches within `tolerance` of every height,
 // so backends without ray casting (the viewer) draw a mesh whose size follows the tolerance.

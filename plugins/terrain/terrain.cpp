@@ -27,7 +27,7 @@ std::shared_ptr<engine::Geometry> createFractal(const engine::Properties& proper
     const float extent = properties.get<float>("extent", 64.0f, engine::Range::positive());
     // "auto": a mesh up to 1025^2, where it is as fast and the viewer can draw it directly;
     // above, the height field, whose BVH builds in milliseconds instead of minutes and which
-    // needs ~4 instead of ~160 bytes per height (docs/benchmarks.md).
+    // needs about 4 bytes per height instead of about 220 (mesh plus BVH; docs/benchmarks.md).
     const std::string representation = properties.getEnum("representation", "auto", {"auto", "mesh", "heightfield"});
     const bool heightField = representation == "heightfield" ||
                              (representation == "auto" && config.fractal.exponent > kAutoMeshMaxExponent);

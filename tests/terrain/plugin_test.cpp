@@ -4,11 +4,13 @@
 #include "altitude_color.h"
 #include "plugin_test_support.h"
 
+#include <engine/image.h>
 #include <engine/material.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -62,6 +64,32 @@ TEST_F(TerrainPlugin, SeaLevelFlattensTheWater) {
     const auto s = shape(R"({"type": "terrain.fractal", "size": 65, "d": 15, "seed": 7, "sea_level": 0})");
     ASSERT_TRUE(s && s->triangles());
     EXPECT_FLOAT_EQ(s->bounds().lower.y, 0.0f);
+}
+
+TEST_F(TerrainPlugin, BaseMapIsResampledAndScaled) {
+    // A 16-bit linear PNG holding a ramp along x (33 x 17 pixels: bilinear resampling onto the
+    // 65 x 65 grid reproduces a ramp exactly) and a bump in one corner.
+    const std::filesystem::path folder = std::filesystem::path(TERRAIN_TEST_OUTPUT) / "base";
+    std::filesystem::create_directories(folder);
+    engine::Image ramp(33, 17, 1);
+    for (int y = 0; y < ramp.height; ++y)
+        for (int x = 0; x < ramp.width; ++x) *ramp.at(x, y) = float(x) / 32.0f;
+    engine::writeImage(folder / "ramp.png", ramp, {engine::PixelFormat::UInt16, false});
+    const auto s = shape(R"({"type": "terrain.fractal", "size": 65, "d": 0, "base": {"file": "ramp.png", "scale": 10}})", folder);
+    ASSERT_TRUE(s && s->triangles());
+    const engine::TriangleMesh& mesh = *s->triangles();
+    for (int y = 0; y < 65; ++y) {
+        for (int x = 0; x < 65; ++x) {
+            ASSERT_NEAR(mesh.positions[std::size_t(y * 65 + x)].y, 10.0f * float(x) / 64.0f, 10.0f / 65535.0f + 1e-5f)
+                << x << ", " << y;
+        }
+    }
+    // With d > 0 the fractal adds detail around the map's shape.
+    const auto detailed = shape(R"({"type": "terrain.fractal", "size": 65, "d": 0.5, "base": {"file": "ramp.png", "scale": 10}})", folder);
+    double meanDifference = 0.0;
+    for (int x = 0; x < 65; ++x) meanDifference += (detailed->triangles()->positions[std::size_t(32 * 65 + x)].y - 10.0f * float(x) / 64.0f) / 65.0;
+    EXPECT_LT(std::fabs(meanDifference), 3.0);
+    EXPECT_NE(detailed->triangles()->positions[32 * 65 + 7].y, mesh.positions[32 * 65 + 7].y);
 }
 
 TEST_F(TerrainPlugin, ErrorsNameTheKey) {
