@@ -11,7 +11,6 @@
 #include <engine/plugin.h>
 #include <engine/properties.h>
 
-#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,9 +42,7 @@ std::shared_ptr<engine::Geometry> createPlanet(const engine::Properties& propert
     params.subdivisions = properties.get<int>("subdivisions", params.subdivisions, engine::Range{0, kMaxPlanetSubdivisions});
     params.H = properties.get<double>("H", params.H, engine::Range::positive());
     params.d = properties.get<double>("d", params.d, engine::Range::nonNegative());
-    const double seed = properties.get<double>("seed", 1.0, engine::Range{0.0, 9007199254740992.0});
-    if (seed != std::floor(seed)) throw properties.error("seed", "must be a whole number");
-    params.seed = std::uint64_t(seed);
+    params.seed = readSeed(properties);
     if (const std::optional<float> seaLevel = properties.getOptional<float>("sea_level")) {
         params.ocean = true;
         params.seaLevel = *seaLevel;

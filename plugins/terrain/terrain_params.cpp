@@ -57,15 +57,18 @@ int readExponent(const engine::Properties& properties) {
 
 }  // namespace
 
+std::uint64_t readSeed(const engine::Properties& properties) {
+    const double seed = properties.get<double>("seed", 1.0, engine::Range{0.0, 9007199254740992.0});
+    if (seed != std::floor(seed)) throw properties.error("seed", "must be a whole number");
+    return std::uint64_t(seed);
+}
+
 FractalParams readFractalParams(const engine::Properties& properties) {
     FractalParams params;
     params.exponent = readExponent(properties);
     params.H = properties.get<double>("H", params.H, engine::Range::positive());
     params.d = properties.get<double>("d", params.d, engine::Range::nonNegative());
-    // Seeds up to 2^53 survive the JSON number (a double) exactly.
-    const double seed = properties.get<double>("seed", 1.0, engine::Range{0.0, 9007199254740992.0});
-    if (seed != std::floor(seed)) throw properties.error("seed", "must be a whole number");
-    params.seed = std::uint64_t(seed);
+    params.seed = readSeed(properties);
     params.boundary = properties.getEnum("boundary", "edge", {"edge", "wrap"}) == "wrap" ? Boundary::Wrap : Boundary::Edge;
     const std::string method = properties.getEnum("method", "diamond-square", {"diamond-square", "fbm", "ridged"});
     params.method = method == "fbm" ? Method::Fbm : method == "ridged" ? Method::Ridged : Method::DiamondSquare;

@@ -12,6 +12,9 @@
 
 namespace terrain {
 
+// "seed": a whole number in [0, 2^53] (default 1), the most a JSON number holds exactly.
+std::uint64_t readSeed(const engine::Properties& properties);
+
 // The generator keys: size | exponent, H, d, seed, boundary, method, threads, and for the
 // noise methods frequency, lacunarity, octaves (and offset, gain for "ridged").
 FractalParams readFractalParams(const engine::Properties& properties);
