@@ -5,3 +5,6 @@ target_link_libraries(ray_bench PRIVATE engine::core embree TBB::tbb)
 add_executable(terrain_bench terrain_bench.cpp)
 target_link_libraries(terrain_bench PRIVATE terrain_core engine::core)
 add_dependencies(terrain_bench engine_plugins)
+
+add_executable(shading_bench shading_bench.cpp)
+target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)

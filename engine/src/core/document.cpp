@@ -158,6 +158,8 @@ public:
             if (text[i] == '\n') lineStarts_.push_back(i + 1);
     }
 
+    // The parser asks for increasing offsets, so counting code points resumes from the last
+    // answer on the same line: a long single-line (minified) file stays linear, not quadratic.
     FileLoc locate(std::size_t offset) const {
         if (offset > text_.size()) offset = text_.size();
         // The last line starting at or before offset.
@@ -166,9 +168,15 @@ public:
             std::size_t mid = (lo + hi) / 2;
             if (lineStarts_[mid] <= offset) lo = mid; else hi = mid;
         }
+        std::size_t from = lineStarts_[lo];
         int column = 1;
-        for (std::size_t i = lineStarts_[lo]; i < offset; ++i)
+        if (lo == cursorLine_ && cursorOffset_ <= offset) {
+            from = cursorOffset_;
+            column = cursorColumn_;
+        }
+        for (std::size_t i = from; i < offset; ++i)
             if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;  // skip continuation bytes
+        cursorLine_ = lo, cursorOffset_ = offset, cursorColumn_ = column;
         return FileLoc{file_, static_cast<int>(lo) + 1, column};
     }
 
@@ -176,6 +184,8 @@ private:
     std::string_view text_;
     std::string file_;
     std::vector<std::size_t> lineStarts_;
+    mutable std::size_t cursorLine_ = 0, cursorOffset_ = 0;
+    mutable int cursorColumn_ = 1;
 };
 
 // An input iterator over the text that publishes how far the lexer has read.
