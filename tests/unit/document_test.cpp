@@ -152,3 +152,14 @@ TEST(Document, FileErrorsNameTheFile) {
     EXPECT_EQ(v.find("x")->loc().toString(), file.string() + ":2:7");
     std::filesystem::remove(file);
 }
+
+TEST(Document, ManyValuesOnOneLineKeepTheirColumns) {
+    // Locations on one line are found incrementally; every value must still get its own,
+    // after multi-byte characters too, and the next line starts again at column 1.
+    const Value v = engine::parseJson("{\"a\": \"\u00fc\u00fc\", \"b\": 1, \"c\": [true, null],\n \"d\": 2}", "t.json");
+    expectLoc(v.find("a")->loc(), 1, 7);
+    expectLoc(v.find("b")->loc(), 1, 18);
+    expectLoc(v.find("c")->items()[0].loc(), 1, 27);
+    expectLoc(v.find("c")->items()[1].loc(), 1, 33);
+    expectLoc(v.find("d")->loc(), 2, 7);
+}
