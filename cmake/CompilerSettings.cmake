@@ -3,6 +3,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 # Nothing here relies on interposing symbols, so let calls between the engine library's own
 # exported functions be direct (and inlinable) instead of going through the PLT.
 add_compile_options(-fno-semantic-interposition)
+# GCC 12 at -O3 reports -Wrestrict on std::string concatenation that cannot overlap
+# (GCC bug 105329, fixed in GCC 13); Debian 12 ships GCC 12.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(ENGINE_WERROR)
   add_compile_options(-Werror)
 endif()
