@@ -52,9 +52,14 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
-# Later capabilities add their packages here: glfw3 and OSMesa (viewer),
-# OpenSubdiv (subdivision), OpenVDB (solid modelling).
+# The viewer: GLFW windows, and OSMesa (Mesa's off-screen llvmpipe) for headless drawing.
+# OpenGL functions come through the generated loader in third_party/glad.
+find_package(glfw3 3.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+# Later capabilities add their packages here: OpenSubdiv (subdivision), OpenVDB (solid modelling).
 
+add_subdirectory(third_party/glad)
 add_subdirectory(engine)
 add_subdirectory(plugins)
 # Building an application builds every plugin it loads by default.
@@ -64,6 +69,7 @@ if(engine_shipped_plugins)
   add_dependencies(engine_plugins ${engine_shipped_plugins})
 endif()
 add_dependencies(render engine_plugins)
+add_dependencies(viewer engine_plugins)
 
 if(ENGINE_BUILD_TESTS)
   enable_testing()

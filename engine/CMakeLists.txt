@@ -20,3 +20,5 @@ target_compile_definitions(engine_core PRIVATE ENGINE_VERSION="${PROJECT_VERSION
 target_link_options(engine_core PRIVATE -Wl,--no-undefined)
 
 add_subdirectory(apps/render)
+add_subdirectory(backends/opengl)
+add_subdirectory(apps/viewer)

@@ -20,6 +20,22 @@ struct LightSample {
     bool delta = false;
 };
 
+// How a rasterizing backend (the OpenGL viewer) lights with a light: as a point or
+// directional source, with shadow maps. An area light is drawn as a point at its centre with
+// the intensity it sends along each direction from afar; infinite lights (environments) have no
+// preview: backends look them up through environment().
+struct LightPreview {
+    enum class Kind { Point, Directional };
+    Kind kind = Kind::Point;
+    glm::vec3 position{0.0f};    // Point: world-space position
+    // Directional: the direction light travels (unit). Point: the axis of a cosine lobe
+    // (area lights emitting from one side), or zero for an isotropic source.
+    glm::vec3 direction{0.0f};
+    bool twoSided = false;       // a Point lobe that emits on both sides of its axis: |cos|
+    // Point: W/sr (along the axis for lobes); Directional: irradiance on a facing surface.
+    glm::vec3 intensity{0.0f};
+};
+
 class ENGINE_API Light : public SceneObject {
 public:
     static constexpr Category kCategory = Category::Light;
@@ -40,6 +56,9 @@ public:
     virtual std::shared_ptr<const Shape> shape() const { return nullptr; }
     // Called once per frame before rendering, with the bounds of the scene's geometry.
     virtual void preprocess(const Bounds3& /*sceneBounds*/) {}
+    // For rasterizing backends; nothing means the backend cannot draw the light's effect
+    // (it still draws an area light's shape, with its emission).
+    virtual std::optional<LightPreview> preview() const { return std::nullopt; }
 };
 
 // The light at infinity: "environment" in the scene file (constant or image).

@@ -8,6 +8,7 @@
 #include <engine/registry.h>
 #include <engine/texture.h>
 
+#include <memory>
 #include <optional>
 
 namespace engine {
@@ -33,6 +34,21 @@ struct BsdfSample {
     bool delta = false;      // chosen from a mirror or refraction lobe
 };
 
+// What a rasterizing backend (the OpenGL viewer) draws for a material: the reflection model
+// closest to it and its textures. Backends evaluate the renderer's own formulas for Diffuse
+// and Glossy; Mirror and Glass reflect (and let through) the environment only.
+struct MaterialPreview {
+    enum class Model { Diffuse, Glossy, Mirror, Glass, Emissive };
+    Model model = Model::Diffuse;
+    // Diffuse and Glossy: the base albedo; Mirror: the reflectance; Glass: the transmittance;
+    // Emissive: the emitted radiance (times emissionScale). Never null.
+    std::shared_ptr<const Texture> color;
+    std::shared_ptr<const Texture> specular;  // Glossy: Schlick f0; else null
+    float roughness = 1.0f;                   // Glossy: GGX alpha = max(roughness^2, 1e-3)
+    float ior = 1.5f;                         // Glass
+    float emissionScale = 1.0f;               // Emissive
+};
+
 class ENGINE_API Material : public SceneObject {
 public:
     static constexpr Category kCategory = Category::Material;
@@ -51,6 +67,10 @@ public:
     virtual bool isDelta() const { return false; }
     // The reflectance colour at the point, for the albedo AOV.
     virtual glm::vec3 albedo(const SurfaceInteraction& si) const = 0;
+    // For rasterizing backends. The default is a diffuse surface of the constant colour
+    // albedo() gives at a default SurfaceInteraction; plugin materials override it to show
+    // their textures and highlights.
+    virtual MaterialPreview preview() const;
 };
 
 }  // namespace engine

@@ -22,6 +22,11 @@ public:
     virtual glm::vec3 eval(const TextureCoord& coord) const = 0;
     // The mean colour, for quick previews and the albedo of untextured fallbacks.
     virtual glm::vec3 average() const = 0;
+    // Texels across and down of the image behind the texture, so that a rasterizing backend
+    // can bake eval() over uv [0, 1]^2 into an image of that size without resampling: {1, 1}
+    // for a constant, {0, 0} (the default) for procedural textures, which the backend bakes
+    // at a resolution of its choice.
+    virtual glm::ivec2 resolution() const { return {0, 0}; }
 };
 
 class ENGINE_API ConstantTexture : public Texture {
@@ -29,6 +34,7 @@ public:
     explicit ConstantTexture(glm::vec3 value) : value_(value) {}
     glm::vec3 eval(const TextureCoord&) const override { return value_; }
     glm::vec3 average() const override { return value_; }
+    glm::ivec2 resolution() const override { return {1, 1}; }
 
 private:
     glm::vec3 value_;

@@ -8,7 +8,75 @@
 #include <cmath>
 
 namespace engine {
+
+// The generic eye frame and projection, from the rays a camera generates: the centre ray
+// gives the origin and view direction, a ray above it the up direction (parallel cameras
+// differ in origin, pinholes in direction).
+glm::mat4 Camera::parentFromEye() const {
+    const Ray centre = generateRay({glm::vec2(0.5f), glm::vec2(0.5f)}, 1.0f);
+    const Ray above = generateRay({glm::vec2(0.5f, 0.25f), glm::vec2(0.5f)}, 1.0f);
+    const glm::vec3 forward = glm::normalize(centre.direction);
+    const glm::vec3 upward = (above.origin - centre.origin) + (glm::normalize(above.direction) - forward);
+    const glm::vec3 up = glm::normalize(upward - glm::dot(upward, forward) * forward);
+    glm::mat4 frame(1.0f);
+    frame[0] = glm::vec4(glm::cross(forward, up), 0.0f);
+    frame[1] = glm::vec4(up, 0.0f);
+    frame[2] = glm::vec4(-forward, 0.0f);
+    frame[3] = glm::vec4(centre.origin, 1.0f);
+    return frame;
+}
+
 namespace {
+
+// OpenGL's perspective projection for tan of half the horizontal and vertical field of view.
+glm::mat4 perspectiveProjection(glm::vec2 tanHalf, float near, float far) {
+    glm::mat4 p(0.0f);
+    p[0][0] = 1.0f / tanHalf.x;
+    p[1][1] = 1.0f / tanHalf.y;
+    p[2][2] = -(far + near) / (far - near);
+    p[2][3] = -1.0f;
+    p[3][2] = -2.0f * far * near / (far - near);
+    return p;
+}
+
+glm::mat4 orthographicProjection(glm::vec2 halfExtent, float near, float far) {
+    glm::mat4 p(1.0f);
+    p[0][0] = 1.0f / halfExtent.x;
+    p[1][1] = 1.0f / halfExtent.y;
+    p[2][2] = -2.0f / (far - near);
+    p[3][2] = -(far + near) / (far - near);
+    return p;
+}
+
+}  // namespace
+
+glm::mat4 Camera::projection(float aspect, float near, float far) const {
+    const glm::mat4 eyeFromParent = glm::inverse(parentFromEye());
+    struct EyeRay {
+        glm::vec3 origin, direction;
+    };
+    auto eyeRay = [&](glm::vec2 film) {
+        const Ray ray = generateRay({film, glm::vec2(0.5f)}, aspect);
+        return EyeRay{glm::vec3(eyeFromParent * glm::vec4(ray.origin, 1.0f)), glm::mat3(eyeFromParent) * ray.direction};
+    };
+    const EyeRay centre = eyeRay({0.5f, 0.5f}), right = eyeRay({1.0f, 0.5f}), top = eyeRay({0.5f, 0.0f});
+    const bool parallel =
+        glm::length(glm::cross(glm::normalize(right.direction), glm::normalize(centre.direction))) < 1e-6f;
+    if (parallel) return orthographicProjection({right.origin.x, top.origin.y}, near, far);
+    return perspectiveProjection({right.direction.x / -right.direction.z, top.direction.y / -top.direction.z}, near, far);
+}
+
+namespace {
+
+// The eye frame of a view basis (see Camera::parentFromEye).
+glm::mat4 eyeFrame(const glm::vec3& origin, const glm::vec3& forward, const glm::vec3& right, const glm::vec3& up) {
+    glm::mat4 frame(1.0f);
+    frame[0] = glm::vec4(right, 0.0f);
+    frame[1] = glm::vec4(up, 0.0f);
+    frame[2] = glm::vec4(-forward, 0.0f);
+    frame[3] = glm::vec4(origin, 1.0f);
+    return frame;
+}
 
 // The camera's orthonormal basis from the scene file's from / to / up.
 struct ViewBasis {
@@ -74,6 +142,11 @@ public:
         return std::atan(2.0f * tanHalfY / float(imageHeight));
     }
 
+    glm::mat4 parentFromEye() const override { return eyeFrame(basis_.origin, basis_.forward, basis_.right, basis_.up); }
+    glm::mat4 projection(float aspect, float near, float far) const override {
+        return perspectiveProjection(tanHalfExtent(aspect), near, far);
+    }
+
 private:
     // tan of half the horizontal and vertical field of view for width / height = aspect.
     glm::vec2 tanHalfExtent(float aspect) const {
@@ -109,6 +182,11 @@ public:
 
     float pixelSpreadAngle(int) const override { return 0.0f; }
     float pixelWidth(int imageHeight) const override { return imageHeight > 0 ? height_ / float(imageHeight) : 0.0f; }
+
+    glm::mat4 parentFromEye() const override { return eyeFrame(basis_.origin, basis_.forward, basis_.right, basis_.up); }
+    glm::mat4 projection(float aspect, float near, float far) const override {
+        return orthographicProjection({0.5f * height_ * aspect, 0.5f * height_}, near, far);
+    }
 
 private:
     ViewBasis basis_;

@@ -37,6 +37,9 @@ public:
     }
     float pdf(const glm::vec3&, const glm::vec3&, const glm::vec3&) const override { return 0.0f; }
     bool isDelta() const override { return true; }
+    std::optional<LightPreview> preview() const override {
+        return LightPreview{LightPreview::Kind::Point, position_, glm::vec3(0.0f), false, intensity_};
+    }
 
 private:
     glm::vec3 position_;
@@ -52,6 +55,9 @@ public:
     }
     float pdf(const glm::vec3&, const glm::vec3&, const glm::vec3&) const override { return 0.0f; }
     bool isDelta() const override { return true; }
+    std::optional<LightPreview> preview() const override {
+        return LightPreview{LightPreview::Kind::Directional, glm::vec3(0.0f), -towardsLight_, false, irradiance_};
+    }
 
 private:
     glm::vec3 towardsLight_;  // unit
@@ -104,6 +110,10 @@ public:
     }
 
     std::shared_ptr<const Shape> shape() const override { return shape_; }
+    // Seen from afar the quad is a point sending L A |cos| along each direction.
+    std::optional<LightPreview> preview() const override {
+        return LightPreview{LightPreview::Kind::Point, center_, normal_, twoSided_, radiance_ * area_};
+    }
 
 private:
     glm::vec3 center_, u_, v_;
@@ -244,6 +254,10 @@ public:
     }
 
     std::shared_ptr<const Shape> shape() const override { return shape_; }
+    // Seen from afar the sphere is a point sending L pi r^2 in every direction.
+    std::optional<LightPreview> preview() const override {
+        return LightPreview{LightPreview::Kind::Point, center_, glm::vec3(0.0f), false, radiance_ * (kPi * radius_ * radius_)};
+    }
 
 private:
     struct Cone {

@@ -11,6 +11,13 @@
 #include <engine/material.h>
 
 namespace engine {
+
+MaterialPreview Material::preview() const {
+    MaterialPreview preview;
+    preview.color = std::make_shared<ConstantTexture>(albedo(SurfaceInteraction{}));
+    return preview;
+}
+
 namespace {
 
 // The shading frame at a hit as seen from wo. Opaque materials are two-sided: the side of the
@@ -69,6 +76,7 @@ public:
     }
 
     glm::vec3 albedo(const SurfaceInteraction& si) const override { return albedo_->eval(si.textureCoord()); }
+    MaterialPreview preview() const override { return {MaterialPreview::Model::Diffuse, albedo_}; }
 
 private:
     std::shared_ptr<Texture> albedo_;
@@ -81,7 +89,7 @@ private:
 class GlossyMaterial final : public Material {
 public:
     GlossyMaterial(std::shared_ptr<Texture> albedo, std::shared_ptr<Texture> specular, float roughness)
-        : albedo_(std::move(albedo)), specular_(std::move(specular)),
+        : albedo_(std::move(albedo)), specular_(std::move(specular)), roughness_(roughness),
           alpha_(std::max(roughness * roughness, 1e-3f)) {}
 
     glm::vec3 eval(const SurfaceInteraction& si, const glm::vec3& wo, const glm::vec3& wi) const override {
@@ -123,6 +131,11 @@ public:
     }
 
     glm::vec3 albedo(const SurfaceInteraction& si) const override { return albedo_->eval(si.textureCoord()); }
+    MaterialPreview preview() const override {
+        MaterialPreview preview{MaterialPreview::Model::Glossy, albedo_, specular_};
+        preview.roughness = roughness_;
+        return preview;
+    }
 
 private:
     struct Lobes {
@@ -168,6 +181,7 @@ private:
 
     std::shared_ptr<Texture> albedo_;
     std::shared_ptr<Texture> specular_;
+    float roughness_;
     float alpha_;
 };
 
@@ -189,6 +203,7 @@ public:
 
     bool isDelta() const override { return true; }
     glm::vec3 albedo(const SurfaceInteraction& si) const override { return reflectance_->eval(si.textureCoord()); }
+    MaterialPreview preview() const override { return {MaterialPreview::Model::Mirror, reflectance_}; }
 
 private:
     std::shared_ptr<Texture> reflectance_;
@@ -239,6 +254,11 @@ public:
 
     bool isDelta() const override { return true; }
     glm::vec3 albedo(const SurfaceInteraction& si) const override { return transmittance_->eval(si.textureCoord()); }
+    MaterialPreview preview() const override {
+        MaterialPreview preview{MaterialPreview::Model::Glass, transmittance_};
+        preview.ior = ior_;
+        return preview;
+    }
 
 private:
     float ior_;  // n_inside / n_outside
@@ -264,6 +284,11 @@ public:
     }
 
     glm::vec3 albedo(const SurfaceInteraction&) const override { return glm::vec3(0.0f); }
+    MaterialPreview preview() const override {
+        MaterialPreview preview{MaterialPreview::Model::Emissive, radiance_};
+        preview.emissionScale = scale_;
+        return preview;
+    }
 
 private:
     std::shared_ptr<Texture> radiance_;

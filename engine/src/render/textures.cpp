@@ -143,6 +143,7 @@ public:
         return image_.bilinear({coord.uv.x, 1.0f - coord.uv.y}, wrap_, wrap_);
     }
     glm::vec3 average() const override { return image_.average(); }
+    glm::ivec2 resolution() const override { return {image_.width(), image_.height()}; }
 
 private:
     ImageMap image_;

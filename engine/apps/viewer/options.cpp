@@ -1,0 +1,119 @@
+#include "options.h"
+
+#include <charconv>
+
+namespace viewer {
+
+namespace {
+
+int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, error] = std::from_chars(text.data(), end, value);
+    if (error == std::errc::result_out_of_range) throw UsageError(flag + ": " + text + " is out of range");
+    if (error != std::errc() || ptr != end || text.empty()) throw UsageError(flag + ": expected an integer, got '" + text + "'");
+    if (value < min || value > max)
+        throw UsageError(flag + ": " + text + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return value;
+}
+
+}  // namespace
+
+Options parseOptions(const std::vector<std::string>& arguments) {
+    Options options;
+    for (std::size_t i = 1; i < arguments.size(); ++i) {
+        const std::string& argument = arguments[i];
+        auto value = [&]() -> const std::string& {
+            if (i + 1 >= arguments.size()) throw UsageError(argument + ": missing value");
+            return arguments[++i];
+        };
+        if (argument == "-h" || argument == "--help") {
+            options.help = true;
+        } else if (argument == "--headless") {
+            options.headless = true;
+        } else if (argument == "-o" || argument == "--output") {
+            options.output = value();
+        } else if (argument == "--mask") {
+            options.mask = value();
+        } else if (argument == "--width") {
+            options.width = parseBoundedInt(argument, value(), 1, engine::kMaxImageSide);
+        } else if (argument == "--height") {
+            options.height = parseBoundedInt(argument, value(), 1, engine::kMaxImageSide);
+        } else if (argument == "--frames") {
+            options.frames = render_cli::parseFrameRange(value());
+        } else if (argument == "--exit-after") {
+            options.exitAfter = parseBoundedInt(argument, value(), 1, 1000000);
+        } else if (argument == "--screenshot") {
+            options.screenshot = value();
+        } else if (argument == "--camera") {
+            options.camera = value();
+        } else if (argument == "--samples") {
+            options.samples = parseBoundedInt(argument, value(), 1, 32);
+        } else if (argument == "--no-shadows") {
+            options.shadows = false;
+        } else if (argument == "--shader-dir") {
+            options.shaderDir = value();
+        } else if (argument == "--plugin-path") {
+            const std::string& folders = value();
+            std::size_t start = 0;
+            while (start <= folders.size()) {
+                const std::size_t end = std::min(folders.find(':', start), folders.size());
+                if (end > start) options.pluginPaths.emplace_back(folders.substr(start, end - start));
+                start = end + 1;
+            }
+        } else if (argument == "-q" || argument == "--quiet") {
+            options.quiet = true;
+        } else if (!argument.empty() && argument[0] == '-') {
+            throw UsageError("unknown option " + argument);
+        } else if (options.scene.empty()) {
+            options.scene = argument;
+        } else {
+            throw UsageError("more than one scene file given ('" + options.scene.string() + "' and '" + argument + "')");
+        }
+    }
+    if (options.help) return options;
+    if (options.scene.empty()) throw UsageError("no scene file given");
+    if (options.headless) {
+        if (options.output.empty()) throw UsageError("--headless needs -o OUT.png");
+        if (options.exitAfter || options.screenshot) throw UsageError("--exit-after and --screenshot are for the window; with --headless use -o");
+    } else {
+        if (!options.output.empty() || options.mask || options.frames)
+            throw UsageError("-o, --mask and --frames need --headless");
+        if (options.screenshot && !options.exitAfter) throw UsageError("--screenshot needs --exit-after N");
+    }
+    return options;
+}
+
+std::string usage() {
+    return R"(usage: viewer SCENE [options]
+       viewer SCENE --headless -o OUT.png [--mask MASK.png] [--frames A-B[:S]] [options]
+
+Draws a scene file with OpenGL: in a window you can navigate (docs/viewer.md lists every
+control), or headless through OSMesa into an image.
+
+      --headless         draw without a window or display (OSMesa, Mesa's llvmpipe)
+  -o, --output OUT       --headless: the image to write (.png, .exr, ...); with --frames
+                         OUT.####.ext per frame
+      --mask MASK        --headless: 8-bit mask, 255 where a pixel centre sees geometry
+      --frames A-B[:S]   --headless: frames A to B every S; default: the scene's first frame
+      --width W          image or window width (default: the scene's render.width; windows
+                         are enlarged to at least 800 pixels on their longer side)
+      --height H         image or window height
+      --camera NAME      start with this scene camera (default: render.camera, else the first)
+      --samples N        MSAA samples per pixel, 1..32 (default 4; clamped to the driver's)
+      --no-shadows       no shadow maps
+      --exit-after N     window: draw N frames, then exit (with --screenshot: save the last)
+      --screenshot OUT   window: the image --exit-after saves, and where the screenshot key
+                         writes (default: viewer-NNNN.png in the current folder)
+      --shader-dir DIR   the GLSL shaders (default: $ENGINE_SHADER_DIR, else the shaders
+                         folder beside the executable's folder, else the source tree's)
+      --plugin-path DIRS ':'-separated plugin folders (as render)
+  -q, --quiet            no summary lines
+  -h, --help             show this text
+
+Exit status: 0 on success, 1 on an error in the scene, in OpenGL or a shader, or when no
+display is available for a window; 2 on a wrong command line.
+)";
+}
+
+}  // namespace viewer

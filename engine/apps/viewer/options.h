@@ -1,0 +1,41 @@
+#pragma once
+
+// The viewer command line, parsed without side effects so that tests can check every flag.
+
+#include "../render/options.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace viewer {
+
+using render_cli::UsageError;
+
+struct Options {
+    std::filesystem::path scene;
+    bool headless = false;
+    std::filesystem::path output;                  // --headless: the image (required)
+    std::optional<std::filesystem::path> mask;     // --headless: the coverage mask
+    std::optional<int> width;
+    std::optional<int> height;
+    std::optional<render_cli::FrameRange> frames;
+    std::optional<int> exitAfter;                  // window: draw N frames, then exit
+    std::optional<std::filesystem::path> screenshot;
+    std::optional<std::string> camera;
+    int samples = 4;                               // MSAA samples
+    bool shadows = true;
+    std::optional<std::filesystem::path> shaderDir;
+    std::vector<std::filesystem::path> pluginPaths;
+    bool quiet = false;
+    bool help = false;
+};
+
+// argv[0] is skipped. Throws UsageError for unknown flags, malformed values, a missing
+// scene, --headless without -o, window-only flags with --headless and the reverse.
+Options parseOptions(const std::vector<std::string>& arguments);
+
+std::string usage();
+
+}  // namespace viewer

@@ -1,0 +1,84 @@
+#pragma once
+
+// Draws an EvaluatedScene with OpenGL: the viewer's backend, fed exactly as the Embree
+// renderer is (scene->evaluate(t)). Geometry comes from each Shape's triangles() or, for
+// procedural shapes, tessellate(); materials from Material::preview(), lights from
+// Light::preview() and the environment through Light::environment(). Shape buffers are
+// uploaded once per Shape and kept while the evaluated scene still uses that Shape, so static
+// geometry is uploaded once and animated geometry whenever its evaluate() gives a new Shape.
+//
+// Needs a current OpenGL 3.3 core context with the functions loaded (gl.h).
+
+#include <engine/camera.h>
+#include <engine/image.h>
+#include <engine/scene.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+
+namespace engine::gl {
+
+// Where and how large: the camera (the scene's or an interactive one) placed in the world.
+struct View {
+    const Camera* camera = nullptr;
+    glm::mat4 worldFromCamera{1.0f};
+    int width = 640;
+    int height = 480;
+};
+
+struct DrawOptions {
+    int samples = 4;          // MSAA samples per pixel (1: none), clamped to what the context allows
+    bool shadows = true;      // shadow maps for point, directional and area lights
+    bool wireframe = false;   // triangle edges over the shaded surfaces
+    bool normals = false;     // a short line along each vertex normal
+    bool bounds = false;      // each instance's world-space bounding box
+    bool lights = false;      // markers at the lights
+    int shadowMapSize = 1024; // texels per side of each shadow-map layer
+};
+
+struct FrameStats {
+    std::size_t instances = 0;
+    std::size_t triangles = 0;        // drawn this frame
+    std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made
+    std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
+    bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
+};
+
+class SceneRenderer {
+public:
+    // Builds the shader programs from shaderFolder; throws ShaderError naming file and line.
+    explicit SceneRenderer(const std::filesystem::path& shaderFolder);
+    ~SceneRenderer();
+    SceneRenderer(const SceneRenderer&) = delete;
+    SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+    // Draws the scene into the renderer's own linear-radiance target of the view's size.
+    void draw(const EvaluatedScene& scene, const View& view, const DrawOptions& options = {});
+    // The last draw(), RGB linear float, rows top to bottom (as engine::Image holds them).
+    Image readColor();
+    // Coverage at pixel centres, without multisampling: 1 where the camera sees geometry, else
+    // 0, as the renderer's mask (render --mask) from its pixel-centre rays.
+    Image drawMask(const EvaluatedScene& scene, const View& view);
+
+    // Shows the last draw() on framebuffer 0 (the window), sRGB-encoded, over the viewport.
+    void present(int framebufferWidth, int framebufferHeight);
+    // Shows a linear image (rows top to bottom) the same way: the offline renderer's view.
+    void presentImage(const Image& image, int framebufferWidth, int framebufferHeight);
+
+    const FrameStats& stats() const;
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// The near and far planes that hold every point of `worldBounds` seen from the eye frame
+// `eyeFromWorld`, with margins; near > 0 and near / far no smaller than 1e-5.
+glm::vec2 depthRange(const Bounds3& worldBounds, const glm::mat4& eyeFromWorld);
+
+// The tolerance the backend tessellates a procedural shape with: 5e-4 of its bounds'
+// diagonal, so that silhouettes stay within a fraction of a pixel at common sizes.
+float tessellationTolerance(const Bounds3& localBounds);
+
+}  // namespace engine::gl

@@ -1,0 +1,194 @@
+#version 330 core
+// Shading of scene surfaces in linear radiance, with the offline renderer's formulas: a
+// Lambertian base, and for "glossy" a GGX layer with Schlick Fresnel whose base is weighted by
+// (1 - F(cos_o)) (1 - F(cos_i)). Lights are point or directional sources with shadow maps
+// (area lights arrive as points with a cosine lobe); the environment adds diffuse light
+// through spherical harmonics and mirror-like reflections from its baked lat-long image.
+
+#define MAX_LIGHTS 8
+#define MAX_SHADOW_LAYERS 32
+#define PI 3.14159265358979
+
+// Material models (MaterialPreview::Model), plus the surface of an area light.
+#define MODEL_DIFFUSE 0
+#define MODEL_GLOSSY 1
+#define MODEL_MIRROR 2
+#define MODEL_GLASS 3
+#define MODEL_EMISSIVE 4
+#define MODEL_LIGHT_SURFACE 5
+
+in vec3 worldPosition;
+in vec3 worldNormal;
+in vec2 uv;
+
+uniform vec3 eyePosition;    // world space; for orthographic views a point far behind the film
+uniform vec3 viewDirection;  // unit, used instead of the eye position when orthographic
+uniform bool orthographic;
+
+uniform int model;
+uniform sampler2D colorTexture;
+uniform sampler2D specularTexture;
+uniform float alpha;  // GGX alpha
+uniform float ior;
+uniform float emissionScale;
+uniform vec3 emissionFront;  // area light surfaces
+uniform vec3 emissionBack;
+
+uniform int lightCount;
+uniform vec4 lightPosition[MAX_LIGHTS];   // w = 1: point at xyz; w = 0: directional, xyz = travel direction
+uniform vec4 lightAxis[MAX_LIGHTS];       // xyz: cosine lobe axis (zero: isotropic); w = 1: two-sided
+uniform vec3 lightIntensity[MAX_LIGHTS];  // W/sr, or irradiance for directional lights
+uniform int lightShadowLayer[MAX_LIGHTS]; // first layer in shadowMaps, or -1
+uniform float lightTexel[MAX_LIGHTS];     // world size of a shadow texel (times the distance for points)
+uniform mat4 shadowFromWorld[MAX_SHADOW_LAYERS];
+uniform sampler2DArrayShadow shadowMaps;
+uniform bool shadowsEnabled;
+
+uniform bool hasEnvironment;
+uniform sampler2D environmentMap;  // lat-long: s = phi / 2pi with phi = atan(-x, z), t = theta / pi from +y
+uniform float environmentLevels;  // MIP levels of environmentMap
+uniform vec3 irradianceSH[9];      // irradiance / pi (the radiance a white Lambertian surface reflects)
+
+out vec4 fragColor;
+
+vec3 fresnelSchlick(vec3 f0, float cosTheta) {
+    float m = clamp(1.0 - cosTheta, 0.0, 1.0);
+    float m2 = m * m;
+    return f0 + (vec3(1.0) - f0) * (m2 * m2 * m);
+}
+
+float ggxD(float cosH, float a) {
+    float a2 = a * a;
+    float c2 = cosH * cosH;
+    float d = c2 * (a2 - 1.0) + 1.0;
+    return a2 / (PI * d * d);
+}
+
+float ggxLambda(float cosTheta, float a) {
+    float c2 = max(cosTheta * cosTheta, 1e-8);
+    float tan2 = (1.0 - c2) / c2;
+    return 0.5 * (sqrt(1.0 + a * a * tan2) - 1.0);
+}
+
+float ggxG2(float cosO, float cosI, float a) { return 1.0 / (1.0 + ggxLambda(cosO, a) + ggxLambda(cosI, a)); }
+
+vec2 latLong(vec3 d) {
+    float theta = acos(clamp(d.y, -1.0, 1.0));
+    float phi = atan(-d.x, d.z);
+    if (phi < 0.0) phi += 2.0 * PI;
+    return vec2(phi / (2.0 * PI), theta / PI);
+}
+
+vec3 environment(vec3 d, float lod) {
+    if (!hasEnvironment) return vec3(0.0);
+    return textureLod(environmentMap, latLong(normalize(d)), lod).rgb;
+}
+
+// Irradiance / pi around unit normal n from the order-2 spherical-harmonic projection.
+vec3 diffuseEnvironment(vec3 n) {
+    if (!hasEnvironment) return vec3(0.0);
+    return max(irradianceSH[0] + irradianceSH[1] * n.y + irradianceSH[2] * n.z + irradianceSH[3] * n.x +
+               irradianceSH[4] * (n.x * n.y) + irradianceSH[5] * (n.y * n.z) + irradianceSH[6] * (3.0 * n.z * n.z - 1.0) +
+               irradianceSH[7] * (n.x * n.z) + irradianceSH[8] * (n.x * n.x - n.y * n.y), vec3(0.0));
+}
+
+// 1 where the point is lit, 0 in shadow, with 3x3 percentage-closer filtering.
+float shadow(int light, vec3 position, vec3 towardsLight) {
+    int layer = lightShadowLayer[light];
+    if (!shadowsEnabled || layer < 0) return 1.0;
+    if (lightPosition[light].w > 0.5) {
+        // Point lights keep six faces; pick the one whose 90 degree frustum holds the direction.
+        vec3 d = -towardsLight;
+        vec3 a = abs(d);
+        int face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0 : 1) : (a.y >= a.z ? (d.y > 0.0 ? 2 : 3) : (d.z > 0.0 ? 4 : 5));
+        layer += face;
+    }
+    vec4 p = shadowFromWorld[layer] * vec4(position, 1.0);
+    p.xyz /= p.w;
+    p.xyz = p.xyz * 0.5 + 0.5;
+    if (p.z >= 1.0) return 1.0;
+    vec2 texel = 1.0 / vec2(textureSize(shadowMaps, 0).xy);
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+            lit += texture(shadowMaps, vec4(p.xy + vec2(x, y) * texel, float(layer), p.z));
+    return lit / 9.0;
+}
+
+void main() {
+    vec3 wo = orthographic ? -viewDirection : normalize(eyePosition - worldPosition);
+    // Opaque surfaces are two-sided, as in the renderer: the geometric normal turned towards
+    // the viewer decides the front, and the shading normal follows it.
+    vec3 ng = normalize(cross(dFdx(worldPosition), dFdy(worldPosition)));
+    if (dot(ng, wo) < 0.0) ng = -ng;
+    vec3 n = normalize(worldNormal);
+    if (dot(n, ng) < 0.0) n = -n;
+    float cosO = dot(n, wo);
+
+    if (model == MODEL_LIGHT_SURFACE) {
+        fragColor = vec4(gl_FrontFacing ? emissionFront : emissionBack, 1.0);
+        return;
+    }
+    vec3 color = texture(colorTexture, uv).rgb;
+    if (model == MODEL_EMISSIVE) {
+        fragColor = vec4(gl_FrontFacing ? emissionScale * color : vec3(0.0), 1.0);
+        return;
+    }
+    vec3 reflected = reflect(-wo, n);
+    if (model == MODEL_MIRROR) {
+        fragColor = vec4(color * environment(reflected, 0.0), 1.0);
+        return;
+    }
+    if (model == MODEL_GLASS) {
+        float r0 = (ior - 1.0) / (ior + 1.0);
+        float f = fresnelSchlick(vec3(r0 * r0), max(cosO, 0.0)).r;
+        vec3 through = refract(-wo, n, 1.0 / ior);
+        if (dot(through, through) == 0.0) through = reflected;
+        fragColor = vec4(f * environment(reflected, 0.0) + (1.0 - f) * color * environment(through, 0.0), 1.0);
+        return;
+    }
+
+    vec3 f0 = model == MODEL_GLOSSY ? texture(specularTexture, uv).rgb : vec3(0.0);
+    vec3 radiance = vec3(0.0);
+    if (cosO > 0.0) {
+        for (int i = 0; i < lightCount; ++i) {
+            vec3 wi;
+            vec3 arriving;
+            if (lightPosition[i].w > 0.5) {
+                vec3 d = lightPosition[i].xyz - worldPosition;
+                float distance2 = max(dot(d, d), 1e-12);
+                wi = d * inversesqrt(distance2);
+                float lobe = 1.0;
+                if (dot(lightAxis[i].xyz, lightAxis[i].xyz) > 0.0) {
+                    float c = dot(-wi, lightAxis[i].xyz);
+                    lobe = lightAxis[i].w > 0.5 ? abs(c) : max(c, 0.0);
+                }
+                arriving = lightIntensity[i] * lobe / distance2;
+            } else {
+                wi = -lightPosition[i].xyz;
+                arriving = lightIntensity[i];
+            }
+            float cosI = dot(n, wi);
+            if (cosI <= 0.0 || dot(ng, wi) <= 0.0) continue;
+            vec3 f;
+            if (model == MODEL_GLOSSY) {
+                vec3 h = normalize(wo + wi);
+                vec3 specular = fresnelSchlick(f0, dot(wo, h)) * (ggxD(dot(n, h), alpha) * ggxG2(cosO, cosI, alpha) / (4.0 * cosO));
+                vec3 base = color * (vec3(1.0) - fresnelSchlick(f0, cosO)) * (vec3(1.0) - fresnelSchlick(f0, cosI)) * (cosI / PI);
+                f = specular + base;
+            } else {
+                f = color * (cosI / PI);
+            }
+            // Looking the shadow up a texel and a half off the surface keeps it from shadowing itself.
+            float texel = lightTexel[i] * (lightPosition[i].w > 0.5 ? length(lightPosition[i].xyz - worldPosition) : 1.0);
+            radiance += f * arriving * shadow(i, worldPosition + 1.5 * texel * ng, wi);
+        }
+        vec3 diffuseWeight = model == MODEL_GLOSSY ? (vec3(1.0) - fresnelSchlick(f0, cosO)) : vec3(1.0);
+        radiance += color * diffuseWeight * diffuseEnvironment(n);
+        if (model == MODEL_GLOSSY) {
+            // Rougher surfaces reflect a blurrier environment: a higher MIP level.
+            radiance += fresnelSchlick(f0, cosO) * environment(reflected, sqrt(alpha) * environmentLevels);
+        }
+    }
+    fragColor = vec4(radiance, 1.0);
+}

@@ -1,0 +1,3 @@
+#version 330 core
+// Shadow maps keep depth only.
+void main() {}
