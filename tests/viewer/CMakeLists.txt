@@ -1,0 +1,12 @@
+# The OpenGL backend and the viewer: agreement with the Embree renderer, backend behaviour,
+# and the viewer command (headless and, under Xvfb, in a window).
+add_library(gl_test_support STATIC gl_support.cpp)
+target_include_directories(gl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gl_test_support PUBLIC engine_gl engine::core)
+target_compile_definitions(gl_test_support PRIVATE ENGINE_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+
+add_executable(viewer_tests agreement_test.cpp)
+target_link_libraries(viewer_tests PRIVATE gl_test_support engine_test_support GTest::gtest_main)
+target_compile_definitions(viewer_tests PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(viewer_tests engine_plugins)
+gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "viewer;opengl")
