@@ -10,3 +10,12 @@ target_link_libraries(viewer_tests PRIVATE gl_test_support engine_test_support G
 target_compile_definitions(viewer_tests PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(viewer_tests engine_plugins)
 gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "viewer;opengl")
+
+add_executable(viewer_cli_tests viewer_cli_test.cpp)
+target_link_libraries(viewer_cli_tests PRIVATE engine::core GTest::gtest_main)
+target_compile_definitions(viewer_cli_tests PRIVATE
+  VIEWER_BINARY="$<TARGET_FILE:viewer>"
+  ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VIEWER_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/viewer")
+add_dependencies(viewer_cli_tests viewer)
+gtest_discover_tests(viewer_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "viewer;opengl;cli")

@@ -45,6 +45,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.exitAfter = parseBoundedInt(argument, value(), 1, 1000000);
         } else if (argument == "--screenshot") {
             options.screenshot = value();
+        } else if (argument == "--screenshot-window") {
+            options.screenshotWindow = true;
         } else if (argument == "--camera") {
             options.camera = value();
         } else if (argument == "--samples") {
@@ -79,7 +81,7 @@ Options parseOptions(const std::vector<std::string>& arguments) {
     } else {
         if (!options.output.empty() || options.mask || options.frames)
             throw UsageError("-o, --mask and --frames need --headless");
-        if (options.screenshot && !options.exitAfter) throw UsageError("--screenshot needs --exit-after N");
+        if (options.screenshotWindow && !options.screenshot) throw UsageError("--screenshot-window needs --screenshot OUT");
     }
     return options;
 }
@@ -103,8 +105,10 @@ control), or headless through OSMesa into an image.
       --samples N        MSAA samples per pixel, 1..32 (default 4; clamped to the driver's)
       --no-shadows       no shadow maps
       --exit-after N     window: draw N frames, then exit (with --screenshot: save the last)
-      --screenshot OUT   window: the image --exit-after saves, and where the screenshot key
-                         writes (default: viewer-NNNN.png in the current folder)
+      --screenshot OUT   window: the image --exit-after saves, and where the screenshot keys
+                         write (default: viewer-NNNN.png in the current folder); it holds
+                         the scene as drawn, without the status line
+      --screenshot-window  the screenshot is the whole window as shown, status line included
       --shader-dir DIR   the GLSL shaders (default: $ENGINE_SHADER_DIR, else the shaders
                          folder beside the executable's folder, else the source tree's)
       --plugin-path DIRS ':'-separated plugin folders (as render)

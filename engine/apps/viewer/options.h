@@ -23,6 +23,7 @@ struct Options {
     std::optional<render_cli::FrameRange> frames;
     std::optional<int> exitAfter;                  // window: draw N frames, then exit
     std::optional<std::filesystem::path> screenshot;
+    bool screenshotWindow = false;                 // the screenshot is the whole window, overlay included
     std::optional<std::string> camera;
     int samples = 4;                               // MSAA samples
     bool shadows = true;

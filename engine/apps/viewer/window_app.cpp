@@ -74,7 +74,7 @@ const char* const kHelp[] = {
     "  Z N B L          WIREFRAME, NORMALS, BOUNDS, LIGHTS",
     "  H                SHADOWS;  M: MSAA ON / OFF",
     "  R                OFFLINE (EMBREE) VIEW, PROGRESSIVE",
-    "  P                SCREENSHOT",
+    "  P, SHIFT+P       SCREENSHOT OF THE SCENE, OF THE WHOLE WINDOW",
     "  F1               THIS HELP;  ESC: QUIT",
 };
 
@@ -125,12 +125,16 @@ public:
             last = now;
             update(dt);
             drawFrame();
-            glfwSwapBuffers(window_);
             ++framesDrawn;
-            if (options_.exitAfter && framesDrawn >= *options_.exitAfter) {
-                if (options_.screenshot) saveScreenshot(*options_.screenshot);
-                break;
+            const bool last = options_.exitAfter && framesDrawn >= *options_.exitAfter;
+            // Before the swap: the window's image is then still in the back buffer.
+            if (last && options_.screenshot) saveScreenshot(*options_.screenshot, options_.screenshotWindow);
+            if (windowShotRequested_) {
+                windowShotRequested_ = false;
+                saveNumberedScreenshot(true);
             }
+            glfwSwapBuffers(window_);
+            if (last) break;
         }
         return 0;
     }
@@ -279,11 +283,41 @@ private:
         if (!options_.quiet) std::cerr << "viewer: " << text << "\n";
     }
 
-    // The image on screen without the overlay: the OpenGL image, or the offline one.
-    void saveScreenshot(const std::filesystem::path& path) {
-        const engine::Image image = offlineActive_ && offlineImage_.width > 0 ? offlineImage_ : renderer_.readColor();
-        engine::writeImage(path, image);
+    // The scene as shown without the overlay (the OpenGL image, or the offline one), or the
+    // whole window as it is on screen, status line included.
+    void saveScreenshot(const std::filesystem::path& path, bool wholeWindow) {
+        if (wholeWindow) {
+            int width = 1, height = 1;
+            glfwGetFramebufferSize(window_, &width, &height);
+            std::vector<unsigned char> pixels(std::size_t(width) * std::size_t(height) * 4);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+            glReadBuffer(GL_BACK);
+            glPixelStorei(GL_PACK_ALIGNMENT, 1);
+            glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+            engine::gl::checkErrors("reading the window");
+            engine::Image image(width, height, 3);
+            image.channelNames = {"R", "G", "B"};
+            for (int y = 0; y < height; ++y)
+                for (int x = 0; x < width; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        image.at(x, y)[c] = float(pixels[(std::size_t(height - 1 - y) * std::size_t(width) + std::size_t(x)) * 4 + std::size_t(c)]) / 255.0f;
+            // The window holds sRGB-encoded values already.
+            engine::writeImage(path, image, {engine::PixelFormat::UInt8, false});
+        } else {
+            const engine::Image image = offlineActive_ && offlineImage_.width > 0 ? offlineImage_ : renderer_.readColor();
+            engine::writeImage(path, image);
+        }
         showMessage("saved " + path.string());
+    }
+
+    void saveNumberedScreenshot(bool wholeWindow) {
+        char name[32];
+        std::snprintf(name, sizeof name, "viewer-%04d.png", ++screenshotCount_);
+        try {
+            saveScreenshot(options_.screenshot.value_or(name), wholeWindow);
+        } catch (const std::exception& e) {
+            showMessage(std::string("screenshot failed: ") + e.what());
+        }
     }
 
     // -------------------------------------------------------------------------------------
@@ -370,16 +404,11 @@ private:
             case GLFW_KEY_H: drawOptions_.shadows = !drawOptions_.shadows; break;
             case GLFW_KEY_M: drawOptions_.samples = drawOptions_.samples > 1 ? 1 : std::max(options_.samples, 4); break;
             case GLFW_KEY_R: toggleOffline(); break;
-            case GLFW_KEY_P: {
-                char name[32];
-                std::snprintf(name, sizeof name, "viewer-%04d.png", ++screenshotCount_);
-                try {
-                    saveScreenshot(options_.screenshot.value_or(name));
-                } catch (const std::exception& e) {
-                    showMessage(std::string("screenshot failed: ") + e.what());
-                }
+            case GLFW_KEY_P:
+                // The whole window must be read before the next swap; the scene image any time.
+                if (shift) windowShotRequested_ = true;
+                else saveNumberedScreenshot(false);
                 break;
-            }
             case GLFW_KEY_F1: showHelp_ = !showHelp_; break;
             default:
                 if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && key - GLFW_KEY_1 < int(scene_.cameras.size()))
@@ -464,6 +493,7 @@ private:
     std::string message_;
     std::chrono::steady_clock::time_point messageUntil_{};
     int screenshotCount_ = 0;
+    bool windowShotRequested_ = false;
 
     std::unique_ptr<ProgressiveView> offline_;
     bool offlineActive_ = false;
