@@ -1,0 +1,358 @@
+// The OpenGL backend's contracts: cameras project where they trace, buffers are uploaded once
+// per Shape, shadow maps are redrawn only when the lit scene changes, shader logs name file
+// and line, the preview hooks of the built-in types, the interactive camera and the viewer's
+// command line.
+
+#include "camera_controller.h"
+#include "gl_support.h"
+#include "options.h"
+#include "render_support.h"
+
+#include <engine/document.h>
+#include <engine/light.h>
+#include <engine/material.h>
+#include <engine/properties.h>
+#include <engine/scene_loader.h>
+#include <engine_gl/overlay.h>
+#include <engine_gl/shader.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::shared_ptr<engine::SceneObject> create(engine::Category category, const std::string& json) {
+    engine::Value value = engine::parseJson(json, "test.json");
+    engine::BasicHostServices services(engine_test::fullRegistry());
+    return engine_test::fullRegistry().create(category, engine::Properties(std::move(value), "test", {}), services);
+}
+
+std::shared_ptr<const engine::Camera> makeCamera(const std::string& json) {
+    return std::static_pointer_cast<const engine::Camera>(create(engine::Category::Camera, json));
+}
+
+// A camera that only traces: Camera's default parentFromEye() and projection() apply.
+class TracingOnlyCamera final : public engine::Camera {
+public:
+    explicit TracingOnlyCamera(std::shared_ptr<const engine::Camera> inner) : inner_(std::move(inner)) {}
+    engine::Ray generateRay(const engine::CameraSample& sample, float aspect) const override {
+        return inner_->generateRay(sample, aspect);
+    }
+    float pixelSpreadAngle(int height) const override { return inner_->pixelSpreadAngle(height); }
+
+private:
+    std::shared_ptr<const engine::Camera> inner_;
+};
+
+// Where a point generateRay sees at `film` lands in NDC.
+glm::vec2 projectedFilmPoint(const engine::Camera& camera, glm::vec2 film, float aspect) {
+    const engine::Ray ray = camera.generateRay({film, glm::vec2(0.5f)}, aspect);
+    const glm::vec3 point = ray.at(3.0f);
+    const glm::vec4 clip = camera.projection(aspect, 0.1f, 100.0f) * glm::inverse(camera.parentFromEye()) * glm::vec4(point, 1.0f);
+    return glm::vec2(clip) / clip.w;
+}
+
+const std::vector<std::string> kCameras = {
+    R"({"type": "perspective", "from": [1, 2, 5], "to": [0, 0.5, 0], "fov": 50})",
+    R"({"type": "perspective", "from": [1, 2, 5], "to": [0, 0.5, 0], "fov": 70, "fov_axis": "x"})",
+    R"({"type": "perspective", "from": [-2, 1, 3], "to": [0, 0, 0], "fov": 60, "fov_axis": "diagonal", "up": [0.2, 1, 0]})",
+    R"({"type": "perspective", "from": [0, 0, 4], "to": [0, 0, 0], "aperture_radius": 0.1})",
+    R"({"type": "orthographic", "from": [3, 3, 3], "to": [0, 0, 0], "height": 2.5})",
+};
+
+TEST(CameraProjection, PointsLandWhereTheCameraTracesThem) {
+    for (const std::string& json : kCameras) {
+        const auto camera = makeCamera(json);
+        for (const float aspect : {1.0f, 1.5f, 0.6f})
+            for (const glm::vec2 film : {glm::vec2(0.5f), glm::vec2(0.1f, 0.2f), glm::vec2(0.9f, 0.75f), glm::vec2(0.0f, 1.0f)}) {
+                const glm::vec2 ndc = projectedFilmPoint(*camera, film, aspect);
+                EXPECT_NEAR(ndc.x, 2.0f * film.x - 1.0f, 1e-4f) << json << " aspect " << aspect;
+                EXPECT_NEAR(ndc.y, 1.0f - 2.0f * film.y, 1e-4f) << json << " aspect " << aspect;
+            }
+    }
+}
+
+TEST(CameraProjection, TheDefaultsDerivedFromRaysMatchTheBuiltInCameras) {
+    for (const std::string& json : kCameras) {
+        const auto camera = makeCamera(json);
+        const TracingOnlyCamera generic(camera);
+        const glm::mat4 a = camera->parentFromEye(), b = generic.parentFromEye();
+        const glm::mat4 pa = camera->projection(1.5f, 0.1f, 50.0f), pb = generic.projection(1.5f, 0.1f, 50.0f);
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) {
+                EXPECT_NEAR(a[c][r], b[c][r], 1e-4f) << json;
+                EXPECT_NEAR(pa[c][r], pb[c][r], 1e-3f * std::max(1.0f, std::abs(pa[c][r]))) << json;
+            }
+    }
+}
+
+TEST(DepthRange, HoldsTheBoundsInFront) {
+    engine::Bounds3 bounds;
+    bounds.extend(glm::vec3(-1.0f, -1.0f, -7.0f));
+    bounds.extend(glm::vec3(1.0f, 1.0f, -3.0f));
+    const glm::vec2 range = engine::gl::depthRange(bounds, glm::mat4(1.0f));
+    EXPECT_GT(range.x, 0.0f);
+    EXPECT_LT(range.x, 3.0f);
+    EXPECT_GT(range.y, 7.0f);
+    EXPECT_LT(range.y, 7.5f);
+}
+
+// -----------------------------------------------------------------------------------------
+// Uploads and shadow caching
+
+// Geometry whose shape changes with time: a quad scaled by 1 + t, a new Shape per time.
+class GrowingQuad final : public engine::Geometry {
+public:
+    bool isAnimated() const override { return true; }
+    std::shared_ptr<const engine::Shape> evaluate(double time) const override {
+        auto& shape = shapes_[time];
+        if (!shape) {
+            const float s = 1.0f + float(time);
+            engine::TriangleMesh mesh;
+            mesh.positions = {{-s, -s, 0.0f}, {s, -s, 0.0f}, {s, s, 0.0f}, {-s, s, 0.0f}};
+            mesh.indices = {0, 1, 2, 0, 2, 3};
+            shape = std::make_shared<engine::MeshShape>(std::move(mesh));
+        }
+        return shape;
+    }
+
+private:
+    mutable std::map<double, std::shared_ptr<const engine::Shape>> shapes_;
+};
+
+const fs::path kAnimated = fs::path(ENGINE_SOURCE_DIR) / "scenes" / "animated.json";
+
+TEST(SceneRenderer, StaticShapesAreUploadedOnceAcrossFrames) {
+    gl_test::ensureContext();
+    const auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    std::size_t firstUploads = 0;
+    for (int frame = 0; frame < 4; ++frame) {
+        const engine::EvaluatedScene evaluated = scene->evaluate(scene->frameTime(frame));
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 64, 48});
+        if (frame == 0) firstUploads = renderer.stats().meshUploads;
+    }
+    EXPECT_EQ(firstUploads, scene->geometries.size()) << "one upload per distinct shape";
+    EXPECT_EQ(renderer.stats().meshUploads, firstUploads) << "animated transforms must not re-upload geometry";
+    EXPECT_GT(renderer.stats().triangles, 0u);
+}
+
+TEST(SceneRenderer, GeometryIsUploadedAgainOnlyWhenItsShapeChanges) {
+    gl_test::ensureContext();
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    scene->geometries[0] = std::make_shared<GrowingQuad>();
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    auto drawAt = [&](double time) {
+        const engine::EvaluatedScene evaluated = scene->evaluate(time);
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24});
+        return renderer.stats().meshUploads;
+    };
+    const std::size_t first = drawAt(0.0);
+    EXPECT_EQ(drawAt(0.0), first) << "the same Shape again: no upload";
+    EXPECT_EQ(drawAt(0.5), first + 1) << "a new Shape: one upload";
+    EXPECT_EQ(renderer.stats().residentMeshes, scene->geometries.size()) << "the old shape's buffers are released";
+}
+
+TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {
+    gl_test::ensureContext();
+    const auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene first = scene->evaluate(0.0);
+    const engine::gl::View view{first.camera, first.worldFromCamera, 32, 24};
+    renderer.draw(first, view);
+    EXPECT_TRUE(renderer.stats().shadowsRedrawn);
+    renderer.draw(first, view);
+    EXPECT_FALSE(renderer.stats().shadowsRedrawn) << "nothing moved";
+    const engine::EvaluatedScene later = scene->evaluate(scene->frameTime(3));
+    renderer.draw(later, view);
+    EXPECT_TRUE(renderer.stats().shadowsRedrawn) << "the carousel turned";
+}
+
+TEST(SceneRenderer, ShadowsDarkenWhatTheyFallOn) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/golden/cornell-whitted.json", engine_test::fullRegistry());
+    engine::gl::DrawOptions withShadows, without;
+    without.shadows = false;
+    const double lit = engine_test::channelMean(gl_test::drawScene(*scene, 0.0, without).color, 1);
+    const double shadowed = engine_test::channelMean(gl_test::drawScene(*scene, 0.0, withShadows).color, 1);
+    EXPECT_LT(shadowed, 0.97 * lit);
+}
+
+TEST(SceneRenderer, OverlaysDrawOverTheImage) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/golden/cornell-whitted.json", engine_test::fullRegistry());
+    const engine::Image plain = gl_test::drawScene(*scene, 0.0).color;
+    for (int which = 0; which < 4; ++which) {
+        engine::gl::DrawOptions options;
+        (which == 0 ? options.wireframe : which == 1 ? options.normals : which == 2 ? options.bounds : options.lights) = true;
+        const engine::Image overlaid = gl_test::drawScene(*scene, 0.0, options).color;
+        EXPECT_GT(engine::compareImages(overlaid, plain, 0.02f).failingPixels, 0u) << "overlay " << which << " drew nothing";
+    }
+}
+
+// -----------------------------------------------------------------------------------------
+// Shaders and text
+
+TEST(ShaderLog, NamesFileLineAndColumn) {
+    EXPECT_EQ(engine::gl::describeShaderLog("0:12(5): error: `foo' undeclared\n", "shaders/a.glsl"),
+              "shaders/a.glsl:12:5: error: `foo' undeclared");
+    EXPECT_EQ(engine::gl::describeShaderLog("0(7) : error C1008: undefined variable \"x\"", "b.glsl"),
+              "b.glsl:7: error C1008: undefined variable \"x\"");
+    EXPECT_EQ(engine::gl::describeShaderLog("link failed\n\n", "c.glsl"), "c.glsl: link failed");
+}
+
+TEST(ShaderProgram, CompileErrorsThrowShaderErrorNamingTheFile) {
+    gl_test::ensureContext();
+    const fs::path folder = engine_test::testOutputFolder("shader-program");
+    std::ofstream(folder / "ok.vert.glsl") << "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n";
+    std::ofstream(folder / "bad.frag.glsl") << "#version 330 core\nout vec4 c;\nvoid main() { c = undefinedThing; }\n";
+    try {
+        engine::gl::ShaderProgram program(folder, "ok.vert.glsl", "bad.frag.glsl");
+        FAIL() << "a broken shader compiled";
+    } catch (const engine::gl::ShaderError& e) {
+        EXPECT_NE(std::string(e.what()).find((folder / "bad.frag.glsl").string() + ":3:"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Font, EveryPrintableCharacterHasAGlyph) {
+    const unsigned char* question = engine::gl::glyphRows('?');
+    for (char c = ' '; c < '~'; ++c) {
+        const bool isLower = c >= 'a' && c <= 'z';
+        if (c == '?' || isLower) continue;
+        const unsigned char* rows = engine::gl::glyphRows(c);
+        EXPECT_NE(rows, question) << "no glyph for '" << c << "'";
+    }
+    EXPECT_EQ(engine::gl::glyphRows('a'), engine::gl::glyphRows('A'));
+}
+
+// -----------------------------------------------------------------------------------------
+// Preview hooks of the built-in types
+
+TEST(Previews, MaterialsDescribeTheirModels) {
+    auto preview = [](const std::string& json) {
+        return std::static_pointer_cast<const engine::Material>(create(engine::Category::Material, json))->preview();
+    };
+    const engine::MaterialPreview glossy = preview(R"({"type": "glossy", "albedo": [0.2, 0.3, 0.4], "roughness": 0.6})");
+    EXPECT_EQ(glossy.model, engine::MaterialPreview::Model::Glossy);
+    EXPECT_FLOAT_EQ(glossy.roughness, 0.6f);
+    ASSERT_TRUE(glossy.specular);
+    EXPECT_NEAR(glossy.color->average().z, 0.4f, 1e-6f);
+    EXPECT_EQ(preview(R"({"type": "mirror"})").model, engine::MaterialPreview::Model::Mirror);
+    EXPECT_FLOAT_EQ(preview(R"({"type": "dielectric", "ior": 1.33})").ior, 1.33f);
+    const engine::MaterialPreview emissive = preview(R"({"type": "emissive", "radiance": 2, "scale": 3})");
+    EXPECT_EQ(emissive.model, engine::MaterialPreview::Model::Emissive);
+    EXPECT_FLOAT_EQ(emissive.emissionScale, 3.0f);
+}
+
+TEST(Previews, LightsAreSeenFromAfarAsPointsAndDirections) {
+    auto preview = [](const std::string& json) {
+        return std::static_pointer_cast<const engine::Light>(create(engine::Category::Light, json))->preview();
+    };
+    const auto quad = preview(R"({"type": "quad", "center": [0, 2, 0], "u": [0.5, 0, 0], "v": [0, 0, 0.4], "radiance": 10})");
+    ASSERT_TRUE(quad);
+    EXPECT_EQ(quad->kind, engine::LightPreview::Kind::Point);
+    EXPECT_NEAR(quad->intensity.x, 10.0f * 0.2f, 1e-5f);  // L * area
+    EXPECT_NEAR(quad->direction.y, -1.0f, 1e-6f);          // cross(u, v) points down
+    const auto sphere = preview(R"({"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "radiance": 4})");
+    ASSERT_TRUE(sphere);
+    EXPECT_NEAR(sphere->intensity.x, 4.0f * engine::kPi * 0.25f, 1e-5f);
+    EXPECT_EQ(sphere->direction, glm::vec3(0.0f));
+    const auto sun = preview(R"({"type": "directional", "direction": [0, -2, 0], "irradiance": 3})");
+    ASSERT_TRUE(sun);
+    EXPECT_EQ(sun->kind, engine::LightPreview::Kind::Directional);
+    EXPECT_NEAR(sun->direction.y, -1.0f, 1e-6f);
+}
+
+TEST(Previews, ImageTexturesReportTheirResolution) {
+    const auto texture = std::static_pointer_cast<const engine::Texture>(create(
+        engine::Category::Texture, R"({"type": "image", "file": ")" + (fs::path(ENGINE_SOURCE_DIR) / "scenes/textures/coffee_256.png").string() + "\"}"));
+    EXPECT_EQ(texture->resolution(), glm::ivec2(256, 256));
+    EXPECT_EQ(engine::ConstantTexture(glm::vec3(1.0f)).resolution(), glm::ivec2(1, 1));
+}
+
+// -----------------------------------------------------------------------------------------
+// The interactive camera
+
+TEST(CameraController, StartsAsTheSceneCameraAndDetachesWhenMoved) {
+    const auto camera = makeCamera(kCameras[0]);
+    engine::Bounds3 bounds;
+    bounds.extend(glm::vec3(-1.0f));
+    bounds.extend(glm::vec3(1.0f));
+    viewer::CameraController controller(engine_test::fullRegistry());
+    controller.reset(camera, glm::mat4(1.0f), 1.5f, bounds);
+    EXPECT_FALSE(controller.detached());
+    EXPECT_EQ(controller.camera(), camera);
+    // The controller's own camera at the same state looks the same way.
+    const glm::vec3 eye = controller.eye();
+    EXPECT_NEAR(glm::distance(eye, glm::vec3(1.0f, 2.0f, 5.0f)), 0.0f, 1e-4f);
+
+    controller.orbit({30.0f, 0.0f}, 300.0f);
+    EXPECT_TRUE(controller.detached());
+    EXPECT_NE(controller.camera(), camera);
+    EXPECT_NEAR(glm::distance(controller.eye(), controller.target()), glm::distance(eye, controller.target()), 1e-4f)
+        << "orbiting keeps the distance";
+}
+
+TEST(CameraController, FramingPutsTheBoundsInView) {
+    engine::Bounds3 bounds;
+    bounds.extend(glm::vec3(10.0f, -2.0f, 3.0f));
+    bounds.extend(glm::vec3(14.0f, 1.0f, 6.0f));
+    viewer::CameraController controller(engine_test::fullRegistry());
+    controller.reset(makeCamera(kCameras[0]), glm::mat4(1.0f), 1.0f, bounds);
+    controller.frame(bounds);
+    const auto camera = controller.camera();
+    const glm::mat4 clipFromWorld = camera->projection(1.0f, 0.01f, 100.0f) * glm::inverse(camera->parentFromEye());
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec3 p((corner & 1) ? bounds.upper.x : bounds.lower.x, (corner & 2) ? bounds.upper.y : bounds.lower.y,
+                          (corner & 4) ? bounds.upper.z : bounds.lower.z);
+        const glm::vec4 clip = clipFromWorld * glm::vec4(p, 1.0f);
+        EXPECT_GT(clip.w, 0.0f);
+        EXPECT_LE(std::abs(clip.x / clip.w), 1.0f) << corner;
+        EXPECT_LE(std::abs(clip.y / clip.w), 1.0f) << corner;
+    }
+}
+
+// -----------------------------------------------------------------------------------------
+// The command line
+
+viewer::Options parse(std::vector<std::string> arguments) {
+    arguments.insert(arguments.begin(), "viewer");
+    return viewer::parseOptions(arguments);
+}
+
+TEST(ViewerOptions, ReadsEveryFlag) {
+    const viewer::Options o = parse({"s.json", "--headless", "-o", "x.png", "--mask", "m.png", "--width", "30", "--height",
+                                     "20", "--frames", "2-4", "--camera", "side", "--samples", "8", "--no-shadows",
+                                     "--shader-dir", "sh", "--plugin-path", "a:b", "-q"});
+    EXPECT_TRUE(o.headless);
+    EXPECT_EQ(o.output, "x.png");
+    EXPECT_EQ(o.mask, fs::path("m.png"));
+    EXPECT_EQ(o.width, 30);
+    EXPECT_EQ(o.height, 20);
+    ASSERT_TRUE(o.frames);
+    EXPECT_EQ(o.frames->frames(), (std::vector<int>{2, 3, 4}));
+    EXPECT_EQ(o.camera, std::string("side"));
+    EXPECT_EQ(o.samples, 8);
+    EXPECT_FALSE(o.shadows);
+    EXPECT_EQ(o.shaderDir, fs::path("sh"));
+    EXPECT_EQ(o.pluginPaths, (std::vector<fs::path>{"a", "b"}));
+    EXPECT_TRUE(o.quiet);
+    const viewer::Options w = parse({"s.json", "--exit-after", "5", "--screenshot", "shot.png", "--screenshot-window"});
+    EXPECT_EQ(w.exitAfter, 5);
+    EXPECT_TRUE(w.screenshotWindow);
+}
+
+TEST(ViewerOptions, RefusesContradictions) {
+    EXPECT_THROW(parse({}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--headless"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--mask", "m.png"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--headless", "-o", "x.png", "--screenshot", "y.png"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--screenshot-window"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--samples", "33"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--width", "-1"}), viewer::UsageError);
+    EXPECT_THROW(parse({"a.json", "b.json"}), viewer::UsageError);
+}
+
+}  // namespace
