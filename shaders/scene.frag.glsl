@@ -6,7 +6,6 @@
 // through spherical harmonics and mirror-like reflections from its baked lat-long image.
 
 #define MAX_LIGHTS 8
-#define MAX_SHADOW_LAYERS 32
 #define PI 3.14159265358979
 
 // Material models (MaterialPreview::Model), plus the surface of an area light.
@@ -40,7 +39,8 @@ uniform vec4 lightAxis[MAX_LIGHTS];       // xyz: cosine lobe axis (zero: isotro
 uniform vec3 lightIntensity[MAX_LIGHTS];  // W/sr, or irradiance for directional lights
 uniform int lightShadowLayer[MAX_LIGHTS]; // first layer in shadowMaps, or -1
 uniform float lightTexel[MAX_LIGHTS];     // world size of a shadow texel (times the distance for points)
-uniform mat4 shadowFromWorld[MAX_SHADOW_LAYERS];
+uniform mat4 lightShadowMatrix[MAX_LIGHTS];  // directional lights: clip space of their shadow map
+uniform vec2 lightDepthParams[MAX_LIGHTS];    // point lights: depth projection of their faces
 uniform sampler2DArrayShadow shadowMaps;
 uniform bool shadowsEnabled;
 
@@ -92,27 +92,49 @@ vec3 diffuseEnvironment(vec3 n) {
                irradianceSH[7] * (n.x * n.z) + irradianceSH[8] * (n.x * n.x - n.y * n.y), vec3(0.0));
 }
 
-// 1 where the point is lit, 0 in shadow, with 3x3 percentage-closer filtering.
-float shadow(int light, vec3 position, vec3 towardsLight) {
+// Where direction d from a point light falls in its six shadow-map faces: the face, the
+// coordinates across it and the distance along its axis. The faces' axes are those the
+// backend renders them with (scene_renderer.cpp, kPointFaces): +x, -x, +y, -y, +z, -z.
+void pointFace(vec3 d, out int face, out vec2 across, out float along) {
+    vec3 a = abs(d);
+    if (a.x >= a.y && a.x >= a.z) {
+        face = d.x > 0.0 ? 0 : 1;
+        across = d.x > 0.0 ? vec2(-d.z, -d.y) : vec2(d.z, -d.y);
+        along = a.x;
+    } else if (a.y >= a.z) {
+        face = d.y > 0.0 ? 2 : 3;
+        across = d.y > 0.0 ? vec2(d.x, d.z) : vec2(d.x, -d.z);
+        along = a.y;
+    } else {
+        face = d.z > 0.0 ? 4 : 5;
+        across = d.z > 0.0 ? vec2(d.x, -d.y) : vec2(-d.x, -d.y);
+        along = a.z;
+    }
+}
+
+// 1 where the point is lit, 0 in shadow. The shadow sampler filters linearly, so one lookup
+// is a 2x2 percentage-closer filter. Point lights project analytically rather than through a
+// matrix per face: indexing large uniform arrays per fragment is slow on llvmpipe.
+float shadow(int light, vec3 position) {
     int layer = lightShadowLayer[light];
     if (!shadowsEnabled || layer < 0) return 1.0;
+    vec3 p;
     if (lightPosition[light].w > 0.5) {
-        // Point lights keep six faces; pick the one whose 90 degree frustum holds the direction.
-        vec3 d = -towardsLight;
-        vec3 a = abs(d);
-        int face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0 : 1) : (a.y >= a.z ? (d.y > 0.0 ? 2 : 3) : (d.z > 0.0 ? 4 : 5));
+        int face;
+        vec2 across;
+        float along;
+        pointFace(position - lightPosition[light].xyz, face, across, along);
+        if (along <= 0.0) return 1.0;
+        vec2 depth = lightDepthParams[light];  // the faces' projection[2][2] and [3][2]
+        p = vec3(across / along, -depth.x + depth.y / along);
         layer += face;
+    } else {
+        vec4 clip = lightShadowMatrix[light] * vec4(position, 1.0);
+        p = clip.xyz / clip.w;
     }
-    vec4 p = shadowFromWorld[layer] * vec4(position, 1.0);
-    p.xyz /= p.w;
-    p.xyz = p.xyz * 0.5 + 0.5;
+    p = p * 0.5 + 0.5;
     if (p.z >= 1.0) return 1.0;
-    vec2 texel = 1.0 / vec2(textureSize(shadowMaps, 0).xy);
-    float lit = 0.0;
-    for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x)
-            lit += texture(shadowMaps, vec4(p.xy + vec2(x, y) * texel, float(layer), p.z));
-    return lit / 9.0;
+    return texture(shadowMaps, vec4(p.xy, float(layer), p.z));
 }
 
 void main() {
@@ -181,7 +203,7 @@ void main() {
             }
             // Looking the shadow up a texel and a half off the surface keeps it from shadowing itself.
             float texel = lightTexel[i] * (lightPosition[i].w > 0.5 ? length(lightPosition[i].xyz - worldPosition) : 1.0);
-            radiance += f * arriving * shadow(i, worldPosition + 1.5 * texel * ng, wi);
+            radiance += f * arriving * shadow(i, worldPosition + 1.5 * texel * ng);
         }
         vec3 diffuseWeight = model == MODEL_GLOSSY ? (vec3(1.0) - fresnelSchlick(f0, cosO)) : vec3(1.0);
         radiance += color * diffuseWeight * diffuseEnvironment(n);

@@ -23,7 +23,7 @@ namespace {
 
 // Must match scene.frag.glsl.
 constexpr int kMaxLights = 8;
-constexpr int kMaxShadowLayers = 32;
+constexpr int kMaxShadowLayers = 48;  // 6 per point light, 1 per directional one
 constexpr int kProceduralTextureSize = 512;
 constexpr int kEnvironmentWidth = 256, kEnvironmentHeight = 128;
 constexpr std::size_t kMaxNormalLines = 200000;
@@ -155,6 +155,27 @@ std::array<float, 9> shBasis(const glm::vec3& n) {
 constexpr std::array<float, 9> kShConstant = {0.282095f, 0.488603f, 0.488603f, 0.488603f, 1.092548f,
                                               1.092548f, 0.315392f, 1.092548f, 0.546274f};
 constexpr std::array<float, 9> kShBand = {1.0f, 2.0f / 3.0f, 2.0f / 3.0f, 2.0f / 3.0f, 0.25f, 0.25f, 0.25f, 0.25f, 0.25f};
+
+// The six faces of a point light's shadow map: view axis, right and up on the face (right x up
+// = -axis). scene.frag.glsl's pointFace() projects with the same axes.
+struct PointFace {
+    glm::vec3 axis, right, up;
+};
+constexpr PointFace kPointFaces[6] = {
+    {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}}, {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},
+    {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}}, {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}},
+};
+
+glm::mat4 faceView(const glm::vec3& eye, const PointFace& face) {
+    glm::mat4 view(1.0f);
+    for (int column = 0; column < 3; ++column) {
+        view[column][0] = face.right[column];
+        view[column][1] = face.up[column];
+        view[column][2] = -face.axis[column];
+    }
+    view[3] = glm::vec4(-glm::dot(face.right, eye), -glm::dot(face.up, eye), glm::dot(face.axis, eye), 1.0f);
+    return view;
+}
 
 glm::mat4 lookAtDirection(const glm::vec3& eye, const glm::vec3& direction) {
     const glm::vec3 up = std::abs(direction.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
@@ -443,6 +464,8 @@ struct SceneRenderer::State {
         LightPreview preview;
         int firstLayer = -1;
         float texelAngle = 0.0f;  // world size of a texel: this (directional) or this * distance (point)
+        glm::mat4 matrix{1.0f};   // directional: clip from world of its layer
+        glm::vec2 depthParams{0.0f};  // point: projection[2][2] and [3][2] of its faces
     };
 
     std::vector<ShadowLight> gatherLights(const EvaluatedScene& scene, const DrawOptions& options) {
@@ -473,14 +496,15 @@ struct SceneRenderer::State {
             if (light.preview.kind == LightPreview::Kind::Directional) {
                 const glm::vec3 d = glm::normalize(light.preview.direction);
                 const glm::mat4 view = lookAtDirection(centre - 2.0f * radius * d, d);
-                matrices.push_back(glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius) * view);
+                light.matrix = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius) * view;
+                matrices.push_back(light.matrix);
                 light.texelAngle = 2.0f * radius / float(size);
             } else {
                 const glm::vec3 p = light.preview.position;
                 const float far = glm::length(p - centre) + radius * 1.01f;
                 const glm::mat4 projection = glm::perspective(0.5f * kPi, 1.0f, std::max(far * 1e-4f, 1e-5f), far);
-                static const glm::vec3 kFaces[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-                for (const glm::vec3& face : kFaces) matrices.push_back(projection * lookAtDirection(p, face));
+                for (const PointFace& face : kPointFaces) matrices.push_back(projection * faceView(p, face));
+                light.depthParams = {projection[2][2], projection[3][2]};
                 light.texelAngle = 2.0f / float(size);
             }
         }
@@ -646,9 +670,9 @@ struct SceneRenderer::State {
             program.set("lightIntensity" + index, p.intensity);
             program.set("lightShadowLayer" + index, lights[i].firstLayer);
             program.set("lightTexel" + index, lights[i].texelAngle);
+            program.set("lightShadowMatrix" + index, lights[i].matrix);
+            program.set("lightDepthParams" + index, lights[i].depthParams);
         }
-        for (std::size_t layer = 0; layer < matrices.size(); ++layer)
-            program.set("shadowFromWorld[" + std::to_string(layer) + "]", matrices[layer]);
         program.set("hasEnvironment", environmentTexture != 0);
         program.set("environmentLevels", environmentLevels);
         for (int k = 0; k < 9; ++k) program.set("irradianceSH[" + std::to_string(k) + "]", irradianceSH[std::size_t(k)]);

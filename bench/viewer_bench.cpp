@@ -1,0 +1,178 @@
+// Frame time of the OpenGL backend drawn headless (OSMesa, Mesa's llvmpipe on the CPU) for a
+// scene of about one million triangles, and the time to the first frame.
+//
+//   build/bin/viewer_bench [--width W] [--height H] [--frames N] [--grid N] [--samples S]
+//
+// The scene: a heightfield of 2 (grid - 1)^2 triangles with vertex normals and uvs (the
+// default grid of 710 gives 1,005,362), a glossy material, a directional light and a point
+// light with shadow maps, and a constant environment. Figures printed:
+//   context       creating the OSMesa context and loading the GL functions
+//   first_frame   SceneRenderer construction (shaders), the upload, the shadow maps, the
+//                 draw and reading the image back: what a headless `viewer --headless` pays
+//   frame         the median of N frames that orbit the camera (shadow maps cached: the
+//                 lit scene does not change), each finished with glFinish
+//   frame_shadows the median of N frames that also redraw every shadow map (the light moves)
+//   readback      glReadPixels of the colour image into an engine::Image
+// Every figure is in milliseconds; the last line is frame_ms=<median>.
+
+#include <engine/document.h>
+#include <engine/properties.h>
+#include <engine/registry.h>
+#include <engine/scene.h>
+#include <engine_gl/gl.h>
+#include <engine_gl/offscreen_context.h>
+#include <engine_gl/scene_renderer.h>
+#include <engine_gl/shader.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace {
+
+struct BenchOptions {
+    int width = 1280;
+    int height = 720;
+    int frames = 10;
+    int grid = 710;
+    int samples = 4;
+};
+
+BenchOptions parseArguments(int argc, char** argv) {
+    BenchOptions options;
+    for (int i = 1; i < argc; i += 2) {
+        const int value = i + 1 < argc ? std::atoi(argv[i + 1]) : 0;
+        if (value <= 0) {
+            std::fprintf(stderr, "viewer_bench: %s needs a positive integer\n", argv[i]);
+            std::exit(2);
+        }
+        if (!std::strcmp(argv[i], "--width")) options.width = value;
+        else if (!std::strcmp(argv[i], "--height")) options.height = value;
+        else if (!std::strcmp(argv[i], "--frames")) options.frames = value;
+        else if (!std::strcmp(argv[i], "--grid")) options.grid = std::max(2, value);
+        else if (!std::strcmp(argv[i], "--samples")) options.samples = value;
+        else {
+            std::fprintf(stderr, "viewer_bench: unknown option %s\n", argv[i]);
+            std::exit(2);
+        }
+    }
+    return options;
+}
+
+// Rolling hills over [-1, 1]^2 with analytic normals and uvs.
+engine::TriangleMesh heightfield(int n) {
+    engine::TriangleMesh mesh;
+    const auto height = [](float x, float z) { return 0.08f * std::sin(9.0f * x) * std::cos(7.0f * z) + 0.03f * std::sin(31.0f * x + 17.0f * z); };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const float x = -1.0f + 2.0f * i / float(n - 1), z = -1.0f + 2.0f * j / float(n - 1);
+            const float e = 1e-3f;
+            const float dx = (height(x + e, z) - height(x - e, z)) / (2.0f * e), dz = (height(x, z + e) - height(x, z - e)) / (2.0f * e);
+            mesh.positions.emplace_back(x, height(x, z), z);
+            mesh.normals.push_back(glm::normalize(glm::vec3(-dx, 1.0f, -dz)));
+            mesh.uvs.emplace_back(0.5f * (x + 1.0f), 0.5f * (z + 1.0f));
+        }
+    for (int j = 0; j + 1 < n; ++j)
+        for (int i = 0; i + 1 < n; ++i) {
+            const std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
+        }
+    return mesh;
+}
+
+template <class T>
+std::shared_ptr<T> make(const engine::Registry& registry, const char* json) {
+    engine::BasicHostServices services(registry);
+    const engine::Properties properties(engine::parseJson(json, "viewer_bench"), "bench", {});
+    return std::static_pointer_cast<T>(registry.create(T::kCategory, properties, services));
+}
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const BenchOptions options = parseArguments(argc, argv);
+    engine::Registry registry;
+    engine::registerBuiltinTypes(registry);
+
+    engine::Scene scene;
+    scene.settings.width = options.width;
+    scene.settings.height = options.height;
+    scene.geometries.push_back(std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(heightfield(options.grid))));
+    scene.geometryNames.push_back("heightfield");
+    scene.defaultMaterial = make<engine::Material>(registry, R"({"type": "glossy", "albedo": [0.5, 0.4, 0.3], "roughness": 0.4})");
+    engine::SceneNode node;
+    node.name = "field";
+    node.geometry = 0;
+    scene.nodes.push_back(node);
+    scene.roots.push_back(0);
+    scene.lights.push_back(make<engine::Light>(registry, R"({"type": "directional", "direction": [-0.3, -1, -0.4], "irradiance": 2})"));
+    scene.lights.push_back(make<engine::Light>(registry, R"({"type": "point", "position": [0.5, 1.0, 0.5], "intensity": 1})"));
+    scene.environment = make<engine::Environment>(registry, R"({"type": "constant", "radiance": 0.2})");
+    scene.cameras.push_back({"main", make<engine::Camera>(registry, R"({"type": "perspective", "from": [0, 1.3, 1.7], "to": [0, 0, 0], "fov": 45})"), -1});
+
+    const auto start = std::chrono::steady_clock::now();
+    engine::gl::OffscreenContext context;
+    const double contextMs = millisecondsSince(start);
+
+    const auto firstStart = std::chrono::steady_clock::now();
+    engine::gl::SceneRenderer renderer(engine::gl::defaultShaderFolder());
+    engine::EvaluatedScene evaluated = scene.evaluate(0.0);
+    engine::gl::DrawOptions drawOptions;
+    drawOptions.samples = options.samples;
+    engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, options.width, options.height};
+    renderer.draw(evaluated, view, drawOptions);
+    const engine::Image first = renderer.readColor();
+    const double firstFrameMs = millisecondsSince(firstStart);
+
+    // Orbiting views through cameras made as the viewer makes them.
+    std::vector<double> frameMs, shadowFrameMs;
+    std::shared_ptr<engine::Camera> camera;  // the view's camera, alive while the view uses it
+    for (int i = 0; i < options.frames; ++i) {
+        const float angle = 0.1f * float(i + 1);
+        char json[256];
+        std::snprintf(json, sizeof json, R"({"type": "perspective", "from": [%f, 1.3, %f], "to": [0, 0, 0], "fov": 45})",
+                      1.7 * std::sin(angle), 1.7 * std::cos(angle));
+        camera = make<engine::Camera>(registry, json);
+        view.camera = camera.get();
+        const auto frameStart = std::chrono::steady_clock::now();
+        renderer.draw(evaluated, view, drawOptions);
+        glFinish();
+        frameMs.push_back(millisecondsSince(frameStart));
+    }
+    for (int i = 0; i < options.frames; ++i) {
+        char json[128];
+        std::snprintf(json, sizeof json, R"({"type": "point", "position": [%f, 1.0, 0.5], "intensity": 1})", 0.5 - 0.05 * i);
+        scene.lights[1] = make<engine::Light>(registry, json);
+        evaluated = scene.evaluate(0.0);
+        const auto frameStart = std::chrono::steady_clock::now();
+        renderer.draw(evaluated, view, drawOptions);
+        glFinish();
+        shadowFrameMs.push_back(millisecondsSince(frameStart));
+    }
+    const auto readStart = std::chrono::steady_clock::now();
+    const engine::Image image = renderer.readColor();
+    const double readbackMs = millisecondsSince(readStart);
+
+    std::printf("viewer_bench: %s\n", engine::gl::contextDescription().c_str());
+    std::printf("scene: %zu triangles, %dx%d, %d MSAA samples, %d frames per figure\n", renderer.stats().triangles,
+                options.width, options.height, options.samples, options.frames);
+    std::printf("context_ms=%.1f\n", contextMs);
+    std::printf("first_frame_ms=%.1f\n", firstFrameMs);
+    std::printf("frame_shadows_ms=%.1f\n", median(shadowFrameMs));
+    std::printf("readback_ms=%.1f (%dx%d)\n", readbackMs, image.width, image.height);
+    std::printf("frame_ms=%.1f\n", median(frameMs));
+    return first.width == options.width ? 0 : 1;
+}
