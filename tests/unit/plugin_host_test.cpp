@@ -150,7 +150,7 @@ TEST(PluginHost, RefusesLibraryWithoutEntryPoint) {
 }
 
 TEST(PluginHost, RefusesOtherAbiVersionWithoutCallingIt) {
-    expectRefused("wrong_abi", LoadStatus::WrongAbiVersion, "plugin ABI version 99, engine expects 1");
+    expectRefused("wrong_abi", LoadStatus::WrongAbiVersion, "plugin ABI version 99, engine expects 2");
 }
 
 TEST(PluginHost, RefusesOtherInterfaceWithoutCallingIt) {
@@ -249,7 +249,7 @@ TEST(PluginHost, LoadSearchPathListsEveryFailure) {
         EXPECT_EQ(std::string(e.what()),
                   testPlugin("no_entry").string() + ": not a plugin: missing entry point engine_plugin_entry_v1\n" +
                       missingFolder.string() + ": no such plugin folder\n" + testPlugin("wrong_abi").string() +
-                      ": plugin ABI version 99, engine expects 1");
+                      ": plugin ABI version 99, engine expects 2");
     }
     // The good plugin between the failures still loaded.
     EXPECT_NE(registry.find(Category::Geometry, "test_good"), nullptr);

@@ -14,7 +14,9 @@
 extern "C" {
 #endif
 
-#define ENGINE_PLUGIN_ABI_VERSION 1u
+/* 2: Camera, Material, Texture and Light gained the virtual functions rasterizing backends use
+ *    (parentFromEye/projection, preview, resolution, preview). */
+#define ENGINE_PLUGIN_ABI_VERSION 2u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 
