@@ -1,19 +1,13 @@
-// Runs build/bin/viewer as a user would: headless images and masks, frame sequences, the
-// refusals (no display, a broken shader, wrong command lines) and, under Xvfb, a real window
-// whose screenshot matches the headless image.
+// Runs build/bin/viewer as a user would: headless images and masks, frame sequences and the
+// refusals (no display, a broken shader, wrong command lines). window_test.cpp opens a window.
+
+#include "spawn_support.h"
 
 #include <engine/image.h>
 
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <fstream>
-#include <spawn.h>
-#include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
-
-extern char** environ;
 
 namespace {
 
@@ -21,63 +15,10 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = ENGINE_SOURCE_DIR;
 
-struct Outcome {
-    int status = -1;     // exit code, or 128 + signal
-    std::string output;  // stdout and stderr together
-};
-
-fs::path outputFolder(const std::string& test) {
-    const fs::path folder = fs::path(VIEWER_TEST_OUTPUT) / test;
-    fs::remove_all(folder);
-    fs::create_directories(folder);
-    return folder;
-}
-
-// Runs `program arguments...` with the environment minus the variables in `unset`.
-Outcome run(const std::string& program, const std::vector<std::string>& arguments, const fs::path& folder,
-            const std::vector<std::string>& unset = {}) {
-    std::vector<std::string> argv = {program};
-    argv.insert(argv.end(), arguments.begin(), arguments.end());
-    std::vector<char*> rawArgs;
-    for (std::string& a : argv) rawArgs.push_back(a.data());
-    rawArgs.push_back(nullptr);
-    std::vector<std::string> environment;
-    for (char** e = environ; *e; ++e) {
-        const std::string entry = *e;
-        bool keep = true;
-        for (const std::string& name : unset) keep = keep && entry.rfind(name + "=", 0) != 0;
-        if (keep) environment.push_back(entry);
-    }
-    std::vector<char*> rawEnv;
-    for (std::string& e : environment) rawEnv.push_back(e.data());
-    rawEnv.push_back(nullptr);
-
-    const fs::path log = folder / "log.txt";
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = -1;
-    const int error = posix_spawnp(&pid, program.c_str(), &actions, nullptr, rawArgs.data(), rawEnv.data());
-    posix_spawn_file_actions_destroy(&actions);
-    Outcome outcome;
-    if (error != 0) {
-        ADD_FAILURE() << "cannot start " << program;
-        return outcome;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    outcome.output = text.str();
-    return outcome;
-}
-
-Outcome viewer(const std::vector<std::string>& arguments, const fs::path& folder, const std::vector<std::string>& unset = {}) {
-    return run(VIEWER_BINARY, arguments, folder, unset);
-}
+using viewer_test::Outcome;
+using viewer_test::outputFolder;
+using viewer_test::run;
+using viewer_test::viewer;
 
 const std::string kCornell = (kSource / "tests/golden/cornell-whitted.json").string();
 
@@ -166,29 +107,6 @@ TEST(ViewerCli, MissingShaderFolderIsAClearError) {
         viewer({kCornell, "--headless", "-o", (folder / "x.png").string(), "--shader-dir", (folder / "nowhere").string()}, folder);
     EXPECT_EQ(outcome.status, 1);
     EXPECT_NE(outcome.output.find("cannot read shader"), std::string::npos) << outcome.output;
-}
-
-// A real window on a virtual X server: the screenshot of its last frame is the image the
-// headless path draws.
-TEST(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
-    if (system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
-    const fs::path folder = outputFolder("xvfb");
-    const std::string scene = (kSource / "scenes/cornell-box.json").string();
-    const Outcome window = run("xvfb-run", {"-a", "-s", "-screen 0 640x480x24", VIEWER_BINARY, scene, "--exit-after", "3",
-                                            "--screenshot", (folder / "window.png").string(), "--width", "120", "--height", "90"},
-                               folder);
-    ASSERT_EQ(window.status, 0) << window.output;
-    const Outcome headless = viewer({scene, "--headless", "-o", (folder / "headless.png").string(), "--width", "120", "--height", "90"}, folder);
-    ASSERT_EQ(headless.status, 0) << headless.output;
-    const engine::Image a = engine::readImage(folder / "window.png"), b = engine::readImage(folder / "headless.png");
-    ASSERT_EQ(a.width, 120);
-    ASSERT_EQ(a.height, 90);
-    const engine::ImageComparison comparison = engine::compareImages(a, b, 0.03f);
-    EXPECT_LE(comparison.failingFraction(), 0.002) << comparison.failingPixels << " pixels differ";
-    // Not a black frame: the box is lit.
-    double sum = 0.0;
-    for (float v : a.pixels) sum += v;
-    EXPECT_GT(sum / double(a.pixels.size()), 0.01);
 }
 
 }  // namespace

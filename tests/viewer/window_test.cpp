@@ -1,0 +1,44 @@
+// A real window on a virtual X server (xvfb-run): the screenshot of its last frame is the
+// image the headless path draws. Its own binary, labelled "xvfb": the sanitizer pass runs it
+// without leak detection (see tools/run-tests).
+
+#include "spawn_support.h"
+
+#include <engine/image.h>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using viewer_test::Outcome;
+using viewer_test::outputFolder;
+using viewer_test::run;
+using viewer_test::viewer;
+
+const fs::path kSource = ENGINE_SOURCE_DIR;
+
+// A real window on a virtual X server: the screenshot of its last frame is the image the
+// headless path draws.
+TEST(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
+    if (system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
+    const fs::path folder = outputFolder("xvfb");
+    const std::string scene = (kSource / "scenes/cornell-box.json").string();
+    const Outcome window = run("xvfb-run", {"-a", "-s", "-screen 0 640x480x24", VIEWER_BINARY, scene, "--exit-after", "3",
+                                            "--screenshot", (folder / "window.png").string(), "--width", "120", "--height", "90"},
+                               folder);
+    ASSERT_EQ(window.status, 0) << window.output;
+    const Outcome headless = viewer({scene, "--headless", "-o", (folder / "headless.png").string(), "--width", "120", "--height", "90"}, folder);
+    ASSERT_EQ(headless.status, 0) << headless.output;
+    const engine::Image a = engine::readImage(folder / "window.png"), b = engine::readImage(folder / "headless.png");
+    ASSERT_EQ(a.width, 120);
+    ASSERT_EQ(a.height, 90);
+    const engine::ImageComparison comparison = engine::compareImages(a, b, 0.03f);
+    EXPECT_LE(comparison.failingFraction(), 0.002) << comparison.failingPixels << " pixels differ";
+    // Not a black frame: the box is lit.
+    double sum = 0.0;
+    for (float v : a.pixels) sum += v;
+    EXPECT_GT(sum / double(a.pixels.size()), 0.01);
+}
+
+}  // namespace
