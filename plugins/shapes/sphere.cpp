@@ -150,3 +150,38 @@ engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
 }
 
 }  // namespace shapes
+
+namespace shapes {
+
+// The same hit and uv parameterisation as intersect(), in GLSL. The discriminant comes from
+// the distance of the centre to the line, as in nearestHit(), which keeps small spheres far
+// away accurate in float.
+std::optional<engine::ShaderShape> SphereShape::shaderShape() const {
+    static const char* const kSource = R"glsl(
+bool shapeIntersect(vec3 origin, vec3 direction, out float t, out vec3 normal, out vec2 uv) {
+    vec3 center = vec3(shapeParameters[0], shapeParameters[1], shapeParameters[2]);
+    float radius = shapeParameters[3];
+    vec3 f = origin - center;
+    float a = dot(direction, direction);
+    float b = dot(f, direction);
+    vec3 closest = f - (b / a) * direction;
+    float discriminant = radius * radius - dot(closest, closest);
+    if (discriminant < 0.0) return false;
+    float c = dot(f, f) - radius * radius;
+    float q = -b - (b >= 0.0 ? 1.0 : -1.0) * sqrt(a * discriminant);
+    float t0 = q != 0.0 ? c / q : 0.0;
+    float t1 = q / a;
+    if (t0 > t1) { float s = t0; t0 = t1; t1 = s; }
+    t = t0 >= 0.0 ? t0 : t1;
+    if (t < 0.0) return false;
+    normal = (origin + t * direction - center) / radius;
+    float phi = atan(-normal.z, normal.x);
+    if (phi < 0.0) phi += 6.28318530717959;
+    uv = vec2(phi / 6.28318530717959, 1.0 - acos(clamp(normal.y, -1.0, 1.0)) / 3.14159265358979);
+    return true;
+}
+)glsl";
+    return engine::ShaderShape{kSource, {center_.x, center_.y, center_.z, radius_}};
+}
+
+}  // namespace shapes

@@ -29,6 +29,8 @@ public:
     bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
     bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
     engine::TriangleMesh tessellate(float tolerance) const override;
+    // The exact sphere for ray-casting rasterizers: shapeParameters = centre x, y, z, radius.
+    std::optional<engine::ShaderShape> shaderShape() const override;
 
     // The ring and segment counts tessellate() uses for a tolerance.
     struct Resolution {

@@ -136,7 +136,9 @@ TEST(SceneRenderer, StaticShapesAreUploadedOnceAcrossFrames) {
         renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 64, 48});
         if (frame == 0) firstUploads = renderer.stats().meshUploads;
     }
-    EXPECT_EQ(firstUploads, scene->geometries.size()) << "one upload per distinct shape";
+    // The sphere is ray-cast (Shape::shaderShape): it has no buffers of its own.
+    EXPECT_EQ(renderer.stats().raycastShapes, 1u);
+    EXPECT_EQ(firstUploads, scene->geometries.size() - 1) << "one upload per distinct triangle shape";
     EXPECT_EQ(renderer.stats().meshUploads, firstUploads) << "animated transforms must not re-upload geometry";
     EXPECT_GT(renderer.stats().triangles, 0u);
 }
@@ -172,6 +174,20 @@ TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {
     EXPECT_TRUE(renderer.stats().shadowsRedrawn) << "the carousel turned";
 }
 
+TEST(SceneRenderer, RayCastAndTessellatedShapesAgree) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/golden/materials.json", engine_test::fullRegistry());
+    engine::gl::DrawOptions tessellated;
+    tessellated.raycast = false;
+    const gl_test::GlFrame exact = gl_test::drawScene(*scene, 0.0), triangles = gl_test::drawScene(*scene, 0.0, tessellated);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < exact.mask.pixels.size(); ++i) differing += exact.mask.pixels[i] != triangles.mask.pixels[i] ? 1 : 0;
+    EXPECT_LE(differing, exact.mask.pixels.size() / 500) << "silhouettes differ in " << differing << " pixels";
+    const engine::ImageComparison colours =
+        engine::compareImages(gl_test::encodeSrgb(exact.color), gl_test::encodeSrgb(triangles.color), 0.05f);
+    EXPECT_LE(colours.meanError, 0.01) << "ray-cast and tessellated spheres shade alike";
+    EXPECT_LE(colours.failingFraction(), 0.01);
+}
+
 TEST(SceneRenderer, ShadowsDarkenWhatTheyFallOn) {
     const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/golden/cornell-whitted.json", engine_test::fullRegistry());
     engine::gl::DrawOptions withShadows, without;
@@ -196,11 +212,13 @@ TEST(SceneRenderer, OverlaysDrawOverTheImage) {
 // Shaders and text
 
 TEST(ShaderLog, NamesFileLineAndColumn) {
-    EXPECT_EQ(engine::gl::describeShaderLog("0:12(5): error: `foo' undeclared\n", "shaders/a.glsl"),
+    EXPECT_EQ(engine::gl::describeShaderLog("0:12(5): error: `foo' undeclared\n", {"shaders/a.glsl"}),
               "shaders/a.glsl:12:5: error: `foo' undeclared");
-    EXPECT_EQ(engine::gl::describeShaderLog("0(7) : error C1008: undefined variable \"x\"", "b.glsl"),
+    EXPECT_EQ(engine::gl::describeShaderLog("0(7) : error C1008: undefined variable \"x\"", {"b.glsl"}),
               "b.glsl:7: error C1008: undefined variable \"x\"");
-    EXPECT_EQ(engine::gl::describeShaderLog("link failed\n\n", "c.glsl"), "c.glsl: link failed");
+    EXPECT_EQ(engine::gl::describeShaderLog("link failed\n\n", {"c.glsl"}), "c.glsl: link failed");
+    // Source string 1 is the first included file.
+    EXPECT_EQ(engine::gl::describeShaderLog("1:4(2): error: x", {"main.glsl", "shading.glsl"}), "shading.glsl:4:2: error: x");
 }
 
 TEST(ShaderProgram, CompileErrorsThrowShaderErrorNamingTheFile) {
@@ -213,6 +231,31 @@ TEST(ShaderProgram, CompileErrorsThrowShaderErrorNamingTheFile) {
         FAIL() << "a broken shader compiled";
     } catch (const engine::gl::ShaderError& e) {
         EXPECT_NE(std::string(e.what()).find((folder / "bad.frag.glsl").string() + ":3:"), std::string::npos) << e.what();
+    }
+}
+
+TEST(ShaderProgram, ErrorsInIncludedAndInjectedSourcesNameTheirOwnLines) {
+    gl_test::ensureContext();
+    const fs::path folder = engine_test::testOutputFolder("shader-include");
+    std::ofstream(folder / "ok.vert.glsl") << "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n";
+    std::ofstream(folder / "main.frag.glsl") << "#version 330 core\nout vec4 c;\n#include \"lib.glsl\"\n#include <plugin>\n"
+                                                "void main() { c = vec4(f() + g()); }\n";
+    std::ofstream(folder / "lib.glsl") << "float f() { return 1.0; }\n";
+    const engine::gl::InjectedSource good{"plugin", "my plugin", "float g() { return 2.0; }\n"};
+    EXPECT_NO_THROW(engine::gl::ShaderProgram(folder, "ok.vert.glsl", "main.frag.glsl", {good}));
+    const engine::gl::InjectedSource bad{"plugin", "my plugin", "float g() {\n  return nope;\n}\n"};
+    try {
+        engine::gl::ShaderProgram program(folder, "ok.vert.glsl", "main.frag.glsl", {bad});
+        FAIL() << "a broken injected source compiled";
+    } catch (const engine::gl::ShaderError& e) {
+        EXPECT_NE(std::string(e.what()).find("my plugin:2:"), std::string::npos) << e.what();
+    }
+    std::ofstream(folder / "lib.glsl") << "float f() { return 1.0; }\nfloat broken() { return x; }\n";
+    try {
+        engine::gl::ShaderProgram program(folder, "ok.vert.glsl", "main.frag.glsl", {good});
+        FAIL() << "a broken included file compiled";
+    } catch (const engine::gl::ShaderError& e) {
+        EXPECT_NE(std::string(e.what()).find((folder / "lib.glsl").string() + ":2:"), std::string::npos) << e.what();
     }
 }
 

@@ -34,6 +34,7 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
     engine::gl::DrawOptions drawOptions;
     drawOptions.samples = options.samples;
     drawOptions.shadows = options.shadows;
+    drawOptions.raycast = options.raycast;
 
     const std::vector<int> frames = options.frames ? options.frames->frames() : std::vector<int>{scene.settings.frameStart};
     const bool sequence = options.frames.has_value();
@@ -45,7 +46,7 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
         engine::writeImage(colorPath, renderer.readColor(), colorOptions);
         if (options.mask)
             engine::writeImage(sequence ? render_cli::framePath(*options.mask, frame) : *options.mask,
-                               renderer.drawMask(evaluated, view), maskOptions);
+                               renderer.drawMask(evaluated, view, drawOptions), maskOptions);
         if (!options.quiet) {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             std::cerr << "wrote " << colorPath.string() << " (" << width << "x" << height << ", "

@@ -53,6 +53,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.samples = parseBoundedInt(argument, value(), 1, 32);
         } else if (argument == "--no-shadows") {
             options.shadows = false;
+        } else if (argument == "--tessellate") {
+            options.raycast = false;
         } else if (argument == "--shader-dir") {
             options.shaderDir = value();
         } else if (argument == "--plugin-path") {
@@ -104,6 +106,7 @@ control), or headless through OSMesa into an image.
       --camera NAME      start with this scene camera (default: render.camera, else the first)
       --samples N        MSAA samples per pixel, 1..32 (default 4; clamped to the driver's)
       --no-shadows       no shadow maps
+      --tessellate       draw shapes that offer GLSL ray-casting (spheres) as triangles
       --exit-after N     window: draw N frames, then exit (with --screenshot: save the last)
       --screenshot OUT   window: the image --exit-after saves, and where the screenshot keys
                          write (default: viewer-NNNN.png in the current folder); it holds

@@ -27,6 +27,7 @@ struct Options {
     std::optional<std::string> camera;
     int samples = 4;                               // MSAA samples
     bool shadows = true;
+    bool raycast = true;                           // false: --tessellate
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;
     bool quiet = false;

@@ -72,7 +72,7 @@ const char* const kHelp[] = {
     "  SPACE            PLAY / PAUSE",
     "  LEFT / RIGHT     STEP ONE FRAME; HOME / END: FIRST / LAST",
     "  Z N B L          WIREFRAME, NORMALS, BOUNDS, LIGHTS",
-    "  H                SHADOWS;  M: MSAA ON / OFF",
+    "  H                SHADOWS;  M: MSAA ON / OFF;  T: RAY-CAST / TESSELLATED SPHERES",
     "  R                OFFLINE (EMBREE) VIEW, PROGRESSIVE",
     "  P, SHIFT+P       SCREENSHOT OF THE SCENE, OF THE WHOLE WINDOW",
     "  F1               THIS HELP;  ESC: QUIT",
@@ -86,6 +86,7 @@ public:
           overlay_(shaderFolder_), controller_(registry) {
         drawOptions_.samples = options.samples;
         drawOptions_.shadows = options.shadows;
+        drawOptions_.raycast = options.raycast;
         frame_ = scene.settings.frameStart;
         const std::string wanted = options.camera.value_or(scene.settings.camera);
         for (std::size_t i = 0; i < scene.cameras.size(); ++i)
@@ -249,6 +250,7 @@ private:
         if (drawOptions_.lights) flags += " LIGHTS";
         if (!drawOptions_.shadows) flags += " NOSHADOW";
         if (drawOptions_.samples <= 1) flags += " NOMSAA";
+        if (!drawOptions_.raycast) flags += " TESSELLATED";
         status += flags + "   F1: HELP";
         overlay_.panel(0, 0, width, line + 2 * pad, glm::vec4(0.0f, 0.0f, 0.0f, 0.55f));
         overlay_.text(pad, pad, status);
@@ -402,6 +404,7 @@ private:
             case GLFW_KEY_B: drawOptions_.bounds = !drawOptions_.bounds; break;
             case GLFW_KEY_L: drawOptions_.lights = !drawOptions_.lights; break;
             case GLFW_KEY_H: drawOptions_.shadows = !drawOptions_.shadows; break;
+            case GLFW_KEY_T: drawOptions_.raycast = !drawOptions_.raycast; break;
             case GLFW_KEY_M: drawOptions_.samples = drawOptions_.samples > 1 ? 1 : std::max(options_.samples, 4); break;
             case GLFW_KEY_R: toggleOffline(); break;
             case GLFW_KEY_P:

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,22 @@ struct ShapeHit {
     std::uint32_t materialSlot = 0;
 };
 
+// A shape a rasterizing backend can ray-cast in a fragment shader instead of drawing triangles:
+// exact silhouettes, normals and uvs at any zoom. `source` is GLSL 3.30 (no #version) defining
+//
+//     bool shapeIntersect(vec3 origin, vec3 direction, out float t, out vec3 normal, out vec2 uv);
+//
+// the nearest hit t >= 0 of the ray origin + t direction in the shape's local space
+// (direction is not unit length), its outward normal (any length) and uv, as intersect()
+// computes them. The shape's numbers are in `uniform float shapeParameters[16]`, filled from
+// `parameters`. Shapes of one type share `source` (one program each); only `parameters`
+// differ. Materials: the shape's slot 0. See docs/plugins.md.
+struct ShaderShape {
+    static constexpr std::size_t kMaxParameters = 16;
+    std::string source;
+    std::vector<float> parameters;  // at most kMaxParameters
+};
+
 // A geometry evaluated at one time.
 class ENGINE_API Shape {
 public:
@@ -67,6 +84,9 @@ public:
     // Triangles for backends that cannot ray-cast this shape (the OpenGL viewer).
     // `tolerance` is the allowed distance to the true surface in local units.
     virtual TriangleMesh tessellate(float tolerance) const;
+    // Optional: the shape as GLSL for ray-casting backends; nothing (the default) means
+    // tessellate(). The viewer draws the shape's bounds and ray-casts each fragment.
+    virtual std::optional<ShaderShape> shaderShape() const { return std::nullopt; }
 
     // Materials this shape brings (e.g. from an MTL file), by slot. A scene node's "material"
     // overrides them; a slot without a material falls back to the scene default.

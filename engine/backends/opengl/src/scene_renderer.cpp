@@ -75,6 +75,14 @@ struct GpuMesh {
     }
 };
 
+// A shape drawn by ray-casting its GLSL (Shape::shaderShape) over its bounding box.
+struct RaycastShape {
+    std::shared_ptr<const Shape> shape;
+    ShaderShape shader;
+    Bounds3 bounds;  // local
+    std::uint64_t lastUsed = 0;
+};
+
 // A framebuffer with a colour and a depth attachment, multisampled or not.
 struct Target {
     GLuint framebuffer = 0, color = 0, depth = 0;
@@ -214,6 +222,12 @@ struct SceneRenderer::State {
     GLuint emptyVao = 0;  // full-screen passes make their vertices in the shader
 
     std::unordered_map<const Shape*, GpuMesh> meshes;
+    std::unordered_map<const Shape*, RaycastShape> raycastShapes;
+    // One program per distinct shaderShape() source: raycast.frag.glsl with it at <shape>.
+    std::unordered_map<std::string, ShaderProgram> raycastPrograms;
+    std::filesystem::path shaderFolder;
+    GLuint cubeVao = 0, cubeVertices = 0, cubeIndices = 0;  // the unit cube, outward winding
+    bool raycastEnabled = true;  // the current frame's DrawOptions::raycast
     std::unordered_map<const Texture*, std::pair<std::shared_ptr<const Texture>, GLuint>> textures;
     std::uint64_t frame = 0;
     FrameStats stats;
@@ -238,7 +252,7 @@ struct SceneRenderer::State {
         : scene(folder, "scene.vert.glsl", "scene.frag.glsl"), mask(folder, "scene.vert.glsl", "mask.frag.glsl"),
           shadow(folder, "shadow.vert.glsl", "shadow.frag.glsl"), lines(folder, "lines.vert.glsl", "lines.frag.glsl"),
           background(folder, "fullscreen.vert.glsl", "background.frag.glsl"),
-          present(folder, "fullscreen.vert.glsl", "present.frag.glsl") {
+          present(folder, "fullscreen.vert.glsl", "present.frag.glsl"), shaderFolder(folder) {
         glGenVertexArrays(1, &emptyVao);
         glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
         blackTexture = makeTexture(1, 1, {glm::vec3(0.0f)}, false, GL_REPEAT, GL_REPEAT);
@@ -252,7 +266,26 @@ struct SceneRenderer::State {
         glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
                               reinterpret_cast<const void*>(offsetof(LineVertex, color)));
         glBindVertexArray(0);
+        makeCube();
         checkErrors("setting up the scene renderer");
+    }
+
+    void makeCube() {
+        const float corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+        // Counter-clockwise seen from outside.
+        const std::uint32_t indices[36] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                           3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+        glGenVertexArrays(1, &cubeVao);
+        glBindVertexArray(cubeVao);
+        glGenBuffers(1, &cubeVertices);
+        glBindBuffer(GL_ARRAY_BUFFER, cubeVertices);
+        glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+        glGenBuffers(1, &cubeIndices);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cubeIndices);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof indices, indices, GL_STATIC_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+        glBindVertexArray(0);
     }
 
     ~State() {
@@ -269,10 +302,73 @@ struct SceneRenderer::State {
         glDeleteVertexArrays(1, &lineVao);
         glDeleteBuffers(1, &lineBuffer);
         glDeleteVertexArrays(1, &emptyVao);
+        glDeleteVertexArrays(1, &cubeVao);
+        glDeleteBuffers(1, &cubeVertices);
+        glDeleteBuffers(1, &cubeIndices);
     }
 
     // -----------------------------------------------------------------------------------------
     // Geometry
+
+    // The ray-cast form of a shape, or null if it has none (or ray-casting is off this frame).
+    RaycastShape* raycast(const std::shared_ptr<const Shape>& shape) {
+        if (!raycastEnabled) return nullptr;
+        auto it = raycastShapes.find(shape.get());
+        if (it == raycastShapes.end()) {
+            if (shape->triangles()) return nullptr;
+            std::optional<ShaderShape> shader = shape->shaderShape();
+            if (!shader) return nullptr;
+            if (shader->parameters.size() > ShaderShape::kMaxParameters)
+                throw Error("a shape's shaderShape() has " + std::to_string(shader->parameters.size()) + " parameters; at most " +
+                            std::to_string(ShaderShape::kMaxParameters) + " are allowed");
+            it = raycastShapes.emplace(shape.get(), RaycastShape{shape, std::move(*shader), shape->bounds()}).first;
+        }
+        it->second.lastUsed = frame;
+        return &it->second;
+    }
+
+    ShaderProgram& raycastProgram(const RaycastShape& entry) {
+        auto it = raycastPrograms.find(entry.shader.source);
+        if (it == raycastPrograms.end()) {
+            it = raycastPrograms
+                     .emplace(entry.shader.source,
+                              ShaderProgram(shaderFolder, "raycast.vert.glsl", "raycast.frag.glsl",
+                                            {{"shape", "Shape::shaderShape() source", entry.shader.source}}))
+                     .first;
+            // Samplers of different types must never share a unit, even in passes that sample
+            // none of them (the shadow pass): give each its unit once.
+            const ShaderProgram& program = it->second;
+            program.use();
+            program.set("colorTexture", 0);
+            program.set("specularTexture", 1);
+            program.set("shadowMaps", 2);
+            program.set("environmentMap", 3);
+        }
+        return it->second;
+    }
+
+    // Draws a ray-cast shape's bounding box with its program (already in use, with the
+    // camera's or the light's uniforms set): back faces only, so that the box also covers the
+    // view when the eye is inside it.
+    void drawRaycast(const ShaderProgram& program, const RaycastShape& entry, const Instance& instance,
+                     const glm::mat4& clipFromWorld, glm::vec2 viewport, int mode) {
+        for (std::size_t i = 0; i < ShaderShape::kMaxParameters; ++i)
+            program.set("shapeParameters[" + std::to_string(i) + "]",
+                        i < entry.shader.parameters.size() ? entry.shader.parameters[i] : 0.0f);
+        program.set("boundsLower", entry.bounds.lower);
+        program.set("boundsExtent", glm::max(entry.bounds.extent(), glm::vec3(1e-6f)));
+        program.set("clipFromWorld", clipFromWorld);
+        program.set("worldFromClip", glm::inverse(clipFromWorld));
+        program.set("localFromWorld", glm::inverse(instance.worldFromLocal));
+        program.set("viewportSize", viewport);
+        program.set("mode", mode);
+        setInstance(program, instance);
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_FRONT);
+        glBindVertexArray(cubeVao);
+        glDrawElements(GL_TRIANGLES, 36, GL_UNSIGNED_INT, nullptr);
+        glDisable(GL_CULL_FACE);
+    }
 
     GpuMesh& mesh(const std::shared_ptr<const Shape>& shape) {
         auto it = meshes.find(shape.get());
@@ -401,7 +497,10 @@ struct SceneRenderer::State {
                 ++it;
             }
         }
+        for (auto it = raycastShapes.begin(); it != raycastShapes.end();)
+            it = it->second.lastUsed != frame ? raycastShapes.erase(it) : std::next(it);
         stats.residentMeshes = meshes.size();
+        stats.raycastShapes = raycastShapes.size();
     }
 
     // -----------------------------------------------------------------------------------------
@@ -558,11 +657,21 @@ struct SceneRenderer::State {
             shadow.set("clipFromWorld", matrices[std::size_t(layer)]);
             for (const Instance& instance : scene.instances) {
                 // Area lights' own surfaces do not block their light (nor, here, others').
-                if (instance.lightIndex >= 0) continue;
+                if (instance.lightIndex >= 0 || raycast(instance.shape)) continue;
                 const GpuMesh& gpu = mesh(instance.shape);
                 shadow.set("worldFromLocal", instance.worldFromLocal);
                 glBindVertexArray(gpu.vao);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
+            }
+            const glm::vec2 viewport(float(options.shadowMapSize));
+            for (const Instance& instance : scene.instances) {
+                if (instance.lightIndex >= 0) continue;
+                if (RaycastShape* entry = raycast(instance.shape)) {
+                    const ShaderProgram& program = raycastProgram(*entry);
+                    program.use();
+                    drawRaycast(program, *entry, instance, matrices[std::size_t(layer)], viewport, 2);
+                    shadow.use();
+                }
             }
         }
         glDisable(GL_POLYGON_OFFSET_FILL);
@@ -593,7 +702,18 @@ struct SceneRenderer::State {
         glFrontFace(glm::determinant(linear) < 0.0f ? GL_CW : GL_CCW);
     }
 
-    void bindMaterial(const Material* material) {
+    // An area light's surface shows its emission (front and back as the light emits them) and
+    // reflects nothing, as in the renderer. localFront: a normal on its emitting side.
+    void setLightSurface(const ShaderProgram& program, const EvaluatedScene& scene, const Instance& instance,
+                         const glm::vec3& localFront) {
+        const Light* light = scene.lights[std::size_t(instance.lightIndex)];
+        const glm::vec3 n = glm::normalize(glm::transpose(glm::inverse(glm::mat3(instance.worldFromLocal))) * localFront);
+        program.set("model", int(kLightSurface));
+        program.set("emissionFront", light->emitted(n, n));
+        program.set("emissionBack", light->emitted(n, -n));
+    }
+
+    void bindMaterial(const ShaderProgram& scene, const Material* material) {
         const MaterialPreview preview = material->preview();
         int model = kDiffuse;
         switch (preview.model) {
@@ -615,6 +735,7 @@ struct SceneRenderer::State {
 
     void drawScene(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
         ++frame;
+        raycastEnabled = options.raycast;
         stats.instances = scene.instances.size();
         stats.triangles = 0;
         bakeEnvironment(scene.environment);
@@ -648,8 +769,8 @@ struct SceneRenderer::State {
         glDisable(GL_CULL_FACE);
         glEnable(GL_MULTISAMPLE);
 
-        this->scene.use();
-        const ShaderProgram& program = this->scene;
+        // What every shading program needs this frame; set on each when it is first used.
+        const auto setFrameUniforms = [&](const ShaderProgram& program) {
         program.set("clipFromWorld", camera.clipFromWorld);
         program.set("eyePosition", glm::vec3(camera.worldFromEye[3]));
         program.set("viewDirection", glm::normalize(-glm::vec3(camera.worldFromEye[2])));
@@ -676,30 +797,57 @@ struct SceneRenderer::State {
         program.set("hasEnvironment", environmentTexture != 0);
         program.set("environmentLevels", environmentLevels);
         for (int k = 0; k < 9; ++k) program.set("irradianceSH[" + std::to_string(k) + "]", irradianceSH[std::size_t(k)]);
+        };
         glActiveTexture(GL_TEXTURE2);
         glBindTexture(GL_TEXTURE_2D_ARRAY, shadowArray);
         glActiveTexture(GL_TEXTURE3);
         glBindTexture(GL_TEXTURE_2D, environmentTexture ? environmentTexture : blackTexture);
+        this->scene.use();
+        setFrameUniforms(this->scene);
+        const ShaderProgram& program = this->scene;
+
+        // Ray-cast shapes first, each type's program in turn.
+        std::vector<const ShaderProgram*> prepared;
+        for (const Instance& instance : scene.instances) {
+            RaycastShape* entry = raycast(instance.shape);
+            if (!entry) continue;
+            const ShaderProgram& caster = raycastProgram(*entry);
+            caster.use();
+            if (std::find(prepared.begin(), prepared.end(), &caster) == prepared.end()) {
+                setFrameUniforms(caster);
+                prepared.push_back(&caster);
+            }
+            if (instance.lightIndex >= 0) {
+                // The outside of a ray-cast light is its front: the side its preview's lobe
+                // faces, else any (a sphere's every side).
+                const std::optional<LightPreview> preview = scene.lights[std::size_t(instance.lightIndex)]->preview();
+                const glm::vec3 axis = preview && glm::dot(preview->direction, preview->direction) > 0.0f ? preview->direction
+                                                                                                         : glm::vec3(0.0f, 1.0f, 0.0f);
+                setLightSurface(caster, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
+            } else {
+                bindMaterial(caster, instance.materialBySlot[0]);
+            }
+            caster.set("subsamples", samples > 1 ? 4 : 1);
+            if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+            drawRaycast(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height), 0);
+            glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+        }
+        program.use();
 
         for (const Instance& instance : scene.instances) {
+            if (raycast(instance.shape)) continue;
             GpuMesh& gpu = mesh(instance.shape);
             setInstance(program, instance);
             glBindVertexArray(gpu.vao);
             stats.triangles += gpu.triangles;
             if (instance.lightIndex >= 0) {
-                // An area light's surface shows its emission (front and back as the light
-                // emits them) and reflects nothing, as in the renderer.
-                const Light* light = scene.lights[std::size_t(instance.lightIndex)];
-                const glm::vec3 n = glm::normalize(glm::transpose(glm::inverse(glm::mat3(instance.worldFromLocal))) * gpu.firstFaceNormal);
-                program.set("model", int(kLightSurface));
-                program.set("emissionFront", light->emitted(n, n));
-                program.set("emissionBack", light->emitted(n, -n));
+                setLightSurface(program, scene, instance, gpu.firstFaceNormal);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
                 continue;
             }
             for (const SlotRange& range : gpu.slots) {
                 const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
-                bindMaterial(instance.materialBySlot[slot]);
+                bindMaterial(program, instance.materialBySlot[slot]);
                 glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                                reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
             }
@@ -729,6 +877,7 @@ struct SceneRenderer::State {
             lines.set("useOverride", true);
             lines.set("colorOverride", glm::vec3(0.05f, 0.05f, 0.05f));
             for (const Instance& instance : scene.instances) {
+                if (raycast(instance.shape)) continue;  // no triangles to outline
                 const GpuMesh& gpu = mesh(instance.shape);
                 lines.set("worldFromLocal", instance.worldFromLocal);
                 glBindVertexArray(gpu.vao);
@@ -740,6 +889,7 @@ struct SceneRenderer::State {
         lines.set("useOverride", false);
         if (options.normals) {
             for (const Instance& instance : scene.instances) {
+                if (raycast(instance.shape)) continue;  // no vertices
                 GpuMesh& gpu = mesh(instance.shape);
                 buildNormalLines(gpu);
                 lines.set("worldFromLocal", instance.worldFromLocal);
@@ -802,8 +952,9 @@ struct SceneRenderer::State {
         checkErrors("drawing overlays");
     }
 
-    Image drawMask(const EvaluatedScene& scene, const View& view) {
+    Image drawMask(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
         ++frame;
+        raycastEnabled = options.raycast;
         maskTarget.ensure(view.width, view.height, 1, GL_R8, false);
         glBindFramebuffer(GL_FRAMEBUFFER, maskTarget.framebuffer);
         glViewport(0, 0, view.width, view.height);
@@ -816,10 +967,18 @@ struct SceneRenderer::State {
         mask.use();
         mask.set("clipFromWorld", camera.clipFromWorld);
         for (const Instance& instance : scene.instances) {
+            if (raycast(instance.shape)) continue;
             const GpuMesh& gpu = mesh(instance.shape);
             setInstance(mask, instance);
             glBindVertexArray(gpu.vao);
             glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
+        }
+        for (const Instance& instance : scene.instances) {
+            RaycastShape* entry = raycast(instance.shape);
+            if (!entry) continue;
+            const ShaderProgram& program = raycastProgram(*entry);
+            program.use();
+            drawRaycast(program, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height), 1);
         }
         glFrontFace(GL_CCW);
         std::vector<unsigned char> pixels(std::size_t(view.width) * std::size_t(view.height));
@@ -892,10 +1051,10 @@ void SceneRenderer::draw(const EvaluatedScene& scene, const View& view, const Dr
 
 Image SceneRenderer::readColor() { return state_->readColor(); }
 
-Image SceneRenderer::drawMask(const EvaluatedScene& scene, const View& view) {
+Image SceneRenderer::drawMask(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
     if (!view.camera) throw Error("SceneRenderer::drawMask: the view has no camera");
     checkImageSize(view.width, view.height);
-    return state_->drawMask(scene, view);
+    return state_->drawMask(scene, view, options);
 }
 
 void SceneRenderer::present(int framebufferWidth, int framebufferHeight) {

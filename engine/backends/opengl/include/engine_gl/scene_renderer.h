@@ -2,7 +2,8 @@
 
 // Draws an EvaluatedScene with OpenGL: the viewer's backend, fed exactly as the Embree
 // renderer is (scene->evaluate(t)). Geometry comes from each Shape's triangles() or, for
-// procedural shapes, tessellate(); materials from Material::preview(), lights from
+// procedural shapes, their GLSL (shaderShape(), ray-cast per fragment over the shape's
+// bounding box) or else tessellate(); materials from Material::preview(), lights from
 // Light::preview() and the environment through Light::environment(). Shape buffers are
 // uploaded once per Shape and kept while the evaluated scene still uses that Shape, so static
 // geometry is uploaded once and animated geometry whenever its evaluate() gives a new Shape.
@@ -34,6 +35,7 @@ struct DrawOptions {
     bool normals = false;     // a short line along each vertex normal
     bool bounds = false;      // each instance's world-space bounding box
     bool lights = false;      // markers at the lights
+    bool raycast = true;      // ray-cast shapes that offer Shape::shaderShape() (else tessellate them)
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
 };
 
@@ -42,6 +44,7 @@ struct FrameStats {
     std::size_t triangles = 0;        // drawn this frame
     std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made
     std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
+    std::size_t raycastShapes = 0;    // shapes drawn by ray-casting their GLSL
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
 };
 
@@ -58,8 +61,9 @@ public:
     // The last draw(), RGB linear float, rows top to bottom (as engine::Image holds them).
     Image readColor();
     // Coverage at pixel centres, without multisampling: 1 where the camera sees geometry, else
-    // 0, as the renderer's mask (render --mask) from its pixel-centre rays.
-    Image drawMask(const EvaluatedScene& scene, const View& view);
+    // 0, as the renderer's mask (render --mask) from its pixel-centre rays. Of the options only
+    // `raycast` matters.
+    Image drawMask(const EvaluatedScene& scene, const View& view, const DrawOptions& options = {});
 
     // Shows the last draw() on framebuffer 0 (the window), sRGB-encoded, over the viewport.
     void present(int framebufferWidth, int framebufferHeight);

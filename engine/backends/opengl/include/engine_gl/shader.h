@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 namespace engine::gl {
 
@@ -26,16 +27,27 @@ public:
 // source tree's shaders/ as configured.
 std::filesystem::path defaultShaderFolder();
 
-// Rewrites a driver's info log so that each message names `file` and the line in it. Knows
-// Mesa's "0:LINE(COLUMN): ..." and the "0(LINE) : ..." form other drivers use.
-std::string describeShaderLog(const std::string& log, const std::string& file);
+// Rewrites a driver's info log so that each message names the file and the line in it.
+// files[k] is the name of source string k (as #line numbers them; 0: the shader's own file).
+// Knows Mesa's "K:LINE(COLUMN): ..." and the "K(LINE) : ..." form other drivers use.
+std::string describeShaderLog(const std::string& log, const std::vector<std::string>& files);
+
+// Text a program takes at `#include <NAME>` instead of a file, e.g. a plugin's GLSL.
+struct InjectedSource {
+    std::string name;         // as written between < and >
+    std::string displayName;  // how errors in it are named
+    std::string text;
+};
 
 class ShaderProgram {
 public:
     ShaderProgram() = default;
-    // Compiles folder/vertexFile and folder/fragmentFile and links them. Throws ShaderError
+    // Compiles folder/vertexFile and folder/fragmentFile and links them. A line
+    // `#include "NAME"` takes folder/NAME in its place, `#include <NAME>` the injected source
+    // of that name; errors in either are named by their own file and line. Throws ShaderError
     // (compile or link problems) or engine::Error (a missing or unreadable file).
-    ShaderProgram(const std::filesystem::path& folder, const std::string& vertexFile, const std::string& fragmentFile);
+    ShaderProgram(const std::filesystem::path& folder, const std::string& vertexFile, const std::string& fragmentFile,
+                  const std::vector<InjectedSource>& injected = {});
     ~ShaderProgram();
     ShaderProgram(ShaderProgram&& other) noexcept;
     ShaderProgram& operator=(ShaderProgram&& other) noexcept;
