@@ -6,6 +6,7 @@
 #include "camera_controller.h"
 #include "gl_support.h"
 #include "options.h"
+#include "progressive.h"
 #include "render_support.h"
 
 #include <engine/document.h>
@@ -18,8 +19,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <map>
+#include <thread>
 
 namespace {
 
@@ -382,9 +385,13 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     EXPECT_EQ(o.shaderDir, fs::path("sh"));
     EXPECT_EQ(o.pluginPaths, (std::vector<fs::path>{"a", "b"}));
     EXPECT_TRUE(o.quiet);
-    const viewer::Options w = parse({"s.json", "--exit-after", "5", "--screenshot", "shot.png", "--screenshot-window"});
+    EXPECT_TRUE(o.raycast);
+    const viewer::Options w = parse({"s.json", "--exit-after", "5", "--screenshot", "shot.png", "--screenshot-window",
+                                     "--offline", "--tessellate"});
     EXPECT_EQ(w.exitAfter, 5);
     EXPECT_TRUE(w.screenshotWindow);
+    EXPECT_TRUE(w.offline);
+    EXPECT_FALSE(w.raycast);
 }
 
 TEST(ViewerOptions, RefusesContradictions) {
@@ -393,9 +400,55 @@ TEST(ViewerOptions, RefusesContradictions) {
     EXPECT_THROW(parse({"s.json", "--mask", "m.png"}), viewer::UsageError);
     EXPECT_THROW(parse({"s.json", "--headless", "-o", "x.png", "--screenshot", "y.png"}), viewer::UsageError);
     EXPECT_THROW(parse({"s.json", "--screenshot-window"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--headless", "-o", "x.png", "--offline"}), viewer::UsageError);
     EXPECT_THROW(parse({"s.json", "--samples", "33"}), viewer::UsageError);
     EXPECT_THROW(parse({"s.json", "--width", "-1"}), viewer::UsageError);
     EXPECT_THROW(parse({"a.json", "b.json"}), viewer::UsageError);
 }
 
 }  // namespace
+
+// -----------------------------------------------------------------------------------------
+// The offline view
+
+namespace {
+
+// Waits until the view has at least `samples` samples; false after 20 s.
+bool waitForSamples(viewer::ProgressiveView& view, int samples, engine::Image& image) {
+    for (int tries = 0; tries < 2000; ++tries) {
+        int done = 0;
+        if (view.takeImage(image, done) && done >= samples) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+}
+
+}  // namespace
+
+TEST(ProgressiveView, PassesAverageToTheSingleRenderAndRestartOnANewView) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/golden/cornell-whitted.json", engine_test::fullRegistry());
+    viewer::ProgressiveView view(*scene, engine_test::fullRegistry());
+    viewer::ProgressiveJob job;
+    job.settings = scene->settings;
+    job.settings.width = 32;
+    job.settings.height = 32;
+    job.settings.samplesPerPixel = 4;  // the cap: the view rests at 4 samples
+    view.start(job);
+    engine::Image image;
+    ASSERT_TRUE(waitForSamples(view, 4, image)) << "the offline view made no progress";
+    EXPECT_EQ(view.samples(), 4);
+
+    engine::RenderSettings once = job.settings;
+    const engine::RenderResult reference = engine_test::renderScene(*scene, once);
+    const engine::ImageComparison comparison = engine::compareImages(image, reference.color, 1e-4f);
+    EXPECT_EQ(comparison.failingPixels, 0u) << "4 passes of 1 sample must give the 4-sample image (max error "
+                                            << comparison.maxError << ")";
+
+    // Another view starts again from the first sample.
+    job.camera = makeCamera(R"({"type": "perspective", "from": [0, 1, 3], "to": [0, 1, 0], "fov": 60})");
+    view.start(job);
+    EXPECT_LT(view.samples(), 4);
+    ASSERT_TRUE(waitForSamples(view, 1, image));
+    view.stop();
+    EXPECT_TRUE(view.error().empty()) << view.error();
+}

@@ -41,4 +41,26 @@ TEST(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
     EXPECT_GT(sum / double(a.pixels.size()), 0.01);
 }
 
+// --offline starts in the offline view: the screenshot is the Embree renderer's progressive
+// image, which for the Whitted Cornell box looks like the renderer's own (mean brightness).
+TEST(ViewerWindow, OfflineViewShowsTheRenderersImage) {
+    if (system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
+    const fs::path folder = outputFolder("xvfb-offline");
+    const std::string scene = (kSource / "tests/golden/cornell-whitted.json").string();
+    const Outcome window = run("xvfb-run", {"-a", "-s", "-screen 0 640x480x24", VIEWER_BINARY, scene, "--offline", "--exit-after",
+                                            "60", "--screenshot", (folder / "offline.png").string(), "--width", "64", "--height", "64"},
+                               folder);
+    ASSERT_EQ(window.status, 0) << window.output;
+    const engine::Image shot = engine::readImage(folder / "offline.png");
+    const engine::Image reference = engine::readImage(kSource / "tests/golden/references/cornell-whitted.png");
+    auto mean = [](const engine::Image& image) {
+        double sum = 0.0;
+        for (float v : image.pixels) sum += v;
+        return sum / double(image.pixels.size());
+    };
+    ASSERT_EQ(shot.width, 64);
+    EXPECT_GT(mean(shot), 0.01) << "the offline view showed nothing";
+    EXPECT_NEAR(mean(shot), mean(reference), 0.25 * mean(reference));
+}
+
 }  // namespace

@@ -1,8 +1,8 @@
-# The option parser and the interactive camera are a library of their own (no GLFW) so that
-# the tests can exercise them.
-add_library(viewer_support STATIC options.cpp camera_controller.cpp)
+# The option parser, the interactive camera and the offline view are a library of their own
+# (no GLFW, no OpenGL) so that the tests can exercise them.
+add_library(viewer_support STATIC options.cpp camera_controller.cpp progressive.cpp)
 target_include_directories(viewer_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(viewer_support PUBLIC render_options engine::core)
+target_link_libraries(viewer_support PUBLIC render_options engine::core Threads::Threads)
 
-add_executable(viewer main.cpp window_app.cpp progressive.cpp)
+add_executable(viewer main.cpp window_app.cpp)
 target_link_libraries(viewer PRIVATE viewer_support engine_gl engine::core glfw Threads::Threads)

@@ -53,6 +53,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.samples = parseBoundedInt(argument, value(), 1, 32);
         } else if (argument == "--no-shadows") {
             options.shadows = false;
+        } else if (argument == "--offline") {
+            options.offline = true;
         } else if (argument == "--tessellate") {
             options.raycast = false;
         } else if (argument == "--shader-dir") {
@@ -79,7 +81,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
     if (options.scene.empty()) throw UsageError("no scene file given");
     if (options.headless) {
         if (options.output.empty()) throw UsageError("--headless needs -o OUT.png");
-        if (options.exitAfter || options.screenshot) throw UsageError("--exit-after and --screenshot are for the window; with --headless use -o");
+        if (options.exitAfter || options.screenshot || options.offline)
+            throw UsageError("--exit-after, --screenshot and --offline are for the window; with --headless use -o");
     } else {
         if (!options.output.empty() || options.mask || options.frames)
             throw UsageError("-o, --mask and --frames need --headless");
@@ -112,6 +115,8 @@ control), or headless through OSMesa into an image.
                          write (default: viewer-NNNN.png in the current folder); it holds
                          the scene as drawn, without the status line
       --screenshot-window  the screenshot is the whole window as shown, status line included
+      --offline          window: start in the offline view (the R key), the Embree renderer
+                         accumulating samples of the current view
       --shader-dir DIR   the GLSL shaders (default: $ENGINE_SHADER_DIR, else the shaders
                          folder beside the executable's folder, else the source tree's)
       --plugin-path DIRS ':'-separated plugin folders (as render)

@@ -28,6 +28,7 @@ struct Options {
     int samples = 4;                               // MSAA samples
     bool shadows = true;
     bool raycast = true;                           // false: --tessellate
+    bool offline = false;                          // window: start in the offline (Embree) view
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;
     bool quiet = false;

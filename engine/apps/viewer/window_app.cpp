@@ -112,6 +112,7 @@ public:
     }
 
     int loop() {
+        if (options_.offline) toggleOffline();
         int framesDrawn = 0;
         auto last = std::chrono::steady_clock::now();
         while (!glfwWindowShouldClose(window_)) {
@@ -214,19 +215,24 @@ private:
             if (offlineImage_.width > 0) {
                 renderer_.presentImage(offlineImage_, width, height);
             } else {
-                // Until the first pass lands, the OpenGL image stays.
-                renderer_.present(width, height);
+                // Until the first pass lands, the OpenGL image of the scene as last evaluated
+                // (drawing it evaluates nothing: the worker owns the scene now).
+                drawOpenGl(width, height);
             }
         } else {
-            const std::shared_ptr<const engine::Camera> camera = controller_.camera();
-            const engine::gl::View view{camera.get(), controller_.worldFromCamera(), width, height};
-            renderer_.draw(evaluated_, view, drawOptions_);
-            renderer_.present(width, height);
-            glFinish();  // so that the frame time measures the drawing, not the queueing
+            drawOpenGl(width, height);
         }
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         frameMs_ = frameMs_ <= 0.0 ? ms : 0.9 * frameMs_ + 0.1 * ms;
         drawOverlay(width, height);
+    }
+
+    void drawOpenGl(int width, int height) {
+        const std::shared_ptr<const engine::Camera> camera = controller_.camera();
+        const engine::gl::View view{camera.get(), controller_.worldFromCamera(), width, height};
+        renderer_.draw(evaluated_, view, drawOptions_);
+        renderer_.present(width, height);
+        glFinish();  // so that the frame time measures the drawing, not the queueing
     }
 
     void drawOverlay(int width, int height) {
