@@ -31,5 +31,6 @@ target_compile_definitions(viewer_window_tests PRIVATE
   ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VIEWER_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/viewer")
 add_dependencies(viewer_window_tests viewer)
-gtest_discover_tests(viewer_window_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xvfb
+# One at a time: two xvfb-run -a started together can pick the same display number.
+gtest_discover_tests(viewer_window_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xvfb RUN_SERIAL TRUE
   ENVIRONMENT "${viewer_lsan}")
