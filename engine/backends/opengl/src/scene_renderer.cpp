@@ -60,8 +60,6 @@ struct GpuMesh {
     GLuint normalVao = 0, normalBuffer = 0;
     GLsizei normalVertices = 0;
     std::uint64_t lastUsed = 0;
-    // Kept for the normal lines (built on demand); released once those exist.
-    std::vector<Vertex> vertices;
     float diagonal = 1.0f;
 
     void release() {
@@ -454,22 +452,40 @@ struct SceneRenderer::State {
         glBindVertexArray(0);
         checkErrors("uploading a shape");
         ++stats.meshUploads;
-        gpu.vertices = std::move(vertices);
         return gpu;
     }
 
     void buildNormalLines(GpuMesh& gpu) {
         if (gpu.normalVao) return;
+        // From the shape again rather than a kept copy: normals are shown rarely, and a copy
+        // would double the memory of every mesh.
+        TriangleMesh tessellated;
+        const TriangleMesh* m = gpu.shape->triangles();
+        if (!m) {
+            tessellated = gpu.shape->tessellate(tessellationTolerance(gpu.shape->bounds()));
+            m = &tessellated;
+        }
         std::vector<LineVertex> lineVertices;
         const float length = 0.02f * gpu.diagonal;
-        const std::size_t count = std::min(gpu.vertices.size(), kMaxNormalLines);
-        const std::size_t stride = std::max<std::size_t>(1, gpu.vertices.size() / std::max<std::size_t>(count, 1));
-        for (std::size_t v = 0; v < gpu.vertices.size(); v += stride) {
-            const Vertex& vertex = gpu.vertices[v];
-            const float n = glm::length(vertex.normal);
-            if (!(n > 0.0f)) continue;
-            lineVertices.push_back({vertex.position, {0.2f, 0.6f, 1.0f}});
-            lineVertices.push_back({vertex.position + (length / n) * vertex.normal, {0.2f, 0.6f, 1.0f}});
+        const glm::vec3 color(0.2f, 0.6f, 1.0f);
+        auto addLine = [&](const glm::vec3& p, const glm::vec3& n) {
+            const float l = glm::length(n);
+            if (!(l > 0.0f)) return;
+            lineVertices.push_back({p, color});
+            lineVertices.push_back({p + (length / l) * n, color});
+        };
+        if (!m->normals.empty()) {
+            const std::size_t stride = std::max<std::size_t>(1, m->positions.size() / kMaxNormalLines);
+            for (std::size_t v = 0; v < m->positions.size(); v += stride) addLine(m->positions[v], m->normals[v]);
+        } else {
+            // Flat meshes: the face normal at each face's centre.
+            const std::size_t triangles = m->triangleCount();
+            const std::size_t stride = std::max<std::size_t>(1, triangles / kMaxNormalLines);
+            for (std::size_t t = 0; t < triangles; t += stride) {
+                const glm::vec3 &a = m->positions[m->indices[3 * t]], &b = m->positions[m->indices[3 * t + 1]],
+                                &c = m->positions[m->indices[3 * t + 2]];
+                addLine((a + b + c) / 3.0f, glm::cross(b - a, c - a));
+            }
         }
         glGenVertexArrays(1, &gpu.normalVao);
         glBindVertexArray(gpu.normalVao);
@@ -482,8 +498,6 @@ struct SceneRenderer::State {
         glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<const void*>(offsetof(LineVertex, color)));
         glBindVertexArray(0);
         gpu.normalVertices = GLsizei(lineVertices.size());
-        gpu.vertices.clear();
-        gpu.vertices.shrink_to_fit();
     }
 
     // Drops the buffers of shapes the last drawn scene no longer uses (animated geometry's
