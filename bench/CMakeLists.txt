@@ -8,3 +8,6 @@ add_dependencies(terrain_bench engine_plugins)
 
 add_executable(shading_bench shading_bench.cpp)
 target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)
+
+add_executable(viewer_bench viewer_bench.cpp)
+target_link_libraries(viewer_bench PRIVATE engine_gl engine::core)

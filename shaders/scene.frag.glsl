@@ -1,0 +1,15 @@
+#version 330 core
+// Rasterized scene surfaces: shading.glsl at each fragment of the triangles.
+
+in vec3 worldPosition;
+in vec3 worldNormal;
+in vec2 uv;
+
+out vec4 fragColor;
+
+#include "shading.glsl"
+
+void main() {
+    vec3 ng = cross(dFdx(worldPosition), dFdy(worldPosition));
+    fragColor = vec4(shade(worldPosition, normalize(worldNormal), normalize(ng), uv, dFdx(uv), dFdy(uv), gl_FrontFacing), 1.0);
+}

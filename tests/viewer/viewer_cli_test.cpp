@@ -1,0 +1,112 @@
+// Runs build/bin/viewer as a user would: headless images and masks, frame sequences and the
+// refusals (no display, a broken shader, wrong command lines). window_test.cpp opens a window.
+
+#include "spawn_support.h"
+
+#include <engine/image.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = ENGINE_SOURCE_DIR;
+
+using viewer_test::Outcome;
+using viewer_test::outputFolder;
+using viewer_test::run;
+using viewer_test::viewer;
+
+const std::string kCornell = (kSource / "tests/golden/cornell-whitted.json").string();
+
+TEST(ViewerCli, HelpListsTheHeadlessAndWindowFlags) {
+    const Outcome outcome = viewer({"--help"}, outputFolder("help"));
+    EXPECT_EQ(outcome.status, 0);
+    for (const char* flag : {"--headless", "--mask", "--frames", "--exit-after", "--screenshot", "--shader-dir"})
+        EXPECT_NE(outcome.output.find(flag), std::string::npos) << flag;
+}
+
+TEST(ViewerCli, WrongCommandLinesExitWithStatusTwo) {
+    const fs::path folder = outputFolder("usage");
+    EXPECT_EQ(viewer({kCornell, "--headless"}, folder).status, 2);                       // no -o
+    EXPECT_EQ(viewer({kCornell, "-o", "x.png"}, folder).status, 2);                      // -o without --headless
+    EXPECT_EQ(viewer({kCornell, "--headless", "-o", "x.png", "--exit-after", "2"}, folder).status, 2);
+    EXPECT_EQ(viewer({kCornell, "--samples", "0"}, folder).status, 2);
+    const Outcome unknown = viewer({kCornell, "--frobnicate"}, folder);
+    EXPECT_EQ(unknown.status, 2);
+    EXPECT_NE(unknown.output.find("unknown option --frobnicate"), std::string::npos) << unknown.output;
+}
+
+TEST(ViewerCli, HeadlessWritesTheImageAndTheMask) {
+    const fs::path folder = outputFolder("headless");
+    const Outcome outcome = viewer({kCornell, "--headless", "-o", (folder / "out.png").string(), "--mask",
+                                    (folder / "mask.png").string(), "--width", "64", "--height", "48"},
+                                   folder);
+    ASSERT_EQ(outcome.status, 0) << outcome.output;
+    const engine::Image color = engine::readImage(folder / "out.png");
+    EXPECT_EQ(color.width, 64);
+    EXPECT_EQ(color.height, 48);
+    const engine::Image mask = engine::readImage(folder / "mask.png");
+    ASSERT_EQ(mask.channels, 1);
+    std::size_t on = 0;
+    for (float v : mask.pixels) {
+        EXPECT_TRUE(v == 0.0f || v == 1.0f) << "the mask holds only 0 and 255";
+        on += v > 0.5f ? 1 : 0;
+    }
+    // The closed box fills the view except above the ceiling's front edge.
+    EXPECT_GT(on, mask.pixels.size() / 2);
+    EXPECT_LT(on, mask.pixels.size());
+}
+
+TEST(ViewerCli, HeadlessFrameSequencesAreNumbered) {
+    const fs::path folder = outputFolder("frames");
+    const Outcome outcome = viewer({(kSource / "scenes/animated.json").string(), "--headless", "-o",
+                                    (folder / "anim.png").string(), "--frames", "0-2", "--width", "32", "--height", "24", "-q"},
+                                   folder);
+    ASSERT_EQ(outcome.status, 0) << outcome.output;
+    for (const char* name : {"anim.0000.png", "anim.0001.png", "anim.0002.png"}) EXPECT_TRUE(fs::exists(folder / name)) << name;
+    EXPECT_FALSE(fs::exists(folder / "anim.0003.png"));
+}
+
+TEST(ViewerCli, NoDisplayWithoutHeadlessIsAClearError) {
+    const fs::path folder = outputFolder("no-display");
+    const Outcome outcome = viewer({kCornell}, folder, {"DISPLAY", "WAYLAND_DISPLAY"});
+    EXPECT_EQ(outcome.status, 1) << outcome.output;
+    EXPECT_NE(outcome.output.find("no display"), std::string::npos) << outcome.output;
+    EXPECT_NE(outcome.output.find("--headless"), std::string::npos) << outcome.output;
+}
+
+TEST(ViewerCli, ABrokenShaderFailsNamingFileAndLine) {
+    const fs::path folder = outputFolder("broken-shader");
+    const fs::path shaders = folder / "shaders";
+    fs::copy(kSource / "shaders", shaders);
+    // Line 3 of the fragment shader becomes a statement that cannot compile.
+    std::ifstream in(shaders / "scene.frag.glsl");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    in.close();
+    ASSERT_GT(lines.size(), 3u);
+    lines[2] = "this is not GLSL;";
+    std::ofstream out(shaders / "scene.frag.glsl");
+    for (const std::string& line : lines) out << line << "\n";
+    out.close();
+
+    const Outcome outcome =
+        viewer({kCornell, "--headless", "-o", (folder / "x.png").string(), "--shader-dir", shaders.string()}, folder);
+    EXPECT_EQ(outcome.status, 1) << outcome.output;
+    EXPECT_NE(outcome.output.find((shaders / "scene.frag.glsl").string() + ":3:"), std::string::npos) << outcome.output;
+    EXPECT_FALSE(fs::exists(folder / "x.png"));
+}
+
+TEST(ViewerCli, MissingShaderFolderIsAClearError) {
+    const fs::path folder = outputFolder("missing-shaders");
+    const Outcome outcome =
+        viewer({kCornell, "--headless", "-o", (folder / "x.png").string(), "--shader-dir", (folder / "nowhere").string()}, folder);
+    EXPECT_EQ(outcome.status, 1);
+    EXPECT_NE(outcome.output.find("cannot read shader"), std::string::npos) << outcome.output;
+}
+
+}  // namespace
