@@ -29,6 +29,7 @@ public:
 };
 
 class Texture;
+class Material;
 
 // What the host offers to factories while a scene is being built.
 class ENGINE_API HostServices {
@@ -44,6 +45,12 @@ public:
     // string naming an entry of the scene's "textures", or an inline {"type": ...} object.
     virtual std::shared_ptr<Texture> getTexture(const Properties& properties, std::string_view key,
                                                 glm::vec3 defaultValue) = 0;
+
+    // A material parameter (e.g. per part of a composite geometry): a string naming an entry
+    // of the scene's "materials" or an inline {"type": ...} object. nullptr if the key is
+    // absent or names a material that failed (and was reported). The default creates inline
+    // objects and refuses names; the scene loader resolves names too.
+    virtual std::shared_ptr<const Material> getMaterial(const Properties& properties, std::string_view key);
 
     template <class T>
     std::shared_ptr<T> create(const std::string& type, const Properties& properties) {

@@ -1,3 +1,4 @@
+#include <engine/material.h>
 #include <engine/registry.h>
 #include <engine/texture.h>
 
@@ -9,6 +10,18 @@ namespace engine {
 
 SceneObject::~SceneObject() = default;
 HostServices::~HostServices() = default;
+
+std::shared_ptr<const Material> HostServices::getMaterial(const Properties& properties, std::string_view key) {
+    const Value* value = properties.has(key) ? properties.getValue(key) : nullptr;
+    if (!value) return nullptr;
+    if (value->isString())
+        throw properties.error(key, "named materials exist only in scene files; give a material object");
+    if (!value->isObject()) throw properties.error(key, "expected a material name or a material object");
+    auto material = std::dynamic_pointer_cast<const Material>(
+        create(Category::Material, properties.getObject(key).getRequired<std::string>("type"), properties.getObject(key)));
+    if (!material) throw properties.error(key, "the factory made something that is not a material");
+    return material;
+}
 
 const char* categoryName(Category category) {
     switch (category) {

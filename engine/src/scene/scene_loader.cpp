@@ -179,6 +179,15 @@ public:
                                         got(*value));
     }
 
+    std::shared_ptr<const Material> getMaterial(const Properties& properties, std::string_view key) override {
+        const Value* value = properties.getValue(key);
+        if (!value) return nullptr;
+        const std::string keyPath = properties.keyPath(key);
+        if (!value->isString() && !value->isObject())
+            throw properties.error(key, "expected a material name or a material object, " + got(*value));
+        return resolveMaterial(*value, keyPath, properties.baseDir());
+    }
+
 private:
     // ---- error collection ------------------------------------------------------------
 

@@ -1,0 +1,546 @@
+// The CSG tree: construction, bounds and culling boxes, and its evaluation along rays and at
+// points.
+//
+// Ray queries run a flat program compiled from the tree at finalize(): for an operation node,
+// Begin (cull the whole subtree if the ray misses its box), the left operand's steps, Middle
+// (skip the right operand when the left result already decides the node), the right
+// operand's steps, End (combine the two span lists on top of the stack). The span lists live
+// one after another in the workspace, so a query allocates nothing and uses no recursion,
+// whatever the depth of the tree.
+
+#include <csg/solid.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace csg {
+
+// ---- Box, Affine -------------------------------------------------------------------------
+
+bool Box::finite() const {
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(lower[i]) || !std::isfinite(upper[i])) return false;
+    return true;
+}
+
+void Box::extend(const glm::dvec3& p) {
+    lower = glm::min(lower, p);
+    upper = glm::max(upper, p);
+}
+
+void Box::extend(const Box& b) {
+    lower = glm::min(lower, b.lower);
+    upper = glm::max(upper, b.upper);
+}
+
+Box Box::overlap(const Box& b) const {
+    Box r;
+    r.lower = glm::max(lower, b.lower);
+    r.upper = glm::min(upper, b.upper);
+    return r;
+}
+
+double Box::diagonal() const { return empty() ? 0.0 : glm::length(upper - lower); }
+
+bool Box::clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const {
+    for (int axis = 0; axis < 3; ++axis) {
+        if (std::isinf(invD[axis])) {
+            // Parallel to the slab: inside it or never.
+            if (o[axis] < lower[axis] || o[axis] > upper[axis]) return false;
+            continue;
+        }
+        double a = (lower[axis] - o[axis]) * invD[axis], b = (upper[axis] - o[axis]) * invD[axis];
+        if (a > b) std::swap(a, b);
+        // An infinite slab gives NaN only if o is infinite; treat NaN as "no constraint".
+        if (a > t0) t0 = a;
+        if (b < t1) t1 = b;
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+Affine Affine::inverse() const {
+    const glm::dmat3 inv = glm::inverse(linear);
+    return {inv, -(inv * translation)};
+}
+
+Affine Affine::trs(const glm::dvec3& translate, const glm::dquat& rotate, const glm::dvec3& scale) {
+    glm::dmat3 m = glm::mat3_cast(rotate);
+    m[0] *= scale.x;
+    m[1] *= scale.y;
+    m[2] *= scale.z;
+    return {m, translate};
+}
+
+const char* operationName(Operation op) {
+    switch (op) {
+        case Operation::Union: return "union";
+        case Operation::Intersection: return "intersection";
+        case Operation::Difference: return "difference";
+    }
+    return "?";
+}
+
+// ---- construction ------------------------------------------------------------------------
+
+namespace {
+
+// The part of `box` where n . x <= c: the box's corners on that side and the points where its
+// edges cross the plane.
+Box clipBoxByPlane(const Box& box, const glm::dvec3& n, double c) {
+    if (box.empty() || !box.finite()) return box;
+    auto corner = [&](int i) {
+        return glm::dvec3((i & 1) ? box.upper.x : box.lower.x, (i & 2) ? box.upper.y : box.lower.y,
+                          (i & 4) ? box.upper.z : box.lower.z);
+    };
+    Box result;
+    for (int i = 0; i < 8; ++i) {
+        const glm::dvec3 p = corner(i);
+        const double side = glm::dot(n, p) - c;
+        if (side <= 0.0) result.extend(p);
+        for (int axis = 0; axis < 3; ++axis) {
+            const int j = i | (1 << axis);
+            if (j == i) continue;
+            const glm::dvec3 q = corner(j);
+            const double other = glm::dot(n, q) - c;
+            if ((side < 0.0) != (other < 0.0) && side != other) result.extend(p + (side / (side - other)) * (q - p));
+        }
+    }
+    return result;
+}
+
+}  // namespace
+
+std::uint32_t Solid::addLeaf(const Primitive& primitive, const Affine& solidFromLocal, std::uint32_t materialSlot) {
+    if (finalized()) throw std::logic_error("csg::Solid: addLeaf after finalize");
+    Node node;
+    node.leaf = true;
+    node.leafIndex = static_cast<std::uint32_t>(leaves_.size());
+    leaves_.push_back({primitive, solidFromLocal, materialSlot});
+    nodes_.push_back(node);
+    return static_cast<std::uint32_t>(nodes_.size() - 1);
+}
+
+std::uint32_t Solid::addOperation(Operation op, std::uint32_t left, std::uint32_t right) {
+    if (finalized()) throw std::logic_error("csg::Solid: addOperation after finalize");
+    if (left >= nodes_.size() || right >= nodes_.size() || left == right)
+        throw std::invalid_argument("csg::Solid: operands must be two different existing nodes");
+    Node node;
+    node.leaf = false;
+    node.op = op;
+    node.left = left;
+    node.right = right;
+    nodes_.push_back(node);
+    return static_cast<std::uint32_t>(nodes_.size() - 1);
+}
+
+std::size_t Solid::computeDepth() const {
+    // Operands always have smaller indices than their operation, so one ascending pass works.
+    std::vector<std::size_t> depth(nodes_.size(), 1);
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+        if (!nodes_[i].leaf) depth[i] = 1 + std::max(depth[nodes_[i].left], depth[nodes_[i].right]);
+    return depth[root_];
+}
+
+void Solid::finalize(std::uint32_t root) {
+    if (finalized()) throw std::logic_error("csg::Solid: finalize twice");
+    if (root >= nodes_.size()) throw std::invalid_argument("csg::Solid: no such root node");
+    root_ = root;
+
+    // Each node must have one parent: the culling boxes are per node.
+    std::vector<int> parents(nodes_.size(), 0);
+    for (const Node& node : nodes_)
+        if (!node.leaf) ++parents[node.left], ++parents[node.right];
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+        if (parents[i] > 1) throw std::invalid_argument("csg::Solid: a node is an operand of two operations");
+
+    localFromSolid_.clear();
+    normalMatrix_.clear();
+    distanceScale_.clear();
+    for (const Leaf& leaf : leaves_) {
+        const Affine inverse = leaf.solidFromLocal.inverse();
+        localFromSolid_.push_back(inverse);
+        normalMatrix_.push_back(glm::transpose(inverse.linear));
+        glm::dvec3 eigen;
+        glm::dmat3 vectors;
+        symmetricEigen(glm::transpose(leaf.solidFromLocal.linear) * leaf.solidFromLocal.linear, eigen, vectors);
+        distanceScale_.push_back(std::sqrt(std::max(eigen.x, 0.0)));
+    }
+
+    // Bounds, bottom-up (operands have smaller indices).
+    std::vector<std::size_t> capacity(nodes_.size(), 0);
+    auto halfSpacePlane = [&](const Node& node, glm::dvec3& n, double& c) {
+        if (!node.leaf || leaves_[node.leafIndex].primitive.kind != PrimitiveKind::HalfSpace) return false;
+        const Affine& inv = localFromSolid_[node.leafIndex];
+        n = glm::dvec3(inv.linear[0][1], inv.linear[1][1], inv.linear[2][1]);  // row y of the inverse
+        c = -inv.translation.y;
+        return true;
+    };
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        Node& node = nodes_[i];
+        if (node.leaf) {
+            const Leaf& leaf = leaves_[node.leafIndex];
+            node.bounds = primitiveBounds(leaf.primitive, leaf.solidFromLocal);
+            capacity[i] = leaf.primitive.kind == PrimitiveKind::Torus ? 2 : 1;
+            continue;
+        }
+        const Node& a = nodes_[node.left];
+        const Node& b = nodes_[node.right];
+        capacity[i] = capacity[node.left] + capacity[node.right];
+        glm::dvec3 n;
+        double c;
+        switch (node.op) {
+            case Operation::Union:
+                node.bounds = a.bounds;
+                node.bounds.extend(b.bounds);
+                break;
+            case Operation::Intersection:
+                node.bounds = a.bounds.overlap(b.bounds);
+                if (halfSpacePlane(b, n, c)) node.bounds = clipBoxByPlane(node.bounds, n, c);
+                if (halfSpacePlane(a, n, c)) node.bounds = clipBoxByPlane(node.bounds, n, c);
+                break;
+            case Operation::Difference:
+                node.bounds = a.bounds;
+                if (halfSpacePlane(b, n, c)) node.bounds = clipBoxByPlane(node.bounds, -n, -c);
+                break;
+        }
+    }
+    bounds_ = nodes_[root_].bounds;
+    if (!bounds_.empty() && !bounds_.finite())
+        throw std::invalid_argument(
+            "the solid is unbounded: a half-space must be intersected with or subtracted from a bounded solid");
+
+    // Culling boxes, top-down: where a node can still change the root's result. An
+    // intersection's operand matters only inside the other operand; a difference's cutter only
+    // inside the solid it cuts.
+    std::vector<Box> region(nodes_.size());
+    region[root_] = nodes_[root_].bounds;
+    for (std::size_t i = nodes_.size(); i-- > 0;) {
+        Node& node = nodes_[i];
+        node.cullBox = node.bounds.overlap(region[i]);
+        if (node.leaf) continue;
+        const Box& within = node.cullBox;
+        switch (node.op) {
+            case Operation::Union:
+                region[node.left] = region[node.right] = within;
+                break;
+            case Operation::Intersection:
+                region[node.left] = within.overlap(nodes_[node.right].bounds);
+                region[node.right] = within.overlap(nodes_[node.left].bounds);
+                break;
+            case Operation::Difference:
+                region[node.left] = within;
+                region[node.right] = within.overlap(nodes_[node.left].bounds);
+                break;
+        }
+    }
+
+    leafSpanCapacity_ = capacity[root_];
+    depth_ = computeDepth();
+    const double diagonal = bounds_.diagonal();
+    sliverLength_ = 1e-9 * diagonal;
+    selfHitDistance_ = 1e-6 * diagonal;
+    emit(root_);
+}
+
+void Solid::emit(std::uint32_t root) {
+    // An explicit stack: a chain of 100,000 nested operations must not exhaust the C++ stack.
+    struct Frame {
+        std::uint32_t node;
+        int stage;  // 0: before the left operand, 1: before the right one, 2: done
+        std::size_t begin, middle;
+    };
+    std::vector<Frame> stack{{root, 0, 0, 0}};
+    program_.clear();
+    while (!stack.empty()) {
+        Frame& frame = stack.back();
+        const Node& node = nodes_[frame.node];
+        if (node.leaf) {
+            program_.push_back({Instruction::Leaf, frame.node, 0});
+            stack.pop_back();
+            continue;
+        }
+        if (frame.stage == 0) {
+            frame.begin = program_.size();
+            program_.push_back({Instruction::Begin, frame.node, 0});
+            frame.stage = 1;
+            stack.push_back({node.left, 0, 0, 0});
+        } else if (frame.stage == 1) {
+            frame.middle = program_.size();
+            program_.push_back({Instruction::Middle, frame.node, 0});
+            frame.stage = 2;
+            stack.push_back({node.right, 0, 0, 0});
+        } else {
+            program_.push_back({Instruction::End, frame.node, 0});
+            const auto after = static_cast<std::uint32_t>(program_.size());
+            program_[frame.begin].jump = after;
+            program_[frame.middle].jump = after;
+            stack.pop_back();
+        }
+    }
+}
+
+void Workspace::reserve(const Solid& solid) {
+    // The pending lists on the stack belong to disjoint subtrees (at most maxSpans() in all),
+    // and a combination writes at most as many again behind them.
+    const std::size_t spans = 2 * solid.maxSpans() + 4;
+    if (spans_.size() < spans) spans_.resize(spans);
+    if (listStarts_.size() < solid.depth() + 2) listStarts_.resize(solid.depth() + 2);
+}
+
+// ---- ray queries -------------------------------------------------------------------------
+
+namespace {
+
+bool insideAfter(Operation op, bool a, bool b) {
+    switch (op) {
+        case Operation::Union: return a || b;
+        case Operation::Intersection: return a && b;
+        case Operation::Difference: return a && !b;
+    }
+    return false;
+}
+
+// Merges two sorted span lists by sweeping their boundaries in order. A boundary of the result
+// is the operand boundary at which the combined state changes; in a difference the cutter's
+// boundaries face the other way. Spans shorter than eps are dropped and spans that meet within
+// eps are joined, so coincident faces leave neither slivers nor seams.
+std::size_t combine(Operation op, const Span* a, std::size_t na, const Span* b, std::size_t nb, Span* out, double eps) {
+    std::size_t i = 0, j = 0, n = 0;
+    bool inA = false, inB = false, inside = false;
+    auto at = [](const Span* list, std::size_t k) -> const Boundary& { return k % 2 ? list[k / 2].exit : list[k / 2].enter; };
+    while (i < 2 * na || j < 2 * nb) {
+        const bool fromA = j >= 2 * nb || (i < 2 * na && at(a, i).t <= at(b, j).t);
+        Boundary boundary;
+        if (fromA) {
+            boundary = at(a, i++);
+            inA = !inA;
+        } else {
+            boundary = at(b, j++);
+            inB = !inB;
+            if (op == Operation::Difference) boundary.flipped = !boundary.flipped;
+        }
+        const bool now = insideAfter(op, inA, inB);
+        if (now == inside) continue;
+        inside = now;
+        if (now) {
+            if (n > 0 && boundary.t - out[n - 1].exit.t <= eps) --n;  // reopen the span just closed
+            else out[n].enter = boundary;
+        } else {
+            out[n].exit = boundary;
+            if (boundary.t - out[n].enter.t > eps) ++n;
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax,
+                                   Workspace& workspace) const {
+    workspace.reserve(*this);
+    Span* arena = workspace.spans_.data();
+    std::uint32_t* starts = workspace.listStarts_.data();
+    std::size_t lists = 0;
+    std::uint32_t end = 0;
+    const glm::dvec3 invD = 1.0 / d;
+    const double eps = sliverLength_ / glm::length(d);
+    auto hitsBox = [&](const Box& box) {
+        double t0 = tMin, t1 = tMax;
+        return !box.empty() && box.clipRay(o, invD, t0, t1);
+    };
+
+    std::size_t pc = 0;
+    while (pc < program_.size()) {
+        const Step& step = program_[pc];
+        const Node& node = nodes_[step.node];
+        switch (step.instruction) {
+            case Instruction::Leaf: {
+                starts[lists++] = end;
+                ++pc;
+                if (!hitsBox(node.cullBox)) break;
+                const Leaf& leaf = leaves_[node.leafIndex];
+                const Affine& inv = localFromSolid_[node.leafIndex];
+                Span local[2];
+                const int count = primitiveSpans(leaf.primitive, inv.point(o), inv.vector(d), local);
+                for (int k = 0; k < count; ++k) {
+                    Span s = local[k];
+                    if (s.enter.isSurface()) s.enter.primitive = node.leafIndex;
+                    if (s.exit.isSurface()) s.exit.primitive = node.leafIndex;
+                    if (s.enter.t < tMin) s.enter = Boundary{tMin};
+                    if (s.exit.t > tMax) s.exit = Boundary{tMax};
+                    if (s.enter.t <= s.exit.t) arena[end++] = s;
+                }
+                break;
+            }
+            case Instruction::Begin:
+                if (hitsBox(node.cullBox)) {
+                    ++pc;
+                } else {
+                    starts[lists++] = end;  // the whole subtree is empty along this ray
+                    pc = step.jump;
+                }
+                break;
+            case Instruction::Middle:
+                // An empty left operand leaves an intersection or difference empty.
+                pc = (node.op != Operation::Union && end == starts[lists - 1]) ? step.jump : pc + 1;
+                break;
+            case Instruction::End: {
+                const std::uint32_t a = starts[lists - 2], b = starts[lists - 1];
+                const std::size_t n = combine(node.op, arena + a, b - a, arena + b, end - b, arena + end, eps);
+                std::copy(arena + end, arena + end + n, arena + a);
+                end = a + static_cast<std::uint32_t>(n);
+                --lists;
+                ++pc;
+                break;
+            }
+        }
+    }
+    return {arena, end};
+}
+
+SurfaceHit Solid::surfaceAt(const Boundary& boundary, const glm::dvec3& o, const glm::dvec3& d) const {
+    SurfaceHit hit;
+    hit.t = boundary.t;
+    const std::uint32_t index = boundary.isSurface() ? boundary.primitive : 0;
+    const Leaf& leaf = leaves_[index];
+    const glm::dvec3 local = localFromSolid_[index].point(o + boundary.t * d);
+    glm::dvec3 n = normalMatrix_[index] * primitiveNormal(leaf.primitive, boundary.face, local);
+    const double length = glm::length(n);
+    n = length > 0.0 ? n / length : glm::dvec3(0.0, 1.0, 0.0);
+    hit.normal = boundary.flipped ? -n : n;
+    hit.uv = primitiveUv(leaf.primitive, boundary.face, local);
+    hit.primitive = index;
+    hit.materialSlot = leaf.materialSlot;
+    return hit;
+}
+
+bool Solid::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
+                     SurfaceHit& hit) const {
+    const double lengthD = glm::length(d);
+    if (!(lengthD > 0.0) || !std::isfinite(lengthD)) return false;
+    const double near = std::max(tMin, selfHitDistance_ / lengthD);
+    for (const Span& span : spans(o, d, tMin, tMax, workspace)) {
+        for (const Boundary* b : {&span.enter, &span.exit}) {
+            if (b->isSurface() && b->t > near && b->t < tMax) {
+                hit = surfaceAt(*b, o, d);
+                return true;
+            }
+        }
+    }
+    return false;
+}
+
+// ---- point queries -----------------------------------------------------------------------
+
+bool Solid::contains(const glm::dvec3& p) const {
+    thread_local std::vector<char> stack;
+    if (stack.size() < depth_ + 2) stack.resize(depth_ + 2);
+    std::size_t top = 0;
+    std::size_t pc = 0;
+    auto inBox = [&](const Box& box) {
+        return p.x >= box.lower.x && p.y >= box.lower.y && p.z >= box.lower.z && p.x <= box.upper.x &&
+               p.y <= box.upper.y && p.z <= box.upper.z;
+    };
+    while (pc < program_.size()) {
+        const Step& step = program_[pc];
+        const Node& node = nodes_[step.node];
+        switch (step.instruction) {
+            case Instruction::Leaf:
+                stack[top++] = inBox(node.cullBox) &&
+                               primitiveContains(leaves_[node.leafIndex].primitive, localFromSolid_[node.leafIndex].point(p));
+                ++pc;
+                break;
+            case Instruction::Begin:
+                if (inBox(node.cullBox)) {
+                    ++pc;
+                } else {
+                    stack[top++] = false;
+                    pc = step.jump;
+                }
+                break;
+            case Instruction::Middle: {
+                // The left operand alone decides: false for an intersection or difference,
+                // true for a union.
+                const bool left = stack[top - 1];
+                pc = (node.op == Operation::Union) == left ? step.jump : pc + 1;
+                break;
+            }
+            case Instruction::End: {
+                const bool b = stack[--top], a = stack[top - 1];
+                stack[top - 1] = insideAfter(node.op, a, b);
+                ++pc;
+                break;
+            }
+        }
+    }
+    return top == 1 && stack[0];
+}
+
+double Solid::distanceBound(const glm::dvec3& p) const {
+    thread_local std::vector<double> stack;
+    if (stack.size() < depth_ + 2) stack.resize(depth_ + 2);
+    std::size_t top = 0;
+    for (const Step& step : program_) {
+        const Node& node = nodes_[step.node];
+        if (step.instruction == Instruction::Leaf) {
+            const std::uint32_t leaf = node.leafIndex;
+            stack[top++] = distanceScale_[leaf] *
+                           primitiveDistanceBound(leaves_[leaf].primitive, localFromSolid_[leaf].point(p));
+        } else if (step.instruction == Instruction::End) {
+            const double b = stack[--top], a = stack[top - 1];
+            switch (node.op) {
+                case Operation::Union: stack[top - 1] = std::min(a, b); break;
+                case Operation::Intersection: stack[top - 1] = std::max(a, b); break;
+                case Operation::Difference: stack[top - 1] = std::max(a, -b); break;
+            }
+        }
+    }
+    return stack[0];
+}
+
+Classification Solid::classify(const glm::dvec3& p, double tolerance) const {
+    const double g = distanceBound(p);
+    if (g < -tolerance) return Classification::Inside;
+    if (g > tolerance) return Classification::Outside;
+    return Classification::Boundary;
+}
+
+// ---- linear algebra ----------------------------------------------------------------------
+
+void symmetricEigen(const glm::dmat3& input, glm::dvec3& values, glm::dmat3& vectors) {
+    // Cyclic Jacobi rotations; glm is column-major, a[c][r].
+    glm::dmat3 a = input;
+    vectors = glm::dmat3(1.0);
+    for (int sweep = 0; sweep < 50; ++sweep) {
+        const double off = a[1][0] * a[1][0] + a[2][0] * a[2][0] + a[2][1] * a[2][1];
+        if (off <= 1e-30 * (a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2]) || off == 0.0) break;
+        for (int p = 0; p < 2; ++p) {
+            for (int q = p + 1; q < 3; ++q) {
+                if (a[q][p] == 0.0) continue;
+                const double theta = (a[q][q] - a[p][p]) / (2.0 * a[q][p]);
+                const double t = std::copysign(1.0, theta) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+                const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+                glm::dmat3 rotation(1.0);
+                rotation[p][p] = c;
+                rotation[q][q] = c;
+                rotation[q][p] = s;
+                rotation[p][q] = -s;
+                a = glm::transpose(rotation) * a * rotation;
+                vectors = vectors * rotation;
+            }
+        }
+    }
+    values = {a[0][0], a[1][1], a[2][2]};
+    // Ascending order, vectors alongside.
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2 - i; ++j)
+            if (values[j] > values[j + 1]) {
+                std::swap(values[j], values[j + 1]);
+                std::swap(vectors[j], vectors[j + 1]);
+            }
+}
+
+}  // namespace csg
