@@ -16,6 +16,10 @@ target_compile_definitions(engine_tests PRIVATE
   ENGINE_BINARY_DIR="${PROJECT_BINARY_DIR}"
   ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
 add_dependencies(engine_tests engine_plugins)
+# The CSG library is tested directly as well as through its plugin.
+if(TARGET csg_core)
+  target_link_libraries(engine_tests PRIVATE csg_core)
+endif()
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ENGINE_PLUGIN_PATH=${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
 
 file(GLOB test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
