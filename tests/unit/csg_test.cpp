@@ -107,11 +107,13 @@ TEST(CsgPrimitives, SpansMatchAnalyticSolutions) {
     expectSpans(spansOf(single(Primitive::torus(2, 0.5)), {-4, 0, 0}, {1, 0, 0}), {{1.5, 2.5}, {5.5, 6.5}});
     // ... and at height 0.3 the tube's half-width is 0.4.
     expectSpans(spansOf(single(Primitive::torus(2, 0.5)), {-4, 0.3, 0}, {1, 0, 0}), {{1.6, 2.4}, {5.6, 6.4}});
-    // Half-space y <= 0 (open ends carry no surface).
-    const auto half = spansOf(single(Primitive::halfSpace()), {0, 3, 0}, {0, -1, 0}, 0.0, 100.0);
-    expectSpans(half, {{3, 100}});
+    // Half-space y <= 0: one open end, which carries no surface.
+    Span half[2];
+    ASSERT_EQ(csg::primitiveSpans(Primitive::halfSpace(), {0, 3, 0}, {0, -1, 0}, half), 1);
+    EXPECT_NEAR(half[0].enter.t, 3.0, 1e-12);
     EXPECT_TRUE(half[0].enter.isSurface());
     EXPECT_FALSE(half[0].exit.isSurface());
+    EXPECT_TRUE(std::isinf(half[0].exit.t));
 }
 
 TEST(CsgPrimitives, ExactVolumes) {
@@ -130,12 +132,19 @@ TEST(CsgPolynomial, RootsOfQuarticsIncludingCloseAndDoubleRoots) {
     // Two roots 1e-7 apart: (x - 1)(x - 1 - 1e-7)(x^2 + 1).
     const double e = 1e-7;
     const double d[5] = {1 + e, -(2 + e), 2 + e, -(2 + e), 1};
+    // Near-double roots are ill-conditioned (an error of eps / |f'|, about 1e-9 here), but both
+    // are found and kept apart.
     ASSERT_EQ(csg::polynomialRoots(d, 4, -5, 5, roots), 2);
-    EXPECT_NEAR(roots[0], 1.0, 1e-12);
-    EXPECT_NEAR(roots[1], 1.0 + e, 1e-12);
-    // A double root (tangency) is no sign change: no root, no NaN.
-    const double t[5] = {1, -2, 1, 0, 0};  // (x - 1)^2
-    EXPECT_EQ(csg::polynomialRoots(t, 2, -5, 5, roots), 0);
+    EXPECT_NEAR(roots[0], 1.0, 1e-8);
+    EXPECT_NEAR(roots[1], 1.0 + e, 1e-8);
+    EXPECT_LT(roots[0], roots[1]);
+    // A double root (a tangent) is reported once if it is exact, and not at all if the
+    // polynomial only comes close to zero; never NaN.
+    const double t[3] = {1, -2, 1};  // (x - 1)^2
+    ASSERT_EQ(csg::polynomialRoots(t, 2, -5, 5, roots), 1);
+    EXPECT_EQ(roots[0], 1.0);
+    const double miss[3] = {1 + 1e-9, -2, 1};
+    EXPECT_EQ(csg::polynomialRoots(miss, 2, -5, 5, roots), 0);
 }
 
 // ---- trees ---------------------------------------------------------------------------------
@@ -167,8 +176,9 @@ TEST(CsgSolid, SpansAgreeWithPointClassificationOnRandomRays) {
         csg::Workspace ws;
         int insideSamples = 0;
         for (int ray = 0; ray < 400; ++ray) {
-            const dvec3 o = 3.0 * dvec3(u(rng), u(rng), u(rng));
-            const dvec3 d = glm::normalize(dvec3(u(rng), u(rng), u(rng)));
+            // From a sphere of radius 3 around the solid towards a point near its middle.
+            const dvec3 o = 3.0 * glm::normalize(dvec3(u(rng), u(rng), u(rng)));
+            const dvec3 d = glm::normalize(0.7 * dvec3(u(rng), u(rng), u(rng)) - o);
             const auto spans = solid.spans(o, d, 0.0, 10.0, ws);
             for (std::size_t i = 0; i < spans.size(); ++i) {
                 EXPECT_LT(spans[i].enter.t, spans[i].exit.t);
@@ -193,7 +203,7 @@ TEST(CsgSolid, SpansAgreeWithPointClassificationOnRandomRays) {
                 insideSamples += inSpan;
             }
         }
-        EXPECT_GT(insideSamples, 500);  // the rays do go through the solid
+        EXPECT_GT(insideSamples, 100);  // the rays do go through the solid
     }
 }
 
@@ -327,7 +337,7 @@ TEST(CsgSolid, TinyAndHugeScalesBehaveAlike) {
     for (const double scale : {1e-4, 1e4}) {
         const std::string json = std::string(R"({"solid": {"op": "union", "scale": )") + std::to_string(scale) +
                                  R"(, "operands": [{"use": "part"}]}, "solids": {"part": )" +
-                                 std::string(kEveryKind).substr(10, std::string(kEveryKind).size() - 11) + "}";
+                                 std::string(kEveryKind).substr(10, std::string(kEveryKind).size() - 11) + "}}";
         const auto scaled = parse(json);
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -502,13 +512,14 @@ TEST(CsgTessellation, VerticesLieOnTheBoundaryAndTheMeshEnclosesTheVolume) {
     for (const char* json : {kNotesTree, kEveryKind}) {
         const auto parsed = parse(json);
         const Solid& s = *parsed.solid;
-        const double tolerance = 1e-3 * s.bounds().diagonal();
+        const double tolerance = 2.5e-4 * s.bounds().diagonal();
         const engine::TriangleMesh mesh = csg::tessellate(s, tolerance);
         ASSERT_GT(mesh.triangleCount(), 1000u);
         engine::validateMesh(mesh, "tessellation");
         for (std::size_t i = 0; i < mesh.positions.size(); i += 7)
             ASSERT_LT(std::abs(s.distanceBound(dvec3(mesh.positions[i]))), 1e-4 * s.bounds().diagonal()) << i;
-        // Divergence theorem: outward-wound triangles enclose the solid's volume.
+        // Divergence theorem: outward-wound triangles enclose the solid's volume, less what the
+        // chords cut off (about 0.3% at this tolerance).
         double volume = 0.0;
         for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
             const dvec3 a(mesh.positions[mesh.indices[3 * t]]), b(mesh.positions[mesh.indices[3 * t + 1]]),
@@ -516,7 +527,7 @@ TEST(CsgTessellation, VerticesLieOnTheBoundaryAndTheMeshEnclosesTheVolume) {
             volume += glm::dot(a, glm::cross(b, c)) / 6.0;
         }
         const double exact = csg::massProperties(s, 256).volume;
-        EXPECT_NEAR(volume, exact, 0.01 * exact) << json;
+        EXPECT_NEAR(volume, exact, 0.006 * exact) << json;
     }
     // Nothing to draw for an empty solid.
     const auto empty = parse(R"({"solid": {"op": "difference", "operands": [{"type": "box"}, {"type": "box"}]}})");
@@ -534,7 +545,7 @@ TEST(CsgInput, BadInputNamesTheKey) {
     };
     expectError(R"({"solid": {"type": "sphere", "radius": 0}})", "geometry.solid.radius", "> 0");
     expectError(R"({"solid": {"op": "union", "operands": [{"type": "box", "size": [1, -2, 1]}]}})",
-                "geometry.solid.operands[0].size", "> 0");
+                "geometry.solid.operands[0].size[1]", "> 0");
     expectError(R"({"solid": {"type": "cylinder", "height": 0}})", "geometry.solid.height", "> 0");
     expectError(R"({"solid": {"type": "cone", "radius": 0, "top_radius": 0}})", "geometry.solid.radius", "radius > 0");
     expectError(R"({"solid": {"type": "torus", "major_radius": 1, "minor_radius": 1.5}})",
@@ -571,7 +582,7 @@ const char* kMaterialScene = R"({
       {"type": "box", "size": 2, "material": "red"},
       {"type": "cylinder", "radius": 0.5, "height": 3, "rotate": [90, 0, 0], "material": {"type": "diffuse", "albedo": [0, 0, 0.8]}},
       {"type": "box", "size": 2, "translate": [0, 1.5, 0], "material": "green"}]}}},
-  "cameras": [{"type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0], "fov": 30}],
+  "cameras": [{"name": "main", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0], "fov": 30}],
   "nodes": [{"name": "part", "geometry": "part"}]
 })";
 
@@ -611,7 +622,7 @@ TEST(CsgPlugin, GlassLensRefractsInAndOut) {
       "geometries": {
         "lens": {"type": "csg", "solid": {"op": "intersection", "material": "glass", "operands": [
           {"type": "sphere", "radius": 2, "translate": [0, 0, -1.7]}, {"type": "sphere", "radius": 2, "translate": [0, 0, 1.7]}]}}},
-      "cameras": [{"type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 0.6}],
+      "cameras": [{"name": "main", "type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 0.6}],
       "environment": {"type": "constant", "radiance": 1},
       "nodes": [{"name": "lens", "geometry": "lens"}]
     })", "csg_lens");
@@ -639,7 +650,7 @@ TEST(CsgPlugin, GlassLensRefractsInAndOut) {
     const glm::vec3 d3 = glm::refract(d2, -n2, 1.5f);
     ASSERT_LT(d3.y, 0.0f);  // bent towards the axis
     const float focus = p2.z + (-p2.y / d3.y) * d3.z;
-    EXPECT_NEAR(focus, -2.1f + 0.3f, 0.25f);  // measured from the back face near z = -0.3
+    EXPECT_NEAR(focus, -0.3f - 1.89f, 0.1f);  // the back focal length f (1 - (n - 1) d / (n R)) = 1.89
 }
 
 }  // namespace

@@ -169,43 +169,57 @@ void Solid::finalize(std::uint32_t root) {
         distanceScale_.push_back(std::sqrt(std::max(eigen.x, 0.0)));
     }
 
-    // Bounds, bottom-up (operands have smaller indices).
-    std::vector<std::size_t> capacity(nodes_.size(), 0);
-    auto halfSpacePlane = [&](const Node& node, glm::dvec3& n, double& c) {
-        if (!node.leaf || leaves_[node.leafIndex].primitive.kind != PrimitiveKind::HalfSpace) return false;
-        const Affine& inv = localFromSolid_[node.leafIndex];
-        n = glm::dvec3(inv.linear[0][1], inv.linear[1][1], inv.linear[2][1]);  // row y of the inverse
-        c = -inv.translation.y;
-        return true;
+    // Bounds, bottom-up (operands have smaller indices). Half-spaces tighten them: a node lies
+    // inside every half-space in `within` (its half-space leaves, through intersections and
+    // as complements of the half-spaces a difference's cutter contains), and contains every
+    // half-space in `contains` (through unions).
+    struct Plane {
+        glm::dvec3 n;
+        double c;  // the half-space n . x <= c
     };
+    std::vector<std::vector<Plane>> within(nodes_.size()), contains(nodes_.size());
+    std::vector<std::size_t> capacity(nodes_.size(), 0);
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
         Node& node = nodes_[i];
         if (node.leaf) {
             const Leaf& leaf = leaves_[node.leafIndex];
             node.bounds = primitiveBounds(leaf.primitive, leaf.solidFromLocal);
             capacity[i] = leaf.primitive.kind == PrimitiveKind::Torus ? 2 : 1;
+            if (leaf.primitive.kind == PrimitiveKind::HalfSpace) {
+                const Affine& inv = localFromSolid_[node.leafIndex];
+                const Plane plane{{inv.linear[0][1], inv.linear[1][1], inv.linear[2][1]}, -inv.translation.y};
+                within[i] = contains[i] = {plane};
+            }
             continue;
         }
         const Node& a = nodes_[node.left];
         const Node& b = nodes_[node.right];
         capacity[i] = capacity[node.left] + capacity[node.right];
-        glm::dvec3 n;
-        double c;
+        auto append = [](std::vector<Plane>& to, const std::vector<Plane>& from) { to.insert(to.end(), from.begin(), from.end()); };
+        std::vector<Plane> clip;
         switch (node.op) {
             case Operation::Union:
                 node.bounds = a.bounds;
                 node.bounds.extend(b.bounds);
+                append(contains[i], contains[node.left]);
+                append(contains[i], contains[node.right]);
                 break;
             case Operation::Intersection:
                 node.bounds = a.bounds.overlap(b.bounds);
-                if (halfSpacePlane(b, n, c)) node.bounds = clipBoxByPlane(node.bounds, n, c);
-                if (halfSpacePlane(a, n, c)) node.bounds = clipBoxByPlane(node.bounds, n, c);
+                append(within[i], within[node.left]);
+                append(within[i], within[node.right]);
+                clip = within[i];
                 break;
             case Operation::Difference:
                 node.bounds = a.bounds;
-                if (halfSpacePlane(b, n, c)) node.bounds = clipBoxByPlane(node.bounds, -n, -c);
+                within[i] = within[node.left];
+                for (const Plane& plane : contains[node.right]) {
+                    within[i].push_back({-plane.n, -plane.c});
+                    clip.push_back(within[i].back());
+                }
                 break;
         }
+        for (const Plane& plane : clip) node.bounds = clipBoxByPlane(node.bounds, plane.n, plane.c);
     }
     bounds_ = nodes_[root_].bounds;
     if (!bounds_.empty() && !bounds_.finite())
