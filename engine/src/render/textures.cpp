@@ -208,6 +208,11 @@ public:
         float mean[3] = {0.0f, 0.0f, 0.0f};
         lookup(0.5f, 0.5f, 1.0f, 0.0f, 0.0f, 1.0f, mean);
         average_ = {mean[0], mean[1], mean[2]};
+        // The size of the full-resolution MIP level: the source image's size.
+        int size[2] = {0, 0};
+        if (textureSystem().get_texture_info(handle_, nullptr, 0, OIIO::ustring("resolution"),
+                                             OIIO::TypeDesc(OIIO::TypeDesc::INT, 2), size))
+            resolution_ = {size[0], size[1]};
     }
 
     glm::vec3 eval(const TextureCoord& coord) const override {
@@ -216,6 +221,7 @@ public:
         return {rgb[0], rgb[1], rgb[2]};
     }
     glm::vec3 average() const override { return average_; }
+    glm::ivec2 resolution() const override { return resolution_; }
 
 private:
     void lookup(float s, float t, float dsdx, float dtdx, float dsdy, float dtdy, float* rgb) const {
@@ -231,6 +237,7 @@ private:
     OIIO::TextureSystem::TextureHandle* handle_ = nullptr;
     OIIO::TextureOpt::Wrap wrap_;
     glm::vec3 average_{0.0f};
+    glm::ivec2 resolution_{0, 0};
 };
 
 }  // namespace

@@ -1,0 +1,231 @@
+// CSG ray throughput against Embree's built-in spheres, in one process.
+//
+//   build/bin/csg_bench [--width W] [--height H] [--repeats N]     (default 1920 x 1080, 3)
+//
+// For each solid (the notes' tree of scenes/csg-notes.json and the 50-primitive machined part of
+// scenes/csg-machined-part.json), one Embree scene holds the solid as user geometry whose
+// callbacks are the csg plugin's CsgShape::intersect / occluded, exactly as the engine's
+// accelerator attaches procedural shapes; a second Embree scene holds as many built-in spheres
+// (RTC_GEOMETRY_TYPE_SPHERE_POINT) as the solid has primitives, one at the centre of each
+// primitive's bounds, so that both scenes cover a similar part of the image. The same
+// pixel-centre camera rays framing the solid go through both with rtcIntersect1 over 32x32
+// tiles on every core; "shadow" adds one occlusion ray per hit towards a point light. Figures
+// are the best of N repeats; each line ends with the ratio csg / spheres of rays per second.
+
+#include <csg/csg_shape.h>
+#include <csg/scene_solids.h>
+
+#include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+namespace {
+
+struct Options {
+    int width = 1920;
+    int height = 1080;
+    int repeats = 3;
+};
+
+Options parseArguments(int argc, char** argv) {
+    Options options;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const int value = std::atoi(argv[i + 1]);
+        if (value <= 0) {
+            std::fprintf(stderr, "csg_bench: %s needs a positive integer\n", argv[i]);
+            std::exit(2);
+        }
+        if (!std::strcmp(argv[i], "--width")) options.width = value;
+        else if (!std::strcmp(argv[i], "--height")) options.height = value;
+        else if (!std::strcmp(argv[i], "--repeats")) options.repeats = value;
+        else {
+            std::fprintf(stderr, "csg_bench: unknown option %s\n", argv[i]);
+            std::exit(2);
+        }
+    }
+    return options;
+}
+
+// The engine accelerator's user-geometry callbacks, for one shape in local space.
+void shapeBounds(const RTCBoundsFunctionArguments* args) {
+    const auto* shape = static_cast<const engine::Shape*>(args->geometryUserPtr);
+    const engine::Bounds3 b = shape->bounds();
+    *args->bounds_o = {b.lower.x, b.lower.y, b.lower.z, 0.0f, b.upper.x, b.upper.y, b.upper.z, 0.0f};
+}
+
+void shapeIntersect(const RTCIntersectFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    const auto* shape = static_cast<const engine::Shape*>(args->geometryUserPtr);
+    RTCRayHit* rayHit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+    RTCRay& r = rayHit->ray;
+    const engine::Ray ray{{r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, r.tnear, r.tfar, r.time};
+    engine::ShapeHit hit;
+    if (!shape->intersect(ray, args->primID, hit)) return;
+    r.tfar = hit.t;
+    rayHit->hit.Ng_x = hit.geometricNormal.x;
+    rayHit->hit.Ng_y = hit.geometricNormal.y;
+    rayHit->hit.Ng_z = hit.geometricNormal.z;
+    rayHit->hit.primID = args->primID;
+    rayHit->hit.geomID = args->geomID;
+}
+
+void shapeOccluded(const RTCOccludedFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    const auto* shape = static_cast<const engine::Shape*>(args->geometryUserPtr);
+    RTCRay* r = reinterpret_cast<RTCRay*>(args->ray);
+    const engine::Ray ray{{r->org_x, r->org_y, r->org_z}, {r->dir_x, r->dir_y, r->dir_z}, r->tnear, r->tfar, r->time};
+    if (shape->occluded(ray, args->primID)) r->tfar = -engine::kInfinity;
+}
+
+struct Camera {
+    glm::vec3 eye, forward, right, up;
+    float tanHalf;
+};
+
+Camera framing(const csg::Box& box) {
+    const glm::vec3 centre(0.5 * (box.lower + box.upper));
+    const float radius = 0.5f * float(box.diagonal());
+    Camera c;
+    c.tanHalf = std::tan(engine::radians(40.0f) * 0.5f);
+    c.eye = centre + (radius / std::sin(engine::radians(20.0f))) * glm::normalize(glm::vec3(0.6f, 0.55f, 0.8f));
+    c.forward = glm::normalize(centre - c.eye);
+    c.right = glm::normalize(glm::cross(c.forward, glm::vec3(0, 1, 0)));
+    c.up = glm::cross(c.right, c.forward);
+    return c;
+}
+
+// Seconds to trace every pixel-centre ray (and a shadow ray per hit); `hits` counts hits.
+double trace(RTCScene scene, const Camera& camera, const Options& options, bool shadows, const glm::vec3& light,
+             std::size_t& hits) {
+    const int w = options.width, h = options.height, tilesX = (w + 31) / 32, tiles = tilesX * ((h + 31) / 32);
+    const float aspect = float(w) / float(h);
+    std::atomic<std::size_t> count{0};
+    const auto start = std::chrono::steady_clock::now();
+    tbb::parallel_for(0, tiles, [&](int tile) {
+        const int x0 = (tile % tilesX) * 32, y0 = (tile / tilesX) * 32;
+        std::size_t local = 0;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        for (int y = y0; y < std::min(y0 + 32, h); ++y)
+            for (int x = x0; x < std::min(x0 + 32, w); ++x) {
+                const float sx = (2.0f * (x + 0.5f) / w - 1.0f) * camera.tanHalf * aspect;
+                const float sy = (1.0f - 2.0f * (y + 0.5f) / h) * camera.tanHalf;
+                const glm::vec3 d = glm::normalize(camera.forward + sx * camera.right + sy * camera.up);
+                RTCRayHit rh{};
+                rh.ray = {camera.eye.x, camera.eye.y, camera.eye.z, 0.0f, d.x, d.y, d.z, 0.0f, engine::kInfinity, 0xffffffffu, 0, 0};
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(scene, &context, &rh);
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+                ++local;
+                if (!shadows) continue;
+                const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+                const glm::vec3 p = camera.eye + rh.ray.tfar * d + 1e-4f * n * (glm::dot(n, d) < 0.0f ? 1.0f : -1.0f);
+                const glm::vec3 toLight = light - p;
+                const float distance = glm::length(toLight);
+                RTCRay shadow = {p.x, p.y, p.z, 0.0f, toLight.x / distance, toLight.y / distance, toLight.z / distance,
+                                 0.0f, distance * (1.0f - 1e-4f), 0xffffffffu, 0, 0};
+                rtcOccluded1(scene, &context, &shadow);
+            }
+        count += local;
+    });
+    hits = count;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RTCScene csgScene(RTCDevice device, const engine::Shape& shape) {
+    RTCScene scene = rtcNewScene(device);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geometry, 1);
+    rtcSetGeometryUserData(geometry, const_cast<engine::Shape*>(&shape));
+    rtcSetGeometryBoundsFunction(geometry, shapeBounds, nullptr);
+    rtcSetGeometryIntersectFunction(geometry, shapeIntersect);
+    rtcSetGeometryOccludedFunction(geometry, shapeOccluded);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    return scene;
+}
+
+RTCScene sphereScene(RTCDevice device, const csg::Solid& solid) {
+    RTCScene scene = rtcNewScene(device);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    const auto leaves = solid.primitives();
+    auto* points = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                               4 * sizeof(float), leaves.size()));
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+        // Within the solid's bounds (a half-space's own bounds are infinite).
+        const csg::Box b = csg::primitiveBounds(leaves[i].primitive, leaves[i].solidFromLocal).overlap(solid.bounds());
+        const glm::dvec3 centre = 0.5 * (b.lower + b.upper), extent = b.extent();
+        points[4 * i + 0] = float(centre.x);
+        points[4 * i + 1] = float(centre.y);
+        points[4 * i + 2] = float(centre.z);
+        points[4 * i + 3] = float(0.5 * std::min({extent.x, extent.y, extent.z}));
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    return scene;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parseArguments(argc, argv);
+    const std::string root = ENGINE_SOURCE_DIR;
+    struct Case {
+        const char* label;
+        std::string scene;
+        std::string geometry;
+    };
+    const Case cases[] = {{"notes tree", root + "/scenes/csg-notes.json", "notes_tree"},
+                          {"machined part", root + "/scenes/csg-machined-part.json", "part"}};
+    RTCDevice device = rtcNewDevice("threads=0");
+    std::printf("image %dx%d, pixel-centre rays, best of %d\n", options.width, options.height, options.repeats);
+    for (const Case& c : cases) {
+        std::shared_ptr<const csg::CsgShape> shape;
+        for (csg::NamedSolid& named : csg::loadSceneSolids(c.scene))
+            if (named.name == c.geometry) shape = std::make_shared<csg::CsgShape>(std::move(named.parsed));
+        if (!shape) {
+            std::fprintf(stderr, "csg_bench: no geometry %s in %s\n", c.geometry.c_str(), c.scene.c_str());
+            return 1;
+        }
+        const csg::Solid& solid = shape->solid();
+        const Camera camera = framing(solid.bounds());
+        const glm::vec3 light = camera.eye + glm::vec3(0.0f, float(solid.bounds().diagonal()), 0.0f);
+        RTCScene csgSide = csgScene(device, *shape);
+        RTCScene sphereSide = sphereScene(device, solid);
+        for (const bool shadows : {false, true}) {
+            double csgSeconds = 1e30, sphereSeconds = 1e30;
+            std::size_t csgHits = 0, sphereHits = 0;
+            for (int r = 0; r <= options.repeats; ++r) {  // the first round warms up
+                const double a = trace(csgSide, camera, options, shadows, light, csgHits);
+                const double b = trace(sphereSide, camera, options, shadows, light, sphereHits);
+                if (r == 0) continue;
+                csgSeconds = std::min(csgSeconds, a);
+                sphereSeconds = std::min(sphereSeconds, b);
+            }
+            const double pixels = double(options.width) * options.height;
+            const double csgRays = (pixels + (shadows ? double(csgHits) : 0.0)) / csgSeconds;
+            const double sphereRays = (pixels + (shadows ? double(sphereHits) : 0.0)) / sphereSeconds;
+            std::printf("%-14s %zu primitives (depth %zu), %-7s: csg %7.2f Mrays/s (%4.1f%% hit), %zu embree spheres "
+                        "%7.2f Mrays/s (%4.1f%% hit), csg_vs_spheres_ratio=%.3f\n",
+                        c.label, solid.primitives().size(), solid.depth(), shadows ? "shadow" : "primary", csgRays * 1e-6,
+                        100.0 * double(csgHits) / pixels, solid.primitives().size(), sphereRays * 1e-6,
+                        100.0 * double(sphereHits) / pixels, csgRays / sphereRays);
+        }
+        rtcReleaseScene(csgSide);
+        rtcReleaseScene(sphereSide);
+    }
+    rtcReleaseDevice(device);
+    return 0;
+}
