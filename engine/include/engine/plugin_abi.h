@@ -16,7 +16,8 @@ extern "C" {
 
 /* 2: Camera, Material, Texture and Light gained the virtual functions rasterizing backends use
  *    (parentFromEye/projection, preview, resolution, preview). */
-#define ENGINE_PLUGIN_ABI_VERSION 2u
+/* 3: HostServices gained getMaterial (materials by name or inline for composite geometry). */
+#define ENGINE_PLUGIN_ABI_VERSION 3u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 
