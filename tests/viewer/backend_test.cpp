@@ -444,11 +444,18 @@ TEST(ProgressiveView, PassesAverageToTheSingleRenderAndRestartOnANewView) {
     EXPECT_EQ(comparison.failingPixels, 0u) << "4 passes of 1 sample must give the 4-sample image (max error "
                                             << comparison.maxError << ")";
 
-    // Another view starts again from the first sample.
+    // Another view starts again from the first sample: its 4-sample image is exactly the
+    // renderer's for that camera (sums carried over from the old view would show).
     job.camera = makeCamera(R"({"type": "perspective", "from": [0, 1, 3], "to": [0, 1, 0], "fov": 60})");
     view.start(job);
-    EXPECT_LT(view.samples(), 4);
-    ASSERT_TRUE(waitForSamples(view, 1, image));
+    ASSERT_TRUE(waitForSamples(view, 4, image));
+    engine::Renderer renderer(*scene, engine_test::fullRegistry());
+    engine::RenderRequest request;
+    request.settings = job.settings;
+    request.camera = job.camera;
+    const engine::RenderResult moved = renderer.render(request);
+    EXPECT_EQ(engine::compareImages(image, moved.color, 1e-4f).failingPixels, 0u);
+    EXPECT_GT(engine::compareImages(moved.color, reference.color, 0.05f).failingPixels, 0u) << "the two views must differ";
     view.stop();
     EXPECT_TRUE(view.error().empty()) << view.error();
 }

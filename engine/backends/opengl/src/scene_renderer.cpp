@@ -183,6 +183,16 @@ glm::mat4 faceView(const glm::vec3& eye, const PointFace& face) {
     return view;
 }
 
+// "name[index]", the uniform of an array element. Appending (rather than operator+ on
+// temporaries) also keeps GCC 12 at -O3 from a false -Wrestrict (its bug 105329).
+std::string element(const char* name, std::size_t index) {
+    std::string result(name);
+    result += '[';
+    result += std::to_string(index);
+    result += ']';
+    return result;
+}
+
 glm::mat4 lookAtDirection(const glm::vec3& eye, const glm::vec3& direction) {
     const glm::vec3 up = std::abs(direction.y) > 0.99f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
     return glm::lookAt(eye, eye + direction, up);
@@ -351,7 +361,7 @@ struct SceneRenderer::State {
     void drawRaycast(const ShaderProgram& program, const RaycastShape& entry, const Instance& instance,
                      const glm::mat4& clipFromWorld, glm::vec2 viewport, int mode) {
         for (std::size_t i = 0; i < ShaderShape::kMaxParameters; ++i)
-            program.set("shapeParameters[" + std::to_string(i) + "]",
+            program.set(element("shapeParameters", i),
                         i < entry.shader.parameters.size() ? entry.shader.parameters[i] : 0.0f);
         program.set("boundsLower", entry.bounds.lower);
         program.set("boundsExtent", glm::max(entry.bounds.extent(), glm::vec3(1e-6f)));
@@ -797,20 +807,19 @@ struct SceneRenderer::State {
         program.set("lightCount", int(lights.size()));
         for (std::size_t i = 0; i < lights.size(); ++i) {
             const LightPreview& p = lights[i].preview;
-            const std::string index = "[" + std::to_string(i) + "]";
             const bool point = p.kind == LightPreview::Kind::Point;
             const glm::vec3 axis = glm::dot(p.direction, p.direction) > 0.0f ? glm::normalize(p.direction) : glm::vec3(0.0f);
-            program.set("lightPosition" + index, point ? glm::vec4(p.position, 1.0f) : glm::vec4(axis, 0.0f));
-            program.set("lightAxis" + index, glm::vec4(point ? axis : glm::vec3(0.0f), p.twoSided ? 1.0f : 0.0f));
-            program.set("lightIntensity" + index, p.intensity);
-            program.set("lightShadowLayer" + index, lights[i].firstLayer);
-            program.set("lightTexel" + index, lights[i].texelAngle);
-            program.set("lightShadowMatrix" + index, lights[i].matrix);
-            program.set("lightDepthParams" + index, lights[i].depthParams);
+            program.set(element("lightPosition", i), point ? glm::vec4(p.position, 1.0f) : glm::vec4(axis, 0.0f));
+            program.set(element("lightAxis", i), glm::vec4(point ? axis : glm::vec3(0.0f), p.twoSided ? 1.0f : 0.0f));
+            program.set(element("lightIntensity", i), p.intensity);
+            program.set(element("lightShadowLayer", i), lights[i].firstLayer);
+            program.set(element("lightTexel", i), lights[i].texelAngle);
+            program.set(element("lightShadowMatrix", i), lights[i].matrix);
+            program.set(element("lightDepthParams", i), lights[i].depthParams);
         }
         program.set("hasEnvironment", environmentTexture != 0);
         program.set("environmentLevels", environmentLevels);
-        for (int k = 0; k < 9; ++k) program.set("irradianceSH[" + std::to_string(k) + "]", irradianceSH[std::size_t(k)]);
+        for (std::size_t k = 0; k < 9; ++k) program.set(element("irradianceSH", k), irradianceSH[k]);
         };
         glActiveTexture(GL_TEXTURE2);
         glBindTexture(GL_TEXTURE_2D_ARRAY, shadowArray);
