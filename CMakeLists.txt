@@ -58,13 +58,14 @@ find_package(Threads REQUIRED)
 # and OpenVDB (level sets). OpenVDB's own find module wants Boost.Iostreams' CMake files,
 # which Debian's libopenvdb-dev does not pull in; the library and its headers are enough.
 find_package(CGAL 5.5 REQUIRED)
+find_package(Imath REQUIRED)  # OpenVDB's half type
 find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 add_library(OpenVDB::openvdb SHARED IMPORTED)
 set_target_properties(OpenVDB::openvdb PROPERTIES
   IMPORTED_LOCATION ${OPENVDB_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${OPENVDB_INCLUDE_DIR}
-  INTERFACE_LINK_LIBRARIES TBB::tbb)
+  INTERFACE_LINK_LIBRARIES "TBB::tbb;Imath::Imath")
 
 add_subdirectory(engine)
 add_subdirectory(plugins)

@@ -6,3 +6,12 @@ add_library(brep STATIC
   src/brep.cpp src/brep_merge.cpp src/brep_triangulate.cpp src/brep_check.cpp src/brep_io.cpp)
 target_include_directories(brep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brep PUBLIC engine::core glm::glm PRIVATE CGAL::CGAL)
+
+# solid_vdb: spatial enumeration as OpenVDB level sets (narrow-band sampling, meshing,
+# booleans, .vdb files). A library of its own so that brep stays free of OpenVDB.
+add_library(solid_vdb STATIC src/level_set.cpp)
+target_include_directories(solid_vdb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(solid_vdb PUBLIC engine::core glm::glm PRIVATE OpenVDB::openvdb)
+# OpenVDB's templates (grid registration, type names) must see the library's own symbols: with
+# the project's hidden default visibility openvdb::initialize() crashes.
+set_target_properties(solid_vdb PROPERTIES CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF)

@@ -119,45 +119,76 @@ Brep Brep::fromTriangles(std::span<const glm::dvec3> points, std::span<const std
     const double planeTolerance = options.planeTolerance * diagonal;
     const double cosAngle = std::cos(options.angleTolerance);
     std::vector<glm::dvec3> areaNormal(triangleCount);  // cross product: twice the area
+    // Flat triangles have (nearly) collinear corners, as meshers leave where two points almost
+    // coincide: their own plane is meaningless, but they lie in the plane of the neighbour
+    // across their long edge, so they join that neighbour's face instead of forming a face.
+    std::vector<double> longestEdge(triangleCount);
+    std::vector<char> flat(triangleCount);
+    constexpr double kFlatness = 1e-6;  // height / longest edge below which a triangle is flat
     for (std::size_t t = 0; t < triangleCount; ++t) {
         const glm::dvec3 &a = pts[corner[3 * t]], &b = pts[corner[3 * t + 1]], &c = pts[corner[3 * t + 2]];
         areaNormal[t] = glm::cross(b - a, c - a);
+        longestEdge[t] = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+        flat[t] = glm::length(areaNormal[t]) <= kFlatness * longestEdge[t] * longestEdge[t];
     }
     std::vector<std::uint32_t> region(triangleCount, kNone);
     std::vector<std::vector<std::uint32_t>> regionTriangles;
-    for (std::uint32_t seed = 0; seed < triangleCount; ++seed) {
-        if (region[seed] != kNone) continue;
+    auto grow = [&](std::uint32_t seed) {
         const auto r = std::uint32_t(regionTriangles.size());
         regionTriangles.emplace_back();
         region[seed] = r;
-        const double seedLength = glm::length(areaNormal[seed]);
-        // A degenerate (zero-area) seed has no plane: it stays a face of its own.
-        const bool planar = seedLength > 0.0;
-        const glm::dvec3 normal = planar ? areaNormal[seed] / seedLength : glm::dvec3(0.0);
+        if (flat[seed]) {  // left over: no neighbour's plane holds it
+            regionTriangles[r].push_back(seed);
+            return;
+        }
+        const glm::dvec3 normal = glm::normalize(areaNormal[seed]);
         const double offset = glm::dot(normal, pts[corner[3 * seed]]);
         std::deque<std::uint32_t> queue{seed};
         while (!queue.empty()) {
             const std::uint32_t t = queue.front();
             queue.pop_front();
             regionTriangles[r].push_back(t);
-            if (!planar) continue;
             for (std::uint32_t i = 0; i < 3; ++i) {
                 const std::uint32_t across = neighbour[3 * t + i];
                 if (across == kNone) continue;
                 const std::uint32_t u = across / 3;
                 if (region[u] != kNone || material[u] != material[t]) continue;
-                const double length = glm::length(areaNormal[u]);
-                if (length > 0.0 && glm::dot(areaNormal[u], normal) < cosAngle * length) continue;
+                if (!flat[u] && glm::dot(areaNormal[u], normal) < cosAngle * glm::length(areaNormal[u])) continue;
+                const double tolerance = planeTolerance + (flat[u] ? 2.0 * kFlatness * longestEdge[u] : 0.0);
                 bool onPlane = true;
                 for (int k = 0; k < 3; ++k)
-                    onPlane = onPlane && std::abs(glm::dot(normal, pts[corner[3 * u + k]]) - offset) <= planeTolerance;
+                    onPlane = onPlane && std::abs(glm::dot(normal, pts[corner[3 * u + k]]) - offset) <= tolerance;
                 if (!onPlane) continue;
                 region[u] = r;
                 queue.push_back(u);
             }
         }
-    }
+    };
+    // Seeds with a plane first, so that flat triangles are claimed by their neighbours.
+    for (std::uint32_t seed = 0; seed < triangleCount; ++seed)
+        if (region[seed] == kNone && !flat[seed]) grow(seed);
+    for (std::uint32_t seed = 0; seed < triangleCount; ++seed)
+        if (region[seed] == kNone) grow(seed);
     const std::size_t regionCount = regionTriangles.size();
+    // Each region's plane: the area-weighted normal through the area-weighted centroid.
+    std::vector<Plane> regionPlane(regionCount);
+    for (std::uint32_t r = 0; r < regionCount; ++r) {
+        glm::dvec3 normalSum(0.0), weightedPoint(0.0);
+        double areaSum = 0.0;
+        for (std::uint32_t t : regionTriangles[r]) {
+            normalSum += areaNormal[t];
+            const double area = glm::length(areaNormal[t]);
+            areaSum += area;
+            weightedPoint += area * (pts[corner[3 * t]] + pts[corner[3 * t + 1]] + pts[corner[3 * t + 2]]) / 3.0;
+        }
+        const double normalLength = glm::length(normalSum);
+        if (normalLength > 0.0 && areaSum > 0.0) {
+            regionPlane[r].normal = normalSum / normalLength;
+            regionPlane[r].offset = glm::dot(regionPlane[r].normal, weightedPoint / areaSum);
+        } else {
+            regionPlane[r].normal = glm::dvec3(0.0);  // validate() reports the degenerate face
+        }
+    }
 
     // A half-edge is on a region's boundary unless its neighbour is in the same region.
     auto onBoundary = [&](std::uint32_t h) {
@@ -187,8 +218,11 @@ Brep Brep::fromTriangles(std::span<const glm::dvec3> points, std::span<const std
     }
 
     // Feature edges: mesh edges on some region boundary. A point is a vertex of the B-rep
-    // unless exactly two feature edges meet there, both separating the same regions, in a
-    // straight line (then it is an inner point of one B-rep edge).
+    // unless exactly two feature edges meet there, both separating the same regions, and
+    // either in a straight line or between two faces that are not coplanar (two planes meet
+    // in a line, so a bend there is rounding, as where a mesher left two points almost
+    // coincident); then it is an inner point of one B-rep edge. Between coplanar faces (of
+    // different materials) a bend is a true corner.
     std::vector<char> isFeature(edgeHalfEdges.size(), 0);
     for (std::uint32_t h = 0; h < halfEdgeCount; ++h)
         if (onBoundary(h)) isFeature[meshEdge[h]] = 1;
@@ -215,8 +249,11 @@ Brep Brep::fromTriangles(std::span<const glm::dvec3> points, std::span<const std
     for (std::uint32_t p = 0; p < pts.size(); ++p) {
         const std::vector<std::uint32_t>& fs = pointFeatures[p];
         if (fs.empty()) continue;
-        bool inner = fs.size() == 2 && regionsOf(fs[0]) == regionsOf(fs[1]);
-        if (inner) {
+        const std::vector<std::uint32_t> sides = fs.size() == 2 ? regionsOf(fs[0]) : std::vector<std::uint32_t>{};
+        bool inner = fs.size() == 2 && sides == regionsOf(fs[1]);
+        const bool betweenPlanes = inner && sides.size() == 2 &&
+                                   glm::dot(regionPlane[sides[0]].normal, regionPlane[sides[1]].normal) < cosAngle;
+        if (inner && !betweenPlanes) {
             const glm::dvec3 d0 = pts[otherEnd(fs[0], p)] - pts[p], d1 = pts[otherEnd(fs[1], p)] - pts[p];
             inner = glm::dot(d0, d1) < 0.0 &&
                     glm::length(glm::cross(d0, d1)) <= sinAngle * glm::length(d0) * glm::length(d1);
@@ -263,21 +300,7 @@ Brep Brep::fromTriangles(std::span<const glm::dvec3> points, std::span<const std
     for (std::uint32_t r = 0; r < regionCount; ++r) {
         Face face;
         face.material = material[regionTriangles[r][0]];
-        glm::dvec3 normalSum(0.0), weightedPoint(0.0);
-        double areaSum = 0.0;
-        for (std::uint32_t t : regionTriangles[r]) {
-            normalSum += areaNormal[t];
-            const double area = glm::length(areaNormal[t]);
-            areaSum += area;
-            weightedPoint += area * (pts[corner[3 * t]] + pts[corner[3 * t + 1]] + pts[corner[3 * t + 2]]) / 3.0;
-        }
-        const double normalLength = glm::length(normalSum);
-        if (normalLength > 0.0 && areaSum > 0.0) {
-            face.plane.normal = normalSum / normalLength;
-            face.plane.offset = glm::dot(face.plane.normal, weightedPoint / areaSum);
-        } else {
-            face.plane.normal = glm::dvec3(0.0);
-        }
+        face.plane = regionPlane[r];
         // The outer loop encloses the largest area counter-clockwise about the normal.
         std::vector<std::vector<std::uint32_t>>& loops = regionLoops[r];
         auto signedArea = [&](const std::vector<std::uint32_t>& loop) {

@@ -102,7 +102,9 @@ public:
     };
     // Welds points with identical coordinates, drops triangles with a repeated corner, then
     // merges coplanar neighbours (across edges that exactly two triangles share) into
-    // polygonal faces, whose loops are the boundaries of the merged regions; points where
+    // polygonal faces, whose loops are the boundaries of the merged regions. A flat triangle
+    // (corners collinear to 1e-6 of its longest edge, as meshers leave where two points almost
+    // coincide) joins the face of a neighbour whose plane holds it. Points where
     // only two collinear face boundaries meet are not vertices of the B-rep. `materials` is
     // empty or one slot per triangle. Throws engine::Error for out-of-range indices or
     // non-finite points.
