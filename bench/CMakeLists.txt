@@ -8,3 +8,14 @@ add_dependencies(terrain_bench engine_plugins)
 
 add_executable(shading_bench shading_bench.cpp)
 target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)
+
+add_executable(viewer_bench viewer_bench.cpp)
+target_link_libraries(viewer_bench PRIVATE engine_gl engine::core)
+
+# CSG rays per second against Embree's built-in spheres (see docs/csg.md).
+if(TARGET csg_core)
+  add_executable(csg_bench csg_bench.cpp)
+  target_link_libraries(csg_bench PRIVATE csg_core engine::core embree TBB::tbb)
+  target_compile_definitions(csg_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(csg_bench engine_plugins)
+endif()

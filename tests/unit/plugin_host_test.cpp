@@ -1,6 +1,7 @@
 // The plugin host against the libraries of tests/plugin_host: one per way a plugin can be
 // refused, each loaded by explicit path from build/test-plugins/<case>/.
 
+#include <engine/plugin_abi.h>
 #include <engine/plugin_host.h>
 
 #include <gtest/gtest.h>
@@ -150,7 +151,7 @@ TEST(PluginHost, RefusesLibraryWithoutEntryPoint) {
 }
 
 TEST(PluginHost, RefusesOtherAbiVersionWithoutCallingIt) {
-    expectRefused("wrong_abi", LoadStatus::WrongAbiVersion, "plugin ABI version 99, engine expects 1");
+    expectRefused("wrong_abi", LoadStatus::WrongAbiVersion, "plugin ABI version 99, engine expects " + std::to_string(ENGINE_PLUGIN_ABI_VERSION));
 }
 
 TEST(PluginHost, RefusesOtherInterfaceWithoutCallingIt) {
@@ -249,7 +250,7 @@ TEST(PluginHost, LoadSearchPathListsEveryFailure) {
         EXPECT_EQ(std::string(e.what()),
                   testPlugin("no_entry").string() + ": not a plugin: missing entry point engine_plugin_entry_v1\n" +
                       missingFolder.string() + ": no such plugin folder\n" + testPlugin("wrong_abi").string() +
-                      ": plugin ABI version 99, engine expects 1");
+                      ": plugin ABI version 99, engine expects " + std::to_string(ENGINE_PLUGIN_ABI_VERSION));
     }
     // The good plugin between the failures still loaded.
     EXPECT_NE(registry.find(Category::Geometry, "test_good"), nullptr);
