@@ -15,3 +15,14 @@ target_link_libraries(solid_vdb PUBLIC engine::core glm::glm PRIVATE OpenVDB::op
 # OpenVDB's templates (grid registration, type names) must see the library's own symbols: with
 # the project's hidden default visibility openvdb::initialize() crashes.
 set_target_properties(solid_vdb PROPERTIES CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF)
+
+# solid_csg: CSG trees to B-reps (exact by CGAL corefinement, or through a level set) and the
+# hybrid solid. Only when the CSG plugin's library is there.
+if(TARGET csg_core)
+  add_library(solid_csg STATIC src/csg_brep.cpp src/csg_exact.cpp)
+  target_include_directories(solid_csg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(solid_csg PUBLIC brep solid_vdb csg_core PRIVATE CGAL::CGAL)
+  # GCC 12 reports a false -Wmaybe-uninitialized inside CGAL's corefinement (a boost::optional
+  # in self_intersections.h) once it is inlined here.
+  set_source_files_properties(src/csg_exact.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
