@@ -26,3 +26,8 @@ if(TARGET csg_core)
   # in self_intersections.h) once it is inlined here.
   set_source_files_properties(src/csg_exact.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
+
+# csg-info (plugins/csg) reports each solid's B-rep and exports it.
+if(TARGET csg-info)
+  target_link_libraries(csg-info PRIVATE solid_csg)
+endif()
