@@ -135,7 +135,7 @@ TEST(CsgBrep, NotesTreeThroughALevelSet) {
     const auto cutters = s.addOperation(csg::Operation::Union, s.addOperation(csg::Operation::Union, cx, cy), cz);
     s.finalize(s.addOperation(csg::Operation::Difference, s.addOperation(csg::Operation::Intersection, box, ball), cutters));
     solid::CsgBrepOptions options;
-    options.resolution = 64;
+    options.resolution = 48;
     const solid::CsgBrep result = solid::csgToBrep(s, options);
     EXPECT_EQ(result.method, solid::BrepMethod::LevelSet);
     const solid::BrepReport r = solid::validate(result.brep);
@@ -160,9 +160,9 @@ TEST(CsgBrep, CavityAndTorusThroughLevelSets) {
     const auto inner = hollow.addLeaf(Primitive::sphere(0.5), at({0.1, 0, 0}));
     hollow.finalize(hollow.addOperation(csg::Operation::Difference, outer, inner));
     solid::CsgBrepOptions options;
-    options.tolerance = 0.04;
+    options.tolerance = 0.05;
     const solid::CsgBrep shells = solid::csgToBrep(hollow, options);
-    EXPECT_DOUBLE_EQ(shells.voxelSize, 0.04);
+    EXPECT_DOUBLE_EQ(shells.voxelSize, 0.05);
     const solid::BrepReport r = solid::validate(shells.brep);
     EXPECT_TRUE(r.valid()) << describe(r);
     EXPECT_EQ(r.counts.B, 2u);

@@ -183,7 +183,11 @@ LevelSet LevelSet::read(const std::filesystem::path& path, const std::string& gr
                             openvdb::GridBase::gridClassToString(chosen->getGridClass()));
     openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(chosen);
     if (!grid) throw engine::Error(name + " is not a level set: its values are " + chosen->valueType() + ", not float");
-    const std::string problem = openvdb::tools::checkLevelSet(*grid);
+    // OpenVDB's level-set tests 1-8 (type, class, uniform voxels, background, no active tiles,
+    // finite values, values within the band, inactive values at +-background). The ninth,
+    // |gradient| near 1, is left out: a level set sampled from a CSG distance bound (or any
+    // Lipschitz bound that is not an exact distance) is a valid level set but fails it.
+    const std::string problem = openvdb::tools::checkLevelSet(*grid, 8);
     if (!problem.empty()) throw engine::Error(name + " is not a valid level set: " + problem);
     auto impl = std::make_unique<Impl>();
     impl->grid = grid;
