@@ -57,7 +57,19 @@ find_package(Threads REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
-# Later capabilities add their packages here: OpenSubdiv (subdivision), OpenVDB (solid modelling).
+# Later capabilities add their packages here: OpenSubdiv (subdivision).
+# Solid modelling: CGAL (exact predicates, triangulation, corefinement booleans; header-only)
+# and OpenVDB (level sets). OpenVDB's own find module wants Boost.Iostreams' CMake files,
+# which Debian's libopenvdb-dev does not pull in; the library and its headers are enough.
+find_package(CGAL 5.5 REQUIRED)
+find_package(Imath REQUIRED)  # OpenVDB's half type
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+add_library(OpenVDB::openvdb SHARED IMPORTED)
+set_target_properties(OpenVDB::openvdb PROPERTIES
+  IMPORTED_LOCATION ${OPENVDB_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${OPENVDB_INCLUDE_DIR}
+  INTERFACE_LINK_LIBRARIES "TBB::tbb;Imath::Imath")
 
 add_subdirectory(third_party/glad)
 add_subdirectory(engine)
