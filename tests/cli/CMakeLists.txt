@@ -1,6 +1,6 @@
 # End-to-end tests of the render command: exit codes, messages and the files it writes.
 add_executable(cli_tests cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE engine::core GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE engine::core engine_test_support GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   RENDER_BINARY="$<TARGET_FILE:render>"
   ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

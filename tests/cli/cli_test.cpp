@@ -1,69 +1,31 @@
 // Runs build/bin/render as a user would and checks exit codes, messages and outputs.
 
+#include "process_support.h"
+
 #include <engine/image.h>
 
 #include <gtest/gtest.h>
 
 #include <csignal>
-#include <fcntl.h>
 #include <fstream>
-#include <spawn.h>
-#include <sstream>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
+using engine_test::finishProgram;
+using engine_test::Outcome;
 
-struct Outcome {
-    int status = -1;  // exit code, or 128 + signal
-    std::string output;  // stdout and stderr together
-};
+fs::path outputFolder(const std::string& test) { return engine_test::freshFolder(CLI_TEST_OUTPUT, test); }
 
-fs::path outputFolder(const std::string& test) {
-    const fs::path folder = fs::path(CLI_TEST_OUTPUT) / test;
-    fs::remove_all(folder);
-    fs::create_directories(folder);
-    return folder;
-}
-
-// Starts render with `arguments`, its output going to a file; returns the child's pid.
 pid_t start(const std::vector<std::string>& arguments, const fs::path& log) {
-    std::vector<std::string> argv = {RENDER_BINARY};
-    argv.insert(argv.end(), arguments.begin(), arguments.end());
-    std::vector<char*> raw;
-    for (std::string& a : argv) raw.push_back(a.data());
-    raw.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = -1;
-    const int error = posix_spawn(&pid, RENDER_BINARY, &actions, nullptr, raw.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    EXPECT_EQ(error, 0) << "cannot start " << RENDER_BINARY;
-    return pid;
+    return engine_test::startProgram(RENDER_BINARY, arguments, log);
 }
 
-Outcome finish(pid_t pid, const fs::path& log) {
-    Outcome run;
-    int status = 0;
-    waitpid(pid, &status, 0);
-    run.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    run.output = text.str();
-    return run;
-}
+Outcome finish(pid_t pid, const fs::path& log) { return finishProgram(pid, log); }
 
 Outcome render(const std::vector<std::string>& arguments, const fs::path& folder) {
-    const fs::path log = folder / "log.txt";
-    return finish(start(arguments, log), log);
+    return engine_test::runProgram(RENDER_BINARY, arguments, folder);
 }
 
 fs::path writeScene(const fs::path& folder, const std::string& name, const std::string& text) {

@@ -16,7 +16,7 @@ add_dependencies(viewer_tests engine_plugins)
 gtest_discover_tests(viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS opengl ENVIRONMENT "${viewer_lsan}")
 
 add_executable(viewer_cli_tests viewer_cli_test.cpp)
-target_link_libraries(viewer_cli_tests PRIVATE engine::core GTest::gtest_main)
+target_link_libraries(viewer_cli_tests PRIVATE engine::core engine_test_support GTest::gtest_main)
 target_compile_definitions(viewer_cli_tests PRIVATE
   VIEWER_BINARY="$<TARGET_FILE:viewer>"
   ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -25,7 +25,7 @@ add_dependencies(viewer_cli_tests viewer)
 gtest_discover_tests(viewer_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS opengl ENVIRONMENT "${viewer_lsan}")
 
 add_executable(viewer_window_tests window_test.cpp)
-target_link_libraries(viewer_window_tests PRIVATE engine::core GTest::gtest_main)
+target_link_libraries(viewer_window_tests PRIVATE engine::core engine_test_support GTest::gtest_main)
 target_compile_definitions(viewer_window_tests PRIVATE
   VIEWER_BINARY="$<TARGET_FILE:viewer>"
   ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

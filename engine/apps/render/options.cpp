@@ -17,13 +17,6 @@ int parseInt(const std::string& flag, const std::string& text) {
     return value;
 }
 
-int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
-    const int value = parseInt(flag, text);
-    if (value < min || value > max)
-        throw UsageError(flag + ": " + text + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
-    return value;
-}
-
 std::vector<std::string> splitList(const std::string& text, char separator) {
     std::vector<std::string> items;
     std::size_t start = 0;
@@ -45,6 +38,13 @@ engine::PixelFormat parsePixelFormat(const std::string& text) {
 }
 
 }  // namespace
+
+int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
+    const int value = parseInt(flag, text);
+    if (value < min || value > max)
+        throw UsageError(flag + ": " + text + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return value;
+}
 
 std::vector<int> FrameRange::frames() const {
     std::vector<int> result;

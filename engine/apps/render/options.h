@@ -20,6 +20,10 @@ public:
     using engine::Error::Error;
 };
 
+// The integer after a command-line flag, within [min, max]; anything else is a UsageError
+// naming the flag. Shared by every application's option parser.
+int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max);
+
 // Frames first..last (inclusive) every `step`, from "A-B", "A-B:STEP" or a single "A".
 struct FrameRange {
     int first = 0;

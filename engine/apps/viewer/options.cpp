@@ -1,23 +1,8 @@
 #include "options.h"
 
-#include <charconv>
-
 namespace viewer {
 
-namespace {
-
-int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
-    int value = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, error] = std::from_chars(text.data(), end, value);
-    if (error == std::errc::result_out_of_range) throw UsageError(flag + ": " + text + " is out of range");
-    if (error != std::errc() || ptr != end || text.empty()) throw UsageError(flag + ": expected an integer, got '" + text + "'");
-    if (value < min || value > max)
-        throw UsageError(flag + ": " + text + " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
-    return value;
-}
-
-}  // namespace
+using render_cli::parseBoundedInt;
 
 Options parseOptions(const std::vector<std::string>& arguments) {
     Options options;
