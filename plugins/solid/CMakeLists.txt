@@ -3,7 +3,7 @@
 # links the engine core only for engine::Error, and CGAL for exact predicates and
 # triangulation.
 add_library(brep STATIC
-  src/brep.cpp src/brep_merge.cpp src/brep_triangulate.cpp src/brep_check.cpp src/brep_io.cpp)
+  src/brep.cpp src/brep_merge.cpp src/brep_triangulate.cpp src/brep_check.cpp src/brep_io.cpp src/brep_render.cpp)
 target_include_directories(brep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brep PUBLIC engine::core glm::glm PRIVATE CGAL::CGAL)
 
@@ -27,7 +27,15 @@ if(TARGET csg_core)
   set_source_files_properties(src/csg_exact.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
-# csg-info (plugins/csg) reports each solid's B-rep and exports it.
+# csg-info (plugins/csg) reports each solid's B-rep and exports it, and the csg plugin renders
+# it in place of the tree ("representation": "brep"). No cycle: solid_csg links csg_core, the
+# library, not the plugin.
 if(TARGET csg-info)
   target_link_libraries(csg-info PRIVATE solid_csg)
 endif()
+if(TARGET csg)
+  target_link_libraries(csg PRIVATE solid_csg)
+endif()
+
+# The solid plugin: "solid.vdb", a level set read back as a solid and rendered as its B-rep.
+engine_add_plugin(solid SOURCES src/plugin.cpp LIBRARIES brep solid_vdb)

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <memory>
 #include <string>
 
@@ -82,6 +84,14 @@ TEST(CsgBrep, BoxCutInTwoIsTwoBodies) {
     // does not resolve the slab's faces exactly).
     const csg::MassProperties mass = csg::massProperties(s, 512);
     EXPECT_NEAR(solid::volume(result.brep), mass.volume, 0.005 * mass.volume);
+    // The slab's faces run along the integration rays, and at N = 128 and N / 2 the slab's
+    // strip holds the same fraction of columns (1.8125 both times): the estimate must still
+    // cover the actual error, at every resolution.
+    for (const int n : {64, 128, 256, 512}) {
+        const csg::MassProperties m = csg::massProperties(s, n);
+        EXPECT_GT(m.volumeError, 0.0) << "N = " << n;
+        EXPECT_LE(std::abs(m.volume - 1.8), m.volumeError) << "N = " << n << ": volume " << m.volume;
+    }
 }
 
 TEST(CsgBrep, RotatedBoxesAndHalfSpaceStayPlanar) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace csg {
 
@@ -14,7 +15,10 @@ struct Moments {
     double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
 };
 
-Moments integrate(const Solid& solid, int n, const glm::dvec3& origin) {
+// The midpoint rule on an n x n grid of cells over the bounds, or, if `shifted`, on the grid
+// moved by half a cell in x and y (n + 1 columns per axis, centred on the first grid's cell
+// corners, so it still covers the bounds).
+Moments integrate(const Solid& solid, int n, const glm::dvec3& origin, bool shifted) {
     Moments m;
     const Box& b = solid.bounds();
     if (b.empty() || n <= 0) return m;
@@ -26,10 +30,12 @@ Moments integrate(const Solid& solid, int n, const glm::dvec3& origin) {
     const glm::dvec3 d(0.0, 0.0, 1.0);
     Workspace workspace;
     workspace.reserve(solid);
-    for (int j = 0; j < n; ++j) {
-        const double y = b.lower.y + (j + 0.5) * hy;
-        for (int i = 0; i < n; ++i) {
-            const double x = b.lower.x + (i + 0.5) * hx;
+    const int columns = shifted ? n + 1 : n;
+    const double offset = shifted ? 0.0 : 0.5;
+    for (int j = 0; j < columns; ++j) {
+        const double y = b.lower.y + (j + offset) * hy;
+        for (int i = 0; i < columns; ++i) {
+            const double x = b.lower.x + (i + offset) * hx;
             double length = 0.0, zFirst = 0.0, zSecond = 0.0;
             for (const Span& span : solid.spans({x, y, z0}, d, 0.0, tMax, workspace)) {
                 // z relative to the origin, integrated exactly over the span.
@@ -78,16 +84,23 @@ MassProperties massProperties(const Solid& solid, int resolution) {
     const Box& b = solid.bounds();
     if (b.empty()) return result;
     const glm::dvec3 origin = 0.5 * (b.lower + b.upper);
-    finish(integrate(solid, result.resolution, origin), origin, result.volume, result.centroid, result.inertia);
-    double coarseVolume;
-    glm::dvec3 coarseCentroid;
-    glm::dmat3 coarseInertia;
-    finish(integrate(solid, result.resolution / 2, origin), origin, coarseVolume, coarseCentroid, coarseInertia);
-    result.volumeError = std::abs(result.volume - coarseVolume);
-    result.centroidError = glm::length(result.centroid - coarseCentroid);
-    for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r)
-            result.inertiaError = std::max(result.inertiaError, std::abs(result.inertia[c][r] - coarseInertia[c][r]));
+    finish(integrate(solid, result.resolution, origin, false), origin, result.volume, result.centroid, result.inertia);
+    // Two comparisons bound the error. Halving the resolution catches the smooth convergence;
+    // but where faces run along the rays (a slab cut perpendicular to x) the columns inside a
+    // face's strip can be the same fraction of it at N and N / 2, so that difference can be 0
+    // while the result is a column width off. The grid shifted by half a cell sees the strip
+    // differently, so their difference is of the size of that error.
+    for (const auto& [n, shifted] : {std::pair{result.resolution / 2, false}, std::pair{result.resolution, true}}) {
+        double otherVolume;
+        glm::dvec3 otherCentroid;
+        glm::dmat3 otherInertia;
+        finish(integrate(solid, n, origin, shifted), origin, otherVolume, otherCentroid, otherInertia);
+        result.volumeError = std::max(result.volumeError, std::abs(result.volume - otherVolume));
+        result.centroidError = std::max(result.centroidError, glm::length(result.centroid - otherCentroid));
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r)
+                result.inertiaError = std::max(result.inertiaError, std::abs(result.inertia[c][r] - otherInertia[c][r]));
+    }
     return result;
 }
 

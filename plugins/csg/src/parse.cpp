@@ -258,4 +258,15 @@ ParsedSolid readSolid(const Properties& properties, engine::HostServices& servic
     return result;
 }
 
+Representation readRepresentation(const Properties& properties) {
+    Representation result;
+    result.brep = properties.getEnum("representation", "exact", {"exact", "brep"}) == "brep";
+    if (!result.brep) return result;
+    result.method = properties.getEnum("brep_method", "auto", {"auto", "exact", "level_set"});
+    result.resolution = properties.getOptional<int>("brep_resolution", Range{8, 4096});
+    result.tolerance = properties.getOptional<double>("brep_tolerance", Range::positive());
+    result.adaptivity = properties.getOptional<double>("brep_adaptivity", Range::unit());
+    return result;
+}
+
 }  // namespace csg

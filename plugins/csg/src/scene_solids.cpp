@@ -31,6 +31,8 @@ std::vector<NamedSolid> loadSceneSolids(const std::filesystem::path& scenePath) 
                   [&solids](const engine::Properties& p, engine::HostServices& s) -> std::shared_ptr<engine::SceneObject> {
                       // Only the tree is wanted: a geometry without a shape stands in for it.
                       auto geometry = std::make_shared<engine::StaticGeometry>(nullptr);
+                      // The rendering keys are the plugin's business, but they are valid here.
+                      readRepresentation(p);
                       solids[geometry.get()] = readSolid(p, s);
                       return geometry;
                   }});

@@ -5,10 +5,13 @@
 // Method: parallel rays along +z through the centres of an N x N grid of cells covering the
 // solid's bounds in x and y. Along each ray the solid's spans are exact (Solid::spans), so the
 // z integrals of 1, z and z^2 are exact; only the x-y integration is a midpoint rule (with the
-// exact second moment of each cell, h^2 / 12, for the x^2 and y^2 terms). The same integrals at
-// N / 2 give an error estimate: the midpoint rule's error at least halves when the spacing
-// halves (it is O(h) at the solid's silhouette and O(h^2) elsewhere), so |M(N) - M(N/2)| bounds
-// the error of M(N) whenever the convergence has set in (N >= 64 for the solids we model).
+// exact second moment of each cell, h^2 / 12, for the x^2 and y^2 terms). The error estimate is
+// the larger of two differences: from the same integrals at N / 2 (the midpoint rule's error at
+// least halves when the spacing halves: O(h) at the solid's silhouette, O(h^2) elsewhere), and
+// from the N x N grid shifted by half a cell. The second is needed where faces run along the
+// rays: a strip between two such faces can hold the same fraction of columns at N and N / 2
+// (a bar minus a slab gave 1.8125 at both N = 128 and 64 for an exact 1.8), while the shifted
+// grid counts the strip's columns differently.
 
 #include <csg/solid.h>
 
