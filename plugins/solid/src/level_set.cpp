@@ -72,7 +72,12 @@ struct Sampler {
 
 openvdb::FloatGrid::Ptr newGrid(double voxelSize, double halfWidth) {
     initialiseOpenVdb();
-    openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(float(voxelSize * halfWidth));
+    // The background is a float: rounded to nearest, background / voxelSize can come out just
+    // under halfWidth (0.06f / 0.02 = 2.9999999), and OpenVDB's level-set check then refuses
+    // the grid when it is read back. Round up instead.
+    float background = float(voxelSize * halfWidth);
+    while (double(background) / voxelSize < halfWidth) background = std::nextafter(background, HUGE_VALF);
+    openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
     grid->setTransform(openvdb::math::Transform::createLinearTransform(voxelSize));
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     grid->setName("surface");
