@@ -72,12 +72,13 @@ Deviation surfaceDeviation(const csg::Solid& solid, const Mesh& mesh, double sea
     return deviation;
 }
 
-void assignMaterials(const csg::Solid& solid, Mesh& mesh) {
+void assignMaterials(const csg::Solid& solid, Mesh& mesh, double searchDistance) {
     csg::Workspace workspace;
     workspace.reserve(solid);
-    // Probe from just outside each triangle into the solid; far enough out to clear the
-    // tracer's self-hit distance, short enough to stay on this side of thin walls.
-    const double probe = 20.0 * solid.selfHitDistance();
+    // Far enough to clear the tracer's self-hit distance, short enough to stay on this side of
+    // thin walls.
+    const double reach = searchDistance > 0.0 ? searchDistance : 20.0 * solid.selfHitDistance();
+    const auto leaves = solid.primitives();
     mesh.materials.assign(mesh.triangleCount(), 0);
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         const glm::dvec3 &a = mesh.points[mesh.indices[3 * t]], &b = mesh.points[mesh.indices[3 * t + 1]],
@@ -85,12 +86,16 @@ void assignMaterials(const csg::Solid& solid, Mesh& mesh) {
         const glm::dvec3 n = glm::cross(b - a, c - a);
         const double length = glm::length(n);
         if (!(length > 0.0)) continue;
-        const glm::dvec3 unit = n / length;
         const glm::dvec3 centre = (a + b + c) / 3.0;
-        csg::SurfaceHit hit;
-        if (solid.firstHit(centre + probe * unit, -unit, 0.0, 2.0 * probe, workspace, hit) ||
-            solid.firstHit(centre - probe * unit, unit, 0.0, 2.0 * probe, workspace, hit))
-            mesh.materials[t] = hit.materialSlot;
+        // The spans are the tracer's own (coincident faces already resolved), so the nearest
+        // boundary's primitive is the material the ray tracer shows there.
+        double nearest = reach;
+        for (const csg::Span& span : solid.spans(centre, n / length, -reach, reach, workspace))
+            for (const csg::Boundary* end : {&span.enter, &span.exit})
+                if (end->isSurface() && std::abs(end->t) <= nearest) {
+                    nearest = std::abs(end->t);
+                    mesh.materials[t] = leaves[end->primitive].materialSlot;
+                }
     }
 }
 
@@ -115,7 +120,7 @@ CsgBrep csgToBrep(const csg::Solid& solid, const CsgBrepOptions& options) {
             throw engine::Error("level-set B-rep: the solid is empty at voxel size " + std::to_string(result.voxelSize) +
                                 " (no surface crosses the grid; is it empty, or thinner than a voxel?)");
     }
-    assignMaterials(solid, result.mesh);
+    assignMaterials(solid, result.mesh, result.method == BrepMethod::Exact ? 0.0 : 2.0 * result.voxelSize);
     // The exact mesh lies on the CSG surface (to rounding); measuring it too checks that.
     const double reach = result.method == BrepMethod::Exact ? 1e-6 * solid.bounds().diagonal() : 2.0 * result.voxelSize;
     result.deviation = surfaceDeviation(solid, result.mesh, reach);

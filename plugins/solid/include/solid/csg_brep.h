@@ -70,8 +70,12 @@ LevelSet levelSetOf(const csg::Solid& solid, double voxelSize, double halfWidth 
 
 Deviation surfaceDeviation(const csg::Solid& solid, const Mesh& mesh, double searchDistance);
 
-// Sets mesh.materials from the CSG surface under each triangle.
-void assignMaterials(const csg::Solid& solid, Mesh& mesh);
+// Sets mesh.materials from the CSG surface under each triangle: the material of the surface
+// crossing nearest to the triangle's centre along its normal, within searchDistance either way
+// (0: a small multiple of the tracer's self-hit distance, for meshes on the exact surface; a
+// level set's mesh needs about two voxels, the reach of its deviation). A triangle with no
+// crossing in reach keeps slot 0.
+void assignMaterials(const csg::Solid& solid, Mesh& mesh, double searchDistance = 0.0);
 
 // The B-rep by the chosen method. Throws engine::Error for an empty result (and as exactMesh).
 CsgBrep csgToBrep(const csg::Solid& solid, const CsgBrepOptions& options = {});
