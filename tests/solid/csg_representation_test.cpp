@@ -15,6 +15,7 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <utility>
 #include <string>
 
 namespace {
@@ -23,13 +24,15 @@ const std::filesystem::path kGoldenDir = std::filesystem::path(ENGINE_SOURCE_DIR
 
 // The golden scene with every csg geometry in the given representation, and only the nodes
 // that place csg geometry (a backdrop would fill the mask whatever the solids look like).
-std::string sceneWithRepresentation(const std::string& sceneName, const std::string& representation) {
+std::string sceneWithRepresentation(const std::string& sceneName, const std::string& representation,
+                                    int brepResolution) {
     std::ifstream file(kGoldenDir / (sceneName + ".json"));
     nlohmann::json scene = nlohmann::json::parse(file);
     std::set<std::string> csgGeometries;
     for (auto& [name, geometry] : scene["geometries"].items())
         if (geometry.value("type", "") == "csg") {
             geometry["representation"] = representation;
+            if (representation == "brep") geometry["brep_resolution"] = brepResolution;
             csgGeometries.insert(name);
         }
     nlohmann::json nodes = nlohmann::json::array();
@@ -46,9 +49,9 @@ struct Rendered {
     engine::Image albedo;
 };
 
-Rendered render(const std::string& sceneName, const std::string& representation) {
-    const auto scene =
-        engine_test::loadSceneText(sceneWithRepresentation(sceneName, representation), sceneName + "-" + representation);
+Rendered render(const std::string& sceneName, const std::string& representation, int brepResolution) {
+    const auto scene = engine_test::loadSceneText(sceneWithRepresentation(sceneName, representation, brepResolution),
+                                                  sceneName + "-" + representation);
     engine::RenderSettings settings = scene->settings;
     settings.samplesPerPixel = 1;  // the mask comes from pixel-centre rays; one sample is enough
     settings.maxDepth = 1;
@@ -56,11 +59,32 @@ Rendered render(const std::string& sceneName, const std::string& representation)
     return {result.mask, result.aovs.at(0).second};
 }
 
-class CsgRepresentation : public testing::TestWithParam<std::string> {};
+struct GoldenScene {
+    std::string name;
+    // The level-set resolution for the curved solids (voxels along the longest side): the
+    // machined part's small holes and chamfers need finer voxels than the default 96 for its
+    // silhouettes to stay within 0.5%.
+    int brepResolution;
+};
+
+class CsgRepresentation : public testing::TestWithParam<GoldenScene> {};
+
+// Whether the pixel and its four neighbours show the same albedo: away from material
+// boundaries, where a sub-pixel shift of the boundary cannot change the pixel's material.
+bool awayFromMaterialBoundary(const engine::Image& albedo, int x, int y) {
+    const auto* centre = albedo.at(x, y);
+    for (const auto& [dx, dy] : {std::pair{-1, 0}, std::pair{1, 0}, std::pair{0, -1}, std::pair{0, 1}}) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= albedo.width || ny >= albedo.height) return false;
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(albedo.at(nx, ny)[c] - centre[c]) > 0.05f) return false;
+    }
+    return true;
+}
 
 TEST_P(CsgRepresentation, BrepMeshMaskAgreesWithExactRayTracing) {
-    const Rendered exact = render(GetParam(), "exact");
-    const Rendered brep = render(GetParam(), "brep");
+    const Rendered exact = render(GetParam().name, "exact", GetParam().brepResolution);
+    const Rendered brep = render(GetParam().name, "brep", GetParam().brepResolution);
     ASSERT_EQ(exact.mask.width, brep.mask.width);
     ASSERT_EQ(exact.mask.height, brep.mask.height);
     const std::size_t pixels = std::size_t(exact.mask.width) * std::size_t(exact.mask.height);
@@ -71,7 +95,7 @@ TEST_P(CsgRepresentation, BrepMeshMaskAgreesWithExactRayTracing) {
             const bool inBrep = brep.mask.at(x, y)[0] > 0.5f;
             covered += inExact;
             maskDiffers += inExact != inBrep;
-            if (!(inExact && inBrep)) continue;
+            if (!(inExact && inBrep && awayFromMaterialBoundary(exact.albedo, x, y))) continue;
             ++bothCovered;
             float difference = 0.0f;
             for (int c = 0; c < 3; ++c)
@@ -81,15 +105,16 @@ TEST_P(CsgRepresentation, BrepMeshMaskAgreesWithExactRayTracing) {
     // The test means something only if the solids fill a fair part of the image.
     EXPECT_GT(covered, pixels / 20);
     EXPECT_LE(double(maskDiffers), 0.005 * double(pixels)) << maskDiffers << " of " << pixels << " pixels differ";
-    // Materials: pixels near a material boundary may fall on either side of it.
-    EXPECT_LE(double(albedoDiffers), 0.02 * double(bothCovered))
-        << albedoDiffers << " of " << bothCovered << " covered pixels show another material";
+    // Materials, away from their boundaries (which the level set moves by a fraction of a voxel).
+    EXPECT_LE(double(albedoDiffers), 0.01 * double(bothCovered))
+        << albedoDiffers << " of " << bothCovered << " covered pixels away from material boundaries show another material";
 }
 
 INSTANTIATE_TEST_SUITE_P(GoldenScenes, CsgRepresentation,
-                         testing::Values("csg-notes", "csg-machined-part", "csg-glass-lens"),
-                         [](const testing::TestParamInfo<std::string>& info) {
-                             std::string name = info.param;
+                         testing::Values(GoldenScene{"csg-notes", 96}, GoldenScene{"csg-machined-part", 192},
+                                         GoldenScene{"csg-glass-lens", 96}),
+                         [](const testing::TestParamInfo<GoldenScene>& info) {
+                             std::string name = info.param.name;
                              for (char& c : name)
                                  if (c == '-') c = '_';
                              return name;
