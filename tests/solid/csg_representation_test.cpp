@@ -6,6 +6,8 @@
 
 #include <render_support.h>
 
+#include <csg/scene_solids.h>
+
 #include <engine/error.h>
 #include <engine/scene_loader.h>
 
@@ -145,6 +147,18 @@ TEST(CsgRepresentationErrors, BadKeysAndFailedConversionsAreLocated) {
     // The exact method cannot represent a sphere.
     expectError(R"("solid": {"type": "sphere"}, "representation": "brep", "brep_method": "exact")",
                 "geometries.part.representation: cannot build the B-rep");
+}
+
+// Tools that read the trees of a scene (csg-info) accept the rendering keys.
+TEST(CsgRepresentationErrors, SceneSolidsAcceptTheRenderingKeys) {
+    const std::filesystem::path dir = engine_test::testOutputFolder("csg_representation_solids");
+    const std::filesystem::path file = dir / "brep.json";
+    std::ofstream(file) << R"({"version": 1, "geometries": {"part": {"type": "csg", "solid": {"type": "sphere"},
+        "representation": "brep", "brep_method": "level_set", "brep_resolution": 32}},
+        "nodes": [{"name": "part", "geometry": "part"}]})";
+    const std::vector<csg::NamedSolid> solids = csg::loadSceneSolids(file);
+    ASSERT_EQ(solids.size(), 1u);
+    EXPECT_EQ(solids[0].name, "part");
 }
 
 }  // namespace
