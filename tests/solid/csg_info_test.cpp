@@ -2,6 +2,8 @@
 
 #include <solid/level_set.h>
 
+#include <render_support.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +46,7 @@ TEST(CsgInfo, ReportsAndExportsBreps) {
     const nlohmann::json solids = nlohmann::json::parse(out, nullptr, false);
     ASSERT_TRUE(solids.is_array()) << out;
     ASSERT_EQ(solids.size(), 2u) << out;
+    std::string ballVdb;
     for (const nlohmann::json& s : solids) {
         const nlohmann::json& b = s.at("brep");
         EXPECT_TRUE(b.at("valid").get<bool>()) << b.dump(2);
@@ -61,8 +64,30 @@ TEST(CsgInfo, ReportsAndExportsBreps) {
             EXPECT_EQ(b.at("method"), "level-set");
             EXPECT_EQ(b.at("B"), 1);
             EXPECT_LT(b.at("deviation").at("max").get<double>(), b.at("voxel_size").get<double>());
+            ballVdb = b.at("vdb_file").get<std::string>();
         }
     }
+
+    // The exported level set renders as a solid ("solid.vdb") where the tree does.
+    ASSERT_FALSE(ballVdb.empty());
+    const auto maskOf = [](const std::string& geometry, const std::string& name) {
+        const auto scene = engine_test::loadSceneText(R"({"version": 1,
+          "render": {"width": 100, "height": 100, "spp": 1, "max_depth": 1},
+          "cameras": [{"name": "main", "type": "perspective", "from": [0, 0, 3], "to": [0, 0, 0], "fov": 30}],
+          "geometries": {"ball": )" + geometry + R"(}, "nodes": [{"name": "b", "geometry": "ball"}]})",
+                                                      name);
+        return engine_test::renderScene(*scene, scene->settings, {}, true).mask;
+    };
+    const engine::Image exact = maskOf(R"({"type": "csg", "solid": {"type": "sphere", "radius": 0.5}})", "csg_info_ball");
+    const engine::Image fromVdb = maskOf(R"({"type": "solid.vdb", "file": ")" + ballVdb + R"("})", "csg_info_ball_vdb");
+    std::size_t covered = 0, differ = 0;
+    for (std::size_t i = 0; i < exact.pixels.size(); ++i) {
+        covered += exact.pixels[i] > 0.5f;
+        differ += (exact.pixels[i] > 0.5f) != (fromVdb.pixels[i] > 0.5f);
+    }
+    EXPECT_GT(covered, exact.pixels.size() / 10);
+    // Within 0.5% of the pixels, as for the B-rep representation (24 voxels across the ball).
+    EXPECT_LE(double(differ), 0.005 * double(exact.pixels.size())) << differ << " pixels differ";
 }
 
 }  // namespace
