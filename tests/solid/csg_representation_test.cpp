@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <ostream>
 #include <set>
 #include <utility>
 #include <string>
@@ -68,6 +69,8 @@ struct GoldenScene {
     // silhouettes to stay within 0.5%.
     int brepResolution;
 };
+
+void PrintTo(const GoldenScene& scene, std::ostream* os) { *os << scene.name << " at brep_resolution " << scene.brepResolution; }
 
 class CsgRepresentation : public testing::TestWithParam<GoldenScene> {};
 
