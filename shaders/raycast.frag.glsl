@@ -20,6 +20,9 @@ uniform int subsamples;       // 1 or 4 rays per pixel
 
 out vec4 fragColor;
 
+// The material's per-fragment colour (MaterialPreview::shader), or the texture's as it is.
+uniform float materialParameters[32];
+#include <material>
 #include "shading.glsl"
 #include <shape>
 

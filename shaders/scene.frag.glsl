@@ -7,6 +7,9 @@ in vec2 uv;
 
 out vec4 fragColor;
 
+// The material's per-fragment colour (MaterialPreview::shader), or the texture's as it is.
+uniform float materialParameters[32];
+#include <material>
 #include "shading.glsl"
 
 void main() {

@@ -149,6 +149,9 @@ vec3 shade(vec3 worldPosition, vec3 n, vec3 ngIn, vec2 uv, vec2 uvDx, vec2 uvDy,
         return frontFacing ? emissionFront : emissionBack;
     }
     vec3 color = textureGrad(colorTexture, uv, uvDx, uvDy).rgb;
+    // materialColor() comes from the including file's <material>: the material's own GLSL
+    // (MaterialPreview::shader) or the texture's colour unchanged.
+    if (model == MODEL_DIFFUSE || model == MODEL_GLOSSY) color = materialColor(worldPosition, n, uv, color);
     if (model == MODEL_EMISSIVE) {
         return frontFacing ? emissionScale * color : vec3(0.0);
     }

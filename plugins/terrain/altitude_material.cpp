@@ -1,6 +1,9 @@
 #include "altitude_material.h"
 
+#include "terrain_altitude_glsl.h"
+
 #include <engine/math.h>
+#include <engine/texture.h>
 
 #include <cmath>
 
@@ -78,6 +81,26 @@ std::optional<engine::BsdfSample> AltitudeMaterial::sample(const engine::Surface
     if (cosine <= 0.0f) return std::nullopt;
     // f cos / pdf = (albedo / pi) cos / (cos / pi).
     return engine::BsdfSample{wi, albedo(si), cosine * engine::kInvPi, false};
+}
+
+engine::MaterialPreview AltitudeMaterial::preview() const {
+    engine::MaterialPreview preview;
+    preview.model = engine::MaterialPreview::Model::Diffuse;
+    // The shader ignores the texture. One shared object: the viewer bakes each texture object
+    // once and keeps it, so a new one per call would pile up.
+    static const auto white = std::make_shared<const engine::ConstantTexture>(glm::vec3(1.0f));
+    preview.color = white;
+    engine::MaterialShader shader;
+    shader.source = kAltitudeGlsl;
+    // The layout terrain_altitude.glsl reads (listed at its top).
+    const AltitudePalette& p = palette_;
+    shader.parameters = {p.seaLevel, p.peak, p.waterDepth, p.sandTop, p.grassTop, p.snowLine, p.rockSlope};
+    for (const glm::vec3& c : {p.deepWater, p.shallowWater, p.sand, p.grass, p.rock, p.snow})
+        shader.parameters.insert(shader.parameters.end(), {c.x, c.y, c.z});
+    shader.parameters.insert(shader.parameters.end(), {reference_.sphere ? 1.0f : 0.0f, reference_.center.x,
+                                                       reference_.center.y, reference_.center.z, reference_.radius});
+    preview.shader = std::move(shader);
+    return preview;
 }
 
 std::shared_ptr<engine::Material> createAltitudeMaterial(const engine::Properties& properties) {

@@ -28,6 +28,9 @@ public:
     std::optional<engine::BsdfSample> sample(const engine::SurfaceInteraction& si, const glm::vec3& wo, glm::vec2 u,
                                              float uLobe) const override;
     glm::vec3 albedo(const engine::SurfaceInteraction& si) const override;
+    // Diffuse, coloured per fragment by shaders/terrain_altitude.glsl with this palette and
+    // reference as its parameters: the viewer shows the same colours as the renderer.
+    engine::MaterialPreview preview() const override;
 
     const AltitudePalette& palette() const { return palette_; }
 

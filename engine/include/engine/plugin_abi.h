@@ -17,7 +17,9 @@ extern "C" {
 /* 2: Camera, Material, Texture and Light gained the virtual functions rasterizing backends use
  *    (parentFromEye/projection, preview, resolution, preview). */
 /* 3: HostServices gained getMaterial (materials by name or inline for composite geometry). */
-#define ENGINE_PLUGIN_ABI_VERSION 3u
+/* 4: MaterialPreview gained `shader` (per-fragment colour GLSL) and Shape gained the optional
+ *    view-dependent tessellation (viewTessellation) rasterizing backends call per frame. */
+#define ENGINE_PLUGIN_ABI_VERSION 4u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 

@@ -28,6 +28,17 @@ constexpr int kProceduralTextureSize = 512;
 constexpr int kEnvironmentWidth = 256, kEnvironmentHeight = 128;
 constexpr std::size_t kMaxNormalLines = 200000;
 
+// The <material> of scene.frag.glsl and raycast.frag.glsl for materials without their own
+// MaterialPreview::shader: the texture's colour as it is.
+const char* const kDefaultMaterialSource =
+    "vec3 materialColor(vec3 worldPosition, vec3 shadingNormal, vec2 uv, vec3 textureColor) { return textureColor; }\n";
+
+// The GLSL a material preview colours with.
+const std::string& materialSource(const MaterialPreview& preview) {
+    static const std::string defaultSource = kDefaultMaterialSource;
+    return preview.shader ? preview.shader->source : defaultSource;
+}
+
 enum Model { kDiffuse = 0, kGlossy = 1, kMirror = 2, kGlass = 3, kEmissive = 4, kLightSurface = 5 };
 
 struct Vertex {
@@ -226,12 +237,16 @@ float tessellationTolerance(const Bounds3& localBounds) {
 }
 
 struct SceneRenderer::State {
-    ShaderProgram scene, mask, shadow, lines, background, present;
+    ShaderProgram mask, shadow, lines, background, present;
+    // One scene program per distinct material source (MaterialPreview::shader): scene.frag.glsl
+    // with it at <material>; kDefaultMaterialSource's is made first.
+    std::unordered_map<std::string, ShaderProgram> scenePrograms;
     GLuint emptyVao = 0;  // full-screen passes make their vertices in the shader
 
     std::unordered_map<const Shape*, GpuMesh> meshes;
     std::unordered_map<const Shape*, RaycastShape> raycastShapes;
-    // One program per distinct shaderShape() source: raycast.frag.glsl with it at <shape>.
+    // One program per distinct shaderShape() source and material source: raycast.frag.glsl
+    // with them at <shape> and <material>. Keyed by the two joined with a NUL.
     std::unordered_map<std::string, ShaderProgram> raycastPrograms;
     std::filesystem::path shaderFolder;
     GLuint cubeVao = 0, cubeVertices = 0, cubeIndices = 0;  // the unit cube, outward winding
@@ -257,10 +272,11 @@ struct SceneRenderer::State {
     GLuint lineVao = 0, lineBuffer = 0;
 
     explicit State(const std::filesystem::path& folder)
-        : scene(folder, "scene.vert.glsl", "scene.frag.glsl"), mask(folder, "scene.vert.glsl", "mask.frag.glsl"),
+        : mask(folder, "scene.vert.glsl", "mask.frag.glsl"),
           shadow(folder, "shadow.vert.glsl", "shadow.frag.glsl"), lines(folder, "lines.vert.glsl", "lines.frag.glsl"),
           background(folder, "fullscreen.vert.glsl", "background.frag.glsl"),
           present(folder, "fullscreen.vert.glsl", "present.frag.glsl"), shaderFolder(folder) {
+        sceneProgram(kDefaultMaterialSource);
         glGenVertexArrays(1, &emptyVao);
         glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
         blackTexture = makeTexture(1, 1, {glm::vec3(0.0f)}, false, GL_REPEAT, GL_REPEAT);
@@ -335,22 +351,42 @@ struct SceneRenderer::State {
         return &it->second;
     }
 
-    ShaderProgram& raycastProgram(const RaycastShape& entry) {
-        auto it = raycastPrograms.find(entry.shader.source);
+    // Samplers of different types must never share a unit, even in passes that sample none of
+    // them (the shadow pass): give each its unit once, when the program is made.
+    static void assignSamplerUnits(const ShaderProgram& program) {
+        program.use();
+        program.set("colorTexture", 0);
+        program.set("specularTexture", 1);
+        program.set("shadowMaps", 2);
+        program.set("environmentMap", 3);
+    }
+
+    const ShaderProgram& sceneProgram(const std::string& material) {
+        auto it = scenePrograms.find(material);
+        if (it == scenePrograms.end()) {
+            it = scenePrograms
+                     .emplace(material, ShaderProgram(shaderFolder, "scene.vert.glsl", "scene.frag.glsl",
+                                                      {{"material", "MaterialPreview::shader source", material}}))
+                     .first;
+            assignSamplerUnits(it->second);
+        }
+        return it->second;
+    }
+
+    // The mask and shadow passes shade nothing: any material source does, the default one.
+    ShaderProgram& raycastProgram(const RaycastShape& entry, const std::string& material = kDefaultMaterialSource) {
+        std::string key = entry.shader.source;
+        key += '\0';
+        key += material;
+        auto it = raycastPrograms.find(key);
         if (it == raycastPrograms.end()) {
             it = raycastPrograms
-                     .emplace(entry.shader.source,
+                     .emplace(std::move(key),
                               ShaderProgram(shaderFolder, "raycast.vert.glsl", "raycast.frag.glsl",
-                                            {{"shape", "Shape::shaderShape() source", entry.shader.source}}))
+                                            {{"shape", "Shape::shaderShape() source", entry.shader.source},
+                                             {"material", "MaterialPreview::shader source", material}}))
                      .first;
-            // Samplers of different types must never share a unit, even in passes that sample
-            // none of them (the shadow pass): give each its unit once.
-            const ShaderProgram& program = it->second;
-            program.use();
-            program.set("colorTexture", 0);
-            program.set("specularTexture", 1);
-            program.set("shadowMaps", 2);
-            program.set("environmentMap", 3);
+            assignSamplerUnits(it->second);
         }
         return it->second;
     }
@@ -737,8 +773,7 @@ struct SceneRenderer::State {
         program.set("emissionBack", light->emitted(n, -n));
     }
 
-    void bindMaterial(const ShaderProgram& scene, const Material* material) {
-        const MaterialPreview preview = material->preview();
+    void bindMaterial(const ShaderProgram& scene, const MaterialPreview& preview) {
         int model = kDiffuse;
         switch (preview.model) {
             case MaterialPreview::Model::Diffuse: model = kDiffuse; break;
@@ -755,6 +790,14 @@ struct SceneRenderer::State {
         scene.set("alpha", std::max(preview.roughness * preview.roughness, 1e-3f));
         scene.set("ior", preview.ior);
         scene.set("emissionScale", preview.emissionScale);
+        if (preview.shader) {
+            const std::vector<float>& parameters = preview.shader->parameters;
+            if (parameters.size() > MaterialShader::kMaxParameters)
+                throw Error("a material's preview() shader has " + std::to_string(parameters.size()) +
+                            " parameters; at most " + std::to_string(MaterialShader::kMaxParameters) + " are allowed");
+            for (std::size_t i = 0; i < MaterialShader::kMaxParameters; ++i)
+                scene.set(element("materialParameters", i), i < parameters.size() ? parameters[i] : 0.0f);
+        }
     }
 
     void drawScene(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
@@ -825,21 +868,23 @@ struct SceneRenderer::State {
         glBindTexture(GL_TEXTURE_2D_ARRAY, shadowArray);
         glActiveTexture(GL_TEXTURE3);
         glBindTexture(GL_TEXTURE_2D, environmentTexture ? environmentTexture : blackTexture);
-        this->scene.use();
-        setFrameUniforms(this->scene);
-        const ShaderProgram& program = this->scene;
+        // Frame uniforms are set on each program when it is first used this frame.
+        std::vector<const ShaderProgram*> prepared;
+        const auto useProgram = [&](const ShaderProgram& program) {
+            program.use();
+            if (std::find(prepared.begin(), prepared.end(), &program) == prepared.end()) {
+                setFrameUniforms(program);
+                prepared.push_back(&program);
+            }
+        };
 
         // Ray-cast shapes first, each type's program in turn.
-        std::vector<const ShaderProgram*> prepared;
         for (const Instance& instance : scene.instances) {
             RaycastShape* entry = raycast(instance.shape);
             if (!entry) continue;
-            const ShaderProgram& caster = raycastProgram(*entry);
-            caster.use();
-            if (std::find(prepared.begin(), prepared.end(), &caster) == prepared.end()) {
-                setFrameUniforms(caster);
-                prepared.push_back(&caster);
-            }
+            const MaterialPreview preview = instance.lightIndex >= 0 ? MaterialPreview{} : instance.materialBySlot[0]->preview();
+            const ShaderProgram& caster = raycastProgram(*entry, materialSource(preview));
+            useProgram(caster);
             if (instance.lightIndex >= 0) {
                 // The outside of a ray-cast light is its front: the side its preview's lobe
                 // faces, else any (a sphere's every side).
@@ -848,29 +893,33 @@ struct SceneRenderer::State {
                                                                                                          : glm::vec3(0.0f, 1.0f, 0.0f);
                 setLightSurface(caster, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
             } else {
-                bindMaterial(caster, instance.materialBySlot[0]);
+                bindMaterial(caster, preview);
             }
             caster.set("subsamples", samples > 1 ? 4 : 1);
             if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
             drawRaycast(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height), 0);
             glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
-        program.use();
-
         for (const Instance& instance : scene.instances) {
             if (raycast(instance.shape)) continue;
             GpuMesh& gpu = mesh(instance.shape);
-            setInstance(program, instance);
             glBindVertexArray(gpu.vao);
             stats.triangles += gpu.triangles;
             if (instance.lightIndex >= 0) {
+                const ShaderProgram& program = sceneProgram(kDefaultMaterialSource);
+                useProgram(program);
+                setInstance(program, instance);
                 setLightSurface(program, scene, instance, gpu.firstFaceNormal);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
                 continue;
             }
             for (const SlotRange& range : gpu.slots) {
                 const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
-                bindMaterial(program, instance.materialBySlot[slot]);
+                const MaterialPreview preview = instance.materialBySlot[slot]->preview();
+                const ShaderProgram& program = sceneProgram(materialSource(preview));
+                useProgram(program);
+                setInstance(program, instance);
+                bindMaterial(program, preview);
                 glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                                reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
             }
