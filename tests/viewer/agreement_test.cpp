@@ -1,6 +1,7 @@
 // The OpenGL backend against the Embree renderer: the same scene files, the same cameras and
 // resolutions must cover the same pixels, and a diffuse scene lit directly (no shadows, no
-// environment) must have the same colours.
+// environment) must have the same colours, and so must the altitude-coloured terrain (a material with
+// its own preview shader).
 
 #include "gl_support.h"
 #include "render_support.h"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 namespace {
 
@@ -31,6 +33,16 @@ constexpr double kMaskTolerance = 0.005;
 constexpr double kColourMeanTolerance = 0.004;
 constexpr float kColourPixelThreshold = 0.02f;
 constexpr double kColourFailingFraction = 0.02;
+// The altitude-coloured terrain (tests/viewer/data/terrain-direct.json, the notes' terrain at
+// 320x240): inside the faces the backends agree as for diffuse-direct (median pixel within
+// 0.004, about one level); the mean is at most 0.012 and at most 14% of the pixels differ by
+// more than five levels (measured: median 0.0013, mean 0.0089, 10.5%). Those are all on the
+// steep terrain's many occluding ridges and at colour-band borders, sub-pixel features the
+// renderer's 16 box-filter samples and the 4 MSAA samples cover differently. Drawn with the
+// backend's old plain diffuse colour the terrain fails all three.
+constexpr float kTerrainColourMedianTolerance = 0.004f;
+constexpr double kTerrainColourMeanTolerance = 0.012;
+constexpr double kTerrainColourFailingFraction = 0.14;
 
 std::vector<std::string> goldenScenes() {
     std::vector<std::string> names;
@@ -71,19 +83,25 @@ INSTANTIATE_TEST_SUITE_P(GoldenScenes, MaskAgreement, testing::ValuesIn(goldenSc
                              return id;
                          });
 
-TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
-    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/diffuse-direct.json",
-                                         engine_test::fullRegistry());
+struct ColourDifference {
+    std::size_t pixels = 0, failing = 0;  // interior pixels, and those over kColourPixelThreshold
+    double mean = 0.0;                    // mean difference per channel
+    float worst = 0.0f;
+    float median = 0.0f;  // of each pixel's largest channel difference
+};
+
+// The scene drawn by both backends, compared over the pixels both masks cover with all their
+// neighbours, in sRGB-encoded values.
+ColourDifference compareColours(const fs::path& file, const engine::gl::DrawOptions& options) {
+    const auto scene = engine::loadScene(file, engine_test::fullRegistry());
     const engine::RenderResult embree = engine_test::renderScene(*scene, scene->settings, {}, true);
-    engine::gl::DrawOptions options;
-    options.shadows = false;
     const gl_test::GlFrame gl = gl_test::drawScene(*scene, 0.0, options);
 
     const engine::Image where = gl_test::interior(gl.mask, embree.mask);
     const engine::Image a = gl_test::encodeSrgb(gl.color), b = gl_test::encodeSrgb(embree.color);
+    ColourDifference result;
     double sum = 0.0;
-    std::size_t pixels = 0, failing = 0;
-    float worst = 0.0f;
+    std::vector<float> pixelDifferences;
     for (int y = 0; y < a.height; ++y)
         for (int x = 0; x < a.width; ++x) {
             if (where.at(x, y)[0] < 0.5f) continue;
@@ -93,19 +111,46 @@ TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
                 sum += d;
                 pixelWorst = std::max(pixelWorst, d);
             }
-            worst = std::max(worst, pixelWorst);
-            failing += pixelWorst > kColourPixelThreshold ? 1 : 0;
-            ++pixels;
+            result.worst = std::max(result.worst, pixelWorst);
+            pixelDifferences.push_back(pixelWorst);
+            result.failing += pixelWorst > kColourPixelThreshold ? 1 : 0;
+            ++result.pixels;
         }
-    ASSERT_GT(pixels, 2000u) << "too few interior pixels to compare";
-    const double mean = sum / double(3 * pixels);
-    const double failingFraction = double(failing) / double(pixels);
-    RecordProperty("mean_difference", std::to_string(mean));
-    EXPECT_LE(mean, kColourMeanTolerance) << "over " << pixels << " interior pixels (worst " << worst << ")";
-    EXPECT_LE(failingFraction, kColourFailingFraction)
-        << failing << " of " << pixels << " interior pixels differ by more than " << kColourPixelThreshold << " (worst " << worst << ")";
-    std::cout << "colour agreement: mean " << mean << ", " << failing << " of " << pixels << " pixels over "
-              << kColourPixelThreshold << ", worst " << worst << "\n";
+    result.mean = result.pixels ? sum / double(3 * result.pixels) : 0.0;
+    if (!pixelDifferences.empty()) {
+        std::nth_element(pixelDifferences.begin(), pixelDifferences.begin() + std::ptrdiff_t(pixelDifferences.size() / 2),
+                         pixelDifferences.end());
+        result.median = pixelDifferences[pixelDifferences.size() / 2];
+    }
+    std::cout << file.filename().string() << ": colour agreement: mean " << result.mean << ", " << result.failing << " of "
+              << result.pixels << " pixels over " << kColourPixelThreshold << ", median " << result.median << ", worst " << result.worst << "\n";
+    return result;
+}
+
+TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
+    engine::gl::DrawOptions options;
+    options.shadows = false;
+    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/diffuse-direct.json", options);
+    ASSERT_GT(d.pixels, 2000u) << "too few interior pixels to compare";
+    RecordProperty("mean_difference", std::to_string(d.mean));
+    EXPECT_LE(d.mean, kColourMeanTolerance) << "over " << d.pixels << " interior pixels (worst " << d.worst << ")";
+    EXPECT_LE(double(d.failing) / double(d.pixels), kColourFailingFraction)
+        << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold << " (worst "
+        << d.worst << ")";
+}
+
+// The terrain.altitude material (MaterialPreview::shader in the viewer, altitudeColor() in
+// the renderer) on the notes' terrain, lit from high above by a directional light, shadows
+// on in both (the renderer's shadow rays, the viewer's shadow map).
+TEST(ColourAgreement, AltitudeColouredTerrainMatchesTheRenderer) {
+    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/terrain-direct.json", {});
+    ASSERT_GT(d.pixels, 5000u) << "too few interior pixels to compare";
+    RecordProperty("mean_difference", std::to_string(d.mean));
+    EXPECT_LE(d.median, kTerrainColourMedianTolerance) << "over " << d.pixels << " interior pixels";
+    EXPECT_LE(d.mean, kTerrainColourMeanTolerance) << "over " << d.pixels << " interior pixels (worst " << d.worst << ")";
+    EXPECT_LE(double(d.failing) / double(d.pixels), kTerrainColourFailingFraction)
+        << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold << " (worst "
+        << d.worst << ")";
 }
 
 }  // namespace
