@@ -157,4 +157,29 @@ engine::TriangleMesh HeightFieldShape::tessellate(float tolerance) const {
     }
 }
 
+std::shared_ptr<const engine::TriangleMesh> HeightFieldShape::viewTessellation(const engine::ShapeView& view) const {
+    std::vector<Patch> patches;
+    if (view.orthographic) {
+        patches = lod_.selectByError(view.pixelError / std::max(view.pixelsPerUnit, 1e-30f));
+    } else {
+        // LodView's projection scale is viewportHeight / (2 tan(fov / 2)): any pair with that
+        // ratio selects the same patches.
+        LodView lodView;
+        lodView.eye = view.eye;
+        lodView.viewportHeight = 2.0f * view.pixelsPerUnit;
+        lodView.verticalFov = 0.5f * engine::kPi;
+        lodView.pixelError = view.pixelError;
+        patches = lod_.select(lodView);
+    }
+    const auto same = [](const Patch& a, const Patch& b) {
+        return a.level == b.level && a.x == b.x && a.y == b.y && a.stitch == b.stitch;
+    };
+    const std::lock_guard<std::mutex> lock(viewMutex_);
+    if (viewMesh_ && std::equal(patches.begin(), patches.end(), viewPatches_.begin(), viewPatches_.end(), same))
+        return viewMesh_;
+    viewMesh_ = std::make_shared<const engine::TriangleMesh>(lod_.mesh(patches));
+    viewPatches_ = std::move(patches);
+    return viewMesh_;
+}
+
 }  // namespace terrain

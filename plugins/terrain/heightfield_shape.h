@@ -14,6 +14,8 @@
 
 #include <engine/geometry.h>
 
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace terrain {
@@ -33,6 +35,10 @@ public:
     bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
     bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
     engine::TriangleMesh tessellate(float tolerance) const override;
+    // The LOD quadtree's selection for the view (TerrainLod::select; orthographic views:
+    // selectByError of the pixel error in metres), balanced and stitched. The same patches as
+    // the last call give the same mesh pointer.
+    std::shared_ptr<const engine::TriangleMesh> viewTessellation(const engine::ShapeView& view) const override;
 
     const TerrainLod& lod() const { return lod_; }
 
@@ -46,6 +52,12 @@ private:
     int tiles_;  // per side
     std::vector<float> tileLow_, tileHigh_;
     engine::Bounds3 bounds_;
+
+    // viewTessellation's last selection and its mesh (the viewer's thread only; the mutex
+    // keeps concurrent callers safe all the same).
+    mutable std::mutex viewMutex_;
+    mutable std::vector<Patch> viewPatches_;
+    mutable std::shared_ptr<const engine::TriangleMesh> viewMesh_;
 };
 
 }  // namespace terrain

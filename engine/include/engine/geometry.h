@@ -63,6 +63,19 @@ struct ShaderShape {
     std::vector<float> parameters;  // at most kMaxParameters
 };
 
+// What a rasterizing backend's camera sees of a shape, in the shape's local space, for
+// view-dependent level of detail (Shape::viewTessellation).
+struct ShapeView {
+    glm::vec3 eye{0.0f};  // the camera's position (orthographic: far behind the film)
+    // Pixels a local length of 1 covers, face-on, at a distance of 1 (perspective:
+    // viewportHeight / (2 tan(fov / 2)) times the instance's scale) or at any distance
+    // (orthographic).
+    float pixelsPerUnit = 1.0f;
+    bool orthographic = false;
+    float pixelError = 1.0f;  // the largest screen-space error wanted, pixels
+    bool operator==(const ShapeView&) const = default;
+};
+
 // A geometry evaluated at one time.
 class ENGINE_API Shape {
 public:
@@ -87,6 +100,14 @@ public:
     // Optional: the shape as GLSL for ray-casting backends; nothing (the default) means
     // tessellate(). The viewer draws the shape's bounds and ray-casts each fragment.
     virtual std::optional<ShaderShape> shaderShape() const { return std::nullopt; }
+    // Optional: triangles for this view, within view.pixelError pixels of the true surface on
+    // screen (level of detail for huge shapes, e.g. a terrain's quadtree). Null (the default)
+    // means "no view-dependent form": the backend uses triangles() or tessellate(). Backends
+    // call it from one thread whenever the view changes and redraw with a new mesh only when
+    // the returned pointer changes, so return the same pointer while the selection is the same
+    // (the one place a shape may keep a cache, guarded for its own thread safety). The mesh must
+    // be crack-free and use intersect()'s uv parameterisation.
+    virtual std::shared_ptr<const TriangleMesh> viewTessellation(const ShapeView&) const { return nullptr; }
 
     // Materials this shape brings (e.g. from an MTL file), by slot. A scene node's "material"
     // overrides them; a slot without a material falls back to the scene default.

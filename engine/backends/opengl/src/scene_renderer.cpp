@@ -72,6 +72,11 @@ struct GpuMesh {
     GLsizei normalVertices = 0;
     std::uint64_t lastUsed = 0;
     float diagonal = 1.0f;
+    // Shapes with a view-dependent form (Shape::viewTessellation): the mesh uploaded and the
+    // view it was asked for.
+    bool viewDependent = false;
+    std::shared_ptr<const TriangleMesh> viewMesh;
+    ShapeView view;
 
     void release() {
         glDeleteVertexArrays(1, &vao);
@@ -422,13 +427,58 @@ struct SceneRenderer::State {
     }
 
     GpuMesh upload(const std::shared_ptr<const Shape>& shape) {
-        TriangleMesh tessellated;
         const TriangleMesh* triangles = shape->triangles();
-        if (!triangles) {
-            tessellated = shape->tessellate(tessellationTolerance(shape->bounds()));
-            triangles = &tessellated;
+        if (triangles) return upload(shape, *triangles);
+        return upload(shape, shape->tessellate(tessellationTolerance(shape->bounds())));
+    }
+
+    // The view for a shape's level of detail: the eye in its local space and the pixels per
+    // local unit (the instance's scale included).
+    static ShapeView shapeView(const Instance& instance, const glm::mat4& worldFromEye, const glm::mat4& projection,
+                               int viewportHeight, float pixelError) {
+        ShapeView result;
+        const glm::mat4 localFromWorld = glm::inverse(instance.worldFromLocal);
+        result.eye = glm::vec3(localFromWorld * worldFromEye[3]);
+        const float scale = std::cbrt(std::abs(glm::determinant(glm::mat3(instance.worldFromLocal))));
+        result.pixelsPerUnit = 0.5f * float(viewportHeight) * std::abs(projection[1][1]) * scale;
+        result.orthographic = projection[3][3] == 1.0f;
+        result.pixelError = pixelError;
+        return result;
+    }
+
+    // Asks shapes with a view-dependent form for this view's mesh and uploads it when it is a
+    // new one (Shape::viewTessellation). A shape several instances share gets the first
+    // instance's view.
+    void updateViewMeshes(const EvaluatedScene& scene, const glm::mat4& worldFromEye, const glm::mat4& projection,
+                          int viewportHeight, float pixelError) {
+        std::vector<const Shape*> asked;
+        for (const Instance& instance : scene.instances) {
+            const Shape* shape = instance.shape.get();
+            if (raycast(instance.shape) || std::find(asked.begin(), asked.end(), shape) != asked.end()) continue;
+            asked.push_back(shape);
+            auto it = meshes.find(shape);
+            if (it != meshes.end() && !it->second.viewDependent) continue;  // has no view-dependent form
+            const ShapeView shapeView = State::shapeView(instance, worldFromEye, projection, viewportHeight, pixelError);
+            if (it != meshes.end() && it->second.view == shapeView) continue;
+            std::shared_ptr<const TriangleMesh> viewMesh = shape->viewTessellation(shapeView);
+            if (!viewMesh) continue;  // mesh() uploads triangles() or tessellate() as for any shape
+            if (it == meshes.end() || it->second.viewMesh != viewMesh) {
+                if (it != meshes.end()) {
+                    it->second.release();
+                    meshes.erase(it);
+                }
+                GpuMesh gpu = upload(instance.shape, *viewMesh);
+                gpu.viewDependent = true;
+                gpu.viewMesh = std::move(viewMesh);
+                it = meshes.emplace(shape, std::move(gpu)).first;
+                ++stats.viewMeshUpdates;
+                shadowSignature = {};  // the casters changed
+            }
+            it->second.view = shapeView;
         }
-        const TriangleMesh& m = *triangles;
+    }
+
+    GpuMesh upload(const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
         GpuMesh gpu;
         gpu.shape = shape;
         gpu.triangles = m.triangleCount();
@@ -506,7 +556,7 @@ struct SceneRenderer::State {
         // From the shape again rather than a kept copy: normals are shown rarely, and a copy
         // would double the memory of every mesh.
         TriangleMesh tessellated;
-        const TriangleMesh* m = gpu.shape->triangles();
+        const TriangleMesh* m = gpu.viewMesh ? gpu.viewMesh.get() : gpu.shape->triangles();
         if (!m) {
             tessellated = gpu.shape->tessellate(tessellationTolerance(gpu.shape->bounds()));
             m = &tessellated;
@@ -806,6 +856,8 @@ struct SceneRenderer::State {
         stats.instances = scene.instances.size();
         stats.triangles = 0;
         bakeEnvironment(scene.environment);
+        const Camera3 camera = cameraMatrices(scene, view);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
         std::vector<ShadowLight> lights = gatherLights(scene, options);
         const std::vector<glm::mat4> matrices = shadowMatrices(scene, lights, options.shadowMapSize);
         drawShadows(scene, matrices, options);
@@ -815,7 +867,6 @@ struct SceneRenderer::State {
         resolved.ensure(view.width, view.height, 1, GL_RGBA16F, true);
         glBindFramebuffer(GL_FRAMEBUFFER, multisampled.framebuffer);
         glViewport(0, 0, view.width, view.height);
-        const Camera3 camera = cameraMatrices(scene, view);
 
         // The environment behind everything.
         glDisable(GL_DEPTH_TEST);
@@ -1036,6 +1087,7 @@ struct SceneRenderer::State {
         glDisable(GL_CULL_FACE);
         glDisable(GL_MULTISAMPLE);
         const Camera3 camera = cameraMatrices(scene, view);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
         mask.use();
         mask.set("clipFromWorld", camera.clipFromWorld);
         for (const Instance& instance : scene.instances) {

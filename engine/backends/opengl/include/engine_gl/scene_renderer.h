@@ -37,6 +37,7 @@ struct DrawOptions {
     bool lights = false;      // markers at the lights
     bool raycast = true;      // ray-cast shapes that offer Shape::shaderShape() (else tessellate them)
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
+    float pixelError = 1.0f;  // screen-space error, pixels, for shapes with level of detail (Shape::viewTessellation)
 };
 
 struct FrameStats {
@@ -45,6 +46,7 @@ struct FrameStats {
     std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made
     std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
     std::size_t raycastShapes = 0;    // shapes drawn by ray-casting their GLSL
+    std::size_t viewMeshUpdates = 0;  // view-dependent meshes (Shape::viewTessellation) uploaded since the renderer was made
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
 };
 
