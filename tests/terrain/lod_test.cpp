@@ -3,6 +3,7 @@
 // triangles, so neighbours of different levels have identical vertices on their shared side)
 // and within their error bound of every height of the grid.
 
+#include "heightfield_shape.h"
 #include "lod.h"
 
 #include <gtest/gtest.h>
@@ -219,6 +220,45 @@ TEST(TerrainLod, ErrorsGrowTowardsTheRoot) {
             for (int x = 0; x < (1 << level); ++x)
                 for (int c = 0; c < 4; ++c)
                     EXPECT_GE(lod.nodeError(level, x, y), lod.nodeError(level + 1, 2 * x + (c & 1), 2 * y + (c >> 1)));
+}
+
+// The viewer's hook (Shape::viewTessellation): the camera's selection, finer near the eye,
+// watertight, and the same mesh object while the selection does not change.
+TEST(TerrainLod, ViewTessellationFollowsTheCameraAndKeepsItsMeshWhileTheSelectionHolds) {
+    const terrain::HeightFieldShape shape(makeSurface(9));
+    engine::ShapeView near;
+    near.eye = glm::vec3(-120.0f, 30.0f, -120.0f);
+    near.pixelsPerUnit = 1080.0f / (2.0f * std::tan(0.5f * 0.8f));
+    near.pixelError = 2.0f;
+    engine::ShapeView far = near;
+    far.eye = glm::vec3(-1500.0f, 600.0f, -1500.0f);
+
+    const std::shared_ptr<const engine::TriangleMesh> nearMesh = shape.viewTessellation(near);
+    ASSERT_NE(nearMesh, nullptr);
+    expectWatertight(*nearMesh, 128.0f);
+    // The same as asking the quadtree directly with the equivalent LodView.
+    LodView lodView;
+    lodView.eye = near.eye;
+    lodView.viewportHeight = 1080.0f;
+    lodView.verticalFov = 0.8f;
+    lodView.pixelError = near.pixelError;
+    EXPECT_EQ(nearMesh->triangleCount(), shape.lod().mesh(shape.lod().select(lodView)).triangleCount());
+
+    EXPECT_EQ(shape.viewTessellation(near), nearMesh) << "the same view: the same mesh object";
+    engine::ShapeView nudged = near;
+    nudged.eye.y += 1e-3f;
+    EXPECT_EQ(shape.viewTessellation(nudged), nearMesh) << "a view that selects the same patches keeps the mesh";
+
+    const std::shared_ptr<const engine::TriangleMesh> farMesh = shape.viewTessellation(far);
+    ASSERT_NE(farMesh, nullptr);
+    expectWatertight(*farMesh, 128.0f);
+    EXPECT_LT(4 * farMesh->triangleCount(), nearMesh->triangleCount()) << "far away the terrain is coarser";
+
+    engine::ShapeView ortho = near;
+    ortho.orthographic = true;
+    ortho.pixelsPerUnit = 1080.0f / 300.0f;  // 300 m across the view's height
+    const std::shared_ptr<const engine::TriangleMesh> orthoMesh = shape.viewTessellation(ortho);
+    EXPECT_EQ(orthoMesh->triangleCount(), shape.lod().mesh(shape.lod().selectByError(2.0f * 300.0f / 1080.0f)).triangleCount());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <engine_gl/overlay.h>
 #include <engine_gl/shader.h>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -160,6 +161,39 @@ TEST(SceneRenderer, GeometryIsUploadedAgainOnlyWhenItsShapeChanges) {
     EXPECT_EQ(drawAt(0.0), first) << "the same Shape again: no upload";
     EXPECT_EQ(drawAt(0.5), first + 1) << "a new Shape: one upload";
     EXPECT_EQ(renderer.stats().residentMeshes, scene->geometries.size()) << "the old shape's buffers are released";
+}
+
+// Shapes with level of detail (Shape::viewTessellation, here the height-field terrain's
+// quadtree): the backend asks for the view's mesh, uploads it only when the shape returns a
+// new one, and draws more triangles near the terrain than far from it.
+TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
+    gl_test::ensureContext();
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/terrain-lod.json",
+                                         engine_test::fullRegistry());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::gl::View nearView{evaluated.camera, evaluated.worldFromCamera, 160, 90};
+    renderer.draw(evaluated, nearView);
+    EXPECT_EQ(renderer.stats().viewMeshUpdates, 1u);
+    const std::size_t nearTriangles = renderer.stats().triangles;
+    renderer.draw(evaluated, nearView);
+    renderer.drawMask(evaluated, nearView);
+    EXPECT_EQ(renderer.stats().viewMeshUpdates, 1u) << "the same view: no new mesh";
+
+    // Ten times as far along the same line of sight.
+    engine::gl::View farView = nearView;
+    const glm::vec3 eye(evaluated.worldFromCamera * evaluated.camera->parentFromEye()[3]);
+    farView.worldFromCamera = glm::translate(glm::mat4(1.0f), 9.0f * eye) * evaluated.worldFromCamera;
+    renderer.draw(evaluated, farView);
+    EXPECT_EQ(renderer.stats().viewMeshUpdates, 2u);
+    EXPECT_LT(4 * renderer.stats().triangles, nearTriangles) << "far away the terrain is coarser";
+    EXPECT_EQ(renderer.stats().residentMeshes, 1u) << "the near mesh's buffers are released";
+
+    // A finer pixel error asks for more triangles at the same view.
+    engine::gl::DrawOptions fine;
+    fine.pixelError = 0.25f;
+    renderer.draw(evaluated, nearView, fine);
+    EXPECT_GT(renderer.stats().triangles, nearTriangles);
 }
 
 TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {
