@@ -2,6 +2,7 @@
 // scene of about one million triangles, and the time to the first frame.
 //
 //   build/bin/viewer_bench [--width W] [--height H] [--frames N] [--grid N] [--samples S]
+//   build/bin/viewer_bench --terrain [--pixel-error P] [--width W] [--height H] [--frames N] [--samples S]
 //
 // The scene: a heightfield of 2 (grid - 1)^2 triangles with vertex normals and uvs (the
 // default grid of 710 gives 1,005,362), a glossy material, a directional light and a point
@@ -14,8 +15,16 @@
 //   frame_shadows the median of N frames that also redraw every shadow map (the light moves)
 //   readback      glReadPixels of the colour image into an engine::Image
 // Every figure is in milliseconds; the last line is frame_ms=<median>.
+//
+// --terrain draws the terrain plugin's 4097 x 4097 height field (docs/terrain.md, the scene of
+// terrain_bench) at 1920x1080 unless told otherwise, through its level of detail
+// (Shape::viewTessellation, P pixels of error, default 1): the frames fly towards the terrain,
+// so the selection and its mesh change every frame, and each frame's time includes selecting
+// the patches, building and uploading the mesh. It also prints terrain_setup_ms (generating
+// the heights and the quadtree) and lod_updates (frames whose mesh changed).
 
 #include <engine/document.h>
+#include <engine/plugin_host.h>
 #include <engine/properties.h>
 #include <engine/registry.h>
 #include <engine/scene.h>
@@ -40,18 +49,34 @@ struct BenchOptions {
     int frames = 10;
     int grid = 710;
     int samples = 4;
+    bool terrain = false;
+    float pixelError = 1.0f;
+    bool sizeGiven = false;
 };
 
 BenchOptions parseArguments(int argc, char** argv) {
     BenchOptions options;
     for (int i = 1; i < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--terrain")) {
+            options.terrain = true;
+            --i;  // a flag without a value
+            continue;
+        }
+        if (!std::strcmp(argv[i], "--pixel-error")) {
+            options.pixelError = i + 1 < argc ? float(std::atof(argv[i + 1])) : 0.0f;
+            if (!(options.pixelError > 0.0f)) {
+                std::fprintf(stderr, "viewer_bench: --pixel-error needs a positive number\n");
+                std::exit(2);
+            }
+            continue;
+        }
         const int value = i + 1 < argc ? std::atoi(argv[i + 1]) : 0;
         if (value <= 0) {
             std::fprintf(stderr, "viewer_bench: %s needs a positive integer\n", argv[i]);
             std::exit(2);
         }
-        if (!std::strcmp(argv[i], "--width")) options.width = value;
-        else if (!std::strcmp(argv[i], "--height")) options.height = value;
+        if (!std::strcmp(argv[i], "--width")) options.width = value, options.sizeGiven = true;
+        else if (!std::strcmp(argv[i], "--height")) options.height = value, options.sizeGiven = true;
         else if (!std::strcmp(argv[i], "--frames")) options.frames = value;
         else if (!std::strcmp(argv[i], "--grid")) options.grid = std::max(2, value);
         else if (!std::strcmp(argv[i], "--samples")) options.samples = value;
@@ -60,6 +85,7 @@ BenchOptions parseArguments(int argc, char** argv) {
             std::exit(2);
         }
     }
+    if (options.terrain && !options.sizeGiven) options.width = 1920, options.height = 1080;
     return options;
 }
 
@@ -106,22 +132,57 @@ int main(int argc, char** argv) {
     const BenchOptions options = parseArguments(argc, argv);
     engine::Registry registry;
     engine::registerBuiltinTypes(registry);
+    engine::PluginHost host(registry);
+    if (options.terrain) host.loadSearchPath(engine::PluginHost::defaultSearchPath());
 
+    // World units of the scene: the terrain is 4096 m across, the mesh 2.
+    const float scale = options.terrain ? 2048.0f : 1.0f;
     engine::Scene scene;
     scene.settings.width = options.width;
     scene.settings.height = options.height;
-    scene.geometries.push_back(std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(heightfield(options.grid))));
-    scene.geometryNames.push_back("heightfield");
-    scene.defaultMaterial = make<engine::Material>(registry, R"({"type": "glossy", "albedo": [0.5, 0.4, 0.3], "roughness": 0.4})");
+    double terrainSetupMs = 0.0;
+    if (options.terrain) {
+        const auto setupStart = std::chrono::steady_clock::now();
+        scene.geometries.push_back(make<engine::Geometry>(
+            registry, R"({"type": "terrain.fractal", "size": 4097, "extent": 4096, "H": 1.2, "d": 400, "seed": 3,
+                          "sea_level": 0, "representation": "heightfield"})"));
+        terrainSetupMs = millisecondsSince(setupStart);
+        scene.geometryNames.push_back("terrain");
+        scene.defaultMaterial = make<engine::Material>(registry, R"({"type": "terrain.altitude", "sea_level": 0, "peak": 900})");
+    } else {
+        scene.geometries.push_back(std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(heightfield(options.grid))));
+        scene.geometryNames.push_back("heightfield");
+        scene.defaultMaterial = make<engine::Material>(registry, R"({"type": "glossy", "albedo": [0.5, 0.4, 0.3], "roughness": 0.4})");
+    }
     engine::SceneNode node;
     node.name = "field";
     node.geometry = 0;
     scene.nodes.push_back(node);
     scene.roots.push_back(0);
     scene.lights.push_back(make<engine::Light>(registry, R"({"type": "directional", "direction": [-0.3, -1, -0.4], "irradiance": 2})"));
-    scene.lights.push_back(make<engine::Light>(registry, R"({"type": "point", "position": [0.5, 1.0, 0.5], "intensity": 1})"));
+    const auto pointLight = [&](float x) {
+        char json[160];
+        std::snprintf(json, sizeof json, R"({"type": "point", "position": [%f, %f, %f], "intensity": %f})", x * scale,
+                      1.0 * scale, 0.5 * scale, double(scale * scale));
+        return make<engine::Light>(registry, json);
+    };
+    scene.lights.push_back(pointLight(0.5f));
     scene.environment = make<engine::Environment>(registry, R"({"type": "constant", "radiance": 0.2})");
-    scene.cameras.push_back({"main", make<engine::Camera>(registry, R"({"type": "perspective", "from": [0, 1.3, 1.7], "to": [0, 0, 0], "fov": 45})"), -1});
+    // The mesh's frames orbit; the terrain's fly in from 3 km towards the centre, 0.2 km a frame.
+    const auto frameCamera = [&](int i) {
+        char json[256];
+        if (options.terrain) {
+            const double along = 1.0 - 0.06 * i;
+            std::snprintf(json, sizeof json, R"({"type": "perspective", "from": [%f, %f, %f], "to": [0, 0, 0], "fov": 50})",
+                          -2600.0 * along, 300.0 + 1200.0 * along, 2600.0 * along);
+        } else {
+            const float angle = 0.1f * float(i);
+            std::snprintf(json, sizeof json, R"({"type": "perspective", "from": [%f, 1.3, %f], "to": [0, 0, 0], "fov": 45})",
+                          1.7 * std::sin(angle), 1.7 * std::cos(angle));
+        }
+        return make<engine::Camera>(registry, json);
+    };
+    scene.cameras.push_back({"main", frameCamera(0), -1});
 
     const auto start = std::chrono::steady_clock::now();
     engine::gl::OffscreenContext context;
@@ -132,6 +193,7 @@ int main(int argc, char** argv) {
     engine::EvaluatedScene evaluated = scene.evaluate(0.0);
     engine::gl::DrawOptions drawOptions;
     drawOptions.samples = options.samples;
+    drawOptions.pixelError = options.pixelError;
     engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, options.width, options.height};
     renderer.draw(evaluated, view, drawOptions);
     const engine::Image first = renderer.readColor();
@@ -140,22 +202,20 @@ int main(int argc, char** argv) {
     // Orbiting views through cameras made as the viewer makes them.
     std::vector<double> frameMs, shadowFrameMs;
     std::shared_ptr<engine::Camera> camera;  // the view's camera, alive while the view uses it
+    const std::size_t updatesBefore = renderer.stats().viewMeshUpdates;
+    std::size_t trianglesSum = 0;
     for (int i = 0; i < options.frames; ++i) {
-        const float angle = 0.1f * float(i + 1);
-        char json[256];
-        std::snprintf(json, sizeof json, R"({"type": "perspective", "from": [%f, 1.3, %f], "to": [0, 0, 0], "fov": 45})",
-                      1.7 * std::sin(angle), 1.7 * std::cos(angle));
-        camera = make<engine::Camera>(registry, json);
+        camera = frameCamera(i + 1);
         view.camera = camera.get();
         const auto frameStart = std::chrono::steady_clock::now();
         renderer.draw(evaluated, view, drawOptions);
         glFinish();
         frameMs.push_back(millisecondsSince(frameStart));
+        trianglesSum += renderer.stats().triangles;
     }
+    const std::size_t lodUpdates = renderer.stats().viewMeshUpdates - updatesBefore;
     for (int i = 0; i < options.frames; ++i) {
-        char json[128];
-        std::snprintf(json, sizeof json, R"({"type": "point", "position": [%f, 1.0, 0.5], "intensity": 1})", 0.5 - 0.05 * i);
-        scene.lights[1] = make<engine::Light>(registry, json);
+        scene.lights[1] = pointLight(0.5f - 0.05f * float(i));
         evaluated = scene.evaluate(0.0);
         const auto frameStart = std::chrono::steady_clock::now();
         renderer.draw(evaluated, view, drawOptions);
@@ -169,6 +229,11 @@ int main(int argc, char** argv) {
     std::printf("viewer_bench: %s\n", engine::gl::contextDescription().c_str());
     std::printf("scene: %zu triangles, %dx%d, %d MSAA samples, %d frames per figure\n", renderer.stats().triangles,
                 options.width, options.height, options.samples, options.frames);
+    if (options.terrain) {
+        std::printf("terrain: 4097x4097 heights, pixel error %.2f, %zu triangles per frame on average, lod_updates=%zu of %d frames\n",
+                    double(options.pixelError), trianglesSum / std::size_t(options.frames), lodUpdates, options.frames);
+        std::printf("terrain_setup_ms=%.1f\n", terrainSetupMs);
+    }
     std::printf("context_ms=%.1f\n", contextMs);
     std::printf("first_frame_ms=%.1f\n", firstFrameMs);
     std::printf("frame_shadows_ms=%.1f\n", median(shadowFrameMs));
