@@ -28,6 +28,17 @@ constexpr int kProceduralTextureSize = 512;
 constexpr int kEnvironmentWidth = 256, kEnvironmentHeight = 128;
 constexpr std::size_t kMaxNormalLines = 200000;
 
+// The <material> of scene.frag.glsl and raycast.frag.glsl for materials without their own
+// MaterialPreview::shader: the texture's colour as it is.
+const char* const kDefaultMaterialSource =
+    "vec3 materialColor(vec3 worldPosition, vec3 shadingNormal, vec2 uv, vec3 textureColor) { return textureColor; }\n";
+
+// The GLSL a material preview colours with.
+const std::string& materialSource(const MaterialPreview& preview) {
+    static const std::string defaultSource = kDefaultMaterialSource;
+    return preview.shader ? preview.shader->source : defaultSource;
+}
+
 enum Model { kDiffuse = 0, kGlossy = 1, kMirror = 2, kGlass = 3, kEmissive = 4, kLightSurface = 5 };
 
 struct Vertex {
@@ -61,6 +72,11 @@ struct GpuMesh {
     GLsizei normalVertices = 0;
     std::uint64_t lastUsed = 0;
     float diagonal = 1.0f;
+    // Shapes with a view-dependent form (Shape::viewTessellation): the mesh uploaded and the
+    // view it was asked for.
+    bool viewDependent = false;
+    std::shared_ptr<const TriangleMesh> viewMesh;
+    ShapeView view;
 
     void release() {
         glDeleteVertexArrays(1, &vao);
@@ -226,12 +242,16 @@ float tessellationTolerance(const Bounds3& localBounds) {
 }
 
 struct SceneRenderer::State {
-    ShaderProgram scene, mask, shadow, lines, background, present;
+    ShaderProgram mask, shadow, lines, background, present;
+    // One scene program per distinct material source (MaterialPreview::shader): scene.frag.glsl
+    // with it at <material>; kDefaultMaterialSource's is made first.
+    std::unordered_map<std::string, ShaderProgram> scenePrograms;
     GLuint emptyVao = 0;  // full-screen passes make their vertices in the shader
 
     std::unordered_map<const Shape*, GpuMesh> meshes;
     std::unordered_map<const Shape*, RaycastShape> raycastShapes;
-    // One program per distinct shaderShape() source: raycast.frag.glsl with it at <shape>.
+    // One program per distinct shaderShape() source and material source: raycast.frag.glsl
+    // with them at <shape> and <material>. Keyed by the two joined with a NUL.
     std::unordered_map<std::string, ShaderProgram> raycastPrograms;
     std::filesystem::path shaderFolder;
     GLuint cubeVao = 0, cubeVertices = 0, cubeIndices = 0;  // the unit cube, outward winding
@@ -257,10 +277,11 @@ struct SceneRenderer::State {
     GLuint lineVao = 0, lineBuffer = 0;
 
     explicit State(const std::filesystem::path& folder)
-        : scene(folder, "scene.vert.glsl", "scene.frag.glsl"), mask(folder, "scene.vert.glsl", "mask.frag.glsl"),
+        : mask(folder, "scene.vert.glsl", "mask.frag.glsl"),
           shadow(folder, "shadow.vert.glsl", "shadow.frag.glsl"), lines(folder, "lines.vert.glsl", "lines.frag.glsl"),
           background(folder, "fullscreen.vert.glsl", "background.frag.glsl"),
           present(folder, "fullscreen.vert.glsl", "present.frag.glsl"), shaderFolder(folder) {
+        sceneProgram(kDefaultMaterialSource);
         glGenVertexArrays(1, &emptyVao);
         glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
         blackTexture = makeTexture(1, 1, {glm::vec3(0.0f)}, false, GL_REPEAT, GL_REPEAT);
@@ -335,22 +356,42 @@ struct SceneRenderer::State {
         return &it->second;
     }
 
-    ShaderProgram& raycastProgram(const RaycastShape& entry) {
-        auto it = raycastPrograms.find(entry.shader.source);
+    // Samplers of different types must never share a unit, even in passes that sample none of
+    // them (the shadow pass): give each its unit once, when the program is made.
+    static void assignSamplerUnits(const ShaderProgram& program) {
+        program.use();
+        program.set("colorTexture", 0);
+        program.set("specularTexture", 1);
+        program.set("shadowMaps", 2);
+        program.set("environmentMap", 3);
+    }
+
+    const ShaderProgram& sceneProgram(const std::string& material) {
+        auto it = scenePrograms.find(material);
+        if (it == scenePrograms.end()) {
+            it = scenePrograms
+                     .emplace(material, ShaderProgram(shaderFolder, "scene.vert.glsl", "scene.frag.glsl",
+                                                      {{"material", "MaterialPreview::shader source", material}}))
+                     .first;
+            assignSamplerUnits(it->second);
+        }
+        return it->second;
+    }
+
+    // The mask and shadow passes shade nothing: any material source does, the default one.
+    ShaderProgram& raycastProgram(const RaycastShape& entry, const std::string& material = kDefaultMaterialSource) {
+        std::string key = entry.shader.source;
+        key += '\0';
+        key += material;
+        auto it = raycastPrograms.find(key);
         if (it == raycastPrograms.end()) {
             it = raycastPrograms
-                     .emplace(entry.shader.source,
+                     .emplace(std::move(key),
                               ShaderProgram(shaderFolder, "raycast.vert.glsl", "raycast.frag.glsl",
-                                            {{"shape", "Shape::shaderShape() source", entry.shader.source}}))
+                                            {{"shape", "Shape::shaderShape() source", entry.shader.source},
+                                             {"material", "MaterialPreview::shader source", material}}))
                      .first;
-            // Samplers of different types must never share a unit, even in passes that sample
-            // none of them (the shadow pass): give each its unit once.
-            const ShaderProgram& program = it->second;
-            program.use();
-            program.set("colorTexture", 0);
-            program.set("specularTexture", 1);
-            program.set("shadowMaps", 2);
-            program.set("environmentMap", 3);
+            assignSamplerUnits(it->second);
         }
         return it->second;
     }
@@ -386,13 +427,58 @@ struct SceneRenderer::State {
     }
 
     GpuMesh upload(const std::shared_ptr<const Shape>& shape) {
-        TriangleMesh tessellated;
         const TriangleMesh* triangles = shape->triangles();
-        if (!triangles) {
-            tessellated = shape->tessellate(tessellationTolerance(shape->bounds()));
-            triangles = &tessellated;
+        if (triangles) return upload(shape, *triangles);
+        return upload(shape, shape->tessellate(tessellationTolerance(shape->bounds())));
+    }
+
+    // The view for a shape's level of detail: the eye in its local space and the pixels per
+    // local unit (the instance's scale included).
+    static ShapeView shapeView(const Instance& instance, const glm::mat4& worldFromEye, const glm::mat4& projection,
+                               int viewportHeight, float pixelError) {
+        ShapeView result;
+        const glm::mat4 localFromWorld = glm::inverse(instance.worldFromLocal);
+        result.eye = glm::vec3(localFromWorld * worldFromEye[3]);
+        const float scale = std::cbrt(std::abs(glm::determinant(glm::mat3(instance.worldFromLocal))));
+        result.pixelsPerUnit = 0.5f * float(viewportHeight) * std::abs(projection[1][1]) * scale;
+        result.orthographic = projection[3][3] == 1.0f;
+        result.pixelError = pixelError;
+        return result;
+    }
+
+    // Asks shapes with a view-dependent form for this view's mesh and uploads it when it is a
+    // new one (Shape::viewTessellation). A shape several instances share gets the first
+    // instance's view.
+    void updateViewMeshes(const EvaluatedScene& scene, const glm::mat4& worldFromEye, const glm::mat4& projection,
+                          int viewportHeight, float pixelError) {
+        std::vector<const Shape*> asked;
+        for (const Instance& instance : scene.instances) {
+            const Shape* shape = instance.shape.get();
+            if (raycast(instance.shape) || std::find(asked.begin(), asked.end(), shape) != asked.end()) continue;
+            asked.push_back(shape);
+            auto it = meshes.find(shape);
+            if (it != meshes.end() && !it->second.viewDependent) continue;  // has no view-dependent form
+            const ShapeView shapeView = State::shapeView(instance, worldFromEye, projection, viewportHeight, pixelError);
+            if (it != meshes.end() && it->second.view == shapeView) continue;
+            std::shared_ptr<const TriangleMesh> viewMesh = shape->viewTessellation(shapeView);
+            if (!viewMesh) continue;  // mesh() uploads triangles() or tessellate() as for any shape
+            if (it == meshes.end() || it->second.viewMesh != viewMesh) {
+                if (it != meshes.end()) {
+                    it->second.release();
+                    meshes.erase(it);
+                }
+                GpuMesh gpu = upload(instance.shape, *viewMesh);
+                gpu.viewDependent = true;
+                gpu.viewMesh = std::move(viewMesh);
+                it = meshes.emplace(shape, std::move(gpu)).first;
+                ++stats.viewMeshUpdates;
+                shadowSignature = {};  // the casters changed
+            }
+            it->second.view = shapeView;
         }
-        const TriangleMesh& m = *triangles;
+    }
+
+    GpuMesh upload(const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
         GpuMesh gpu;
         gpu.shape = shape;
         gpu.triangles = m.triangleCount();
@@ -470,7 +556,7 @@ struct SceneRenderer::State {
         // From the shape again rather than a kept copy: normals are shown rarely, and a copy
         // would double the memory of every mesh.
         TriangleMesh tessellated;
-        const TriangleMesh* m = gpu.shape->triangles();
+        const TriangleMesh* m = gpu.viewMesh ? gpu.viewMesh.get() : gpu.shape->triangles();
         if (!m) {
             tessellated = gpu.shape->tessellate(tessellationTolerance(gpu.shape->bounds()));
             m = &tessellated;
@@ -737,8 +823,7 @@ struct SceneRenderer::State {
         program.set("emissionBack", light->emitted(n, -n));
     }
 
-    void bindMaterial(const ShaderProgram& scene, const Material* material) {
-        const MaterialPreview preview = material->preview();
+    void bindMaterial(const ShaderProgram& scene, const MaterialPreview& preview) {
         int model = kDiffuse;
         switch (preview.model) {
             case MaterialPreview::Model::Diffuse: model = kDiffuse; break;
@@ -755,6 +840,14 @@ struct SceneRenderer::State {
         scene.set("alpha", std::max(preview.roughness * preview.roughness, 1e-3f));
         scene.set("ior", preview.ior);
         scene.set("emissionScale", preview.emissionScale);
+        if (preview.shader) {
+            const std::vector<float>& parameters = preview.shader->parameters;
+            if (parameters.size() > MaterialShader::kMaxParameters)
+                throw Error("a material's preview() shader has " + std::to_string(parameters.size()) +
+                            " parameters; at most " + std::to_string(MaterialShader::kMaxParameters) + " are allowed");
+            for (std::size_t i = 0; i < MaterialShader::kMaxParameters; ++i)
+                scene.set(element("materialParameters", i), i < parameters.size() ? parameters[i] : 0.0f);
+        }
     }
 
     void drawScene(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
@@ -763,6 +856,8 @@ struct SceneRenderer::State {
         stats.instances = scene.instances.size();
         stats.triangles = 0;
         bakeEnvironment(scene.environment);
+        const Camera3 camera = cameraMatrices(scene, view);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
         std::vector<ShadowLight> lights = gatherLights(scene, options);
         const std::vector<glm::mat4> matrices = shadowMatrices(scene, lights, options.shadowMapSize);
         drawShadows(scene, matrices, options);
@@ -772,7 +867,6 @@ struct SceneRenderer::State {
         resolved.ensure(view.width, view.height, 1, GL_RGBA16F, true);
         glBindFramebuffer(GL_FRAMEBUFFER, multisampled.framebuffer);
         glViewport(0, 0, view.width, view.height);
-        const Camera3 camera = cameraMatrices(scene, view);
 
         // The environment behind everything.
         glDisable(GL_DEPTH_TEST);
@@ -825,21 +919,23 @@ struct SceneRenderer::State {
         glBindTexture(GL_TEXTURE_2D_ARRAY, shadowArray);
         glActiveTexture(GL_TEXTURE3);
         glBindTexture(GL_TEXTURE_2D, environmentTexture ? environmentTexture : blackTexture);
-        this->scene.use();
-        setFrameUniforms(this->scene);
-        const ShaderProgram& program = this->scene;
+        // Frame uniforms are set on each program when it is first used this frame.
+        std::vector<const ShaderProgram*> prepared;
+        const auto useProgram = [&](const ShaderProgram& program) {
+            program.use();
+            if (std::find(prepared.begin(), prepared.end(), &program) == prepared.end()) {
+                setFrameUniforms(program);
+                prepared.push_back(&program);
+            }
+        };
 
         // Ray-cast shapes first, each type's program in turn.
-        std::vector<const ShaderProgram*> prepared;
         for (const Instance& instance : scene.instances) {
             RaycastShape* entry = raycast(instance.shape);
             if (!entry) continue;
-            const ShaderProgram& caster = raycastProgram(*entry);
-            caster.use();
-            if (std::find(prepared.begin(), prepared.end(), &caster) == prepared.end()) {
-                setFrameUniforms(caster);
-                prepared.push_back(&caster);
-            }
+            const MaterialPreview preview = instance.lightIndex >= 0 ? MaterialPreview{} : instance.materialBySlot[0]->preview();
+            const ShaderProgram& caster = raycastProgram(*entry, materialSource(preview));
+            useProgram(caster);
             if (instance.lightIndex >= 0) {
                 // The outside of a ray-cast light is its front: the side its preview's lobe
                 // faces, else any (a sphere's every side).
@@ -848,29 +944,33 @@ struct SceneRenderer::State {
                                                                                                          : glm::vec3(0.0f, 1.0f, 0.0f);
                 setLightSurface(caster, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
             } else {
-                bindMaterial(caster, instance.materialBySlot[0]);
+                bindMaterial(caster, preview);
             }
             caster.set("subsamples", samples > 1 ? 4 : 1);
             if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
             drawRaycast(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height), 0);
             glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
-        program.use();
-
         for (const Instance& instance : scene.instances) {
             if (raycast(instance.shape)) continue;
             GpuMesh& gpu = mesh(instance.shape);
-            setInstance(program, instance);
             glBindVertexArray(gpu.vao);
             stats.triangles += gpu.triangles;
             if (instance.lightIndex >= 0) {
+                const ShaderProgram& program = sceneProgram(kDefaultMaterialSource);
+                useProgram(program);
+                setInstance(program, instance);
                 setLightSurface(program, scene, instance, gpu.firstFaceNormal);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
                 continue;
             }
             for (const SlotRange& range : gpu.slots) {
                 const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
-                bindMaterial(program, instance.materialBySlot[slot]);
+                const MaterialPreview preview = instance.materialBySlot[slot]->preview();
+                const ShaderProgram& program = sceneProgram(materialSource(preview));
+                useProgram(program);
+                setInstance(program, instance);
+                bindMaterial(program, preview);
                 glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                                reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
             }
@@ -987,6 +1087,7 @@ struct SceneRenderer::State {
         glDisable(GL_CULL_FACE);
         glDisable(GL_MULTISAMPLE);
         const Camera3 camera = cameraMatrices(scene, view);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
         mask.use();
         mask.set("clipFromWorld", camera.clipFromWorld);
         for (const Instance& instance : scene.instances) {
