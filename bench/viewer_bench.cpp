@@ -51,6 +51,7 @@ struct BenchOptions {
     int samples = 4;
     bool terrain = false;
     float pixelError = 1.0f;
+    int triangleBudget = 0;
     bool sizeGiven = false;
 };
 
@@ -80,6 +81,7 @@ BenchOptions parseArguments(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--frames")) options.frames = value;
         else if (!std::strcmp(argv[i], "--grid")) options.grid = std::max(2, value);
         else if (!std::strcmp(argv[i], "--samples")) options.samples = value;
+        else if (!std::strcmp(argv[i], "--triangle-budget")) options.triangleBudget = value;
         else {
             std::fprintf(stderr, "viewer_bench: unknown option %s\n", argv[i]);
             std::exit(2);
@@ -194,6 +196,7 @@ int main(int argc, char** argv) {
     engine::gl::DrawOptions drawOptions;
     drawOptions.samples = options.samples;
     drawOptions.pixelError = options.pixelError;
+    drawOptions.triangleBudget = std::size_t(options.triangleBudget);
     engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, options.width, options.height};
     renderer.draw(evaluated, view, drawOptions);
     const engine::Image first = renderer.readColor();
@@ -203,7 +206,7 @@ int main(int argc, char** argv) {
     std::vector<double> frameMs, shadowFrameMs;
     std::shared_ptr<engine::Camera> camera;  // the view's camera, alive while the view uses it
     const std::size_t updatesBefore = renderer.stats().viewMeshUpdates;
-    std::size_t trianglesSum = 0;
+    std::size_t trianglesSum = 0, piecesDrawn = 0, piecesCulled = 0;
     for (int i = 0; i < options.frames; ++i) {
         camera = frameCamera(i + 1);
         view.camera = camera.get();
@@ -212,8 +215,18 @@ int main(int argc, char** argv) {
         glFinish();
         frameMs.push_back(millisecondsSince(frameStart));
         trianglesSum += renderer.stats().triangles;
+        piecesDrawn += renderer.stats().viewPiecesDrawn;
+        piecesCulled += renderer.stats().viewPiecesCulled;
     }
     const std::size_t lodUpdates = renderer.stats().viewMeshUpdates - updatesBefore;
+    // The last view again: nothing to select, upload or shadow, only the drawing.
+    std::vector<double> stillFrameMs;
+    for (int i = 0; i < options.frames; ++i) {
+        const auto frameStart = std::chrono::steady_clock::now();
+        renderer.draw(evaluated, view, drawOptions);
+        glFinish();
+        stillFrameMs.push_back(millisecondsSince(frameStart));
+    }
     for (int i = 0; i < options.frames; ++i) {
         scene.lights[1] = pointLight(0.5f - 0.05f * float(i));
         evaluated = scene.evaluate(0.0);
@@ -232,10 +245,13 @@ int main(int argc, char** argv) {
     if (options.terrain) {
         std::printf("terrain: 4097x4097 heights, pixel error %.2f, %zu triangles per frame on average, lod_updates=%zu of %d frames\n",
                     double(options.pixelError), trianglesSum / std::size_t(options.frames), lodUpdates, options.frames);
+        std::printf("terrain: %zu patches drawn and %zu outside the view per frame on average, triangle budget %d\n",
+                    piecesDrawn / std::size_t(options.frames), piecesCulled / std::size_t(options.frames), options.triangleBudget);
         std::printf("terrain_setup_ms=%.1f\n", terrainSetupMs);
     }
     std::printf("context_ms=%.1f\n", contextMs);
     std::printf("first_frame_ms=%.1f\n", firstFrameMs);
+    std::printf("frame_still_ms=%.1f\n", median(stillFrameMs));
     std::printf("frame_shadows_ms=%.1f\n", median(shadowFrameMs));
     std::printf("readback_ms=%.1f (%dx%d)\n", readbackMs, image.width, image.height);
     std::printf("frame_ms=%.1f\n", median(frameMs));

@@ -157,29 +157,30 @@ engine::TriangleMesh HeightFieldShape::tessellate(float tolerance) const {
     }
 }
 
-std::shared_ptr<const engine::TriangleMesh> HeightFieldShape::viewTessellation(const engine::ShapeView& view) const {
-    std::vector<Patch> patches;
-    if (view.orthographic) {
-        patches = lod_.selectByError(view.pixelError / std::max(view.pixelsPerUnit, 1e-30f));
-    } else {
-        // LodView's projection scale is viewportHeight / (2 tan(fov / 2)): any pair with that
-        // ratio selects the same patches.
-        LodView lodView;
-        lodView.eye = view.eye;
-        lodView.viewportHeight = 2.0f * view.pixelsPerUnit;
-        lodView.verticalFov = 0.5f * engine::kPi;
-        lodView.pixelError = view.pixelError;
-        patches = lod_.select(lodView);
-    }
-    const auto same = [](const Patch& a, const Patch& b) {
-        return a.level == b.level && a.x == b.x && a.y == b.y && a.stitch == b.stitch;
-    };
+engine::ViewPieces HeightFieldShape::viewTessellation(const engine::ShapeView& view) const {
+    const std::vector<Patch> patches = lod_.select(view);
     const std::lock_guard<std::mutex> lock(viewMutex_);
-    if (viewMesh_ && std::equal(patches.begin(), patches.end(), viewPatches_.begin(), viewPatches_.end(), same))
-        return viewMesh_;
-    viewMesh_ = std::make_shared<const engine::TriangleMesh>(lod_.mesh(patches));
-    viewPatches_ = std::move(patches);
-    return viewMesh_;
+    const std::uint64_t call = ++viewCalls_;
+    engine::ViewPieces pieces;
+    pieces.reserve(patches.size());
+    for (const Patch& p : patches) {
+        const std::uint64_t key = (std::uint64_t(p.level) << 56) | (std::uint64_t(p.stitch) << 48) | (std::uint64_t(p.y) << 24) | std::uint64_t(p.x);
+        CachedPatch& cached = patchCache_[key];
+        if (!cached.mesh) cached.mesh = std::make_shared<const engine::TriangleMesh>(lod_.patchMesh(p));
+        cached.lastUsed = call;
+        pieces.push_back(cached.mesh);
+    }
+    // Keep recently dropped patches for when the view comes back, up to as many again as are
+    // in use; the least recently used go first.
+    const std::size_t keep = 2 * patches.size() + kMinCachedPatches;
+    if (patchCache_.size() > keep) {
+        std::vector<std::pair<std::uint64_t, std::uint64_t>> byAge;  // (last used, key)
+        for (const auto& [key, cached] : patchCache_)
+            if (cached.lastUsed != call) byAge.emplace_back(cached.lastUsed, key);
+        std::sort(byAge.begin(), byAge.end());
+        for (std::size_t k = 0; k < byAge.size() && patchCache_.size() > keep; ++k) patchCache_.erase(byAge[k].second);
+    }
+    return pieces;
 }
 
 }  // namespace terrain

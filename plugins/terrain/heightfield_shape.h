@@ -16,6 +16,7 @@
 
 #include <memory>
 #include <mutex>
+#include <unordered_map>
 #include <vector>
 
 namespace terrain {
@@ -26,6 +27,8 @@ public:
     // Cap on tessellate(): a tolerance so small that the mesh would exceed this many triangles
     // gives the full-resolution patches of the largest error that fits.
     static constexpr std::size_t kMaxTessellatedTriangles = std::size_t(1) << 25;
+    // Patch meshes viewTessellation keeps beyond twice those in use (about 70 KB each).
+    static constexpr std::size_t kMinCachedPatches = 1024;
 
     explicit HeightFieldShape(Surface surface);
 
@@ -35,10 +38,9 @@ public:
     bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
     bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
     engine::TriangleMesh tessellate(float tolerance) const override;
-    // The LOD quadtree's selection for the view (TerrainLod::select; orthographic views:
-    // selectByError of the pixel error in metres), balanced and stitched. The same patches as
-    // the last call give the same mesh pointer.
-    std::shared_ptr<const engine::TriangleMesh> viewTessellation(const engine::ShapeView& view) const override;
+    // The LOD quadtree's selection for the view (TerrainLod::select), balanced and stitched,
+    // one piece per patch. Patches are cached: one selected again gives the same piece.
+    engine::ViewPieces viewTessellation(const engine::ShapeView& view) const override;
 
     const TerrainLod& lod() const { return lod_; }
 
@@ -53,11 +55,15 @@ private:
     std::vector<float> tileLow_, tileHigh_;
     engine::Bounds3 bounds_;
 
-    // viewTessellation's last selection and its mesh (the viewer's thread only; the mutex
-    // keeps concurrent callers safe all the same).
+    // viewTessellation's patch meshes by patch (level, x, y, stitch), with the call that last
+    // used each. The viewer's thread only; the mutex keeps concurrent callers safe all the same.
+    struct CachedPatch {
+        std::shared_ptr<const engine::TriangleMesh> mesh;
+        std::uint64_t lastUsed = 0;
+    };
     mutable std::mutex viewMutex_;
-    mutable std::vector<Patch> viewPatches_;
-    mutable std::shared_ptr<const engine::TriangleMesh> viewMesh_;
+    mutable std::unordered_map<std::uint64_t, CachedPatch> patchCache_;
+    mutable std::uint64_t viewCalls_ = 0;
 };
 
 }  // namespace terrain

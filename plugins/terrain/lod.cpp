@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 #include <set>
 #include <tuple>
 
@@ -104,26 +105,45 @@ engine::Bounds3 TerrainLod::nodeBounds(int level, int x, int y) const {
     return b;
 }
 
-float TerrainLod::screenError(int level, int x, int y, const LodView& view) const {
-    const engine::Bounds3 b = nodeBounds(level, x, y);
-    const glm::vec3 nearest = glm::clamp(view.eye, b.lower, b.upper);
-    const float distance = glm::length(view.eye - nearest);
+float TerrainLod::screenError(int level, int x, int y, const engine::ShapeView& view) const {
     const float error = nodeError(level, x, y);
     if (error == 0.0f) return 0.0f;
+    const engine::Bounds3 b = nodeBounds(level, x, y);
+    if (view.clipFromLocal && engine::outsideClipVolume(b, *view.clipFromLocal)) return 0.0f;
+    if (view.orthographic) return error * view.pixelsPerUnit;
+    const glm::vec3 nearest = glm::clamp(view.eye, b.lower, b.upper);
+    const float distance = glm::length(view.eye - nearest);
     if (distance <= 0.0f) return engine::kInfinity;
-    // A length e at distance D covers e / D * (viewportHeight / (2 tan(fov / 2))) pixels at
-    // most (seen face-on at the nearest point of the node's bounds).
-    return error / distance * (view.viewportHeight / (2.0f * std::tan(0.5f * view.verticalFov)));
+    // A length e at distance D covers at most e / D * pixelsPerUnit pixels (seen face-on at
+    // the nearest point of the node's bounds).
+    return error / distance * view.pixelsPerUnit;
 }
 
-template <class Refine>
-std::vector<Patch> TerrainLod::selectWith(const Refine& refine) const {
-    std::vector<Patch> leaves, stack{Patch{0, 0, 0, 0}};
-    while (!stack.empty()) {
-        const Patch node = stack.back();
-        stack.pop_back();
-        if (node.level < depth_ && refine(node)) {
-            for (int c = 0; c < 4; ++c) stack.push_back(Patch{node.level + 1, 2 * node.x + (c & 1), 2 * node.y + (c >> 1), 0});
+template <class Priority>
+std::vector<Patch> TerrainLod::selectWith(const Priority& priority, float threshold, std::size_t maxPatches) const {
+    struct Open {
+        float priority;
+        Patch patch;
+    };
+    // Largest priority first; ties in a fixed order, so that the selection is reproducible.
+    const auto before = [](const Open& a, const Open& b) {
+        return std::tie(a.priority, b.patch.level, b.patch.y, b.patch.x) < std::tie(b.priority, a.patch.level, a.patch.y, a.patch.x);
+    };
+    std::priority_queue<Open, std::vector<Open>, decltype(before)> open(before);
+    std::vector<Patch> leaves;
+    const Patch root{0, 0, 0, 0};
+    open.push({priority(root), root});
+    while (!open.empty()) {
+        const Patch node = open.top().patch;
+        const bool coarseEnough = open.top().priority <= threshold;  // NaN refines
+        open.pop();
+        // Splitting turns one leaf into four.
+        const bool affordable = maxPatches == 0 || leaves.size() + open.size() + 4 <= maxPatches;
+        if (node.level < depth_ && !coarseEnough && affordable) {
+            for (int c = 0; c < 4; ++c) {
+                const Patch child{node.level + 1, 2 * node.x + (c & 1), 2 * node.y + (c >> 1), 0};
+                open.push({priority(child), child});
+            }
         } else {
             leaves.push_back(node);
         }
@@ -131,12 +151,13 @@ std::vector<Patch> TerrainLod::selectWith(const Refine& refine) const {
     return balance(std::move(leaves));
 }
 
-std::vector<Patch> TerrainLod::select(const LodView& view) const {
-    return selectWith([&](const Patch& p) { return screenError(p.level, p.x, p.y, view) > view.pixelError; });
+std::vector<Patch> TerrainLod::select(const engine::ShapeView& view) const {
+    const std::size_t maxPatches = view.triangleBudget == 0 ? 0 : std::max<std::size_t>(1, view.triangleBudget / patchTriangleCount());
+    return selectWith([&](const Patch& p) { return screenError(p.level, p.x, p.y, view); }, view.pixelError, maxPatches);
 }
 
 std::vector<Patch> TerrainLod::selectByError(float tolerance) const {
-    return selectWith([&](const Patch& p) { return !(nodeError(p.level, p.x, p.y) <= tolerance); });
+    return selectWith([&](const Patch& p) { return nodeError(p.level, p.x, p.y); }, tolerance, 0);
 }
 
 std::vector<Patch> TerrainLod::balance(std::vector<Patch> leaves) const {

@@ -4,8 +4,10 @@
 // kPatchCells x kPatchCells cells taken from the height grid at a stride of 2^(depth - level)
 // (the root covers the whole terrain coarsely, the leaves are full resolution).
 //
-// Selection walks the tree from the root and splits a node while its error, projected to the
-// screen, exceeds a pixel threshold (or, camera-free, while its error exceeds a distance).
+// Selection refines the tree from the root, always splitting the node whose error projected
+// to the screen is largest, while that error exceeds a pixel threshold (or, camera-free,
+// while its error exceeds a distance) and the triangle budget allows. Nodes wholly outside
+// the view's frustum are not refined: nobody sees their detail.
 // The selected patches are then balanced so that neighbours differ by at most one level, and
 // a patch next to a coarser neighbour is stitched: on that side every odd vertex is collapsed
 // onto the even vertex before it, so both patches have exactly the same vertices and
@@ -17,7 +19,7 @@
 // configurations, made monotone (a node's error is at least its children's). Every height of
 // the grid therefore lies within a selected patch's error of the mesh drawn.
 //
-// Meant for the OpenGL viewer: select() per frame, patchMesh() per patch (cacheable by
+// Meant for the OpenGL viewer: select() per view, patchMesh() per patch (cacheable by
 // level, x, y and stitch mask). Terrain shapes use selectByError() for tessellate().
 
 #include "surface.h"
@@ -28,14 +30,6 @@
 #include <vector>
 
 namespace terrain {
-
-// What the viewer knows about its camera, in the terrain's local space.
-struct LodView {
-    glm::vec3 eye{0.0f};
-    float viewportHeight = 1080.0f;  // pixels
-    float verticalFov = 0.8f;        // radians
-    float pixelError = 1.0f;         // largest allowed screen-space error, pixels
-};
 
 // Sides of a patch, as bits of Patch::stitch.
 enum PatchSide : std::uint8_t { kLowX = 1, kHighX = 2, kLowY = 4, kHighY = 8 };
@@ -58,13 +52,17 @@ public:
     int stride(int level) const { return 1 << (depth_ - level); }  // grid points between vertices
     float nodeError(int level, int x, int y) const { return errors_[offset(level, x, y)]; }
     engine::Bounds3 nodeBounds(int level, int x, int y) const;
-    // The node's error in pixels for this view (infinite when the eye is inside its bounds).
-    float screenError(int level, int x, int y, const LodView& view) const;
+    // The node's error in pixels for this view (perspective: infinite when the eye is inside
+    // its bounds; 0 when the bounds are outside view.clipFromLocal).
+    float screenError(int level, int x, int y, const engine::ShapeView& view) const;
 
-    // Patches for a camera: split while screenError > view.pixelError.
-    std::vector<Patch> select(const LodView& view) const;
+    // Patches for a view: split while screenError > view.pixelError, worst first, within
+    // view.triangleBudget (before balancing, which can add a few patches).
+    std::vector<Patch> select(const engine::ShapeView& view) const;
     // Patches whose error is at most `tolerance` metres (camera-free, for tessellate()).
     std::vector<Patch> selectByError(float tolerance) const;
+    // Triangles of a patch before stitching (stitching removes one per collapsed vertex).
+    std::size_t patchTriangleCount() const { return 2 * std::size_t(patchCells_) * std::size_t(patchCells_); }
 
     // One patch's triangles (local space, smooth normals, the terrain's uvs).
     engine::TriangleMesh patchMesh(const Patch& patch) const;
@@ -84,8 +82,10 @@ private:
     // Splits coarse patches until neighbours differ by at most one level, then sets the
     // stitch masks.
     std::vector<Patch> balance(std::vector<Patch> leaves) const;
-    template <class Refine>
-    std::vector<Patch> selectWith(const Refine& refine) const;
+    // Refines worst first while priority(node) > threshold and at most maxPatches leaves
+    // result (0: no limit).
+    template <class Priority>
+    std::vector<Patch> selectWith(const Priority& priority, float threshold, std::size_t maxPatches) const;
 
     Surface surface_;
     int depth_ = 0;

@@ -6,6 +6,7 @@
 #include "heightfield_shape.h"
 #include "lod.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,12 +18,20 @@
 
 namespace {
 
-using terrain::LodView;
 using terrain::Patch;
 using terrain::TerrainLod;
 
 // A smooth terrain (H = 1.6), whose errors fall quickly enough with the level for views and
 // tolerances to select several levels.
+// A 1920x1080 perspective view with a vertical field of view of 0.8 radians, from `eye`.
+engine::ShapeView cameraView(const glm::vec3& eye, float pixelError) {
+    engine::ShapeView view;
+    view.eye = eye;
+    view.pixelsPerUnit = 1080.0f / (2.0f * std::tan(0.5f * 0.8f));
+    view.pixelError = pixelError;
+    return view;
+}
+
 terrain::Surface makeSurface(int exponent, std::uint64_t seed = 4) {
     terrain::FractalParams p;
     p.exponent = exponent;
@@ -140,9 +149,8 @@ TEST(TerrainLod, CameraSelectionIsBalancedWatertightAndMeetsThePixelError) {
     const terrain::Surface surface = makeSurface(9);  // 513^2: depth 4
     const TerrainLod lod(surface);
     ASSERT_EQ(lod.depth(), 4);
-    LodView view;
-    view.eye = glm::vec3(-120.0f, 30.0f, -120.0f);  // above one corner: fine there, coarse far away
-    view.pixelError = 8.0f;
+    // Above one corner: fine there, coarse far away.
+    const engine::ShapeView view = cameraView(glm::vec3(-120.0f, 30.0f, -120.0f), 8.0f);
     const std::vector<Patch> patches = lod.select(view);
 
     int finest = 0, coarsest = lod.depth(), stitched = 0;
@@ -222,43 +230,101 @@ TEST(TerrainLod, ErrorsGrowTowardsTheRoot) {
                     EXPECT_GE(lod.nodeError(level, x, y), lod.nodeError(level + 1, 2 * x + (c & 1), 2 * y + (c >> 1)));
 }
 
-// The viewer's hook (Shape::viewTessellation): the camera's selection, finer near the eye,
-// watertight, and the same mesh object while the selection does not change.
-TEST(TerrainLod, ViewTessellationFollowsTheCameraAndKeepsItsMeshWhileTheSelectionHolds) {
+// Nodes outside the view's frustum are not refined: the selection inside it is the same as
+// without a frustum, and it has fewer patches.
+TEST(TerrainLod, NodesOutsideTheFrustumStayCoarse) {
+    const terrain::Surface surface = makeSurface(9);
+    const TerrainLod lod(surface);
+    engine::ShapeView view = cameraView(glm::vec3(-120.0f, 30.0f, -120.0f), 4.0f);
+    const std::vector<Patch> everywhere = lod.select(view);
+    // Looking along +x from the corner with a 60 degree field of view: about a sixth of the terrain.
+    const glm::mat4 clipFromLocal = glm::perspective(glm::radians(60.0f), 1.0f, 1.0f, 1000.0f) *
+                                    glm::lookAt(view.eye, view.eye + glm::vec3(1.0f, -0.3f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+    view.clipFromLocal = clipFromLocal;
+    const std::vector<Patch> framed = lod.select(view);
+    EXPECT_LT(framed.size(), everywhere.size());
+    // Outside, only balancing refines (a patch differs from its neighbours by one level at most).
+    const auto outside = [&](const Patch& p) { return engine::outsideClipVolume(lod.nodeBounds(p.level, p.x, p.y), clipFromLocal); };
+    const auto finestOutside = [&](const std::vector<Patch>& patches) {
+        return std::count_if(patches.begin(), patches.end(), [&](const Patch& p) { return p.level == lod.depth() && outside(p); });
+    };
+    EXPECT_LT(2 * finestOutside(framed), finestOutside(everywhere));
+    int inside = 0;
+    for (const Patch& p : framed) {
+        if (outside(p)) continue;
+        ++inside;
+        if (p.level < lod.depth()) {
+            EXPECT_LE(lod.screenError(p.level, p.x, p.y, view), view.pixelError) << "inside the frustum the error is met";
+        }
+    }
+    EXPECT_GT(inside, 4);
+    expectWatertight(lod.mesh(framed), 128.0f);
+}
+
+// A triangle budget caps the selection (balancing may add a few patches) and spends it where
+// the screen-space error is largest: a larger budget leaves a smaller worst error.
+TEST(TerrainLod, TriangleBudgetCapsTheSelectionWorstErrorFirst) {
+    const terrain::Surface surface = makeSurface(9);
+    const TerrainLod lod(surface);
+    engine::ShapeView view = cameraView(glm::vec3(-120.0f, 30.0f, -120.0f), 0.5f);
+    const std::size_t unlimited = lod.select(view).size() * lod.patchTriangleCount();
+    float previousWorst = engine::kInfinity;
+    for (const std::size_t budget : {unlimited / 8, unlimited / 4, unlimited / 2}) {
+        view.triangleBudget = budget;
+        const std::vector<Patch> patches = lod.select(view);
+        EXPECT_LE(patches.size() * lod.patchTriangleCount(), budget + budget / 5) << "budget " << budget;
+        EXPECT_GE(patches.size() * lod.patchTriangleCount(), budget / 2) << "budget " << budget;
+        float worst = 0.0f;
+        for (const Patch& p : patches)
+            if (p.level < lod.depth()) worst = std::max(worst, lod.screenError(p.level, p.x, p.y, view));
+        EXPECT_GT(worst, view.pixelError) << "the budget, not the pixel error, stopped the refinement";
+        EXPECT_LT(worst, previousWorst) << "budget " << budget;
+        previousWorst = worst;
+        expectWatertight(lod.mesh(patches), 128.0f);
+    }
+}
+
+engine::TriangleMesh joined(const engine::ViewPieces& pieces) {
+    engine::TriangleMesh all;
+    for (const auto& piece : pieces) {
+        const auto base = std::uint32_t(all.positions.size());
+        all.positions.insert(all.positions.end(), piece->positions.begin(), piece->positions.end());
+        for (const std::uint32_t index : piece->indices) all.indices.push_back(base + index);
+    }
+    return all;
+}
+
+// The viewer's hook (Shape::viewTessellation): the camera's selection as one piece per patch,
+// finer near the eye, watertight, and the same piece objects for patches selected again.
+TEST(TerrainLod, ViewTessellationFollowsTheCameraAndReusesItsPieces) {
     const terrain::HeightFieldShape shape(makeSurface(9));
-    engine::ShapeView near;
-    near.eye = glm::vec3(-120.0f, 30.0f, -120.0f);
-    near.pixelsPerUnit = 1080.0f / (2.0f * std::tan(0.5f * 0.8f));
-    near.pixelError = 2.0f;
+    const engine::ShapeView near = cameraView(glm::vec3(-120.0f, 30.0f, -120.0f), 2.0f);
     engine::ShapeView far = near;
     far.eye = glm::vec3(-1500.0f, 600.0f, -1500.0f);
 
-    const std::shared_ptr<const engine::TriangleMesh> nearMesh = shape.viewTessellation(near);
-    ASSERT_NE(nearMesh, nullptr);
-    expectWatertight(*nearMesh, 128.0f);
-    // The same as asking the quadtree directly with the equivalent LodView.
-    LodView lodView;
-    lodView.eye = near.eye;
-    lodView.viewportHeight = 1080.0f;
-    lodView.verticalFov = 0.8f;
-    lodView.pixelError = near.pixelError;
-    EXPECT_EQ(nearMesh->triangleCount(), shape.lod().mesh(shape.lod().select(lodView)).triangleCount());
+    const engine::ViewPieces nearPieces = shape.viewTessellation(near);
+    ASSERT_FALSE(nearPieces.empty());
+    const engine::TriangleMesh nearMesh = joined(nearPieces);
+    expectWatertight(nearMesh, 128.0f);
+    EXPECT_EQ(nearMesh.triangleCount(), shape.lod().mesh(shape.lod().select(near)).triangleCount());
 
-    EXPECT_EQ(shape.viewTessellation(near), nearMesh) << "the same view: the same mesh object";
+    EXPECT_EQ(shape.viewTessellation(near), nearPieces) << "the same view: the same pieces";
     engine::ShapeView nudged = near;
     nudged.eye.y += 1e-3f;
-    EXPECT_EQ(shape.viewTessellation(nudged), nearMesh) << "a view that selects the same patches keeps the mesh";
+    EXPECT_EQ(shape.viewTessellation(nudged), nearPieces) << "a view that selects the same patches keeps the pieces";
 
-    const std::shared_ptr<const engine::TriangleMesh> farMesh = shape.viewTessellation(far);
-    ASSERT_NE(farMesh, nullptr);
-    expectWatertight(*farMesh, 128.0f);
-    EXPECT_LT(4 * farMesh->triangleCount(), nearMesh->triangleCount()) << "far away the terrain is coarser";
+    const engine::ViewPieces farPieces = shape.viewTessellation(far);
+    ASSERT_FALSE(farPieces.empty());
+    const engine::TriangleMesh farMesh = joined(farPieces);
+    expectWatertight(farMesh, 128.0f);
+    EXPECT_LT(4 * farMesh.triangleCount(), nearMesh.triangleCount()) << "far away the terrain is coarser";
+    EXPECT_EQ(shape.viewTessellation(near), nearPieces) << "coming back: the cached pieces again";
 
     engine::ShapeView ortho = near;
     ortho.orthographic = true;
     ortho.pixelsPerUnit = 1080.0f / 300.0f;  // 300 m across the view's height
-    const std::shared_ptr<const engine::TriangleMesh> orthoMesh = shape.viewTessellation(ortho);
-    EXPECT_EQ(orthoMesh->triangleCount(), shape.lod().mesh(shape.lod().selectByError(2.0f * 300.0f / 1080.0f)).triangleCount());
+    EXPECT_EQ(joined(shape.viewTessellation(ortho)).triangleCount(),
+              shape.lod().mesh(shape.lod().selectByError(2.0f * 300.0f / 1080.0f)).triangleCount());
 }
 
 }  // namespace

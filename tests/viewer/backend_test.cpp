@@ -164,8 +164,10 @@ TEST(SceneRenderer, GeometryIsUploadedAgainOnlyWhenItsShapeChanges) {
 }
 
 // Shapes with level of detail (Shape::viewTessellation, here the height-field terrain's
-// quadtree): the backend asks for the view's mesh, uploads it only when the shape returns a
-// new one, and draws more triangles near the terrain than far from it.
+// quadtree): the backend asks for the view's pieces, uploads only pieces it does not hold,
+// culls those outside the frustum, draws more triangles near the terrain than far from it,
+// keeps within a triangle budget, and does not redraw the shadow maps because the camera moved
+// (they hold the shape's view-independent tessellation).
 TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
     gl_test::ensureContext();
     const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/terrain-lod.json",
@@ -175,10 +177,16 @@ TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
     const engine::gl::View nearView{evaluated.camera, evaluated.worldFromCamera, 160, 90};
     renderer.draw(evaluated, nearView);
     EXPECT_EQ(renderer.stats().viewMeshUpdates, 1u);
+    EXPECT_TRUE(renderer.stats().shadowsRedrawn);
     const std::size_t nearTriangles = renderer.stats().triangles;
+    const std::size_t nearPieces = renderer.stats().residentPieces;
+    EXPECT_GT(nearPieces, 4u);
+    EXPECT_EQ(renderer.stats().viewPiecesDrawn + renderer.stats().viewPiecesCulled, nearPieces);
+    const std::size_t uploads = renderer.stats().meshUploads;
     renderer.draw(evaluated, nearView);
     renderer.drawMask(evaluated, nearView);
-    EXPECT_EQ(renderer.stats().viewMeshUpdates, 1u) << "the same view: no new mesh";
+    EXPECT_EQ(renderer.stats().viewMeshUpdates, 1u) << "the same view: no new pieces";
+    EXPECT_EQ(renderer.stats().meshUploads, uploads) << "the same view: nothing uploaded";
 
     // Ten times as far along the same line of sight.
     engine::gl::View farView = nearView;
@@ -186,14 +194,34 @@ TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
     farView.worldFromCamera = glm::translate(glm::mat4(1.0f), 9.0f * eye) * evaluated.worldFromCamera;
     renderer.draw(evaluated, farView);
     EXPECT_EQ(renderer.stats().viewMeshUpdates, 2u);
+    EXPECT_FALSE(renderer.stats().shadowsRedrawn) << "the camera moved, the lit scene did not";
     EXPECT_LT(4 * renderer.stats().triangles, nearTriangles) << "far away the terrain is coarser";
-    EXPECT_EQ(renderer.stats().residentMeshes, 1u) << "the near mesh's buffers are released";
+    EXPECT_EQ(renderer.stats().residentPieces, renderer.stats().viewPiecesDrawn + renderer.stats().viewPiecesCulled)
+        << "the near pieces' buffers are released";
+    EXPECT_EQ(renderer.stats().residentMeshes, 1u) << "one mesh: the terrain's shadow caster";
 
-    // A finer pixel error asks for more triangles at the same view.
+    // Turned away from the terrain (looking up): every piece is outside the frustum.
+    engine::gl::View skyView = nearView;
+    const glm::vec3 forward = glm::normalize(glm::vec3(-eye));  // the camera looks at the origin
+    const glm::vec3 right = glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f));
+    skyView.worldFromCamera = glm::translate(glm::mat4(1.0f), eye) * glm::rotate(glm::mat4(1.0f), glm::radians(100.0f), right) *
+                              glm::translate(glm::mat4(1.0f), -eye) * evaluated.worldFromCamera;
+    renderer.draw(evaluated, skyView);
+    EXPECT_GT(renderer.stats().viewPiecesCulled, 0u);
+    EXPECT_EQ(renderer.stats().viewPiecesDrawn, 0u) << "the sky view sees no terrain";
+    EXPECT_EQ(renderer.stats().triangles, 0u);
+
+    // A finer pixel error asks for more triangles at the same view, a budget for fewer.
     engine::gl::DrawOptions fine;
     fine.pixelError = 0.25f;
     renderer.draw(evaluated, nearView, fine);
-    EXPECT_GT(renderer.stats().triangles, nearTriangles);
+    const std::size_t fineTriangles = renderer.stats().triangles;
+    EXPECT_GT(fineTriangles, nearTriangles);
+    engine::gl::DrawOptions budgeted = fine;
+    budgeted.triangleBudget = fineTriangles / 3;
+    renderer.draw(evaluated, nearView, budgeted);
+    EXPECT_LE(renderer.stats().triangles, budgeted.triangleBudget + budgeted.triangleBudget / 10);
+    EXPECT_GT(3 * renderer.stats().triangles, budgeted.triangleBudget) << "the budget is used, not wasted";
 }
 
 TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {

@@ -73,8 +73,20 @@ struct ShapeView {
     float pixelsPerUnit = 1.0f;
     bool orthographic = false;
     float pixelError = 1.0f;  // the largest screen-space error wanted, pixels
+    // The view's clip space from local space, if the backend draws only what is inside its
+    // frustum: parts wholly outside need no detail (the backend culls each piece by its
+    // bounds). Without it the whole shape counts as seen.
+    std::optional<glm::mat4> clipFromLocal;
+    // The most triangles wanted, 0 for no limit: past it a shape gives up detail where its
+    // screen-space error is smallest, so pixelError is then not met everywhere.
+    std::size_t triangleBudget = 0;
     bool operator==(const ShapeView&) const = default;
 };
+
+// A view-dependent form of a shape (Shape::viewTessellation): pieces that together make one
+// crack-free mesh. A backend keeps each piece's buffers for as long as the shape keeps
+// returning that same pointer, and culls pieces against its frustum by their bounds.
+using ViewPieces = std::vector<std::shared_ptr<const TriangleMesh>>;
 
 // A geometry evaluated at one time.
 class ENGINE_API Shape {
@@ -101,13 +113,14 @@ public:
     // tessellate(). The viewer draws the shape's bounds and ray-casts each fragment.
     virtual std::optional<ShaderShape> shaderShape() const { return std::nullopt; }
     // Optional: triangles for this view, within view.pixelError pixels of the true surface on
-    // screen (level of detail for huge shapes, e.g. a terrain's quadtree). Null (the default)
-    // means "no view-dependent form": the backend uses triangles() or tessellate(). Backends
-    // call it from one thread whenever the view changes and redraw with a new mesh only when
-    // the returned pointer changes, so return the same pointer while the selection is the same
-    // (the one place a shape may keep a cache, guarded for its own thread safety). The mesh must
-    // be crack-free and use intersect()'s uv parameterisation.
-    virtual std::shared_ptr<const TriangleMesh> viewTessellation(const ShapeView&) const { return nullptr; }
+    // screen (level of detail for huge shapes, e.g. a terrain's quadtree), in pieces (ViewPieces).
+    // Empty (the default) means "no view-dependent form": the backend uses triangles() or
+    // tessellate(), and it also draws those into shadow maps and other views that are not the
+    // camera's. Backends call it from one thread whenever the view changes; a piece that stays
+    // must come back as the same pointer (the one place a shape may keep a cache, guarded for
+    // its own thread safety), so that only new pieces are uploaded. The pieces must fit
+    // together without cracks and use intersect()'s uv parameterisation.
+    virtual ViewPieces viewTessellation(const ShapeView&) const { return {}; }
 
     // Materials this shape brings (e.g. from an MTL file), by slot. A scene node's "material"
     // overrides them; a slot without a material falls back to the scene default.

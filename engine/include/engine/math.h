@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace engine {
@@ -72,6 +73,23 @@ inline Bounds3 Bounds3::transformed(const glm::mat4& m) const {
         result.extend(glm::vec3(m * glm::vec4(p, 1.0f)));
     }
     return result;
+}
+
+// True if the box lies wholly outside the clip volume (-w <= x, y, z <= w) of `clipFromBox`:
+// all eight corners beyond one of its six planes. Conservative: a box near a frustum's edge
+// can be outside and still count as inside, never the other way round.
+inline bool outsideClipVolume(const Bounds3& box, const glm::mat4& clipFromBox) {
+    if (box.empty()) return true;
+    int beyond[6] = {0, 0, 0, 0, 0, 0};
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::vec4 c = clipFromBox * glm::vec4((corner & 1) ? box.upper.x : box.lower.x, (corner & 2) ? box.upper.y : box.lower.y,
+                                                    (corner & 4) ? box.upper.z : box.lower.z, 1.0f);
+        for (int axis = 0; axis < 3; ++axis) {
+            beyond[2 * axis] += c[axis] < -c.w;
+            beyond[2 * axis + 1] += c[axis] > c.w;
+        }
+    }
+    return std::find(std::begin(beyond), std::end(beyond), 8) != std::end(beyond);
 }
 
 // Translation, rotation and scale, composed as T * R * S (scale first).

@@ -19,7 +19,9 @@ extern "C" {
 /* 3: HostServices gained getMaterial (materials by name or inline for composite geometry). */
 /* 4: MaterialPreview gained `shader` (per-fragment colour GLSL) and Shape gained the optional
  *    view-dependent tessellation (viewTessellation) rasterizing backends call per frame. */
-#define ENGINE_PLUGIN_ABI_VERSION 4u
+/* 5: Shape::viewTessellation returns pieces (ViewPieces) and ShapeView gained the view's
+ *    frustum and a triangle budget. */
+#define ENGINE_PLUGIN_ABI_VERSION 5u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 

@@ -72,11 +72,10 @@ struct GpuMesh {
     GLsizei normalVertices = 0;
     std::uint64_t lastUsed = 0;
     float diagonal = 1.0f;
-    // Shapes with a view-dependent form (Shape::viewTessellation): the mesh uploaded and the
-    // view it was asked for.
-    bool viewDependent = false;
-    std::shared_ptr<const TriangleMesh> viewMesh;
-    ShapeView view;
+    Bounds3 bounds;  // local
+    // A view piece (Shape::viewTessellation): the mesh these buffers hold, kept alive so that
+    // the cache keyed by its address stays right.
+    std::shared_ptr<const TriangleMesh> piece;
 
     void release() {
         glDeleteVertexArrays(1, &vao);
@@ -87,6 +86,16 @@ struct GpuMesh {
             glDeleteBuffers(1, &normalBuffer);
         }
     }
+};
+
+// A shape with a view-dependent form (Shape::viewTessellation): the view its pieces were asked
+// for and those pieces' buffers (in `State::pieces`).
+struct ViewShape {
+    std::shared_ptr<const Shape> shape;
+    bool hasViewForm = false;  // false: the shape returned no pieces, draw it as any other
+    ShapeView view;
+    std::vector<GpuMesh*> pieces;
+    std::uint64_t lastUsed = 0;
 };
 
 // A shape drawn by ray-casting its GLSL (Shape::shaderShape) over its bounding box.
@@ -249,6 +258,10 @@ struct SceneRenderer::State {
     GLuint emptyVao = 0;  // full-screen passes make their vertices in the shader
 
     std::unordered_map<const Shape*, GpuMesh> meshes;
+    // Shapes with level of detail, and the buffers of their pieces by piece.
+    std::unordered_map<const Shape*, ViewShape> viewShapes;
+    std::unordered_map<const TriangleMesh*, GpuMesh> pieces;
+    std::vector<GpuMesh*> drawList;  // scratch of instanceMeshes()
     std::unordered_map<const Shape*, RaycastShape> raycastShapes;
     // One program per distinct shaderShape() source and material source: raycast.frag.glsl
     // with them at <shape> and <material>. Keyed by the two joined with a NUL.
@@ -256,6 +269,7 @@ struct SceneRenderer::State {
     std::filesystem::path shaderFolder;
     GLuint cubeVao = 0, cubeVertices = 0, cubeIndices = 0;  // the unit cube, outward winding
     bool raycastEnabled = true;  // the current frame's DrawOptions::raycast
+    int shadowMapSize = 1024;    // and its DrawOptions::shadowMapSize
     std::unordered_map<const Texture*, std::pair<std::shared_ptr<const Texture>, GLuint>> textures;
     std::uint64_t frame = 0;
     FrameStats stats;
@@ -319,6 +333,7 @@ struct SceneRenderer::State {
 
     ~State() {
         for (auto& [shape, mesh] : meshes) mesh.release();
+        for (auto& [piece, mesh] : pieces) mesh.release();
         for (auto& [texture, entry] : textures) glDeleteTextures(1, &entry.second);
         if (environmentTexture) glDeleteTextures(1, &environmentTexture);
         glDeleteTextures(1, &blackTexture);
@@ -429,60 +444,104 @@ struct SceneRenderer::State {
     GpuMesh upload(const std::shared_ptr<const Shape>& shape) {
         const TriangleMesh* triangles = shape->triangles();
         if (triangles) return upload(shape, *triangles);
-        return upload(shape, shape->tessellate(tessellationTolerance(shape->bounds())));
+        const Bounds3 bounds = shape->bounds();
+        float tolerance = tessellationTolerance(bounds);
+        // A shape with level of detail shows the camera its view pieces: this mesh is drawn only
+        // into the shadow maps, where a texel (about the diagonal over the map's size for a
+        // directional light) is all the detail that shows.
+        const auto view = viewShapes.find(shape.get());
+        if (view != viewShapes.end() && view->second.hasViewForm && !bounds.empty())
+            tolerance = std::max(tolerance, glm::length(bounds.extent()) / float(std::max(shadowMapSize, 1)));
+        return upload(shape, shape->tessellate(tolerance));
     }
 
-    // The view for a shape's level of detail: the eye in its local space and the pixels per
-    // local unit (the instance's scale included).
-    static ShapeView shapeView(const Instance& instance, const glm::mat4& worldFromEye, const glm::mat4& projection,
-                               int viewportHeight, float pixelError) {
+    // The view for a shape's level of detail: the eye in its local space, the pixels per
+    // local unit (the instance's scale included) and the frustum.
+    static ShapeView shapeView(const Instance& instance, const glm::mat4& worldFromEye, const glm::mat4& clipFromWorld,
+                               const glm::mat4& projection, int viewportHeight, const DrawOptions& options) {
         ShapeView result;
         const glm::mat4 localFromWorld = glm::inverse(instance.worldFromLocal);
         result.eye = glm::vec3(localFromWorld * worldFromEye[3]);
         const float scale = std::cbrt(std::abs(glm::determinant(glm::mat3(instance.worldFromLocal))));
         result.pixelsPerUnit = 0.5f * float(viewportHeight) * std::abs(projection[1][1]) * scale;
         result.orthographic = projection[3][3] == 1.0f;
-        result.pixelError = pixelError;
+        result.pixelError = options.pixelError;
+        result.clipFromLocal = clipFromWorld * instance.worldFromLocal;
+        result.triangleBudget = options.triangleBudget;
         return result;
     }
 
-    // Asks shapes with a view-dependent form for this view's mesh and uploads it when it is a
-    // new one (Shape::viewTessellation). A shape several instances share gets the first
-    // instance's view.
-    void updateViewMeshes(const EvaluatedScene& scene, const glm::mat4& worldFromEye, const glm::mat4& projection,
-                          int viewportHeight, float pixelError) {
-        std::vector<const Shape*> asked;
+    // Asks shapes with a view-dependent form for this view's pieces and uploads the new ones
+    // (Shape::viewTessellation). A shape several instances share gets the first instance's view.
+    void updateViewMeshes(const EvaluatedScene& scene, const glm::mat4& worldFromEye, const glm::mat4& clipFromWorld,
+                          const glm::mat4& projection, int viewportHeight, const DrawOptions& options) {
         for (const Instance& instance : scene.instances) {
             const Shape* shape = instance.shape.get();
-            if (raycast(instance.shape) || std::find(asked.begin(), asked.end(), shape) != asked.end()) continue;
-            asked.push_back(shape);
-            auto it = meshes.find(shape);
-            if (it != meshes.end() && !it->second.viewDependent) continue;  // has no view-dependent form
-            const ShapeView shapeView = State::shapeView(instance, worldFromEye, projection, viewportHeight, pixelError);
-            if (it != meshes.end() && it->second.view == shapeView) continue;
-            std::shared_ptr<const TriangleMesh> viewMesh = shape->viewTessellation(shapeView);
-            if (!viewMesh) continue;  // mesh() uploads triangles() or tessellate() as for any shape
-            if (it == meshes.end() || it->second.viewMesh != viewMesh) {
-                if (it != meshes.end()) {
-                    it->second.release();
-                    meshes.erase(it);
+            if (raycast(instance.shape) || shape->triangles()) continue;
+            auto [it, isNew] = viewShapes.try_emplace(shape);
+            ViewShape& entry = it->second;
+            if (entry.lastUsed == frame) continue;  // asked for an earlier instance of this frame
+            entry.lastUsed = frame;
+            if (isNew) entry.shape = instance.shape;
+            else if (!entry.hasViewForm) continue;
+            const ShapeView view = State::shapeView(instance, worldFromEye, clipFromWorld, projection, viewportHeight, options);
+            if (isNew || !(entry.view == view)) {
+                const ViewPieces viewPieces = shape->viewTessellation(view);
+                entry.hasViewForm = !viewPieces.empty();
+                entry.view = view;
+                std::vector<GpuMesh*> resident;
+                resident.reserve(viewPieces.size());
+                for (const std::shared_ptr<const TriangleMesh>& piece : viewPieces) {
+                    auto found = pieces.find(piece.get());
+                    if (found == pieces.end()) {
+                        GpuMesh gpu = upload(instance.shape, *piece);
+                        gpu.piece = piece;
+                        found = pieces.emplace(piece.get(), std::move(gpu)).first;
+                    }
+                    resident.push_back(&found->second);
                 }
-                GpuMesh gpu = upload(instance.shape, *viewMesh);
-                gpu.viewDependent = true;
-                gpu.viewMesh = std::move(viewMesh);
-                it = meshes.emplace(shape, std::move(gpu)).first;
-                ++stats.viewMeshUpdates;
-                shadowSignature = {};  // the casters changed
+                if (resident != entry.pieces) ++stats.viewMeshUpdates;
+                entry.pieces = std::move(resident);
             }
-            it->second.view = shapeView;
+            for (GpuMesh* piece : entry.pieces) piece->lastUsed = frame;
+            // Its view-independent mesh, drawn into the shadow maps, stays while the shape does.
+            if (const auto caster = meshes.find(shape); caster != meshes.end()) caster->second.lastUsed = frame;
         }
+    }
+
+    // What an instance draws in the camera's passes: its shape's view pieces inside the
+    // frustum, nearest first (so that early depth tests spare the shading of what is hidden),
+    // or its shape's one mesh. Valid until the next call.
+    const std::vector<GpuMesh*>& instanceMeshes(const Instance& instance, const glm::mat4& clipFromWorld, const glm::vec3& eye) {
+        drawList.clear();
+        const auto it = viewShapes.find(instance.shape.get());
+        if (it == viewShapes.end() || !it->second.hasViewForm) {
+            drawList.push_back(&mesh(instance.shape));
+            return drawList;
+        }
+        const glm::mat4 clipFromLocal = clipFromWorld * instance.worldFromLocal;
+        const glm::vec3 localEye = glm::vec3(glm::inverse(instance.worldFromLocal) * glm::vec4(eye, 1.0f));
+        std::vector<std::pair<float, GpuMesh*>> visible;
+        for (GpuMesh* piece : it->second.pieces) {
+            if (outsideClipVolume(piece->bounds, clipFromLocal)) {
+                ++stats.viewPiecesCulled;
+                continue;
+            }
+            const glm::vec3 nearest = glm::clamp(localEye, piece->bounds.lower, piece->bounds.upper);
+            visible.emplace_back(glm::length(nearest - localEye), piece);
+        }
+        std::stable_sort(visible.begin(), visible.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& entry : visible) drawList.push_back(entry.second);
+        stats.viewPiecesDrawn += visible.size();
+        return drawList;
     }
 
     GpuMesh upload(const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
         GpuMesh gpu;
         gpu.shape = shape;
         gpu.triangles = m.triangleCount();
-        gpu.diagonal = std::max(glm::length(m.bounds().extent()), 1e-6f);
+        gpu.bounds = m.bounds();
+        gpu.diagonal = std::max(glm::length(gpu.bounds.extent()), 1e-6f);
 
         // Without vertex normals the renderer shades with the face normal, and without uvs it
         // gives each triangle (0,0), (1,0), (0,1): both need a vertex per triangle corner.
@@ -556,7 +615,7 @@ struct SceneRenderer::State {
         // From the shape again rather than a kept copy: normals are shown rarely, and a copy
         // would double the memory of every mesh.
         TriangleMesh tessellated;
-        const TriangleMesh* m = gpu.viewMesh ? gpu.viewMesh.get() : gpu.shape->triangles();
+        const TriangleMesh* m = gpu.piece ? gpu.piece.get() : gpu.shape->triangles();
         if (!m) {
             tessellated = gpu.shape->tessellate(tessellationTolerance(gpu.shape->bounds()));
             m = &tessellated;
@@ -609,7 +668,19 @@ struct SceneRenderer::State {
         }
         for (auto it = raycastShapes.begin(); it != raycastShapes.end();)
             it = it->second.lastUsed != frame ? raycastShapes.erase(it) : std::next(it);
+        for (auto it = viewShapes.begin(); it != viewShapes.end();)
+            it = it->second.lastUsed != frame ? viewShapes.erase(it) : std::next(it);
+        // A piece stays while a selection holds it; the shape caches dropped ones itself.
+        for (auto it = pieces.begin(); it != pieces.end();) {
+            if (it->second.lastUsed != frame) {
+                it->second.release();
+                it = pieces.erase(it);
+            } else {
+                ++it;
+            }
+        }
         stats.residentMeshes = meshes.size();
+        stats.residentPieces = pieces.size();
         stats.raycastShapes = raycastShapes.size();
     }
 
@@ -853,11 +924,13 @@ struct SceneRenderer::State {
     void drawScene(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
         ++frame;
         raycastEnabled = options.raycast;
+        shadowMapSize = options.shadowMapSize;
         stats.instances = scene.instances.size();
         stats.triangles = 0;
+        stats.viewPiecesDrawn = stats.viewPiecesCulled = 0;
         bakeEnvironment(scene.environment);
         const Camera3 camera = cameraMatrices(scene, view);
-        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld, camera.clipFromWorld * camera.worldFromEye, view.height, options);
         std::vector<ShadowLight> lights = gatherLights(scene, options);
         const std::vector<glm::mat4> matrices = shadowMatrices(scene, lights, options.shadowMapSize);
         drawShadows(scene, matrices, options);
@@ -951,28 +1024,36 @@ struct SceneRenderer::State {
             drawRaycast(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height), 0);
             glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
+        const glm::vec3 eye(camera.worldFromEye[3]);
         for (const Instance& instance : scene.instances) {
             if (raycast(instance.shape)) continue;
-            GpuMesh& gpu = mesh(instance.shape);
-            glBindVertexArray(gpu.vao);
-            stats.triangles += gpu.triangles;
-            if (instance.lightIndex >= 0) {
-                const ShaderProgram& program = sceneProgram(kDefaultMaterialSource);
-                useProgram(program);
-                setInstance(program, instance);
-                setLightSurface(program, scene, instance, gpu.firstFaceNormal);
-                glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
-                continue;
-            }
-            for (const SlotRange& range : gpu.slots) {
-                const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
-                const MaterialPreview preview = instance.materialBySlot[slot]->preview();
-                const ShaderProgram& program = sceneProgram(materialSource(preview));
-                useProgram(program);
-                setInstance(program, instance);
-                bindMaterial(program, preview);
-                glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
-                               reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
+            // Materials are looked up once per instance and slot, not once per piece.
+            std::vector<std::optional<MaterialPreview>> previews(instance.materialBySlot.size());
+            std::uint32_t boundSlot = ~0u;
+            for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                glBindVertexArray(gpu->vao);
+                stats.triangles += gpu->triangles;
+                if (instance.lightIndex >= 0) {
+                    const ShaderProgram& program = sceneProgram(kDefaultMaterialSource);
+                    useProgram(program);
+                    setInstance(program, instance);
+                    setLightSurface(program, scene, instance, gpu->firstFaceNormal);
+                    glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu->triangles), GL_UNSIGNED_INT, nullptr);
+                    continue;
+                }
+                for (const SlotRange& range : gpu->slots) {
+                    const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
+                    if (slot != boundSlot) {
+                        if (!previews[slot]) previews[slot] = instance.materialBySlot[slot]->preview();
+                        const ShaderProgram& program = sceneProgram(materialSource(*previews[slot]));
+                        useProgram(program);
+                        setInstance(program, instance);
+                        bindMaterial(program, *previews[slot]);
+                        boundSlot = std::uint32_t(slot);
+                    }
+                    glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                                   reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
+                }
             }
         }
         glFrontFace(GL_CCW);
@@ -990,6 +1071,7 @@ struct SceneRenderer::State {
     void drawOverlays(const EvaluatedScene& scene, const Camera3& camera, const std::vector<ShadowLight>& lights,
                       const DrawOptions& options) {
         if (!options.wireframe && !options.normals && !options.bounds && !options.lights) return;
+        const glm::vec3 eye(camera.worldFromEye[3]);
         lines.use();
         lines.set("clipFromWorld", camera.clipFromWorld);
         if (options.wireframe) {
@@ -1001,10 +1083,11 @@ struct SceneRenderer::State {
             lines.set("colorOverride", glm::vec3(0.05f, 0.05f, 0.05f));
             for (const Instance& instance : scene.instances) {
                 if (raycast(instance.shape)) continue;  // no triangles to outline
-                const GpuMesh& gpu = mesh(instance.shape);
                 lines.set("worldFromLocal", instance.worldFromLocal);
-                glBindVertexArray(gpu.vao);
-                glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
+                for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                    glBindVertexArray(gpu->vao);
+                    glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu->triangles), GL_UNSIGNED_INT, nullptr);
+                }
             }
             glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
             glDisable(GL_POLYGON_OFFSET_LINE);
@@ -1013,11 +1096,12 @@ struct SceneRenderer::State {
         if (options.normals) {
             for (const Instance& instance : scene.instances) {
                 if (raycast(instance.shape)) continue;  // no vertices
-                GpuMesh& gpu = mesh(instance.shape);
-                buildNormalLines(gpu);
                 lines.set("worldFromLocal", instance.worldFromLocal);
-                glBindVertexArray(gpu.normalVao);
-                glDrawArrays(GL_LINES, 0, gpu.normalVertices);
+                for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                    buildNormalLines(*gpu);
+                    glBindVertexArray(gpu->normalVao);
+                    glDrawArrays(GL_LINES, 0, gpu->normalVertices);
+                }
             }
         }
         std::vector<LineVertex> world;
@@ -1087,15 +1171,17 @@ struct SceneRenderer::State {
         glDisable(GL_CULL_FACE);
         glDisable(GL_MULTISAMPLE);
         const Camera3 camera = cameraMatrices(scene, view);
-        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld * camera.worldFromEye, view.height, options.pixelError);
+        updateViewMeshes(scene, camera.worldFromEye, camera.clipFromWorld, camera.clipFromWorld * camera.worldFromEye, view.height, options);
         mask.use();
         mask.set("clipFromWorld", camera.clipFromWorld);
+        const glm::vec3 eye(camera.worldFromEye[3]);
         for (const Instance& instance : scene.instances) {
             if (raycast(instance.shape)) continue;
-            const GpuMesh& gpu = mesh(instance.shape);
             setInstance(mask, instance);
-            glBindVertexArray(gpu.vao);
-            glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
+            for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                glBindVertexArray(gpu->vao);
+                glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu->triangles), GL_UNSIGNED_INT, nullptr);
+            }
         }
         for (const Instance& instance : scene.instances) {
             RaycastShape* entry = raycast(instance.shape);

@@ -37,7 +37,11 @@ struct DrawOptions {
     bool lights = false;      // markers at the lights
     bool raycast = true;      // ray-cast shapes that offer Shape::shaderShape() (else tessellate them)
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
-    float pixelError = 1.0f;  // screen-space error, pixels, for shapes with level of detail (Shape::viewTessellation)
+    // Shapes with level of detail (Shape::viewTessellation): the screen-space error wanted, in
+    // pixels, and the most triangles each may give (0: no limit), past which it coarsens
+    // where that shows least.
+    float pixelError = 1.0f;
+    std::size_t triangleBudget = 0;
 };
 
 struct FrameStats {
@@ -46,7 +50,10 @@ struct FrameStats {
     std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made
     std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
     std::size_t raycastShapes = 0;    // shapes drawn by ray-casting their GLSL
-    std::size_t viewMeshUpdates = 0;  // view-dependent meshes (Shape::viewTessellation) uploaded since the renderer was made
+    std::size_t viewMeshUpdates = 0;  // times a shape's view pieces (Shape::viewTessellation) changed since the renderer was made
+    std::size_t viewPiecesDrawn = 0;  // this frame: view pieces inside the frustum, drawn
+    std::size_t viewPiecesCulled = 0; // this frame: view pieces outside it, not drawn
+    std::size_t residentPieces = 0;   // view pieces with buffers on the GPU now
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
 };
 
