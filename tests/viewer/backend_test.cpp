@@ -5,6 +5,7 @@
 
 #include "camera_controller.h"
 #include "gl_support.h"
+#include "navigation_quality.h"
 #include "options.h"
 #include "progressive.h"
 #include "render_support.h"
@@ -423,6 +424,41 @@ TEST(CameraController, FramingPutsTheBoundsInView) {
 }
 
 // -----------------------------------------------------------------------------------------
+// Navigation quality
+
+// A view whose frames cost 30 ms plus 370 ms at full scale for the pixels (about the 4097^2
+// terrain's on llvmpipe): moving, the scale settles where frames meet a 100 ms target, not
+// far below it; at rest the frame is full scale again.
+TEST(NavigationQuality, MovingFramesSettleWithinTheTargetAndRestingOnesAreFull) {
+    viewer::NavigationQuality quality(100.0);
+    const auto frameMs = [](double scale) { return 30.0 + 370.0 * scale * scale; };
+    EXPECT_EQ(quality.scale(true), 1.0);
+    for (int frame = 0; frame < 40; ++frame) quality.record(frameMs(quality.scale(true)));
+    const double settled = quality.scale(true);
+    EXPECT_LE(frameMs(settled), 100.0 * 1.15);
+    EXPECT_GE(frameMs(settled), 50.0) << "no smaller than it needs to be";
+    EXPECT_EQ(quality.scale(false), 1.0);
+
+    // Hopelessly slow frames stop at the smallest scale; fast ones climb back to full.
+    for (int frame = 0; frame < 20; ++frame) quality.record(1e6);
+    EXPECT_EQ(quality.scale(true), viewer::NavigationQuality::kMinScale);
+    for (int frame = 0; frame < 40; ++frame) quality.record(1.0);
+    EXPECT_EQ(quality.scale(true), 1.0);
+
+    viewer::NavigationQuality off(0.0);
+    off.record(1e6);
+    EXPECT_EQ(off.scale(true), 1.0) << "a target of 0 keeps full quality";
+
+    engine::gl::DrawOptions options;
+    options.samples = 4;
+    options.triangleBudget = 1000000;
+    const engine::gl::DrawOptions half = viewer::NavigationQuality::reduced(options, 0.5);
+    EXPECT_EQ(half.samples, 1);
+    EXPECT_EQ(half.triangleBudget, 250000u);
+    EXPECT_EQ(viewer::NavigationQuality::reduced(options, 1.0).samples, 4);
+}
+
+// -----------------------------------------------------------------------------------------
 // The command line
 
 viewer::Options parse(std::vector<std::string> arguments) {
@@ -433,7 +469,8 @@ viewer::Options parse(std::vector<std::string> arguments) {
 TEST(ViewerOptions, ReadsEveryFlag) {
     const viewer::Options o = parse({"s.json", "--headless", "-o", "x.png", "--mask", "m.png", "--width", "30", "--height",
                                      "20", "--frames", "2-4", "--camera", "side", "--samples", "8", "--no-shadows",
-                                     "--shader-dir", "sh", "--plugin-path", "a:b", "-q"});
+                                     "--shader-dir", "sh", "--plugin-path", "a:b", "-q", "--pixel-error", "2.5",
+                                     "--triangle-budget", "0"});
     EXPECT_TRUE(o.headless);
     EXPECT_EQ(o.output, "x.png");
     EXPECT_EQ(o.mask, fs::path("m.png"));
@@ -448,6 +485,13 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     EXPECT_EQ(o.pluginPaths, (std::vector<fs::path>{"a", "b"}));
     EXPECT_TRUE(o.quiet);
     EXPECT_TRUE(o.raycast);
+    EXPECT_EQ(o.pixelError, 2.5f);
+    EXPECT_EQ(o.triangleBudget, 0);
+    EXPECT_EQ(o.frameTimeTargetMs, viewer::kDefaultFrameTimeTargetMs);
+    const viewer::Options defaults = parse({"s.json"});
+    EXPECT_EQ(defaults.pixelError, 1.0f);
+    EXPECT_EQ(defaults.triangleBudget, viewer::kDefaultTriangleBudget);
+    EXPECT_EQ(parse({"s.json", "--frame-time", "40"}).frameTimeTargetMs, 40.0);
     const viewer::Options w = parse({"s.json", "--exit-after", "5", "--screenshot", "shot.png", "--screenshot-window",
                                      "--offline", "--tessellate"});
     EXPECT_EQ(w.exitAfter, 5);
@@ -466,6 +510,10 @@ TEST(ViewerOptions, RefusesContradictions) {
     EXPECT_THROW(parse({"s.json", "--samples", "33"}), viewer::UsageError);
     EXPECT_THROW(parse({"s.json", "--width", "-1"}), viewer::UsageError);
     EXPECT_THROW(parse({"a.json", "b.json"}), viewer::UsageError);
+    for (const char* bad : {"0", "-1", "nan", "inf", "1e9", "2px", ""})
+        EXPECT_THROW(parse({"s.json", "--pixel-error", bad}), viewer::UsageError) << bad;
+    EXPECT_THROW(parse({"s.json", "--triangle-budget", "-5"}), viewer::UsageError);
+    EXPECT_THROW(parse({"s.json", "--frame-time", "-1"}), viewer::UsageError);
 }
 
 }  // namespace

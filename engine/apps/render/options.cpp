@@ -46,6 +46,19 @@ int parseBoundedInt(const std::string& flag, const std::string& text, int min, i
     return value;
 }
 
+double parseBoundedNumber(const std::string& flag, const std::string& text, double min, double max) {
+    double value = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, error] = std::from_chars(text.data(), end, value);
+    if (error != std::errc() || ptr != end || text.empty()) throw UsageError(flag + ": expected a number, got '" + text + "'");
+    if (!(value >= min && value <= max)) {
+        char range[96];
+        std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+        throw UsageError(flag + ": " + text + " must be in " + range);
+    }
+    return value;
+}
+
 std::vector<int> FrameRange::frames() const {
     std::vector<int> result;
     for (long long frame = first; frame <= last; frame += step) result.push_back(int(frame));

@@ -23,6 +23,8 @@ public:
 // The integer after a command-line flag, within [min, max]; anything else is a UsageError
 // naming the flag. Shared by every application's option parser.
 int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max);
+// The same for a decimal number (NaN and infinities are refused by the bounds).
+double parseBoundedNumber(const std::string& flag, const std::string& text, double min, double max);
 
 // Frames first..last (inclusive) every `step`, from "A-B", "A-B:STEP" or a single "A".
 struct FrameRange {

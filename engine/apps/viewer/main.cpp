@@ -35,6 +35,8 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
     drawOptions.samples = options.samples;
     drawOptions.shadows = options.shadows;
     drawOptions.raycast = options.raycast;
+    drawOptions.pixelError = options.pixelError;
+    drawOptions.triangleBudget = std::size_t(options.triangleBudget);
 
     const std::vector<int> frames = options.frames ? options.frames->frames() : std::vector<int>{scene.settings.frameStart};
     const bool sequence = options.frames.has_value();

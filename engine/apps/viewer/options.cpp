@@ -36,6 +36,12 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.camera = value();
         } else if (argument == "--samples") {
             options.samples = parseBoundedInt(argument, value(), 1, 32);
+        } else if (argument == "--pixel-error") {
+            options.pixelError = float(render_cli::parseBoundedNumber(argument, value(), 0.05, 1000.0));
+        } else if (argument == "--triangle-budget") {
+            options.triangleBudget = parseBoundedInt(argument, value(), 0, 1 << 30);
+        } else if (argument == "--frame-time") {
+            options.frameTimeTargetMs = render_cli::parseBoundedNumber(argument, value(), 0.0, 60000.0);
         } else if (argument == "--no-shadows") {
             options.shadows = false;
         } else if (argument == "--offline") {
@@ -94,6 +100,13 @@ control), or headless through OSMesa into an image.
       --camera NAME      start with this scene camera (default: render.camera, else the first)
       --samples N        MSAA samples per pixel, 1..32 (default 4; clamped to the driver's)
       --no-shadows       no shadow maps
+      --pixel-error P    level of detail (the terrain): the largest error on screen, in
+                         pixels, 0.05..1000 (default 1; the [ and ] keys halve and double it)
+      --triangle-budget N  level of detail: the most triangles a shape may give, 0 for no
+                         limit (default 1000000); past it detail goes where it shows most
+      --frame-time MS    window: while the view moves, frames slower than MS milliseconds
+                         draw at a lower resolution, without MSAA and with a smaller triangle
+                         budget, until the view rests (default 100; 0: always full quality)
       --tessellate       draw shapes that offer GLSL ray-casting (spheres) as triangles
       --exit-after N     window: draw N frames, then exit (with --screenshot: save the last)
       --screenshot OUT   window: the image --exit-after saves, and where the screenshot keys

@@ -13,6 +13,9 @@ namespace viewer {
 
 using render_cli::UsageError;
 
+inline constexpr int kDefaultTriangleBudget = 1000000;
+inline constexpr double kDefaultFrameTimeTargetMs = 100.0;
+
 struct Options {
     std::filesystem::path scene;
     bool headless = false;
@@ -27,6 +30,13 @@ struct Options {
     std::optional<std::string> camera;
     int samples = 4;                               // MSAA samples
     bool shadows = true;
+    // Level-of-detail shapes (the terrain): the screen-space error wanted, pixels, and the most
+    // triangles each may give (0: no limit).
+    float pixelError = 1.0f;
+    int triangleBudget = kDefaultTriangleBudget;
+    // Window: while the view moves, frames slower than this draw at a lower resolution, without
+    // MSAA and with a proportionally smaller triangle budget (0: always at full quality).
+    double frameTimeTargetMs = kDefaultFrameTimeTargetMs;
     bool raycast = true;                           // false: --tessellate
     bool offline = false;                          // window: start in the offline (Embree) view
     std::optional<std::filesystem::path> shaderDir;

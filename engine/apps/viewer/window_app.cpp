@@ -1,6 +1,7 @@
 #include "window_app.h"
 
 #include "camera_controller.h"
+#include "navigation_quality.h"
 #include "progressive.h"
 
 #include <engine/image.h>
@@ -30,6 +31,8 @@ extern "C" void onGlfwError(int, const char* description) { glfwMessage = descri
 // Samples the offline view accumulates before it rests.
 constexpr int kMaxOfflineSamples = 1024;
 constexpr int kTimelineHeight = 22;  // window pixels, at the bottom, for animated scenes
+// The range of the level-of-detail keys.
+constexpr float kMinPixelError = 0.125f, kMaxPixelError = 256.0f;
 
 struct GlfwSession {
     GlfwSession() {
@@ -50,6 +53,13 @@ std::string withThousands(std::size_t n) {
         result += digits[i];
     }
     return result;
+}
+
+// Without trailing zeros: 0.5, 2, 0.125.
+std::string formatShort(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
 }
 
 std::string formatFixed(double value, int decimals) {
@@ -73,6 +83,7 @@ const char* const kHelp[] = {
     "  LEFT / RIGHT     STEP ONE FRAME; HOME / END: FIRST / LAST",
     "  Z N B L          WIREFRAME, NORMALS, BOUNDS, LIGHTS",
     "  H                SHADOWS;  M: MSAA ON / OFF;  T: RAY-CAST / TESSELLATED SPHERES",
+    "  [ / ]            FINER / COARSER LEVEL OF DETAIL (HALF, TWICE THE PIXEL ERROR)",
     "  R                OFFLINE (EMBREE) VIEW, PROGRESSIVE",
     "  P, SHIFT+P       SCREENSHOT OF THE SCENE, OF THE WHOLE WINDOW",
     "  F1               THIS HELP;  ESC: QUIT",
@@ -87,6 +98,8 @@ public:
         drawOptions_.samples = options.samples;
         drawOptions_.shadows = options.shadows;
         drawOptions_.raycast = options.raycast;
+        drawOptions_.pixelError = options.pixelError;
+        drawOptions_.triangleBudget = std::size_t(options.triangleBudget);
         frame_ = scene.settings.frameStart;
         const std::string wanted = options.camera.value_or(scene.settings.camera);
         for (std::size_t i = 0; i < scene.cameras.size(); ++i)
@@ -105,6 +118,7 @@ public:
             static_cast<App*>(glfwGetWindowUserPointer(w))->onScroll(y);
         });
         evaluate(true);
+        drawnRevision_ = controller_.revision();
     }
 
     ~App() {
@@ -227,12 +241,24 @@ private:
         drawOverlay(width, height);
     }
 
+    // While the view moves, the frame may be smaller (NavigationQuality).
     void drawOpenGl(int width, int height) {
+        const bool moving = controller_.revision() != drawnRevision_ || drag_ != Drag::None || flyKeysHeld() || playing_;
+        drawnRevision_ = controller_.revision();
+        drawnScale_ = quality_.scale(moving);
         const std::shared_ptr<const engine::Camera> camera = controller_.camera();
-        const engine::gl::View view{camera.get(), controller_.worldFromCamera(), width, height};
-        renderer_.draw(evaluated_, view, drawOptions_);
+        const engine::gl::View view{camera.get(), controller_.worldFromCamera(), std::max(1, int(std::lround(width * drawnScale_))),
+                                    std::max(1, int(std::lround(height * drawnScale_)))};
+        const auto start = std::chrono::steady_clock::now();
+        renderer_.draw(evaluated_, view, NavigationQuality::reduced(drawOptions_, drawnScale_));
         renderer_.present(width, height);
         glFinish();  // so that the frame time measures the drawing, not the queueing
+        if (moving) quality_.record(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
+
+    void scalePixelError(float factor) {
+        drawOptions_.pixelError = std::clamp(drawOptions_.pixelError * factor, kMinPixelError, kMaxPixelError);
+        showMessage("level of detail: " + formatShort(drawOptions_.pixelError) + " pixels of error");
     }
 
     void drawOverlay(int width, int height) {
@@ -257,6 +283,8 @@ private:
         if (!drawOptions_.shadows) flags += " NOSHADOW";
         if (drawOptions_.samples <= 1) flags += " NOMSAA";
         if (!drawOptions_.raycast) flags += " TESSELLATED";
+        if (renderer_.stats().residentPieces > 0) flags += " LOD " + formatShort(drawOptions_.pixelError) + "PX";
+        if (drawnScale_ < 1.0) flags += " SCALE " + std::to_string(int(std::lround(100.0 * drawnScale_))) + "%";
         status += flags + "   F1: HELP";
         overlay_.panel(0, 0, width, line + 2 * pad, glm::vec4(0.0f, 0.0f, 0.0f, 0.55f));
         overlay_.text(pad, pad, status);
@@ -413,6 +441,8 @@ private:
             case GLFW_KEY_T: drawOptions_.raycast = !drawOptions_.raycast; break;
             case GLFW_KEY_M: drawOptions_.samples = drawOptions_.samples > 1 ? 1 : std::max(options_.samples, 4); break;
             case GLFW_KEY_R: toggleOffline(); break;
+            case GLFW_KEY_LEFT_BRACKET: scalePixelError(0.5f); break;
+            case GLFW_KEY_RIGHT_BRACKET: scalePixelError(2.0f); break;
             case GLFW_KEY_P:
                 // The whole window must be read before the next swap; the scene image any time.
                 if (shift) windowShotRequested_ = true;
@@ -497,6 +527,9 @@ private:
     bool playing_ = false;
     bool showHelp_ = false;
     double frameMs_ = 0.0;
+    NavigationQuality quality_{options_.frameTimeTargetMs};
+    double drawnScale_ = 1.0;    // of the last frame drawn
+    std::uint64_t drawnRevision_ = 0;  // the camera controller's revision the last frame drew
     Drag drag_ = Drag::None;
     glm::dvec2 lastCursor_{0.0};
     std::string message_;
