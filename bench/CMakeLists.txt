@@ -10,7 +10,8 @@ add_executable(shading_bench shading_bench.cpp)
 target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)
 
 add_executable(viewer_bench viewer_bench.cpp)
-target_link_libraries(viewer_bench PRIVATE engine_gl engine::core)
+# viewer_support for the viewer's navigation quality (--frame-time).
+target_link_libraries(viewer_bench PRIVATE engine_gl engine::core viewer_support)
 
 # CSG rays per second against Embree's built-in spheres (see docs/csg.md).
 if(TARGET csg_core)

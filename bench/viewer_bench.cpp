@@ -2,7 +2,8 @@
 // scene of about one million triangles, and the time to the first frame.
 //
 //   build/bin/viewer_bench [--width W] [--height H] [--frames N] [--grid N] [--samples S]
-//   build/bin/viewer_bench --terrain [--pixel-error P] [--width W] [--height H] [--frames N] [--samples S]
+//   build/bin/viewer_bench --terrain [--pixel-error P] [--triangle-budget N] [--frame-time MS]
+//                          [--width W] [--height H] [--frames N] [--samples S]
 //
 // The scene: a heightfield of 2 (grid - 1)^2 triangles with vertex normals and uvs (the
 // default grid of 710 gives 1,005,362), a glossy material, a directional light and a point
@@ -12,16 +13,21 @@
 //                 draw and reading the image back: what a headless `viewer --headless` pays
 //   frame         the median of N frames that orbit the camera (shadow maps cached: the
 //                 lit scene does not change), each finished with glFinish
+//   frame_rest    the last view once more (for the terrain: refined for full quality)
+//   frame_still   the median of N frames of that same view: drawing only
 //   frame_shadows the median of N frames that also redraw every shadow map (the light moves)
 //   readback      glReadPixels of the colour image into an engine::Image
 // Every figure is in milliseconds; the last line is frame_ms=<median>.
 //
 // --terrain draws the terrain plugin's 4097 x 4097 height field (docs/terrain.md, the scene of
 // terrain_bench) at 1920x1080 unless told otherwise, through its level of detail
-// (Shape::viewTessellation, P pixels of error, default 1): the frames fly towards the terrain,
-// so the selection and its mesh change every frame, and each frame's time includes selecting
-// the patches, building and uploading the mesh. It also prints terrain_setup_ms (generating
-// the heights and the quadtree) and lod_updates (frames whose mesh changed).
+// (Shape::viewTessellation, P pixels of error, default 1, at most N triangles, default no
+// limit): the frames fly towards the terrain, so the selection changes every frame, and each
+// frame's time includes selecting the patches and building and uploading the new ones. With
+// --frame-time the flying frames go through the viewer's navigation quality
+// (engine/apps/viewer/navigation_quality.h) as a moving view in the viewer does. It also
+// prints terrain_setup_ms (generating the heights and the quadtree), lod_updates (frames whose
+// selection changed) and the patches drawn and culled.
 
 #include <engine/document.h>
 #include <engine/plugin_host.h>
@@ -32,6 +38,8 @@
 #include <engine_gl/offscreen_context.h>
 #include <engine_gl/scene_renderer.h>
 #include <engine_gl/shader.h>
+
+#include "navigation_quality.h"
 
 #include <algorithm>
 #include <chrono>
@@ -52,6 +60,7 @@ struct BenchOptions {
     bool terrain = false;
     float pixelError = 1.0f;
     int triangleBudget = 0;
+    double frameTimeTargetMs = 0.0;  // > 0: moving frames through the viewer's NavigationQuality
     bool sizeGiven = false;
 };
 
@@ -82,6 +91,7 @@ BenchOptions parseArguments(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--grid")) options.grid = std::max(2, value);
         else if (!std::strcmp(argv[i], "--samples")) options.samples = value;
         else if (!std::strcmp(argv[i], "--triangle-budget")) options.triangleBudget = value;
+        else if (!std::strcmp(argv[i], "--frame-time")) options.frameTimeTargetMs = value;
         else {
             std::fprintf(stderr, "viewer_bench: unknown option %s\n", argv[i]);
             std::exit(2);
@@ -207,19 +217,32 @@ int main(int argc, char** argv) {
     std::shared_ptr<engine::Camera> camera;  // the view's camera, alive while the view uses it
     const std::size_t updatesBefore = renderer.stats().viewMeshUpdates;
     std::size_t trianglesSum = 0, piecesDrawn = 0, piecesCulled = 0;
+    viewer::NavigationQuality quality(options.frameTimeTargetMs);
     for (int i = 0; i < options.frames; ++i) {
         camera = frameCamera(i + 1);
-        view.camera = camera.get();
+        engine::gl::View moving = view;
+        moving.camera = camera.get();
+        const double scale = quality.scale(true);
+        moving.width = std::max(1, int(std::lround(view.width * scale)));
+        moving.height = std::max(1, int(std::lround(view.height * scale)));
         const auto frameStart = std::chrono::steady_clock::now();
-        renderer.draw(evaluated, view, drawOptions);
+        renderer.draw(evaluated, moving, viewer::NavigationQuality::reduced(drawOptions, scale));
         glFinish();
         frameMs.push_back(millisecondsSince(frameStart));
+        quality.record(frameMs.back());
         trianglesSum += renderer.stats().triangles;
         piecesDrawn += renderer.stats().viewPiecesDrawn;
         piecesCulled += renderer.stats().viewPiecesCulled;
     }
     const std::size_t lodUpdates = renderer.stats().viewMeshUpdates - updatesBefore;
-    // The last view again: nothing to select, upload or shadow, only the drawing.
+    const double movingScale = quality.scale(true);
+    // The last view at rest, at full quality: the first frame refines the level of detail for
+    // the full resolution, the others only draw (nothing to select, upload or shadow).
+    view.camera = camera.get();
+    const auto restStart = std::chrono::steady_clock::now();
+    renderer.draw(evaluated, view, drawOptions);
+    glFinish();
+    const double restFrameMs = millisecondsSince(restStart);
     std::vector<double> stillFrameMs;
     for (int i = 0; i < options.frames; ++i) {
         const auto frameStart = std::chrono::steady_clock::now();
@@ -251,6 +274,10 @@ int main(int argc, char** argv) {
     }
     std::printf("context_ms=%.1f\n", contextMs);
     std::printf("first_frame_ms=%.1f\n", firstFrameMs);
+    if (options.frameTimeTargetMs > 0.0)
+        std::printf("navigation: frame-time target %.0f ms, moving frames drawn at %.0f%% of %dx%d at the end\n",
+                    options.frameTimeTargetMs, 100.0 * movingScale, options.width, options.height);
+    std::printf("frame_rest_ms=%.1f\n", restFrameMs);
     std::printf("frame_still_ms=%.1f\n", median(stillFrameMs));
     std::printf("frame_shadows_ms=%.1f\n", median(shadowFrameMs));
     std::printf("readback_ms=%.1f (%dx%d)\n", readbackMs, image.width, image.height);

@@ -103,7 +103,7 @@ control), or headless through OSMesa into an image.
       --pixel-error P    level of detail (the terrain): the largest error on screen, in
                          pixels, 0.05..1000 (default 1; the [ and ] keys halve and double it)
       --triangle-budget N  level of detail: the most triangles a shape may give, 0 for no
-                         limit (default 1000000); past it detail goes where it shows most
+                         limit (default 500000); past it detail goes where it shows most
       --frame-time MS    window: while the view moves, frames slower than MS milliseconds
                          draw at a lower resolution, without MSAA and with a smaller triangle
                          budget, until the view rests (default 100; 0: always full quality)

@@ -13,7 +13,7 @@ namespace viewer {
 
 using render_cli::UsageError;
 
-inline constexpr int kDefaultTriangleBudget = 1000000;
+inline constexpr int kDefaultTriangleBudget = 500000;
 inline constexpr double kDefaultFrameTimeTargetMs = 100.0;
 
 struct Options {
