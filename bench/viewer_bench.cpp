@@ -263,8 +263,9 @@ int main(int argc, char** argv) {
     const double readbackMs = millisecondsSince(readStart);
 
     std::printf("viewer_bench: %s\n", engine::gl::contextDescription().c_str());
-    std::printf("scene: %zu triangles, %dx%d, %d MSAA samples, %d frames per figure\n", renderer.stats().triangles,
-                options.width, options.height, options.samples, options.frames);
+    std::printf("scene: %zu triangles, %dx%d, %d MSAA samples, %d frames per figure; %zu triangles in each of the shadow maps' layers\n",
+                renderer.stats().triangles, options.width, options.height, options.samples, options.frames,
+                renderer.stats().shadowTriangles);
     if (options.terrain) {
         std::printf("terrain: 4097x4097 heights, pixel error %.2f, %zu triangles per frame on average, lod_updates=%zu of %d frames\n",
                     double(options.pixelError), trianglesSum / std::size_t(options.frames), lodUpdates, options.frames);

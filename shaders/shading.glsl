@@ -40,6 +40,7 @@ uniform mat4 lightShadowMatrix[MAX_LIGHTS];  // directional lights: clip space o
 uniform vec2 lightDepthParams[MAX_LIGHTS];    // point lights: depth projection of their faces
 uniform sampler2DArrayShadow shadowMaps;
 uniform bool shadowsEnabled;
+uniform float shadowSlack;  // world units: how much coarser than the surface its shadow caster is (level of detail)
 
 uniform bool hasEnvironment;
 uniform sampler2D environmentMap;  // lat-long: s = phi / 2pi with phi = atan(-x, z), t = theta / pi from +y
@@ -198,9 +199,10 @@ vec3 shade(vec3 worldPosition, vec3 n, vec3 ngIn, vec2 uv, vec2 uvDx, vec2 uvDy,
             } else {
                 f = color * (cosI / PI);
             }
-            // Looking the shadow up a texel and a half off the surface keeps it from shadowing itself.
+            // Looking the shadow up a texel and a half off the surface keeps it from shadowing itself,
+            // and shadowSlack more where the shadow maps hold a coarser form of the surface.
             float texel = lightTexel[i] * (lightPosition[i].w > 0.5 ? length(lightPosition[i].xyz - worldPosition) : 1.0);
-            radiance += f * arriving * shadow(i, worldPosition + 1.5 * texel * ng);
+            radiance += f * arriving * shadow(i, worldPosition + (1.5 * texel + shadowSlack) * ng);
         }
         vec3 diffuseWeight = model == MODEL_GLOSSY ? (vec3(1.0) - fresnelSchlick(f0, cosO)) : vec3(1.0);
         radiance += color * diffuseWeight * diffuseEnvironment(n);

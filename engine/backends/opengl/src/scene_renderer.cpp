@@ -27,6 +27,7 @@ constexpr int kMaxShadowLayers = 48;  // 6 per point light, 1 per directional on
 constexpr int kProceduralTextureSize = 512;
 constexpr int kEnvironmentWidth = 256, kEnvironmentHeight = 128;
 constexpr std::size_t kMaxNormalLines = 200000;
+constexpr std::size_t kMaxShadowCasterTriangles = 1000000;
 
 // The <material> of scene.frag.glsl and raycast.frag.glsl for materials without their own
 // MaterialPreview::shader: the texture's colour as it is.
@@ -76,6 +77,8 @@ struct GpuMesh {
     // A view piece (Shape::viewTessellation): the mesh these buffers hold, kept alive so that
     // the cache keyed by its address stays right.
     std::shared_ptr<const TriangleMesh> piece;
+    // The shadow caster of a shape with level of detail: its tolerance, local units.
+    float casterTolerance = 0.0f;
 
     void release() {
         glDeleteVertexArrays(1, &vao);
@@ -444,15 +447,33 @@ struct SceneRenderer::State {
     GpuMesh upload(const std::shared_ptr<const Shape>& shape) {
         const TriangleMesh* triangles = shape->triangles();
         if (triangles) return upload(shape, *triangles);
-        const Bounds3 bounds = shape->bounds();
-        float tolerance = tessellationTolerance(bounds);
-        // A shape with level of detail shows the camera its view pieces: this mesh is drawn only
-        // into the shadow maps, where a texel (about the diagonal over the map's size for a
-        // directional light) is all the detail that shows.
         const auto view = viewShapes.find(shape.get());
-        if (view != viewShapes.end() && view->second.hasViewForm && !bounds.empty())
-            tolerance = std::max(tolerance, glm::length(bounds.extent()) / float(std::max(shadowMapSize, 1)));
-        return upload(shape, shape->tessellate(tolerance));
+        if (view != viewShapes.end() && view->second.hasViewForm) return uploadShadowCaster(shape);
+        return upload(shape, shape->tessellate(tessellationTolerance(shape->bounds())));
+    }
+
+    // A shape with level of detail shows the camera its view pieces: its one mesh is drawn only
+    // into the shadow maps. There a texel (about the diagonal over the map's size for a
+    // directional light) is all the detail that shows, and the mesh must stay small enough to
+    // redraw into every layer when a light moves: the finest tolerance, halving from a coarse
+    // one, whose mesh has at most kMaxShadowCasterTriangles. Surfaces that receive shadows from
+    // it look their shadow up that tolerance further off the surface (shadowSlack).
+    GpuMesh uploadShadowCaster(const std::shared_ptr<const Shape>& shape) {
+        const Bounds3 bounds = shape->bounds();
+        const float diagonal = bounds.empty() ? 1.0f : glm::length(bounds.extent());
+        const float finest = std::max(tessellationTolerance(bounds), diagonal / float(std::max(shadowMapSize, 1)));
+        float tolerance = std::max(finest, diagonal / 16.0f);
+        TriangleMesh caster = shape->tessellate(tolerance);
+        while (tolerance > finest) {
+            const float finer = std::max(0.5f * tolerance, finest);
+            TriangleMesh candidate = shape->tessellate(finer);
+            if (candidate.triangleCount() > kMaxShadowCasterTriangles) break;
+            caster = std::move(candidate);
+            tolerance = finer;
+        }
+        GpuMesh gpu = upload(shape, caster);
+        gpu.casterTolerance = tolerance;
+        return gpu;
     }
 
     // The view for a shape's level of detail: the eye in its local space, the pixels per
@@ -803,6 +824,7 @@ struct SceneRenderer::State {
         if (matrices.empty() || (signature == shadowSignature && shadowArray)) return;
         shadowSignature = std::move(signature);
         stats.shadowsRedrawn = true;
+        stats.shadowTriangles = 0;
 
         const int layers = int(matrices.size());
         if (!shadowArray || layers > shadowLayersAllocated || options.shadowMapSize != shadowSizeAllocated) {
@@ -840,6 +862,7 @@ struct SceneRenderer::State {
                 // Area lights' own surfaces do not block their light (nor, here, others').
                 if (instance.lightIndex >= 0 || raycast(instance.shape)) continue;
                 const GpuMesh& gpu = mesh(instance.shape);
+                if (layer == 0) stats.shadowTriangles += gpu.triangles;
                 shadow.set("worldFromLocal", instance.worldFromLocal);
                 glBindVertexArray(gpu.vao);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu.triangles), GL_UNSIGNED_INT, nullptr);
@@ -873,6 +896,14 @@ struct SceneRenderer::State {
         const glm::vec2 range = depthRange(scene.bounds, eyeFromWorld);
         const glm::mat4 projection = view.camera->projection(float(view.width) / float(view.height), range.x, range.y);
         return {projection * eyeFromWorld, worldFromEye, projection[3][3] == 1.0f};
+    }
+
+    // How much further off the surface an instance looks its shadows up: its own shadow
+    // caster's tolerance (world units) when it has one apart from what the camera sees.
+    float shadowSlack(const Instance& instance) const {
+        const auto it = meshes.find(instance.shape.get());
+        if (it == meshes.end() || it->second.casterTolerance == 0.0f) return 0.0f;
+        return it->second.casterTolerance * std::cbrt(std::abs(glm::determinant(glm::mat3(instance.worldFromLocal))));
     }
 
     void setInstance(const ShaderProgram& program, const Instance& instance) {
@@ -1048,6 +1079,7 @@ struct SceneRenderer::State {
                         const ShaderProgram& program = sceneProgram(materialSource(*previews[slot]));
                         useProgram(program);
                         setInstance(program, instance);
+                        program.set("shadowSlack", shadowSlack(instance));
                         bindMaterial(program, *previews[slot]);
                         boundSlot = std::uint32_t(slot);
                     }

@@ -55,6 +55,7 @@ struct FrameStats {
     std::size_t viewPiecesCulled = 0; // this frame: view pieces outside it, not drawn
     std::size_t residentPieces = 0;   // view pieces with buffers on the GPU now
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
+    std::size_t shadowTriangles = 0;  // triangles in each shadow-map layer, as last redrawn
 };
 
 class SceneRenderer {
