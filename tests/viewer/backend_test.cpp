@@ -225,6 +225,37 @@ TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
     EXPECT_GT(3 * renderer.stats().triangles, budgeted.triangleBudget) << "the budget is used, not wasted";
 }
 
+// A material that keeps the default preview(), which makes a new constant texture per call.
+class PlainGrey final : public engine::Material {
+public:
+    glm::vec3 eval(const engine::SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return glm::vec3(0.5f * engine::kInvPi); }
+    float pdf(const engine::SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return 0.0f; }
+    std::optional<engine::BsdfSample> sample(const engine::SurfaceInteraction&, const glm::vec3&, glm::vec2, float) const override {
+        return std::nullopt;
+    }
+    glm::vec3 albedo(const engine::SurfaceInteraction&) const override { return glm::vec3(0.5f); }
+};
+
+// Textures of materials the scene no longer shows are released: a new texture per preview()
+// must not pile up frame after frame.
+TEST(SceneRenderer, TexturesDoNotAccumulateAcrossFrames) {
+    gl_test::ensureContext();
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    const auto grey = std::make_shared<PlainGrey>();
+    for (engine::SceneNode& node : scene->nodes)
+        if (!node.materials.empty()) node.materials = {grey};
+    scene->defaultMaterial = grey;
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    std::size_t resident = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+        const engine::EvaluatedScene evaluated = scene->evaluate(scene->frameTime(frame));
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24});
+        if (frame == 0) resident = renderer.stats().residentTextures;
+        EXPECT_EQ(renderer.stats().residentTextures, resident) << "frame " << frame;
+    }
+    EXPECT_GT(resident, 0u);
+}
+
 TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {
     gl_test::ensureContext();
     const auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());

@@ -273,7 +273,13 @@ struct SceneRenderer::State {
     GLuint cubeVao = 0, cubeVertices = 0, cubeIndices = 0;  // the unit cube, outward winding
     bool raycastEnabled = true;  // the current frame's DrawOptions::raycast
     int shadowMapSize = 1024;    // and its DrawOptions::shadowMapSize
-    std::unordered_map<const Texture*, std::pair<std::shared_ptr<const Texture>, GLuint>> textures;
+    // Baked textures by texture, holding it so that its address is not reused while cached.
+    struct GpuTexture {
+        std::shared_ptr<const Texture> source;
+        GLuint id = 0;
+        std::uint64_t lastUsed = 0;
+    };
+    std::unordered_map<const Texture*, GpuTexture> textures;
     std::uint64_t frame = 0;
     FrameStats stats;
 
@@ -337,7 +343,7 @@ struct SceneRenderer::State {
     ~State() {
         for (auto& [shape, mesh] : meshes) mesh.release();
         for (auto& [piece, mesh] : pieces) mesh.release();
-        for (auto& [texture, entry] : textures) glDeleteTextures(1, &entry.second);
+        for (auto& [texture, entry] : textures) glDeleteTextures(1, &entry.id);
         if (environmentTexture) glDeleteTextures(1, &environmentTexture);
         glDeleteTextures(1, &blackTexture);
         if (presentTexture) glDeleteTextures(1, &presentTexture);
@@ -700,8 +706,19 @@ struct SceneRenderer::State {
                 ++it;
             }
         }
+        // Textures too: a material may give a new one with every preview() (the default
+        // Material::preview() does), and those must not pile up while the scene animates.
+        for (auto it = textures.begin(); it != textures.end();) {
+            if (it->second.lastUsed != frame) {
+                glDeleteTextures(1, &it->second.id);
+                it = textures.erase(it);
+            } else {
+                ++it;
+            }
+        }
         stats.residentMeshes = meshes.size();
         stats.residentPieces = pieces.size();
+        stats.residentTextures = textures.size();
         stats.raycastShapes = raycastShapes.size();
     }
 
@@ -711,7 +728,10 @@ struct SceneRenderer::State {
     GLuint texture(const std::shared_ptr<const Texture>& source) {
         if (!source) return blackTexture;
         auto it = textures.find(source.get());
-        if (it != textures.end()) return it->second.second;
+        if (it != textures.end()) {
+            it->second.lastUsed = frame;
+            return it->second.id;
+        }
         glm::ivec2 size = source->resolution();
         if (size.x <= 0 || size.y <= 0) size = {kProceduralTextureSize, kProceduralTextureSize};
         size = glm::min(size, glm::ivec2(kMaxImageSide));
@@ -724,7 +744,7 @@ struct SceneRenderer::State {
                 texels[std::size_t(y) * std::size_t(size.x) + std::size_t(x)] = source->eval(coord);
             }
         const GLuint id = makeTexture(size.x, size.y, texels, size.x > 1 || size.y > 1, GL_REPEAT, GL_REPEAT);
-        textures.emplace(source.get(), std::make_pair(source, id));
+        textures.emplace(source.get(), GpuTexture{source, id, frame});
         return id;
     }
 

@@ -54,6 +54,7 @@ struct FrameStats {
     std::size_t viewPiecesDrawn = 0;  // this frame: view pieces inside the frustum, drawn
     std::size_t viewPiecesCulled = 0; // this frame: view pieces outside it, not drawn
     std::size_t residentPieces = 0;   // view pieces with buffers on the GPU now
+    std::size_t residentTextures = 0; // material textures on the GPU now
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
     std::size_t shadowTriangles = 0;  // triangles in each shadow-map layer, as last redrawn
 };
