@@ -225,6 +225,31 @@ TEST(SceneRenderer, ViewDependentShapesFollowTheCamera) {
     EXPECT_GT(3 * renderer.stats().triangles, budgeted.triangleBudget) << "the budget is used, not wasted";
 }
 
+// Two instances of one terrain shape, one near the camera and one 20 terrain-widths away: each
+// gets the level of detail of its own view, and the far one draws far fewer triangles.
+TEST(SceneRenderer, InstancesOfOneViewDependentShapeEachGetTheirOwnView) {
+    gl_test::ensureContext();
+    const std::string land = R"("land": {"type": "terrain.fractal", "size": 513, "extent": 256, "H": 1.6, "d": 20, "seed": 4,
+                                         "representation": "heightfield"})";
+    const std::string head = R"({"version": 1, "render": {"width": 160, "height": 90}, "geometries": {)" + land +
+                             R"(}, "cameras": [{"name": "low", "type": "perspective", "from": [-110, 35, -110], "to": [0, 0, 0], "fov": 45}],)";
+    const auto near = engine_test::loadSceneText(head + R"("nodes": [{"name": "a", "geometry": "land"}]})", "near-only");
+    const auto far = engine_test::loadSceneText(
+        head + R"("nodes": [{"name": "b", "geometry": "land", "translate": [3500, 0, 3500]}]})", "far-only");
+    const auto both = engine_test::loadSceneText(
+        head + R"("nodes": [{"name": "a", "geometry": "land"}, {"name": "b", "geometry": "land", "translate": [3500, 0, 3500]}]})",
+        "both");
+    const auto trianglesOf = [](const engine::Scene& scene) {
+        engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+        const engine::EvaluatedScene evaluated = scene.evaluate(0.0);
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 160, 90});
+        return renderer.stats().triangles;
+    };
+    const std::size_t nearTriangles = trianglesOf(*near), farTriangles = trianglesOf(*far);
+    EXPECT_LT(4 * farTriangles, nearTriangles);
+    EXPECT_EQ(trianglesOf(*both), nearTriangles + farTriangles) << "each instance draws its own selection";
+}
+
 // A material that keeps the default preview(), which makes a new constant texture per call.
 class PlainGrey final : public engine::Material {
 public:

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
@@ -91,13 +92,19 @@ struct GpuMesh {
     }
 };
 
-// A shape with a view-dependent form (Shape::viewTessellation): the view its pieces were asked
-// for and those pieces' buffers (in `State::pieces`).
+// One instance's view of a shape with a view-dependent form and the pieces it was given
+// (buffers in `State::pieces`).
+struct InstanceView {
+    ShapeView view;
+    std::vector<GpuMesh*> pieces;
+    std::uint64_t lastUsed = 0;
+};
+
+// A shape with a view-dependent form (Shape::viewTessellation), or that turned out to have none.
 struct ViewShape {
     std::shared_ptr<const Shape> shape;
     bool hasViewForm = false;  // false: the shape returned no pieces, draw it as any other
-    ShapeView view;
-    std::vector<GpuMesh*> pieces;
+    std::map<std::size_t, InstanceView> instances;  // by index in EvaluatedScene::instances
     std::uint64_t lastUsed = 0;
 };
 
@@ -498,24 +505,30 @@ struct SceneRenderer::State {
         return result;
     }
 
-    // Asks shapes with a view-dependent form for this view's pieces and uploads the new ones
-    // (Shape::viewTessellation). A shape several instances share gets the first instance's view.
+    // Asks shapes with a view-dependent form for each instance's view of them and uploads the
+    // pieces not yet on the GPU (Shape::viewTessellation).
     void updateViewMeshes(const EvaluatedScene& scene, const glm::mat4& worldFromEye, const glm::mat4& clipFromWorld,
                           const glm::mat4& projection, int viewportHeight, const DrawOptions& options) {
-        for (const Instance& instance : scene.instances) {
+        for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+            const Instance& instance = scene.instances[index];
             const Shape* shape = instance.shape.get();
             if (raycast(instance.shape) || shape->triangles()) continue;
             auto [it, isNew] = viewShapes.try_emplace(shape);
             ViewShape& entry = it->second;
-            if (entry.lastUsed == frame) continue;  // asked for an earlier instance of this frame
             entry.lastUsed = frame;
             if (isNew) entry.shape = instance.shape;
             else if (!entry.hasViewForm) continue;
             const ShapeView view = State::shapeView(instance, worldFromEye, clipFromWorld, projection, viewportHeight, options);
-            if (isNew || !(entry.view == view)) {
+            auto [seen, firstTime] = entry.instances.try_emplace(index);
+            InstanceView& instanceView = seen->second;
+            if (firstTime || !(instanceView.view == view)) {
                 const ViewPieces viewPieces = shape->viewTessellation(view);
-                entry.hasViewForm = !viewPieces.empty();
-                entry.view = view;
+                if (isNew && viewPieces.empty()) {
+                    entry.instances.clear();  // no view-dependent form: drawn as any shape
+                    continue;
+                }
+                entry.hasViewForm = true;
+                instanceView.view = view;
                 std::vector<GpuMesh*> resident;
                 resident.reserve(viewPieces.size());
                 for (const std::shared_ptr<const TriangleMesh>& piece : viewPieces) {
@@ -527,29 +540,34 @@ struct SceneRenderer::State {
                     }
                     resident.push_back(&found->second);
                 }
-                if (resident != entry.pieces) ++stats.viewMeshUpdates;
-                entry.pieces = std::move(resident);
+                if (resident != instanceView.pieces) ++stats.viewMeshUpdates;
+                instanceView.pieces = std::move(resident);
             }
-            for (GpuMesh* piece : entry.pieces) piece->lastUsed = frame;
+            instanceView.lastUsed = frame;
+            for (GpuMesh* piece : instanceView.pieces) piece->lastUsed = frame;
             // Its view-independent mesh, drawn into the shadow maps, stays while the shape does.
             if (const auto caster = meshes.find(shape); caster != meshes.end()) caster->second.lastUsed = frame;
         }
     }
 
-    // What an instance draws in the camera's passes: its shape's view pieces inside the
+    // What instance number `index` draws in the camera's passes: its view pieces inside the
     // frustum, nearest first (so that early depth tests spare the shading of what is hidden),
     // or its shape's one mesh. Valid until the next call.
-    const std::vector<GpuMesh*>& instanceMeshes(const Instance& instance, const glm::mat4& clipFromWorld, const glm::vec3& eye) {
+    const std::vector<GpuMesh*>& instanceMeshes(const EvaluatedScene& scene, std::size_t index, const glm::mat4& clipFromWorld,
+                                                const glm::vec3& eye) {
+        const Instance& instance = scene.instances[index];
         drawList.clear();
-        const auto it = viewShapes.find(instance.shape.get());
-        if (it == viewShapes.end() || !it->second.hasViewForm) {
+        const InstanceView* view = nullptr;
+        if (const auto shape = viewShapes.find(instance.shape.get()); shape != viewShapes.end() && shape->second.hasViewForm)
+            if (const auto found = shape->second.instances.find(index); found != shape->second.instances.end()) view = &found->second;
+        if (!view) {
             drawList.push_back(&mesh(instance.shape));
             return drawList;
         }
         const glm::mat4 clipFromLocal = clipFromWorld * instance.worldFromLocal;
         const glm::vec3 localEye = glm::vec3(glm::inverse(instance.worldFromLocal) * glm::vec4(eye, 1.0f));
         std::vector<std::pair<float, GpuMesh*>> visible;
-        for (GpuMesh* piece : it->second.pieces) {
+        for (GpuMesh* piece : view->pieces) {
             if (outsideClipVolume(piece->bounds, clipFromLocal)) {
                 ++stats.viewPiecesCulled;
                 continue;
@@ -695,8 +713,15 @@ struct SceneRenderer::State {
         }
         for (auto it = raycastShapes.begin(); it != raycastShapes.end();)
             it = it->second.lastUsed != frame ? raycastShapes.erase(it) : std::next(it);
-        for (auto it = viewShapes.begin(); it != viewShapes.end();)
-            it = it->second.lastUsed != frame ? viewShapes.erase(it) : std::next(it);
+        for (auto it = viewShapes.begin(); it != viewShapes.end();) {
+            if (it->second.lastUsed != frame) {
+                it = viewShapes.erase(it);
+                continue;
+            }
+            // Views of instances gone (their pieces may be released below).
+            std::erase_if(it->second.instances, [&](const auto& view) { return view.second.lastUsed != frame; });
+            ++it;
+        }
         // A piece stays while a selection holds it; the shape caches dropped ones itself.
         for (auto it = pieces.begin(); it != pieces.end();) {
             if (it->second.lastUsed != frame) {
@@ -1076,12 +1101,13 @@ struct SceneRenderer::State {
             glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
         const glm::vec3 eye(camera.worldFromEye[3]);
-        for (const Instance& instance : scene.instances) {
+        for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+            const Instance& instance = scene.instances[index];
             if (raycast(instance.shape)) continue;
             // Materials are looked up once per instance and slot, not once per piece.
             std::vector<std::optional<MaterialPreview>> previews(instance.materialBySlot.size());
             std::uint32_t boundSlot = ~0u;
-            for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+            for (GpuMesh* gpu : instanceMeshes(scene, index, camera.clipFromWorld, eye)) {
                 glBindVertexArray(gpu->vao);
                 stats.triangles += gpu->triangles;
                 if (instance.lightIndex >= 0) {
@@ -1133,10 +1159,11 @@ struct SceneRenderer::State {
             glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
             lines.set("useOverride", true);
             lines.set("colorOverride", glm::vec3(0.05f, 0.05f, 0.05f));
-            for (const Instance& instance : scene.instances) {
+            for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+                const Instance& instance = scene.instances[index];
                 if (raycast(instance.shape)) continue;  // no triangles to outline
                 lines.set("worldFromLocal", instance.worldFromLocal);
-                for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                for (GpuMesh* gpu : instanceMeshes(scene, index, camera.clipFromWorld, eye)) {
                     glBindVertexArray(gpu->vao);
                     glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu->triangles), GL_UNSIGNED_INT, nullptr);
                 }
@@ -1146,10 +1173,11 @@ struct SceneRenderer::State {
         }
         lines.set("useOverride", false);
         if (options.normals) {
-            for (const Instance& instance : scene.instances) {
+            for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+                const Instance& instance = scene.instances[index];
                 if (raycast(instance.shape)) continue;  // no vertices
                 lines.set("worldFromLocal", instance.worldFromLocal);
-                for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+                for (GpuMesh* gpu : instanceMeshes(scene, index, camera.clipFromWorld, eye)) {
                     buildNormalLines(*gpu);
                     glBindVertexArray(gpu->normalVao);
                     glDrawArrays(GL_LINES, 0, gpu->normalVertices);
@@ -1227,10 +1255,11 @@ struct SceneRenderer::State {
         mask.use();
         mask.set("clipFromWorld", camera.clipFromWorld);
         const glm::vec3 eye(camera.worldFromEye[3]);
-        for (const Instance& instance : scene.instances) {
+        for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+            const Instance& instance = scene.instances[index];
             if (raycast(instance.shape)) continue;
             setInstance(mask, instance);
-            for (GpuMesh* gpu : instanceMeshes(instance, camera.clipFromWorld, eye)) {
+            for (GpuMesh* gpu : instanceMeshes(scene, index, camera.clipFromWorld, eye)) {
                 glBindVertexArray(gpu->vao);
                 glDrawElements(GL_TRIANGLES, GLsizei(3 * gpu->triangles), GL_UNSIGNED_INT, nullptr);
             }
