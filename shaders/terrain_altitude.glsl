@@ -24,8 +24,11 @@ struct AltitudePalette {
     vec3 snow;
 };
 
+// kSeaLevelTolerance of altitude_color.h.
+#define SEA_LEVEL_TOLERANCE 1e-5
+
 vec3 altitudeColor(AltitudePalette p, float altitude, float upDot) {
-    if (altitude <= p.seaLevel) {
+    if (altitude <= p.seaLevel + SEA_LEVEL_TOLERANCE * (p.peak - p.seaLevel)) {
         float depth = clamp((p.seaLevel - altitude) / p.waterDepth, 0.0, 1.0);
         return mix(p.shallowWater, p.deepWater, depth);
     }

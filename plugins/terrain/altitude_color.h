@@ -32,9 +32,14 @@ inline float smoothstep01(float edge0, float edge1, float x) {
     return t * t * (3.0f - 2.0f * t);
 }
 
+// Water reaches this fraction of the height between sea level and peak above sea level: a
+// surface flattened to sea level ("sea_level" of terrain.fractal) is hit by rays at altitudes
+// off by rounding, in either direction, and it must not speckle with beach.
+inline constexpr float kSeaLevelTolerance = 1e-5f;
+
 // `altitude` in metres, `upDot` = cos of the angle between the surface normal and "up".
 inline glm::vec3 altitudeColor(const AltitudePalette& p, float altitude, float upDot) {
-    if (altitude <= p.seaLevel) {
+    if (altitude <= p.seaLevel + kSeaLevelTolerance * (p.peak - p.seaLevel)) {
         const float depth = glm::clamp((p.seaLevel - altitude) / p.waterDepth, 0.0f, 1.0f);
         return glm::mix(p.shallowWater, p.deepWater, depth);
     }

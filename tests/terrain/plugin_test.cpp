@@ -151,6 +151,10 @@ TEST_F(TerrainPlugin, AltitudeMaterialColoursWaterSandGrassRockSnow) {
     };
     expectColour(colourAt(-50.0f, up), palette.deepWater, "deep water");
     expectColour(colourAt(1.0f, up), palette.sand, "beach");
+    // A surface flattened to sea level, hit a rounding error above or below it, is water.
+    expectColour(colourAt(0.0f, up), palette.shallowWater, "sea surface");
+    expectColour(colourAt(1e-4f, up), palette.shallowWater, "sea surface hit a little high");
+    expectColour(colourAt(0.01f, up), palette.sand, "the shore, a centimetre above the sea");
     expectColour(colourAt(20.0f, up), palette.grass, "meadow");
     expectColour(colourAt(20.0f, cliff), palette.rock, "cliff");
     expectColour(colourAt(60.0f, up), palette.rock, "rock band");
