@@ -508,6 +508,19 @@ TEST(NavigationQuality, MovingFramesSettleWithinTheTargetAndRestingOnesAreFull) 
     engine::gl::DrawOptions options;
     options.samples = 4;
     options.triangleBudget = 1000000;
+
+    // At rest: MSAA stays until a frame with it takes more than kRestFactor targets.
+    viewer::NavigationQuality rest(100.0);
+    rest.recordRest(900.0, 4);
+    EXPECT_EQ(rest.options(options, 1.0).samples, 4);
+    rest.recordRest(1500.0, 1);
+    EXPECT_EQ(rest.options(options, 1.0).samples, 4) << "a slow frame without MSAA says nothing about MSAA";
+    rest.recordRest(1500.0, 4);
+    EXPECT_EQ(rest.options(options, 1.0).samples, 1);
+    EXPECT_EQ(rest.options(options, 1.0).triangleBudget, options.triangleBudget) << "at rest: the full budget";
+    rest.resetRest();
+    EXPECT_EQ(rest.options(options, 1.0).samples, 4);
+
     const engine::gl::DrawOptions half = viewer::NavigationQuality::reduced(options, 0.5);
     EXPECT_EQ(half.samples, 1);
     EXPECT_EQ(half.triangleBudget, 250000u);

@@ -5,7 +5,10 @@
 // resolution, shown stretched over the window); the first frame at rest is drawn at full
 // quality again. A frame's time is taken to grow about as its pixel count, the square of the
 // scale. Below full scale the frame also goes without MSAA and its level-of-detail shapes get
-// the triangle budget scaled as the pixel count.
+// the triangle budget scaled as the pixel count. A frame at rest may take longer, up to
+// kRestFactor times the target; if one with MSAA takes longer still, the frames at rest go
+// without MSAA from then on (multisampling multiplies a software rasterizer's cost), until
+// MSAA is asked for again (resetRest()).
 
 #include <engine_gl/scene_renderer.h>
 
@@ -18,6 +21,7 @@ namespace viewer {
 class NavigationQuality {
 public:
     static constexpr double kMinScale = 0.25;  // of the window's width and height
+    static constexpr double kRestFactor = 10.0;
 
     // targetMs <= 0: always full quality.
     explicit NavigationQuality(double targetMs) : targetMs_(targetMs) {}
@@ -32,6 +36,19 @@ public:
         else if (frameMs < 0.5 * targetMs_) movingScale_ = std::min(1.0, movingScale_ * 1.15);
     }
 
+    // After a frame at rest that took frameMs milliseconds with `samples` MSAA samples.
+    void recordRest(double frameMs, int samples) {
+        if (targetMs_ > 0.0 && samples > 1 && frameMs > kRestFactor * targetMs_) restWithoutMsaa_ = true;
+    }
+    void resetRest() { restWithoutMsaa_ = false; }
+    bool restWithoutMsaa() const { return restWithoutMsaa_; }
+
+    // The options of a frame at `scale` (at rest: scale 1).
+    engine::gl::DrawOptions options(engine::gl::DrawOptions options, double scale) const {
+        if (scale >= 1.0 && restWithoutMsaa_) options.samples = 1;
+        return reduced(options, scale);
+    }
+
     // The options of a frame drawn at `scale`.
     static engine::gl::DrawOptions reduced(engine::gl::DrawOptions options, double scale) {
         if (scale >= 1.0) return options;
@@ -44,6 +61,7 @@ public:
 private:
     double targetMs_;
     double movingScale_ = 1.0;
+    bool restWithoutMsaa_ = false;
 };
 
 }  // namespace viewer

@@ -249,11 +249,20 @@ private:
         const std::shared_ptr<const engine::Camera> camera = controller_.camera();
         const engine::gl::View view{camera.get(), controller_.worldFromCamera(), std::max(1, int(std::lround(width * drawnScale_))),
                                     std::max(1, int(std::lround(height * drawnScale_)))};
+        const engine::gl::DrawOptions options = quality_.options(drawOptions_, drawnScale_);
+        drawnSamples_ = options.samples;
         const auto start = std::chrono::steady_clock::now();
-        renderer_.draw(evaluated_, view, NavigationQuality::reduced(drawOptions_, drawnScale_));
+        renderer_.draw(evaluated_, view, options);
         renderer_.present(width, height);
         glFinish();  // so that the frame time measures the drawing, not the queueing
-        if (moving) quality_.record(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        if (moving) {
+            quality_.record(ms);
+        } else {
+            const bool hadMsaa = !quality_.restWithoutMsaa();
+            quality_.recordRest(ms, options.samples);
+            if (hadMsaa && quality_.restWithoutMsaa()) showMessage("frames at rest are slow: MSAA is off (M turns it on again)");
+        }
     }
 
     void scalePixelError(float factor) {
@@ -281,7 +290,7 @@ private:
         if (drawOptions_.bounds) flags += " BOUNDS";
         if (drawOptions_.lights) flags += " LIGHTS";
         if (!drawOptions_.shadows) flags += " NOSHADOW";
-        if (drawOptions_.samples <= 1) flags += " NOMSAA";
+        if (drawnSamples_ <= 1) flags += " NOMSAA";
         if (!drawOptions_.raycast) flags += " TESSELLATED";
         if (renderer_.stats().residentPieces > 0) flags += " LOD " + formatShort(drawOptions_.pixelError) + "PX";
         if (drawnScale_ < 1.0) flags += " SCALE " + std::to_string(int(std::lround(100.0 * drawnScale_))) + "%";
@@ -439,7 +448,15 @@ private:
             case GLFW_KEY_L: drawOptions_.lights = !drawOptions_.lights; break;
             case GLFW_KEY_H: drawOptions_.shadows = !drawOptions_.shadows; break;
             case GLFW_KEY_T: drawOptions_.raycast = !drawOptions_.raycast; break;
-            case GLFW_KEY_M: drawOptions_.samples = drawOptions_.samples > 1 ? 1 : std::max(options_.samples, 4); break;
+            case GLFW_KEY_M:
+                // MSAA as frames at rest have it, toggled; on again also where navigation quality turned it off.
+                if (drawOptions_.samples > 1 && !quality_.restWithoutMsaa()) {
+                    drawOptions_.samples = 1;
+                } else {
+                    drawOptions_.samples = std::max(options_.samples, 4);
+                    quality_.resetRest();
+                }
+                break;
             case GLFW_KEY_R: toggleOffline(); break;
             case GLFW_KEY_LEFT_BRACKET: scalePixelError(0.5f); break;
             case GLFW_KEY_RIGHT_BRACKET: scalePixelError(2.0f); break;
@@ -529,6 +546,7 @@ private:
     double frameMs_ = 0.0;
     NavigationQuality quality_{options_.frameTimeTargetMs};
     double drawnScale_ = 1.0;    // of the last frame drawn
+    int drawnSamples_ = 1;       // MSAA samples of the last frame drawn
     std::uint64_t drawnRevision_ = 0;  // the camera controller's revision the last frame drew
     Drag drag_ = Drag::None;
     glm::dvec2 lastCursor_{0.0};
