@@ -81,7 +81,7 @@ struct GpuMesh {
     // The shadow caster of a shape with level of detail: its tolerance, local units.
     float casterTolerance = 0.0f;
 
-    void release() {
+    void release() const {
         glDeleteVertexArrays(1, &vao);
         glDeleteBuffers(1, &vertexBuffer);
         glDeleteBuffers(1, &indexBuffer);
@@ -700,47 +700,30 @@ struct SceneRenderer::State {
         gpu.normalVertices = GLsizei(lineVertices.size());
     }
 
+    // Erases the entries of a cache the current frame did not use, releasing each.
+    template <class Cache, class Release>
+    void dropUnused(Cache& cache, const Release& release) {
+        std::erase_if(cache, [&](const auto& entry) {
+            if (entry.second.lastUsed == frame) return false;
+            release(entry.second);
+            return true;
+        });
+    }
+
     // Drops the buffers of shapes the last drawn scene no longer uses (animated geometry's
-    // old shapes).
+    // old shapes), and of pieces and textures it no longer shows.
     void evictUnused() {
-        for (auto it = meshes.begin(); it != meshes.end();) {
-            if (it->second.lastUsed != frame) {
-                it->second.release();
-                it = meshes.erase(it);
-            } else {
-                ++it;
-            }
-        }
-        for (auto it = raycastShapes.begin(); it != raycastShapes.end();)
-            it = it->second.lastUsed != frame ? raycastShapes.erase(it) : std::next(it);
-        for (auto it = viewShapes.begin(); it != viewShapes.end();) {
-            if (it->second.lastUsed != frame) {
-                it = viewShapes.erase(it);
-                continue;
-            }
-            // Views of instances gone (their pieces may be released below).
-            std::erase_if(it->second.instances, [&](const auto& view) { return view.second.lastUsed != frame; });
-            ++it;
-        }
+        const auto nothing = [](const auto&) {};
+        dropUnused(meshes, [](const GpuMesh& gpu) { gpu.release(); });
+        dropUnused(raycastShapes, nothing);
+        dropUnused(viewShapes, nothing);
+        // Views of instances gone (their pieces may be released below).
+        for (auto& [shape, entry] : viewShapes) dropUnused(entry.instances, nothing);
         // A piece stays while a selection holds it; the shape caches dropped ones itself.
-        for (auto it = pieces.begin(); it != pieces.end();) {
-            if (it->second.lastUsed != frame) {
-                it->second.release();
-                it = pieces.erase(it);
-            } else {
-                ++it;
-            }
-        }
-        // Textures too: a material may give a new one with every preview() (the default
-        // Material::preview() does), and those must not pile up while the scene animates.
-        for (auto it = textures.begin(); it != textures.end();) {
-            if (it->second.lastUsed != frame) {
-                glDeleteTextures(1, &it->second.id);
-                it = textures.erase(it);
-            } else {
-                ++it;
-            }
-        }
+        dropUnused(pieces, [](const GpuMesh& gpu) { gpu.release(); });
+        // A material may give a new texture with every preview() (the default
+        // Material::preview() does): those must not pile up while the scene animates.
+        dropUnused(textures, [](const GpuTexture& texture) { glDeleteTextures(1, &texture.id); });
         stats.residentMeshes = meshes.size();
         stats.residentPieces = pieces.size();
         stats.residentTextures = textures.size();
