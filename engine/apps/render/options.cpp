@@ -59,6 +59,25 @@ double parseBoundedNumber(const std::string& flag, const std::string& text, doub
     return value;
 }
 
+const std::string& ArgumentCursor::value() {
+    if (index_ + 1 >= arguments_.size()) throw UsageError(argument() + ": missing value");
+    return arguments_[++index_];
+}
+
+void ArgumentCursor::takeScene(std::filesystem::path& scene) const {
+    const std::string& text = argument();
+    if (!text.empty() && text[0] == '-') throw UsageError("unknown option " + text);
+    if (!scene.empty()) throw UsageError("more than one scene file given ('" + scene.string() + "' and '" + text + "')");
+    scene = text;
+}
+
+std::vector<std::filesystem::path> parsePluginPath(const std::string& text) {
+    std::vector<std::filesystem::path> folders;
+    for (const std::string& folder : splitList(text, ':'))
+        if (!folder.empty()) folders.emplace_back(folder);
+    return folders;
+}
+
 std::vector<int> FrameRange::frames() const {
     std::vector<int> result;
     for (long long frame = first; frame <= last; frame += step) result.push_back(int(frame));
@@ -105,12 +124,10 @@ std::filesystem::path taggedPath(const std::filesystem::path& path, const std::s
 
 Options parseOptions(const std::vector<std::string>& arguments) {
     Options options;
-    for (std::size_t i = 1; i < arguments.size(); ++i) {
-        const std::string& argument = arguments[i];
-        auto value = [&]() -> const std::string& {
-            if (i + 1 >= arguments.size()) throw UsageError(argument + ": missing value");
-            return arguments[++i];
-        };
+    ArgumentCursor cursor(arguments);
+    while (cursor.next()) {
+        const std::string& argument = cursor.argument();
+        const auto value = [&]() -> const std::string& { return cursor.value(); };
         if (argument == "-h" || argument == "--help") {
             options.help = true;
         } else if (argument == "-o" || argument == "--output") {
@@ -138,20 +155,15 @@ Options parseOptions(const std::vector<std::string>& arguments) {
         } else if (argument == "--mask") {
             options.mask = value();
         } else if (argument == "--plugin-path") {
-            for (const std::string& folder : splitList(value(), ':'))
-                if (!folder.empty()) options.pluginPaths.emplace_back(folder);
+            for (std::filesystem::path& folder : parsePluginPath(value())) options.pluginPaths.push_back(std::move(folder));
         } else if (argument == "--pixel-format") {
             options.pixelFormat = parsePixelFormat(value());
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
         } else if (argument == "--list-plugins") {
             options.listPlugins = true;
-        } else if (!argument.empty() && argument[0] == '-') {
-            throw UsageError("unknown option " + argument);
-        } else if (options.scene.empty()) {
-            options.scene = argument;
         } else {
-            throw UsageError("more than one scene file given ('" + options.scene.string() + "' and '" + argument + "')");
+            cursor.takeScene(options.scene);
         }
     }
     if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");

@@ -26,6 +26,28 @@ int parseBoundedInt(const std::string& flag, const std::string& text, int min, i
 // The same for a decimal number (NaN and infinities are refused by the bounds).
 double parseBoundedNumber(const std::string& flag, const std::string& text, double min, double max);
 
+// Walks a command line (argv[0] skipped) for every application's option parser: each
+// argument in turn, the value of a flag that takes one, and the scene file, the one argument
+// that is not a flag.
+class ArgumentCursor {
+public:
+    explicit ArgumentCursor(const std::vector<std::string>& arguments) : arguments_(arguments) {}
+
+    bool next() { return ++index_ < arguments_.size(); }  // false past the last argument
+    const std::string& argument() const { return arguments_[index_]; }
+    // The argument after the current flag, as its value (UsageError if there is none).
+    const std::string& value();
+    // The current argument as the scene file: UsageError for an unknown flag or a second scene.
+    void takeScene(std::filesystem::path& scene) const;
+
+private:
+    const std::vector<std::string>& arguments_;
+    std::size_t index_ = 0;
+};
+
+// "a:b::c" -> {"a", "b", "c"}: the folders of --plugin-path, empty ones dropped.
+std::vector<std::filesystem::path> parsePluginPath(const std::string& text);
+
 // Frames first..last (inclusive) every `step`, from "A-B", "A-B:STEP" or a single "A".
 struct FrameRange {
     int first = 0;

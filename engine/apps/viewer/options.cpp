@@ -6,12 +6,10 @@ using render_cli::parseBoundedInt;
 
 Options parseOptions(const std::vector<std::string>& arguments) {
     Options options;
-    for (std::size_t i = 1; i < arguments.size(); ++i) {
-        const std::string& argument = arguments[i];
-        auto value = [&]() -> const std::string& {
-            if (i + 1 >= arguments.size()) throw UsageError(argument + ": missing value");
-            return arguments[++i];
-        };
+    render_cli::ArgumentCursor cursor(arguments);
+    while (cursor.next()) {
+        const std::string& argument = cursor.argument();
+        const auto value = [&]() -> const std::string& { return cursor.value(); };
         if (argument == "-h" || argument == "--help") {
             options.help = true;
         } else if (argument == "--headless") {
@@ -51,21 +49,11 @@ Options parseOptions(const std::vector<std::string>& arguments) {
         } else if (argument == "--shader-dir") {
             options.shaderDir = value();
         } else if (argument == "--plugin-path") {
-            const std::string& folders = value();
-            std::size_t start = 0;
-            while (start <= folders.size()) {
-                const std::size_t end = std::min(folders.find(':', start), folders.size());
-                if (end > start) options.pluginPaths.emplace_back(folders.substr(start, end - start));
-                start = end + 1;
-            }
+            for (std::filesystem::path& folder : render_cli::parsePluginPath(value())) options.pluginPaths.push_back(std::move(folder));
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
-        } else if (!argument.empty() && argument[0] == '-') {
-            throw UsageError("unknown option " + argument);
-        } else if (options.scene.empty()) {
-            options.scene = argument;
         } else {
-            throw UsageError("more than one scene file given ('" + options.scene.string() + "' and '" + argument + "')");
+            cursor.takeScene(options.scene);
         }
     }
     if (options.help) return options;
