@@ -103,7 +103,7 @@ HeightGrid buildHeightGrid(const HeightFieldConfig& config, const engine::Proper
     if (config.baseFile) {
         engine::Image image;
         try {
-            image = engine::readImage(*config.baseFile);
+            image = engine::readDataImage(*config.baseFile);
         } catch (const engine::Error& e) {
             throw properties.getObject("base").error("file", e.what());
         }

@@ -92,6 +92,28 @@ TEST_F(TerrainPlugin, BaseMapIsResampledAndScaled) {
     EXPECT_NE(detailed->triangles()->positions[32 * 65 + 7].y, mesh.positions[32 * 65 + 7].y);
 }
 
+// Height maps are data: a PNG tagged sRGB (as image editors and the engine's own colour output
+// write them) gives its stored values, not sRGB-decoded ones.
+TEST_F(TerrainPlugin, BaseMapsAreReadAsDataWhateverTheirColourSpace) {
+    const std::filesystem::path folder = std::filesystem::path(TERRAIN_TEST_OUTPUT) / "base";
+    std::filesystem::create_directories(folder);
+    engine::Image ramp(33, 17, 3);
+    for (int y = 0; y < ramp.height; ++y)
+        for (int x = 0; x < ramp.width; ++x)
+            for (int c = 0; c < 3; ++c) ramp.at(x, y)[c] = float(x) / 32.0f;
+    // A grey RGB image written sRGB-encoded and tagged so: the file stores encode(x / 32).
+    engine::writeImage(folder / "ramp-srgb.png", ramp, {engine::PixelFormat::UInt16, true});
+    const engine::Image stored = engine::readDataImage(folder / "ramp-srgb.png");
+    const auto encode = [](float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; };
+    ASSERT_NEAR(*stored.at(16, 3), encode(0.5f), 2.0f / 65535.0f) << "readDataImage gives the stored values";
+    EXPECT_NEAR(*engine::readImage(folder / "ramp-srgb.png").at(16, 3), 0.5f, 1e-3f) << "readImage decodes them";
+    const auto s = shape(R"({"type": "terrain.fractal", "size": 65, "d": 0, "base": {"file": "ramp-srgb.png", "scale": 10}})", folder);
+    ASSERT_TRUE(s && s->triangles());
+    // Grid column 2k lies on pixel column k.
+    for (int k = 0; k <= 32; k += 4)
+        EXPECT_NEAR(s->triangles()->positions[std::size_t(5 * 65 + 2 * k)].y, 10.0f * *stored.at(k, 0), 1e-4f) << "column " << k;
+}
+
 TEST_F(TerrainPlugin, ErrorsNameTheKey) {
     struct Case {
         const char* json;

@@ -185,3 +185,31 @@ TEST(ImageTexture, FootprintsSelectFilteredMipLevelsInLinearLight) {
     expectNear(t->eval(wide), {0.5f, 0.5f, 0.5f}, 0.02f);
     expectNear(t->average(), {0.5f, 0.5f, 0.5f}, 0.01f);
 }
+
+namespace {
+
+// Integer files: colour channels are sRGB-encoded and tagged so; a single grey channel (a
+// mask, a height map) is written as it is and tagged linear. readImage() gives back what was
+// written either way; readDataImage() gives what is stored.
+TEST(ImageFiles, IntegerFilesReadBackWhatWasWritten) {
+    TempDir dir;
+    Image grey(4, 1, 1), colour(4, 1, 3);
+    for (int x = 0; x < 4; ++x) {
+        *grey.at(x, 0) = 0.25f * float(x) + 0.1f;
+        for (int c = 0; c < 3; ++c) colour.at(x, 0)[c] = 0.25f * float(x) + 0.1f;
+    }
+    writeImage(dir.path() / "grey.png", grey, {PixelFormat::UInt16, true});
+    writeImage(dir.path() / "colour.png", colour, {PixelFormat::UInt16, true});
+    const Image greyBack = readImage(dir.path() / "grey.png"), colourBack = readImage(dir.path() / "colour.png");
+    const Image colourStored = readDataImage(dir.path() / "colour.png");
+    for (int x = 0; x < 4; ++x) {
+        const float v = 0.25f * float(x) + 0.1f;
+        EXPECT_NEAR(*greyBack.at(x, 0), v, 2e-5f) << "grey " << x;
+        EXPECT_NEAR(*readDataImage(dir.path() / "grey.png").at(x, 0), v, 2e-5f) << "grey stored " << x;
+        EXPECT_NEAR(colourBack.at(x, 0)[1], v, 1e-4f) << "colour " << x;
+        const float encoded = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+        EXPECT_NEAR(colourStored.at(x, 0)[1], encoded, 2e-5f) << "colour stored " << x;
+    }
+}
+
+}  // namespace

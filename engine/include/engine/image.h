@@ -50,6 +50,9 @@ ENGINE_API void checkImageOutput(const std::filesystem::path& path, const WriteO
 ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options = {});
 // Reads any format OIIO knows, converted to linear float (8/16-bit sRGB files are decoded).
 ENGINE_API Image readImage(const std::filesystem::path& path);
+// Reads an image that holds data rather than colour (height maps, masks): the values as
+// stored, integer formats scaled to [0, 1], whatever colour space the file claims.
+ENGINE_API Image readDataImage(const std::filesystem::path& path);
 
 // The result of comparing two images pixel by pixel, as `idiff -fail T -failpercent P` does.
 struct ImageComparison {

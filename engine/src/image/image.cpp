@@ -1,3 +1,4 @@
+#include <engine/atomic_file.h>
 #include <engine/error.h>
 #include <engine/image.h>
 
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <system_error>
-#include <unistd.h>
 
 namespace engine {
 
@@ -84,7 +84,14 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
     OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
     if (!image.channelNames.empty()) spec.channelnames = image.channelNames;
     if (image.channels == 4) spec.alpha_channel = 3;
-    const bool srgb = integer && options.srgb;
+    const auto colour = [&](int c) {
+        return image.channelNames.empty() ? (c < 3 && image.channels >= 3) : isColourChannel(image.channelNames[std::size_t(c)]);
+    };
+    bool anyColour = false;
+    for (int c = 0; c < image.channels; ++c) anyColour = anyColour || colour(c);
+    // Tagged sRGB only if some channel is encoded: a mask or a single grey channel is written
+    // as it is, and says so, so that readImage() gives back what was written.
+    const bool srgb = integer && options.srgb && anyColour;
     spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
 
     // Integer files hold display values: encode colour channels with the sRGB curve ourselves,
@@ -95,62 +102,64 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
         encoded = image.pixels;
         for (std::size_t i = 0; i < encoded.size(); ++i) {
             const int c = int(i % std::size_t(image.channels));
-            const bool colour = image.channelNames.empty() ? (c < 3 && image.channels >= 3)
-                                                           : isColourChannel(image.channelNames[c]);
-            encoded[i] = srgb && colour ? linearToSrgb(encoded[i]) : std::clamp(encoded[i], 0.0f, 1.0f);
+            encoded[i] = srgb && colour(c) ? linearToSrgb(encoded[i]) : std::clamp(encoded[i], 0.0f, 1.0f);
         }
         data = encoded.data();
     }
 
-    std::filesystem::path folder = path.parent_path();
-    if (folder.empty()) folder = ".";
-    // The temporary keeps the real extension last so that OIIO picks the right writer.
-    std::string temporaryName = ".";
-    temporaryName += path.stem().string();
-    temporaryName += ".tmp" + std::to_string(::getpid());
-    temporaryName += path.extension().string();
-    const std::filesystem::path temporary = folder / temporaryName;
-
-    auto out = OIIO::ImageOutput::create(temporary.string());
-    if (!out) throw Error(path.string() + ": no image writer for \"" + ext + "\" (" + OIIO::geterror() + ")");
-    bool ok = out->open(temporary.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data) && out->close();
-    if (!ok) {
-        const std::string reason = out->geterror();
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        throw Error(path.string() + ": cannot write image: " + reason);
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        throw Error(path.string() + ": cannot move the finished image into place: " + error.message());
-    }
+    writeAtomically(path, [&](const std::filesystem::path& temporary) {
+        auto out = OIIO::ImageOutput::create(temporary.string());
+        if (!out) throw Error(path.string() + ": no image writer for \"" + ext + "\" (" + OIIO::geterror() + ")");
+        if (!(out->open(temporary.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data) && out->close()))
+            throw Error(path.string() + ": cannot write image: " + out->geterror());
+    });
 }
 
-Image readImage(const std::filesystem::path& path) {
+namespace {
+
+// An image as stored, integer formats scaled to [0, 1], with what its file says of it.
+struct StoredImage {
+    Image image;
+    bool integer = false;  // stored as integers
+    std::string colorSpace;
+    int alphaChannel = -1;
+};
+
+StoredImage readStored(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     checkImageSize(spec.width, spec.height);
-    Image image(spec.width, spec.height, spec.nchannels);
-    image.channelNames = spec.channelnames;
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
+    StoredImage stored;
+    stored.image = Image(spec.width, spec.height, spec.nchannels);
+    stored.image.channelNames = spec.channelnames;
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, stored.image.pixels.data())) {
         throw Error(path.string() + ": cannot read image: " + in->geterror());
     }
-    const bool integer = !spec.format.is_floating_point();
-    const std::string colorSpace = spec.get_string_attribute("oiio:ColorSpace", integer ? "sRGB" : "Linear");
-    if (integer && colorSpace != "Linear") {
+    stored.integer = !spec.format.is_floating_point();
+    stored.colorSpace = spec.get_string_attribute("oiio:ColorSpace", stored.integer ? "sRGB" : "Linear");
+    stored.alphaChannel = spec.alpha_channel;
+    return stored;
+}
+
+}  // namespace
+
+Image readImage(const std::filesystem::path& path) {
+    StoredImage stored = readStored(path);
+    Image& image = stored.image;
+    if (stored.integer && stored.colorSpace != "Linear") {
         for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-            const int c = int(i % std::size_t(spec.nchannels));
-            if (c == spec.alpha_channel || c >= 3) continue;
+            const int c = int(i % std::size_t(image.channels));
+            if (c == stored.alphaChannel || c >= 3) continue;
             float& v = image.pixels[i];
             v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
         }
     }
-    return image;
+    return std::move(stored.image);
 }
+
+Image readDataImage(const std::filesystem::path& path) { return std::move(readStored(path).image); }
 
 namespace {
 

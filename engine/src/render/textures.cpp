@@ -3,6 +3,7 @@
 #include "builtins.h"
 #include "render/image_map.h"
 
+#include <engine/atomic_file.h>
 #include <engine/image.h>
 #include <engine/texture.h>
 
@@ -15,7 +16,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <unistd.h>
 
 namespace engine {
 
@@ -175,15 +175,12 @@ std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
     config.format = OIIO::TypeDesc::HALF;
     config.tile_width = config.tile_height = 64;
     config.attribute("compression", "zip");
-    // Written under a temporary name and renamed, so that a concurrent or interrupted
-    // conversion never leaves a truncated texture behind.
-    const std::filesystem::path temporary = folder / (cached.stem().string() + ".tmp" + std::to_string(::getpid()) + ".exr");
-    if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, linear, temporary.string(), config)) {
-        std::filesystem::remove(temporary, error);
-        throw Error(source.string() + ": cannot make a MIP-mapped texture: " + OIIO::geterror());
-    }
-    std::filesystem::rename(temporary, cached, error);
-    if (error) throw Error(cached.string() + ": cannot move the texture into the cache: " + error.message());
+    // Atomically, so that a concurrent or interrupted conversion never leaves a truncated
+    // texture behind.
+    writeAtomically(cached, [&](const std::filesystem::path& temporary) {
+        if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, linear, temporary.string(), config))
+            throw Error(source.string() + ": cannot make a MIP-mapped texture: " + OIIO::geterror());
+    });
     return cached;
 }
 

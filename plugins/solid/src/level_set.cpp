@@ -3,6 +3,7 @@
 
 #include <solid/level_set.h>
 
+#include <engine/atomic_file.h>
 #include <engine/error.h>
 
 #include <openvdb/openvdb.h>
@@ -212,13 +213,15 @@ void LevelSet::write(const std::filesystem::path& path, Grids grids) const {
         density->setName("density");
         out.push_back(density);
     }
-    try {
-        openvdb::io::File file(path.string());
-        file.write(out);
-        file.close();
-    } catch (const openvdb::Exception& e) {
-        throw engine::Error(path.string() + ": cannot write the OpenVDB file: " + e.what());
-    }
+    engine::writeAtomically(path, [&](const std::filesystem::path& temporary) {
+        try {
+            openvdb::io::File file(temporary.string());
+            file.write(out);
+            file.close();
+        } catch (const openvdb::Exception& e) {
+            throw engine::Error(path.string() + ": cannot write the OpenVDB file: " + e.what());
+        }
+    });
 }
 
 Mesh LevelSet::toMesh(double adaptivity, double isovalue) const {
