@@ -90,4 +90,29 @@ TEST(CsgInfo, ReportsAndExportsBreps) {
     EXPECT_LE(double(differ), 0.005 * double(exact.pixels.size())) << differ << " pixels differ";
 }
 
+// A solid's own brep_* keys decide its B-rep, as they do when the scene renders it; a
+// command-line flag overrides them.
+TEST(CsgInfo, UsesTheScenesBrepKeysUnlessAFlagOverridesThem) {
+    const std::filesystem::path dir = std::filesystem::path(SOLID_TEST_OUTPUT) / "csg_info_keys";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "scene.json") << R"({
+      "version": 1,
+      "cameras": [{"name": "main", "type": "perspective", "from": [0, 0, 6], "to": [0, 0, 0], "fov": 40}],
+      "geometries": {
+        "ball": {"type": "csg", "solid": {"type": "sphere", "radius": 0.5}, "representation": "brep", "brep_resolution": 20}
+      },
+      "nodes": [{"name": "b", "geometry": "ball"}]
+    })";
+    const auto voxelSize = [&](const std::string& flags) {
+        const std::string out = run(std::string(CSG_INFO_BINARY) + " " + (dir / "scene.json").string() + " --resolution 32" + flags);
+        const nlohmann::json solids = nlohmann::json::parse(out, nullptr, false);
+        return solids.is_array() && solids.size() == 1 ? solids[0].at("brep").at("voxel_size").get<double>() : -1.0;
+    };
+    // The ball's bounds are 1 across: a resolution of N gives voxels of about 1 / N.
+    const double fromScene = voxelSize(""), fromFlag = voxelSize(" --brep-resolution 40");
+    ASSERT_GT(fromScene, 0.0);
+    ASSERT_GT(fromFlag, 0.0);
+    EXPECT_NEAR(fromScene / fromFlag, 2.0, 0.1) << "brep_resolution 20 in the scene, 40 on the command line";
+}
+
 }  // namespace

@@ -4,12 +4,16 @@
 // solid: name, volume, centroid, inertia (3x3 about the centroid, unit density), bounds, and
 // the estimated error bounds of the method (see <csg/mass.h>); and `brep`, the solid's
 // boundary representation (<solid/csg_brep.h>): V, E, F, H, B, P, valid, violations, the
-// method, and for the level-set method its voxel size and measured deviation. --export-mesh
+// method, and for the level-set method its voxel size and measured deviation, built with the
+// solid's own brep_* keys unless --brep-resolution, --brep-tolerance or --adaptivity override
+// them. --export-mesh
 // writes each B-rep as DIR/NAME.obj (or .ply), --export-vdb its level set and fog volume as
 // DIR/NAME.vdb. Units are the scene's; quantities are in the solid's own (geometry) space.
 
 #include <csg/mass.h>
 #include <csg/scene_solids.h>
+#include "brep_options.h"
+
 #include <solid/csg_brep.h>
 
 #include <engine/error.h>
@@ -83,25 +87,27 @@ nlohmann::json brepEntry(const csg::Solid& solid, const std::string& name, const
 int main(int argc, char** argv) {
     std::string scenePath;
     int resolution = 512;
-    solid::CsgBrepOptions brepOptions;
+    // B-rep settings given on the command line; the rest come from each solid's scene keys.
+    std::optional<int> brepResolution;
+    std::optional<double> brepTolerance, brepAdaptivity;
     std::string meshDir, meshFormat = "obj", vdbDir;
     for (int i = 1; i < argc; ++i) {
         const bool hasValue = i + 1 < argc;
         if (!std::strcmp(argv[i], "--brep-resolution") && hasValue) {
-            brepOptions.resolution = std::atoi(argv[++i]);
-            if (brepOptions.resolution < 4 || brepOptions.resolution > 4000) {
+            brepResolution = std::atoi(argv[++i]);
+            if (*brepResolution < 4 || *brepResolution > 4000) {
                 std::fprintf(stderr, "csg-info: --brep-resolution must be in [4, 4000]\n");
                 return 2;
             }
         } else if (!std::strcmp(argv[i], "--brep-tolerance") && hasValue) {
-            brepOptions.tolerance = std::atof(argv[++i]);
-            if (!(brepOptions.tolerance > 0.0)) {
+            brepTolerance = std::atof(argv[++i]);
+            if (!(*brepTolerance > 0.0)) {
                 std::fprintf(stderr, "csg-info: --brep-tolerance must be positive\n");
                 return 2;
             }
         } else if (!std::strcmp(argv[i], "--adaptivity") && hasValue) {
-            brepOptions.adaptivity = std::atof(argv[++i]);
-            if (!(brepOptions.adaptivity >= 0.0 && brepOptions.adaptivity <= 1.0)) {
+            brepAdaptivity = std::atof(argv[++i]);
+            if (!(*brepAdaptivity >= 0.0 && *brepAdaptivity <= 1.0)) {
                 std::fprintf(stderr, "csg-info: --adaptivity must be in [0, 1]\n");
                 return 2;
             }
@@ -150,6 +156,10 @@ int main(int argc, char** argv) {
                                        {"centroid", mass.centroidError},
                                        {"inertia", mass.inertiaError},
                                        {"resolution", mass.resolution}};
+            solid::CsgBrepOptions brepOptions = csg::brepOptions(named.representation);
+            if (brepResolution) brepOptions.resolution = *brepResolution;
+            if (brepTolerance) brepOptions.tolerance = *brepTolerance;
+            if (brepAdaptivity) brepOptions.adaptivity = *brepAdaptivity;
             entry["brep"] = brepEntry(solid, named.name, brepOptions, meshDir, meshFormat, vdbDir);
             out.push_back(entry);
         }

@@ -1,5 +1,7 @@
 // The "csg" plugin: constructive solid geometry (docs/csg.md).
 
+#include "brep_options.h"
+
 #include <csg/csg_shape.h>
 #include <csg/parse.h>
 
@@ -10,18 +12,6 @@
 #include <engine/plugin.h>
 
 namespace {
-
-solid::CsgBrepOptions brepOptions(const csg::Representation& representation) {
-    solid::CsgBrepOptions options;
-    options.method = representation.method == "exact"       ? solid::BrepMethod::Exact
-                     : representation.method == "level_set" ? solid::BrepMethod::LevelSet
-                                                            : solid::BrepMethod::Auto;
-    options.resolution = representation.resolution.value_or(options.resolution);
-    // A tolerance, when given, sets the level set's voxel size instead of the resolution.
-    options.tolerance = representation.tolerance.value_or(options.tolerance);
-    options.adaptivity = representation.adaptivity.value_or(options.adaptivity);
-    return options;
-}
 
 // The solid's B-rep as a triangle mesh with the tree's materials: what the renderer draws in
 // place of the exact ray-traced tree. Conversion failures (an empty solid, a non-manifold

@@ -26,21 +26,20 @@ std::vector<NamedSolid> loadSceneSolids(const std::filesystem::path& scenePath) 
             if (!result.ok()) std::fprintf(stderr, "warning: %s\n", result.message.c_str());
         }
     }
-    std::map<const engine::Geometry*, ParsedSolid> solids;
+    std::map<const engine::Geometry*, std::pair<ParsedSolid, Representation>> solids;
     registry.add({engine::Category::Geometry, "csg", "constructive solid geometry", "<in-process>",
                   [&solids](const engine::Properties& p, engine::HostServices& s) -> std::shared_ptr<engine::SceneObject> {
                       // Only the tree is wanted: a geometry without a shape stands in for it.
                       auto geometry = std::make_shared<engine::StaticGeometry>(nullptr);
-                      // The rendering keys are the plugin's business, but they are valid here.
-                      readRepresentation(p);
-                      solids[geometry.get()] = readSolid(p, s);
+                      Representation representation = readRepresentation(p);
+                      solids[geometry.get()] = {readSolid(p, s), std::move(representation)};
                       return geometry;
                   }});
     const auto scene = engine::loadScene(scenePath, registry);
     std::vector<NamedSolid> result;
     for (std::size_t i = 0; i < scene->geometries.size(); ++i) {
         auto it = solids.find(scene->geometries[i].get());
-        if (it != solids.end()) result.push_back({scene->geometryNames[i], std::move(it->second)});
+        if (it != solids.end()) result.push_back({scene->geometryNames[i], std::move(it->second.first), std::move(it->second.second)});
     }
     return result;
 }

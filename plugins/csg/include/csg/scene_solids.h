@@ -15,6 +15,7 @@ namespace csg {
 struct NamedSolid {
     std::string name;  // the entry of "geometries", or the key path of an inline geometry
     ParsedSolid parsed;
+    Representation representation;  // how the scene renders it (its brep_* keys)
 };
 
 // Throws engine::Error (SceneError for mistakes in the file) like engine::loadScene.
