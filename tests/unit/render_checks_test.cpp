@@ -6,6 +6,7 @@
 
 #include <engine/error.h>
 #include <engine/image.h>
+#include <engine/render.h>
 
 #include <gtest/gtest.h>
 
@@ -160,6 +161,32 @@ TEST(RenderChecks, ImageDoesNotDependOnThreadCount) {
     EXPECT_EQ(one.color.pixels, two.color.pixels);
     EXPECT_EQ(one.mask.pixels, two.mask.pixels);
     EXPECT_EQ(one.aovs[0].second.pixels, two.aovs[0].second.pixels);
+}
+
+// Renders of the same time and camera (a progressive view's passes) reuse the evaluated scene
+// and its accelerator; a new time builds them again. The images are the same either way.
+TEST(RenderChecks, TheAcceleratorIsKeptForTheSameTimeAndCamera) {
+    const auto scene = loadSceneText(R"({"version": 1,
+      "render": {"width": 32, "height": 32, "spp": 1, "integrator": "normals", "fps": 10},
+      "geometries": {"ball": {"type": "sphere", "radius": 0.5}},
+      "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 4}],
+      "nodes": [{"name": "ball", "geometry": "ball",
+                 "animation": {"translation": {"keys": [{"time": 0, "value": [-1, 0, 0]}, {"time": 1, "value": [1, 0, 0]}]}}}]})",
+                                     "kept-accelerator");
+    engine::Renderer renderer(*scene, engine_test::fullRegistry());
+    engine::RenderRequest request;
+    request.settings = scene->settings;
+    const engine::RenderResult first = renderer.render(request);
+    EXPECT_TRUE(first.acceleratorBuilt);
+    const engine::RenderResult again = renderer.render(request);
+    EXPECT_FALSE(again.acceleratorBuilt);
+    EXPECT_EQ(again.color.pixels, first.color.pixels);
+    request.time = 0.5;
+    const engine::RenderResult later = renderer.render(request);
+    EXPECT_TRUE(later.acceleratorBuilt);
+    EXPECT_NE(later.color.pixels, first.color.pixels) << "the ball moved";
+    request.time = 0.0;
+    EXPECT_EQ(renderer.render(request).color.pixels, first.color.pixels);
 }
 
 TEST(RenderChecks, AnimatedNodesMoveBetweenFrames) {

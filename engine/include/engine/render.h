@@ -46,6 +46,7 @@ struct RenderResult {
     Image mask;                             // 1 channel: 1 where the pixel-centre camera ray hits geometry
     std::vector<std::pair<Aov, Image>> aovs;
     AcceleratorStats accelerator;
+    bool acceleratorBuilt = false;          // false: the previous render's scene and accelerator served (same time and camera)
     double seconds = 0.0;                   // tracing time, excluding the accelerator build
     std::uint64_t discardedSamples = 0;     // samples dropped because their radiance was not finite
     bool cancelled = false;
@@ -56,7 +57,8 @@ public:
     Renderer(const Scene& scene, const Registry& registry);
     ~Renderer();
 
-    // Evaluates the scene at request.time, (re)builds the accelerator and renders.
+    // Evaluates the scene at request.time, builds the accelerator and renders; a render of
+    // the same time and scene camera as the previous one reuses both.
     RenderResult render(const RenderRequest& request);
 
 private:

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <optional>
+#include <utility>
 
 namespace engine {
 
@@ -131,8 +133,10 @@ struct Renderer::State {
     std::shared_ptr<Integrator> integrator;
     std::string integratorType;
     // The accelerator keeps pointers into the evaluated scene, so it lives here until the
-    // next frame replaces both.
+    // next frame replaces both; both are kept for renders of the same time and camera (the
+    // passes of a progressive view).
     EvaluatedScene evaluated;
+    std::optional<std::pair<double, std::string>> builtFor;  // time, camera name
 
     State(const Scene& s, const Registry& r) : scene(s), registry(r), services(r) {}
 };
@@ -157,11 +161,20 @@ RenderResult Renderer::render(const RenderRequest& request) {
         state.accelerator = std::static_pointer_cast<Accelerator>(state.registry.create(
             Category::Accelerator, settings.accelerator, emptyProperties("render.accelerator"), state.services));
         state.acceleratorType = settings.accelerator;
+        state.builtFor.reset();
     }
 
-    state.evaluated = state.scene.evaluate(request.time, settings.camera);
+    // The scene is immutable and its evaluation deterministic: the same time and camera give
+    // the same evaluated scene, so its accelerator is kept.
+    const std::pair<double, std::string> wanted{request.time, settings.camera};
+    const bool rebuild = state.builtFor != wanted;
+    if (rebuild) {
+        state.builtFor.reset();  // until the build below has succeeded
+        state.evaluated = state.scene.evaluate(request.time, settings.camera);
+        state.accelerator->build(state.evaluated);
+        state.builtFor = wanted;
+    }
     const EvaluatedScene& scene = state.evaluated;
-    state.accelerator->build(scene);
 
     const int width = settings.width, height = settings.height;
     const float aspect = float(width) / float(height);
@@ -318,6 +331,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
     }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.accelerator = state.accelerator->stats();
+    result.acceleratorBuilt = rebuild;
     result.discardedSamples = discarded.load();
     result.cancelled = cancelled.load();
     return result;
