@@ -1,6 +1,8 @@
 // The plugin host against the libraries of tests/plugin_host: one per way a plugin can be
 // refused, each loaded by explicit path from build/test-plugins/<case>/.
 
+#include "shading_test_support.h"
+
 #include <engine/plugin_abi.h>
 #include <engine/plugin_host.h>
 
@@ -19,6 +21,7 @@
 namespace fs = std::filesystem;
 using engine::Category;
 using engine::LoadStatus;
+using engine::test::ScopedEnvironment;
 
 namespace {
 
@@ -48,24 +51,6 @@ bool isStillLoaded(const fs::path& library) {
     if (handle) dlclose(handle);
     return handle != nullptr;
 }
-
-// Sets or clears an environment variable for one test and restores it afterwards.
-class ScopedEnvironment {
-public:
-    ScopedEnvironment(const char* name, std::optional<std::string> value) : name_(name) {
-        if (const char* old = std::getenv(name)) old_ = old;
-        apply(value);
-    }
-    ~ScopedEnvironment() { apply(old_); }
-
-private:
-    void apply(const std::optional<std::string>& value) {
-        if (value) setenv(name_, value->c_str(), 1);
-        else unsetenv(name_);
-    }
-    const char* name_;
-    std::optional<std::string> old_;
-};
 
 // Loads one library that must be refused and checks status, message, the unchanged registry,
 // that the register function never ran when it should not, and that the library was closed.

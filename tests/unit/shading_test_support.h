@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -214,5 +215,25 @@ inline ChiSquareResult chiSquareDirections(const std::function<std::optional<glm
     result.passed = result.statistic < k * q * q * q;
     return result;
 }
+
+// Sets or clears an environment variable for one test and restores it afterwards.
+class ScopedEnvironment {
+public:
+    ScopedEnvironment(const char* name, std::optional<std::string> value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old;
+        apply(value);
+    }
+    ~ScopedEnvironment() { apply(old_); }
+    ScopedEnvironment(const ScopedEnvironment&) = delete;
+    ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
+
+private:
+    void apply(const std::optional<std::string>& value) {
+        if (value) setenv(name_, value->c_str(), 1);
+        else unsetenv(name_);
+    }
+    const char* name_;
+    std::optional<std::string> old_;
+};
 
 }  // namespace engine::test

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 
 using namespace engine;
@@ -210,6 +212,46 @@ TEST(ImageFiles, IntegerFilesReadBackWhatWasWritten) {
         const float encoded = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
         EXPECT_NEAR(colourStored.at(x, 0)[1], encoded, 2e-5f) << "colour stored " << x;
     }
+}
+
+}  // namespace
+
+namespace {
+
+// The texture cache keeps at most $ENGINE_TEXTURE_CACHE_MB: converting a new image removes the
+// least recently used conversions, and using one makes it recent.
+TEST(ImageTexture, TheCacheDropsTheLeastRecentlyUsedTexturesPastItsLimit) {
+    TempDir dir;
+    const std::filesystem::path cache = dir.path() / "cache";
+    const engine::test::ScopedEnvironment folder("ENGINE_TEXTURE_CACHE", cache.string());
+    const auto convert = [&](const char* name) {
+        Image image = blankImage(64, 64, 3);
+        for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = float((i * 2654435761u) % 1000u) / 1000.0f;
+        writeImage(dir.path() / name, image, {PixelFormat::Float});
+        make<Texture>(std::string(R"({"type": "image", "file": ")") + name + R"("})", dir.path());
+    };
+    const auto cached = [&] {
+        std::vector<std::string> names;
+        for (const auto& entry : std::filesystem::directory_iterator(cache)) names.push_back(entry.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    };
+    convert("a.exr");
+    ASSERT_EQ(cached().size(), 1u);
+    const std::uintmax_t one = std::filesystem::file_size(cache / cached()[0]);
+    // Room for two and a half conversions.
+    const engine::test::ScopedEnvironment limit("ENGINE_TEXTURE_CACHE_MB", std::to_string(2.5 * double(one) / (1024.0 * 1024.0)));
+    convert("b.exr");
+    EXPECT_EQ(cached().size(), 2u);
+    // a is used again (a cache hit), so b is now the least recently used.
+    const auto past = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
+    for (const std::string& name : cached()) std::filesystem::last_write_time(cache / name, past);
+    make<Texture>(R"({"type": "image", "file": "a.exr"})", dir.path());
+    convert("c.exr");
+    const std::vector<std::string> kept = cached();
+    ASSERT_EQ(kept.size(), 2u);
+    EXPECT_EQ(kept[0].front(), 'a');
+    EXPECT_EQ(kept[1].front(), 'c');
 }
 
 }  // namespace

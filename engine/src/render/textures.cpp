@@ -11,11 +11,15 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/texture.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
+
+#include <unistd.h>
 
 namespace engine {
 
@@ -153,6 +157,44 @@ std::filesystem::path textureCacheFolder() {
     return std::filesystem::temp_directory_path() / ("fractal-engine-textures-" + std::to_string(::getuid()));
 }
 
+// The most the cache folder may hold before its least recently used textures go: 1 GiB, or
+// $ENGINE_TEXTURE_CACHE_MB megabytes.
+std::uintmax_t textureCacheLimit() {
+    constexpr std::uintmax_t kDefault = std::uintmax_t(1) << 30;
+    const char* text = std::getenv("ENGINE_TEXTURE_CACHE_MB");
+    if (!text || !*text) return kDefault;
+    char* end = nullptr;
+    const double megabytes = std::strtod(text, &end);
+    if (end == text || *end || !(megabytes >= 0.0 && megabytes < 1e9)) return kDefault;
+    return std::uintmax_t(megabytes * 1024.0 * 1024.0);
+}
+
+// Removes the least recently used textures (by modification time: a cache hit touches its
+// file) until the folder holds at most textureCacheLimit() bytes, never `keep`.
+void pruneTextureCache(const std::filesystem::path& folder, const std::filesystem::path& keep) {
+    struct Entry {
+        std::filesystem::file_time_type used;
+        std::uintmax_t bytes;
+        std::filesystem::path path;
+    };
+    std::vector<Entry> entries;
+    std::uintmax_t total = 0;
+    std::error_code error;
+    for (const auto& item : std::filesystem::directory_iterator(folder, error)) {
+        if (!item.is_regular_file(error) || item.path().extension() != ".exr" || item.path().filename().string().front() == '.') continue;
+        const std::uintmax_t bytes = item.file_size(error);
+        if (error) continue;
+        total += bytes;
+        if (item.path() != keep) entries.push_back({item.last_write_time(error), bytes, item.path()});
+    }
+    const std::uintmax_t limit = textureCacheLimit();
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.used < b.used; });
+    for (const Entry& entry : entries) {
+        if (total <= limit) break;
+        if (std::filesystem::remove(entry.path, error)) total -= entry.bytes;
+    }
+}
+
 std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
     std::error_code error;
     const auto absolute = std::filesystem::absolute(source, error);
@@ -163,7 +205,10 @@ std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
     std::snprintf(hex, sizeof hex, "%016zx", key);
     const std::filesystem::path folder = textureCacheFolder();
     const std::filesystem::path cached = folder / (source.stem().string() + "-" + hex + ".exr");
-    if (std::filesystem::exists(cached)) return cached;
+    if (std::filesystem::exists(cached)) {
+        std::filesystem::last_write_time(cached, std::filesystem::file_time_type::clock::now(), error);  // recently used
+        return cached;
+    }
 
     const ImageMap image = ImageMap::load(source);  // linear RGB, finite, non-negative
     OIIO::ImageBuf linear(OIIO::ImageSpec(image.width(), image.height(), 3, OIIO::TypeDesc::FLOAT));
@@ -181,6 +226,7 @@ std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
         if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, linear, temporary.string(), config))
             throw Error(source.string() + ": cannot make a MIP-mapped texture: " + OIIO::geterror());
     });
+    pruneTextureCache(folder, cached);
     return cached;
 }
 
