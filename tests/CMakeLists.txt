@@ -8,19 +8,21 @@ target_compile_definitions(engine_test_support PRIVATE
 
 # Engine unit tests: one GoogleTest binary from tests/unit/*.cpp.
 file(GLOB ENGINE_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(engine_tests ${ENGINE_UNIT_TEST_SOURCES})
-target_link_libraries(engine_tests PRIVATE engine::core render_options engine_test_support GTest::gtest_main)
-target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-target_compile_definitions(engine_tests PRIVATE
-  ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ENGINE_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
-add_dependencies(engine_tests engine_plugins)
+set(engine_unit_libraries engine::core render_options engine_test_support)
 # The CSG library is tested directly as well as through its plugin.
 if(TARGET csg_core)
-  target_link_libraries(engine_tests PRIVATE csg_core)
+  list(APPEND engine_unit_libraries csg_core)
 endif()
-gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ENGINE_PLUGIN_PATH=${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
+engine_add_test(engine_tests
+  SOURCES ${ENGINE_UNIT_TEST_SOURCES}
+  LIBRARIES ${engine_unit_libraries}
+  INCLUDES ${PROJECT_SOURCE_DIR}/engine/src
+  DEFINITIONS
+    ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ENGINE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
+  DEPENDS engine_plugins
+  ENVIRONMENT "ENGINE_PLUGIN_PATH=${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
 
 file(GLOB test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_subdirs})
