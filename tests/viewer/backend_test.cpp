@@ -501,6 +501,14 @@ TEST(NavigationQuality, MovingFramesSettleWithinTheTargetAndRestingOnesAreFull) 
     for (int frame = 0; frame < 40; ++frame) quality.record(1.0);
     EXPECT_EQ(quality.scale(true), 1.0);
 
+    // The full-quality frame waits until the view has rested kRestDelay after a smaller frame.
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point stopped = Clock::now();
+    quality.moved(stopped);
+    EXPECT_GT(quality.restWait(stopped, 0.5), Clock::duration::zero());
+    EXPECT_EQ(quality.restWait(stopped + viewer::NavigationQuality::kRestDelay, 0.5), Clock::duration::zero());
+    EXPECT_EQ(quality.restWait(stopped, 1.0), Clock::duration::zero()) << "the last frame was full: nothing to wait for";
+
     viewer::NavigationQuality off(0.0);
     off.record(1e6);
     EXPECT_EQ(off.scale(true), 1.0) << "a target of 0 keeps full quality";

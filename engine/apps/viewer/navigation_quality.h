@@ -8,11 +8,13 @@
 // the triangle budget scaled as the pixel count. A frame at rest may take longer, up to
 // kRestFactor times the target; if one with MSAA takes longer still, the frames at rest go
 // without MSAA from then on (multisampling multiplies a software rasterizer's cost), until
-// MSAA is asked for again (resetRest()).
+// MSAA is asked for again (resetRest()). And the full-quality frame waits until the view has
+// rested kRestDelay, so that a pause in the middle of a gesture does not cost one.
 
 #include <engine_gl/scene_renderer.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 
@@ -22,12 +24,22 @@ class NavigationQuality {
 public:
     static constexpr double kMinScale = 0.25;  // of the window's width and height
     static constexpr double kRestFactor = 10.0;
+    static constexpr std::chrono::milliseconds kRestDelay{300};
 
     // targetMs <= 0: always full quality.
     explicit NavigationQuality(double targetMs) : targetMs_(targetMs) {}
 
     // The scale of the next frame.
     double scale(bool moving) const { return moving ? movingScale_ : 1.0; }
+
+    // The time of the last moving frame.
+    void moved(std::chrono::steady_clock::time_point now) { lastMoved_ = now; }
+    // How long a view at rest, last drawn at `lastScale`, waits before its full-quality frame
+    // (zero: draw it now).
+    std::chrono::steady_clock::duration restWait(std::chrono::steady_clock::time_point now, double lastScale) const {
+        if (lastScale >= 1.0 || now - lastMoved_ >= kRestDelay) return std::chrono::steady_clock::duration::zero();
+        return kRestDelay - (now - lastMoved_);
+    }
 
     // After a moving frame that took frameMs milliseconds.
     void record(double frameMs) {
@@ -62,6 +74,7 @@ private:
     double targetMs_;
     double movingScale_ = 1.0;
     bool restWithoutMsaa_ = false;
+    std::chrono::steady_clock::time_point lastMoved_{};
 };
 
 }  // namespace viewer

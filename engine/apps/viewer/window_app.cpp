@@ -134,7 +134,9 @@ public:
             if (options_.exitAfter || playing_ || offlineActive_ || flyKeysHeld()) {
                 glfwPollEvents();
             } else {
-                glfwWaitEventsTimeout(0.25);
+                // A view that stopped moving wakes for its full-quality frame.
+                const double restWait = std::chrono::duration<double>(quality_.restWait(std::chrono::steady_clock::now(), drawnScale_)).count();
+                glfwWaitEventsTimeout(restWait > 0.0 ? std::min(restWait, 0.25) : 0.25);
             }
             const auto now = std::chrono::steady_clock::now();
             const double dt = std::min(std::chrono::duration<double>(now - last).count(), 0.25);
@@ -222,6 +224,7 @@ private:
         glfwGetFramebufferSize(window_, &width, &height);
         width = std::max(width, 1), height = std::max(height, 1);
         const auto start = std::chrono::steady_clock::now();
+        bool drawn = true;
         if (offlineActive_) {
             engine::Image image;
             int samples = 0;
@@ -231,19 +234,27 @@ private:
             } else {
                 // Until the first pass lands, the OpenGL image of the scene as last evaluated
                 // (drawing it evaluates nothing: the worker owns the scene now).
-                drawOpenGl(width, height);
+                drawn = drawOpenGl(width, height);
             }
         } else {
-            drawOpenGl(width, height);
+            drawn = drawOpenGl(width, height);
         }
+        // The frame time is that of frames drawn, not of the last one shown again.
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        frameMs_ = frameMs_ <= 0.0 ? ms : 0.9 * frameMs_ + 0.1 * ms;
+        if (drawn) frameMs_ = frameMs_ <= 0.0 ? ms : 0.9 * frameMs_ + 0.1 * ms;
         drawOverlay(width, height);
     }
 
-    // While the view moves, the frame may be smaller (NavigationQuality).
-    void drawOpenGl(int width, int height) {
+    // While the view moves, the frame may be smaller (NavigationQuality). False: the last
+    // frame was shown again, the view has not rested long enough for its full-quality one.
+    bool drawOpenGl(int width, int height) {
         const bool moving = controller_.revision() != drawnRevision_ || drag_ != Drag::None || flyKeysHeld() || playing_;
+        const auto now = std::chrono::steady_clock::now();
+        if (!moving && quality_.restWait(now, drawnScale_) > std::chrono::steady_clock::duration::zero()) {
+            renderer_.present(width, height);
+            return false;
+        }
+        if (moving) quality_.moved(now);
         drawnRevision_ = controller_.revision();
         drawnScale_ = quality_.scale(moving);
         const std::shared_ptr<const engine::Camera> camera = controller_.camera();
@@ -263,6 +274,7 @@ private:
             quality_.recordRest(ms, options.samples);
             if (hadMsaa && quality_.restWithoutMsaa()) showMessage("frames at rest are slow: MSAA is off (M turns it on again)");
         }
+        return true;
     }
 
     void scalePixelError(float factor) {
