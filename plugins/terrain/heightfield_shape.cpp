@@ -170,8 +170,8 @@ engine::ViewPieces HeightFieldShape::viewTessellation(const engine::ShapeView& v
         cached.lastUsed = call;
         pieces.push_back(cached.mesh);
     }
-    // Keep recently dropped patches for when the view comes back, up to as many again as are
-    // in use; the least recently used go first.
+    // Keep dropped patches for when the view comes back: as many as are in use, and 1,024
+    // more; the least recently used go first.
     const std::size_t keep = 2 * patches.size() + kMinCachedPatches;
     if (patchCache_.size() > keep) {
         std::vector<std::pair<std::uint64_t, std::uint64_t>> byAge;  // (last used, key)
