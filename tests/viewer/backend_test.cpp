@@ -250,6 +250,24 @@ TEST(SceneRenderer, InstancesOfOneViewDependentShapeEachGetTheirOwnView) {
     EXPECT_EQ(trianglesOf(*both), nearTriangles + farTriangles) << "each instance draws its own selection";
 }
 
+// The OpenGL view draws at most kMaxDrawnLights lights and counts the ones it leaves out.
+TEST(SceneRenderer, LightsBeyondTheLimitAreCounted) {
+    gl_test::ensureContext();
+    std::string lights;
+    for (int i = 0; i < engine::gl::kMaxDrawnLights + 2; ++i)
+        lights += std::string(i ? ", " : "") + R"({"type": "point", "position": [)" + std::to_string(i - 4) + R"(, 3, 2], "intensity": 1})";
+    const auto scene = engine_test::loadSceneText(R"({"version": 1, "render": {"width": 32, "height": 24},
+      "geometries": {"floor": {"type": "quad", "size": [10, 10]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 4, 6], "to": [0, 0, 0]}],
+      "lights": [)" + lights + R"(],
+      "nodes": [{"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0]}]})",
+                                                  "many-lights");
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24});
+    EXPECT_EQ(renderer.stats().lightsLeftOut, 2u);
+}
+
 // A material that keeps the default preview(), which makes a new constant texture per call.
 class PlainGrey final : public engine::Material {
 public:

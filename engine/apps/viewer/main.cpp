@@ -44,6 +44,9 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
         const engine::EvaluatedScene evaluated = scene.evaluate(scene.frameTime(frame), options.camera.value_or(""));
         const engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, width, height};
         renderer.draw(evaluated, view, drawOptions);
+        if (renderer.stats().lightsLeftOut > 0 && frame == frames.front())
+            std::cerr << "viewer: warning: the OpenGL view is lit by the first " << engine::gl::kMaxDrawnLights
+                      << " lights; " << renderer.stats().lightsLeftOut << " more are left out\n";
         const std::filesystem::path colorPath = sequence ? render_cli::framePath(options.output, frame) : options.output;
         engine::writeImage(colorPath, renderer.readColor(), colorOptions);
         if (options.mask)

@@ -264,6 +264,11 @@ private:
         drawnSamples_ = options.samples;
         const auto start = std::chrono::steady_clock::now();
         renderer_.draw(evaluated_, view, options);
+        if (renderer_.stats().lightsLeftOut > 0 && !lightsWarned_) {
+            lightsWarned_ = true;
+            showMessage("the OpenGL view is lit by the first " + std::to_string(engine::gl::kMaxDrawnLights) + " lights; " +
+                        std::to_string(renderer_.stats().lightsLeftOut) + " more are left out");
+        }
         renderer_.present(width, height);
         glFinish();  // so that the frame time measures the drawing, not the queueing
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -559,6 +564,7 @@ private:
     NavigationQuality quality_{options_.frameTimeTargetMs};
     double drawnScale_ = 1.0;    // of the last frame drawn
     int drawnSamples_ = 1;       // MSAA samples of the last frame drawn
+    bool lightsWarned_ = false;  // said once that lights beyond kMaxDrawnLights are left out
     std::uint64_t drawnRevision_ = 0;  // the camera controller's revision the last frame drew
     Drag drag_ = Drag::None;
     glm::dvec2 lastCursor_{0.0};

@@ -22,8 +22,6 @@ namespace engine::gl {
 
 namespace {
 
-// Must match scene.frag.glsl.
-constexpr int kMaxLights = 8;
 constexpr int kMaxShadowLayers = 48;  // 6 per point light, 1 per directional one
 constexpr int kProceduralTextureSize = 512;
 constexpr int kEnvironmentWidth = 256, kEnvironmentHeight = 128;
@@ -800,10 +798,14 @@ struct SceneRenderer::State {
     std::vector<ShadowLight> gatherLights(const EvaluatedScene& scene, const DrawOptions& options) {
         std::vector<ShadowLight> result;
         int layers = 0;
+        stats.lightsLeftOut = 0;
         for (const Light* light : scene.lights) {
-            if (int(result.size()) == kMaxLights) break;
             const std::optional<LightPreview> preview = light->preview();
             if (!preview) continue;
+            if (int(result.size()) == kMaxDrawnLights) {
+                ++stats.lightsLeftOut;
+                continue;
+            }
             ShadowLight entry{*preview};
             const int needed = preview->kind == LightPreview::Kind::Point ? 6 : 1;
             if (options.shadows && layers + needed <= kMaxShadowLayers) {

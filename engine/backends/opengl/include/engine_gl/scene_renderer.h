@@ -44,6 +44,10 @@ struct DrawOptions {
     std::size_t triangleBudget = 0;
 };
 
+// The most lights a frame is lit by (shading.glsl's MAX_LIGHTS); further ones are left
+// out and counted in FrameStats::lightsLeftOut.
+inline constexpr int kMaxDrawnLights = 8;
+
 struct FrameStats {
     std::size_t instances = 0;
     std::size_t triangles = 0;        // drawn this frame
@@ -57,6 +61,7 @@ struct FrameStats {
     std::size_t residentTextures = 0; // material textures on the GPU now
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
     std::size_t shadowTriangles = 0;  // triangles in each shadow-map layer, as last redrawn
+    std::size_t lightsLeftOut = 0;    // this frame: lights beyond kMaxDrawnLights, not drawn
 };
 
 class SceneRenderer {
