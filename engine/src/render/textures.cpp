@@ -170,8 +170,9 @@ std::uintmax_t textureCacheLimit() {
 }
 
 // Removes the least recently used textures (by modification time: a cache hit touches its
-// file) until the folder holds at most textureCacheLimit() bytes, never `keep`.
-void pruneTextureCache(const std::filesystem::path& folder, const std::filesystem::path& keep) {
+// file) until the folder holds at most textureCacheLimit() bytes, never `keep`. Best effort:
+// a folder another process changes meanwhile is pruned next time.
+void pruneTextureCache(const std::filesystem::path& folder, const std::filesystem::path& keep) try {
     struct Entry {
         std::filesystem::file_time_type used;
         std::uintmax_t bytes;
@@ -193,6 +194,7 @@ void pruneTextureCache(const std::filesystem::path& folder, const std::filesyste
         if (total <= limit) break;
         if (std::filesystem::remove(entry.path, error)) total -= entry.bytes;
     }
+} catch (const std::filesystem::filesystem_error&) {
 }
 
 std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
