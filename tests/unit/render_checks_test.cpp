@@ -163,16 +163,19 @@ TEST(RenderChecks, ImageDoesNotDependOnThreadCount) {
     EXPECT_EQ(one.aovs[0].second.pixels, two.aovs[0].second.pixels);
 }
 
+// A ball of radius 0.5 moving from x = -1 at t = 0 to x = +1 at t = 1, seen orthographically
+// 4 units high on 40 x 40 pixels (10 pixels per unit).
+const char* const kMovingBall = R"({"version": 1,
+  "render": {"width": 40, "height": 40, "spp": 1, "integrator": "normals", "fps": 10},
+  "geometries": {"ball": {"type": "sphere", "radius": 0.5}},
+  "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 4}],
+  "nodes": [{"name": "ball", "geometry": "ball",
+             "animation": {"translation": {"keys": [{"time": 0, "value": [-1, 0, 0]}, {"time": 1, "value": [1, 0, 0]}]}}}]})";
+
 // Renders of the same time and camera (a progressive view's passes) reuse the evaluated scene
 // and its accelerator; a new time builds them again. The images are the same either way.
 TEST(RenderChecks, TheAcceleratorIsKeptForTheSameTimeAndCamera) {
-    const auto scene = loadSceneText(R"({"version": 1,
-      "render": {"width": 32, "height": 32, "spp": 1, "integrator": "normals", "fps": 10},
-      "geometries": {"ball": {"type": "sphere", "radius": 0.5}},
-      "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 4}],
-      "nodes": [{"name": "ball", "geometry": "ball",
-                 "animation": {"translation": {"keys": [{"time": 0, "value": [-1, 0, 0]}, {"time": 1, "value": [1, 0, 0]}]}}}]})",
-                                     "kept-accelerator");
+    const auto scene = loadSceneText(kMovingBall, "kept-accelerator");
     engine::Renderer renderer(*scene, engine_test::fullRegistry());
     engine::RenderRequest request;
     request.settings = scene->settings;
@@ -190,13 +193,7 @@ TEST(RenderChecks, TheAcceleratorIsKeptForTheSameTimeAndCamera) {
 }
 
 TEST(RenderChecks, AnimatedNodesMoveBetweenFrames) {
-    const auto scene = loadSceneText(R"({"version": 1,
-      "render": {"width": 40, "height": 40, "spp": 1, "integrator": "normals", "fps": 10},
-      "geometries": {"ball": {"type": "sphere", "radius": 0.5}},
-      "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 5], "to": [0, 0, 0], "height": 4}],
-      "nodes": [{"name": "ball", "geometry": "ball",
-                 "animation": {"translation": {"keys": [{"time": 0, "value": [-1, 0, 0]}, {"time": 1, "value": [1, 0, 0]}]}}}]})",
-                                     "animated");
+    const auto scene = loadSceneText(kMovingBall, "animated");
     ASSERT_TRUE(scene->isAnimated());
     auto centreX = [&](double time) {
         const auto result = renderScene(*scene, scene->settings, {}, true, 0, time);
