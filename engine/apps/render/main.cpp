@@ -17,9 +17,7 @@
 
 namespace {
 
-constexpr int kExitError = 1;
-constexpr int kExitUsage = 2;
-constexpr int kExitInterrupted = 130;
+constexpr int kExitInterrupted = 130;  // as a shell reports SIGINT
 
 std::atomic<bool> interrupted{false};
 
@@ -184,23 +182,12 @@ int run(const render_cli::Options& options) {
 int main(int argc, char** argv) {
     std::signal(SIGINT, onInterrupt);
     render_cli::Options options;
-    try {
+    return render_cli::runCommand("render", options.scene, [&] {
         options = render_cli::parseOptions(std::vector<std::string>(argv, argv + argc));
         if (options.help) {
             std::cout << render_cli::usage();
             return 0;
         }
         return run(options);
-    } catch (const render_cli::UsageError& e) {
-        std::cerr << "render: " << e.what() << "\nTry 'render --help'.\n";
-        return kExitUsage;
-    } catch (const engine::SceneError& e) {
-        for (const engine::Diagnostic& diagnostic : e.diagnostics()) std::cerr << diagnostic.toString() << "\n";
-        std::cerr << "render: " << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors")
-                  << " in " << options.scene.string() << "\n";
-        return kExitError;
-    } catch (const std::exception& e) {
-        std::cerr << "render: error: " << e.what() << "\n";
-        return kExitError;
-    }
+    });
 }

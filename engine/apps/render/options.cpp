@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <iostream>
 
 namespace render_cli {
 
@@ -38,6 +39,23 @@ engine::PixelFormat parsePixelFormat(const std::string& text) {
 }
 
 }  // namespace
+
+int runCommand(const std::string& program, const std::filesystem::path& scene, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const UsageError& e) {
+        std::cerr << program << ": " << e.what() << "\nTry '" << program << " --help'.\n";
+        return kExitUsage;
+    } catch (const engine::SceneError& e) {
+        for (const engine::Diagnostic& diagnostic : e.diagnostics()) std::cerr << diagnostic.toString() << "\n";
+        std::cerr << program << ": " << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors") << " in "
+                  << scene.string() << "\n";
+        return kExitError;
+    } catch (const std::exception& e) {
+        std::cerr << program << ": error: " << e.what() << "\n";
+        return kExitError;
+    }
+}
 
 int parseBoundedInt(const std::string& flag, const std::string& text, int min, int max) {
     const int value = parseInt(flag, text);

@@ -8,6 +8,7 @@
 #include <engine/render.h>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,16 @@ class UsageError : public engine::Error {
 public:
     using engine::Error::Error;
 };
+
+// Exit statuses every command shares.
+inline constexpr int kExitError = 1;  // a scene error, a file that cannot be read or written, ...
+inline constexpr int kExitUsage = 2;  // a wrong command line
+
+// Runs a command's body and turns what it throws into the messages and exit statuses every
+// command shares: a UsageError is "PROGRAM: message" and a hint to --help, status 2; a
+// SceneError is each diagnostic and their count in `scene`, status 1; any other exception
+// is "PROGRAM: error: message", status 1. `scene` is read only when a SceneError comes.
+int runCommand(const std::string& program, const std::filesystem::path& scene, const std::function<int()>& body);
 
 // The integer after a command-line flag, within [min, max]; anything else is a UsageError
 // naming the flag. Shared by every application's option parser.

@@ -16,9 +16,6 @@
 
 namespace {
 
-constexpr int kExitError = 1;
-constexpr int kExitUsage = 2;
-
 int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
     const int width = options.width.value_or(scene.settings.width);
     const int height = options.height.value_or(scene.settings.height);
@@ -76,23 +73,12 @@ int run(const viewer::Options& options) {
 
 int main(int argc, char** argv) {
     viewer::Options options;
-    try {
+    return render_cli::runCommand("viewer", options.scene, [&] {
         options = viewer::parseOptions(std::vector<std::string>(argv, argv + argc));
         if (options.help) {
             std::cout << viewer::usage();
             return 0;
         }
         return run(options);
-    } catch (const viewer::UsageError& e) {
-        std::cerr << "viewer: " << e.what() << "\nTry 'viewer --help'.\n";
-        return kExitUsage;
-    } catch (const engine::SceneError& e) {
-        for (const engine::Diagnostic& diagnostic : e.diagnostics()) std::cerr << diagnostic.toString() << "\n";
-        std::cerr << "viewer: " << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors")
-                  << " in " << options.scene.string() << "\n";
-        return kExitError;
-    } catch (const std::exception& e) {
-        std::cerr << "viewer: error: " << e.what() << "\n";
-        return kExitError;
-    }
+    });
 }
