@@ -75,6 +75,7 @@ add_subdirectory(third_party/glad)
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(tools/terrain-gen)
+add_subdirectory(tools/fic)
 # Building an application builds every plugin it loads by default.
 get_property(engine_shipped_plugins GLOBAL PROPERTY ENGINE_PLUGINS)
 add_custom_target(engine_plugins)

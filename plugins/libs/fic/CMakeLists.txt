@@ -1,0 +1,8 @@
+# fic: fractal image compression (docs/fic.md) — the encoder, the decoder and the .fic file
+# format, as a static library that the fic tool, the tests and the benchmark link
+# (include <fic/...>).
+add_library(fic STATIC
+  src/arithmetic_coder.cpp src/crc32.cpp src/feature_tree.cpp src/isometry.cpp src/ifs.cpp src/plane.cpp
+  src/colour.cpp src/plane_encoder.cpp src/encoder.cpp src/decoder.cpp src/file_format.cpp)
+target_include_directories(fic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fic PUBLIC engine::core PRIVATE OpenImageIO::OpenImageIO)
