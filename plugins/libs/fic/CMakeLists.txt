@@ -6,3 +6,10 @@ add_library(fic STATIC
   src/colour.cpp src/plane_encoder.cpp src/encoder.cpp src/decoder.cpp src/file_format.cpp)
 target_include_directories(fic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fic PUBLIC engine::core PRIVATE OpenImageIO::OpenImageIO)
+
+# The test images of the fic tests and benchmark (README and licences beside them).
+set(fic_default_images "${PROJECT_SOURCE_DIR}/../shared/data/images")
+if(NOT EXISTS "${fic_default_images}" AND EXISTS "${PROJECT_SOURCE_DIR}/../../shared/data/images")
+  set(fic_default_images "${PROJECT_SOURCE_DIR}/../../shared/data/images")
+endif()
+set(FIC_TEST_IMAGES "${fic_default_images}" CACHE PATH "Folder of the fic tests' and benchmark's images (camera_512.png, ...)")

@@ -42,12 +42,15 @@ int FeatureTree::build(int begin, int end) {
     const int index = int(nodes_.size());
     nodes_.push_back({-1, 0.0f, begin, end, -1, -1});
     if (end - begin <= kLeafSize) return index;
-    // Split at the median of the dimension with the widest spread.
+    // Split at the median of the dimension with the widest spread, judged from at most
+    // kSpreadSamples points (the spread of a sample is as good a guide, and much cheaper).
+    constexpr int kSpreadSamples = 64;
+    const int stride = std::max(1, (end - begin) / kSpreadSamples);
     int dimension = 0;
     float widest = -1.0f;
     for (int d = 0; d < kFeatureSize; ++d) {
         float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-        for (int i = begin; i < end; ++i) {
+        for (int i = begin; i < end; i += stride) {
             const float v = points_[std::size_t(i)].feature[std::size_t(d)];
             lo = std::min(lo, v);
             hi = std::max(hi, v);
@@ -95,25 +98,32 @@ struct Best {
 void FeatureTree::nearest(const Feature& query, int k, int maxLeaves, std::vector<std::uint32_t>& ids) const {
     if (nodes_.empty()) return;
     Best best{std::clamp(k, 1, Best::kMax)};
-    int leavesLeft = maxLeaves;
-    // Depth first, nearer child first; a far child is skipped when the splitting plane alone
-    // is further than the k-th best.
-    struct Pending {
-        int node;
+    // Best bin first (Beis and Lowe, CVPR 1997): descend to the query's leaf, then go on
+    // from the untried branch whose splitting plane is nearest, until maxLeaves leaves are
+    // searched or no branch can hold anything nearer than the k-th best.
+    struct Branch {
         float planeDistance;
+        int node;
+        bool operator<(const Branch& other) const { return planeDistance > other.planeDistance; }  // min-heap
     };
-    Pending stack[64];
-    int top = 0;
-    stack[top++] = {0, 0.0f};
-    while (top > 0 && leavesLeft > 0) {
-        const Pending p = stack[--top];
-        if (p.planeDistance >= best.worst()) continue;
-        const Node* node = &nodes_[std::size_t(p.node)];
+    constexpr int kMaxBranches = 512;
+    Branch heap[kMaxBranches];
+    int branches = 0;
+    heap[branches++] = {0.0f, 0};
+    int leavesLeft = maxLeaves;
+    while (branches > 0 && leavesLeft > 0) {
+        std::pop_heap(heap, heap + branches);
+        const Branch b = heap[--branches];
+        if (b.planeDistance >= best.worst()) break;
+        const Node* node = &nodes_[std::size_t(b.node)];
         while (node->dimension >= 0) {
             const float diff = query[std::size_t(node->dimension)] - node->split;
             const int nearChild = diff < 0.0f ? node->left : node->right;
             const int farChild = diff < 0.0f ? node->right : node->left;
-            if (top < 64) stack[top++] = {farChild, diff * diff};
+            if (branches < kMaxBranches) {
+                heap[branches++] = {std::max(b.planeDistance, diff * diff), farChild};
+                std::push_heap(heap, heap + branches);
+            }
             node = &nodes_[std::size_t(nearChild)];
         }
         for (int i = node->begin; i < node->end; ++i) {

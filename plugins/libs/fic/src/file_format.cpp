@@ -32,6 +32,27 @@ struct PlaneModels {
     }
 };
 
+// Brightness is coded as the difference from the previous range's (modulo the symbol
+// count): neighbouring ranges in quadtree order are mostly alike.
+class OffsetPredictor {
+public:
+    explicit OffsetPredictor(int offsetStep)
+        : symbols_(offsetSymbols(offsetStep)), previous_(int((kOffsetPivot - kOffsetLow) / offsetStep)) {}
+    int residual(int offsetIndex) {
+        const int r = (offsetIndex - previous_ + symbols_) % symbols_;
+        previous_ = offsetIndex;
+        return r;
+    }
+    int value(int residual) {
+        previous_ = (previous_ + residual) % symbols_;
+        return previous_;
+    }
+
+private:
+    int symbols_;
+    int previous_;
+};
+
 std::vector<int> planeSides(const EncodedImage& image) {
     if (image.colour == ColourModel::Grey) return {image.width, image.height};
     const int cw = (image.width + 1) / 2, ch = (image.height + 1) / 2;
@@ -43,7 +64,7 @@ std::vector<int> planeSides(const EncodedImage& image) {
 class PlaneWriter {
 public:
     PlaneWriter(const EncodedPlane& plane, const CodingParameters& p, ArithmeticEncoder& out)
-        : plane_(plane), p_(p), out_(out), models_(p),
+        : plane_(plane), p_(p), out_(out), models_(p), offsets_(p.offsetStep),
           paddedWidth_(paddedSide(plane.width, p)), paddedHeight_(paddedSide(plane.height, p)) {}
 
     void write() {
@@ -73,7 +94,7 @@ private:
                                std::uint32_t(lattice.count()));
             out_.encode(models_.isometry, t.isometry);
         }
-        out_.encode(t.scaleIndex == 0 ? models_.flatOffset : models_.mappedOffset, t.offsetIndex);
+        out_.encode(t.scaleIndex == 0 ? models_.flatOffset : models_.mappedOffset, offsets_.residual(t.offsetIndex));
         ++next_;
     }
 
@@ -81,6 +102,7 @@ private:
     const CodingParameters& p_;
     ArithmeticEncoder& out_;
     PlaneModels models_;
+    OffsetPredictor offsets_;
     int paddedWidth_, paddedHeight_;
     std::size_t next_ = 0;
 };
@@ -88,7 +110,7 @@ private:
 class PlaneReader {
 public:
     PlaneReader(EncodedPlane& plane, const CodingParameters& p, ArithmeticDecoder& in, const std::string& name)
-        : plane_(plane), p_(p), in_(in), name_(name), models_(p),
+        : plane_(plane), p_(p), in_(in), name_(name), models_(p), offsets_(p.offsetStep),
           paddedWidth_(paddedSide(plane.width, p)), paddedHeight_(paddedSide(plane.height, p)) {}
 
     void read() {
@@ -121,7 +143,7 @@ private:
             t.domainY = d / lattice.countX * lattice.step;
             t.isometry = in_.decode(models_.isometry);
         }
-        t.offsetIndex = in_.decode(t.scaleIndex == 0 ? models_.flatOffset : models_.mappedOffset);
+        t.offsetIndex = offsets_.value(in_.decode(t.scaleIndex == 0 ? models_.flatOffset : models_.mappedOffset));
         plane_.transforms.push_back(t);
     }
 
@@ -130,6 +152,7 @@ private:
     ArithmeticDecoder& in_;
     const std::string& name_;
     PlaneModels models_;
+    OffsetPredictor offsets_;
     int paddedWidth_, paddedHeight_;
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 namespace fic {
 
@@ -98,7 +99,7 @@ void PlaneEncoder::searchLevel(Level& level, const EncodeOptions& options) {
     std::vector<std::vector<int>> offsets;
     for (int t = 0; t < kIsometries; ++t) offsets.push_back(isometryOffsets(t, n, halfStride));
 
-    level.fits.resize(std::size_t(level.rangesX) * std::size_t(level.rangesY));
+    level.fits.assign(std::size_t(level.rangesX) * std::size_t(level.rangesY), RangeFits{});
     std::vector<float> range(static_cast<std::size_t>(area));
     std::vector<std::uint32_t> candidates;
     for (int ry = 0; ry < level.rangesY; ++ry)
@@ -112,10 +113,12 @@ void PlaneEncoder::searchLevel(Level& level, const EncodeOptions& options) {
                     squaresR += double(v) * v;
                 }
             // The flat fit, always possible: o = the mean.
-            Fit best;
-            best.offsetIndex = std::int16_t(quantiseOffset(sumR / area, 0.0, offsetStep));
-            const double flat = kOffsetLow + double(best.offsetIndex) * offsetStep;
-            best.error = float(squaresR - 2.0 * flat * sumR + area * flat * flat);
+            RangeFits& result = level.fits[std::size_t(ry * level.rangesX + rx)];
+            result.flat.offsetIndex = std::int16_t(quantiseOffset(sumR / area, 0.0, offsetStep));
+            const double flat = kOffsetLow + double(result.flat.offsetIndex) * offsetStep;
+            result.flat.error = float(std::max(squaresR - 2.0 * flat * sumR + area * flat * flat, 0.0));
+            Fit& best = result.mapped;
+            best.error = std::numeric_limits<float>::infinity();
 
             Feature feature;
             candidates.clear();
@@ -137,7 +140,7 @@ void PlaneEncoder::searchLevel(Level& level, const EncodeOptions& options) {
                 if (denominator <= 0.0) continue;
                 const double s = (area * product - sumR * sumD) / denominator;
                 const long scaleIndex = std::clamp(std::lround(s * kScaleSteps), long(-kMaxScaleIndex), long(kMaxScaleIndex));
-                if (scaleIndex == 0) continue;  // the flat fit covers it
+                if (scaleIndex == 0) continue;  // that is the flat fit
                 const double sq = double(scaleIndex) / kScaleSteps;
                 const int offsetIndex = quantiseOffset((sumR - sq * sumD) / area, sq, offsetStep);
                 const double o = kOffsetLow + double(offsetIndex) * offsetStep - kOffsetPivot * sq;
@@ -151,11 +154,10 @@ void PlaneEncoder::searchLevel(Level& level, const EncodeOptions& options) {
                     best.error = float(std::max(error, 0.0));
                 }
             }
-            level.fits[std::size_t(ry * level.rangesX + rx)] = best;
         }
 }
 
-const PlaneEncoder::Fit& PlaneEncoder::fit(int levelIndex, int x, int y) const {
+const PlaneEncoder::RangeFits& PlaneEncoder::fits(int levelIndex, int x, int y) const {
     const Level& level = levels_[std::size_t(levelIndex)];
     return level.fits[std::size_t((y >> level.rangeLog2) * level.rangesX + (x >> level.rangeLog2))];
 }
@@ -168,9 +170,8 @@ double PlaneEncoder::leafBits(int levelIndex, const Fit& f) const {
     return kMapBits + kIsometryBits + std::log2(double(std::max(levels_[std::size_t(levelIndex)].lattice.count(), 1)));
 }
 
-void PlaneEncoder::appendLeaf(int levelIndex, int x, int y, EncodedPlane& out) const {
+void PlaneEncoder::appendLeaf(int levelIndex, int x, int y, const Fit& f, EncodedPlane& out) const {
     const Level& level = levels_[std::size_t(levelIndex)];
-    const Fit& f = fit(levelIndex, x, y);
     Transform t;
     t.x = x;
     t.y = y;
@@ -198,8 +199,11 @@ EncodedPlane PlaneEncoder::forEachTopBlock(EachBlock each) const {
 
 void PlaneEncoder::splitByTolerance(int levelIndex, int x, int y, double tolerance, EncodedPlane& out) const {
     const int n = 1 << levels_[std::size_t(levelIndex)].rangeLog2;
-    if (levelIndex == 0 || fit(levelIndex, x, y).error <= tolerance * tolerance * n * n) {
-        appendLeaf(levelIndex, x, y, out);
+    const RangeFits& f = fits(levelIndex, x, y);
+    // The cheaper flat fit whenever it is within the tolerance.
+    const double allowed = tolerance * tolerance * n * n;
+    if (f.flat.error <= allowed || levelIndex == 0 || f.mapped.error <= allowed) {
+        appendLeaf(levelIndex, x, y, f.flat.error <= allowed ? f.flat : f.leastError(), out);
         return;
     }
     const int h = n / 2;
@@ -207,11 +211,14 @@ void PlaneEncoder::splitByTolerance(int levelIndex, int x, int y, double toleran
 }
 
 double PlaneEncoder::splitByCost(int levelIndex, int x, int y, double lambda, EncodedPlane& out) const {
-    const Fit& f = fit(levelIndex, x, y);
+    const RangeFits& f = fits(levelIndex, x, y);
     const double flagBits = levelIndex > 0 ? 1.0 : 0.0;
-    const double leafCost = f.error + lambda * (leafBits(levelIndex, f) + flagBits);
+    const double flatCost = f.flat.error + lambda * (leafBits(levelIndex, f.flat) + flagBits);
+    const double mappedCost = f.mapped.error + lambda * (leafBits(levelIndex, f.mapped) + flagBits);
+    const Fit& leaf = mappedCost < flatCost ? f.mapped : f.flat;
+    const double leafCost = std::min(flatCost, mappedCost);
     if (levelIndex == 0) {
-        appendLeaf(levelIndex, x, y, out);
+        appendLeaf(levelIndex, x, y, leaf, out);
         return leafCost;
     }
     const std::size_t mark = out.transforms.size();
@@ -220,7 +227,7 @@ double PlaneEncoder::splitByCost(int levelIndex, int x, int y, double lambda, En
     for (int q = 0; q < 4; ++q) splitCost += splitByCost(levelIndex - 1, x + (q & 1) * h, y + (q >> 1) * h, lambda, out);
     if (splitCost < leafCost) return splitCost;
     out.transforms.resize(mark);
-    appendLeaf(levelIndex, x, y, out);
+    appendLeaf(levelIndex, x, y, leaf, out);
     return leafCost;
 }
 

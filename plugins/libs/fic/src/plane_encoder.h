@@ -25,23 +25,28 @@ private:
     struct Fit {
         std::uint32_t domain = 0;
         std::uint8_t isometry = 0;
-        std::int8_t scaleIndex = 0;
+        std::int8_t scaleIndex = 0;  // 0: flat, o only
         std::int16_t offsetIndex = 0;
         float error = 0.0f;  // sum of squared differences over the range, quantised s and o
+    };
+    // A range's two choices: the flat fit costs few bits, the best map fewer errors.
+    struct RangeFits {
+        Fit flat, mapped;  // mapped.error is infinite if no domain was found
+        const Fit& leastError() const { return mapped.error < flat.error ? mapped : flat; }
     };
     struct Level {
         int rangeLog2 = 0;
         int rangesX = 0, rangesY = 0;
         DomainLattice lattice;
-        std::vector<Fit> fits;  // ranges in raster order
+        std::vector<RangeFits> fits;  // ranges in raster order
     };
 
     void searchLevel(Level& level, const EncodeOptions& options);
-    const Fit& fit(int levelIndex, int x, int y) const;
+    const RangeFits& fits(int levelIndex, int x, int y) const;
     double leafBits(int levelIndex, const Fit& f) const;
     void splitByTolerance(int levelIndex, int x, int y, double tolerance, EncodedPlane& out) const;
     double splitByCost(int levelIndex, int x, int y, double lambda, EncodedPlane& out) const;
-    void appendLeaf(int levelIndex, int x, int y, EncodedPlane& out) const;
+    void appendLeaf(int levelIndex, int x, int y, const Fit& f, EncodedPlane& out) const;
     template <typename EachBlock>
     EncodedPlane forEachTopBlock(EachBlock each) const;
 
