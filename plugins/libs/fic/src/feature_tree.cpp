@@ -120,8 +120,9 @@ void FeatureTree::nearest(const Feature& query, int k, int maxLeaves, std::vecto
             const float diff = query[std::size_t(node->dimension)] - node->split;
             const int nearChild = diff < 0.0f ? node->left : node->right;
             const int farChild = diff < 0.0f ? node->right : node->left;
-            if (branches < kMaxBranches) {
-                heap[branches++] = {std::max(b.planeDistance, diff * diff), farChild};
+            const float planeDistance = std::max(b.planeDistance, diff * diff);
+            if (branches < kMaxBranches && planeDistance < best.worst()) {
+                heap[branches++] = {planeDistance, farChild};
                 std::push_heap(heap, heap + branches);
             }
             node = &nodes_[std::size_t(nearChild)];

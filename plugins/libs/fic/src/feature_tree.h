@@ -37,7 +37,7 @@ public:
     void nearest(const Feature& query, int k, int maxLeaves, std::vector<std::uint32_t>& ids) const;
 
 private:
-    static constexpr int kLeafSize = 8;
+    static constexpr int kLeafSize = 16;
     struct Node {
         int dimension;  // < 0: a leaf holding points [begin, end)
         float split;

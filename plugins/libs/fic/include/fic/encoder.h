@@ -28,8 +28,8 @@ struct EncodeOptions {
     CodingParameters parameters;
     // Search effort: candidates taken from the kd-tree for each sign of s, and how many of
     // its leaves a query may visit (approximate nearest neighbours).
-    int candidates = 6;
-    int maxLeaves = 6;
+    int candidates = 12;
+    int maxLeaves = 16;
 };
 
 struct EncodeResult {
