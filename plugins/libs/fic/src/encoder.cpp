@@ -72,28 +72,32 @@ EncodeResult encode(const engine::Image& image, const EncodeOptions& options) {
     if (options.target == Target::Tolerance) {
         chosen = partition([&](const PlaneEncoder& s) { return s.partitionByTolerance(options.value); });
     } else {
-        // Bisect log(lambda): the file shrinks and the error grows as lambda grows. `good`
-        // meets the target; if even the smallest lambda misses it, the best quality wins.
+        // Bisect log(lambda) between an end that meets the target and one that does not:
+        // files shrink and errors grow with lambda, so a ratio is met at large lambdas and a
+        // PSNR at small ones. If even the `good` end misses, it is the closest there is.
         const double channels = shape.colour == ColourModel::Grey ? 1.0 : 3.0;
         const double byteBudget = double(image.width) * image.height * channels / options.value;
         const auto meets = [&](const Candidate& c) {
             return options.target == Target::Ratio ? double(c.bytes.size()) <= byteBudget
                                                    : decodedPsnr(c.encoded, original) >= options.value;
         };
-        double low = std::log(kLowestLambda), high = std::log(kHighestLambda);
-        Candidate lowest = byCost(std::exp(low));
-        if (meets(lowest)) {
-            chosen = std::move(lowest);
-        } else {
-            chosen = byCost(std::exp(high));
-            for (int step = 0; step < kLambdaSteps; ++step) {
-                const double middle = 0.5 * (low + high);
-                Candidate c = byCost(std::exp(middle));
-                if (meets(c)) {
-                    high = middle;
-                    chosen = std::move(c);
-                } else {
-                    low = middle;
+        const bool byRatio = options.target == Target::Ratio;
+        double good = std::log(byRatio ? kHighestLambda : kLowestLambda);
+        double bad = std::log(byRatio ? kLowestLambda : kHighestLambda);
+        chosen = byCost(std::exp(good));
+        if (meets(chosen)) {
+            if (Candidate c = byCost(std::exp(bad)); meets(c)) {
+                chosen = std::move(c);
+            } else {
+                for (int step = 0; step < kLambdaSteps; ++step) {
+                    const double middle = 0.5 * (good + bad);
+                    c = byCost(std::exp(middle));
+                    if (meets(c)) {
+                        good = middle;
+                        chosen = std::move(c);
+                    } else {
+                        bad = middle;
+                    }
                 }
             }
         }

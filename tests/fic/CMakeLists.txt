@@ -1,0 +1,13 @@
+# Tests of the fractal image compression library (plugins/libs/fic) and the fic command:
+# decoding converges from any start, the maps are contractive, reported and decoded PSNR
+# agree, resolution independence, colour, the arithmetic coder, and broken files.
+engine_add_test(fic_tests
+  SOURCES codec_test.cpp format_test.cpp cli_test.cpp
+  LIBRARIES fic engine::core
+  INCLUDES ${PROJECT_SOURCE_DIR}/plugins/libs/fic/src
+  DEFINITIONS
+    FIC_TEST_IMAGES="${FIC_TEST_IMAGES}"
+    FIC_BINARY="$<TARGET_FILE:fic-tool>"
+    FIC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/fic"
+  DEPENDS fic-tool
+  LABELS fic)
