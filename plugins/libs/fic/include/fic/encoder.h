@@ -28,7 +28,7 @@ struct EncodeOptions {
     CodingParameters parameters;
     // Search effort: candidates taken from the kd-tree for each sign of s, and how many of
     // its leaves a query may visit (approximate nearest neighbours).
-    int candidates = 12;
+    int candidates = 16;
     int maxLeaves = 16;
 };
 

@@ -37,7 +37,7 @@ struct CodingParameters {
     int minRangeLog2 = 2;     // smallest range: 4x4
     int maxRangeLog2 = 5;     // largest range: 32x32
     int domainStepShift = 0;  // domain lattice step = range size >> shift (at least 2)
-    int offsetStep = 2;       // brightness quantisation step in grey levels
+    int offsetStep = 4;       // brightness quantisation step in grey levels
 };
 
 // One range's map.
