@@ -65,7 +65,7 @@ private:
     int width_, height_;
     std::vector<Map> maps_;
     std::vector<std::vector<int>> offsetTables_;  // per (size level, isometry)
-    mutable std::vector<float> half_;
+    mutable std::vector<float> half_;  // apply()'s shrunk input: one operator per thread
 };
 
 }  // namespace fic
