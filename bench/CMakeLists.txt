@@ -22,6 +22,8 @@ if(TARGET csg_core)
 endif()
 
 # Fractal image compression against baseline JPEG at the same file size (see docs/fic.md).
-add_executable(fic_bench fic_bench.cpp)
-target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
-target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
+if(TARGET fic)
+  add_executable(fic_bench fic_bench.cpp)
+  target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
+  target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
+endif()

@@ -1,6 +1,9 @@
 # Tests of the fractal image compression library (plugins/libs/fic) and the fic command:
 # decoding converges from any start, the maps are contractive, reported and decoded PSNR
 # agree, resolution independence, colour, the arithmetic coder, and broken files.
+if(NOT TARGET fic)
+  return()
+endif()
 engine_add_test(fic_tests
   SOURCES codec_test.cpp format_test.cpp cli_test.cpp
   LIBRARIES fic engine::core
