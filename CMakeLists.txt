@@ -50,31 +50,32 @@ endforeach()
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
 # The viewer: GLFW windows, and OSMesa (Mesa's off-screen llvmpipe) for headless drawing.
 # OpenGL functions come through the generated loader in third_party/glad.
 find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
-# Later capabilities add their packages here: OpenSubdiv (subdivision).
-# Solid modelling: CGAL (exact predicates, triangulation, corefinement booleans; header-only)
-# and OpenVDB (level sets). OpenVDB's own find module wants Boost.Iostreams' CMake files,
-# which Debian's libopenvdb-dev does not pull in; the library and its headers are enough.
-find_package(CGAL 5.5 REQUIRED)
-find_package(Imath REQUIRED)  # OpenVDB's half type
-find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
-find_library(OPENVDB_LIBRARY openvdb REQUIRED)
-add_library(OpenVDB::openvdb SHARED IMPORTED)
-set_target_properties(OpenVDB::openvdb PROPERTIES
-  IMPORTED_LOCATION ${OPENVDB_LIBRARY}
-  INTERFACE_INCLUDE_DIRECTORIES ${OPENVDB_INCLUDE_DIR}
-  INTERFACE_LINK_LIBRARIES "TBB::tbb;Imath::Imath")
+# Only the engine core's own packages are found here; each plugin and each library of
+# plugins/libs finds its own (CGAL, OpenVDB, tinyobjloader...) in its CMakeLists.txt, so that a
+# build without a plugin does not need its packages (docs/plugins.md, "Build options").
 
 add_subdirectory(third_party/glad)
 add_subdirectory(engine)
 add_subdirectory(plugins)
-add_subdirectory(tools/terrain-gen)
+# Tools on the plugins' libraries, where those are built.
+set(engine_tool_dirs)
+if(TARGET terrain_generator)
+  list(APPEND engine_tool_dirs tools/terrain-gen)
+endif()
+if(TARGET csg_brep)
+  list(APPEND engine_tool_dirs tools/csg-info)
+endif()
+foreach(dir ${engine_tool_dirs})
+  add_subdirectory(${dir})
+endforeach()
+# No plugin, library or tool uses another plugin's folder (docs/plugins.md).
+engine_check_plugin_isolation(plugins ${engine_tool_dirs})
 # Building an application builds every plugin it loads by default.
 get_property(engine_shipped_plugins GLOBAL PROPERTY ENGINE_PLUGINS)
 add_custom_target(engine_plugins)

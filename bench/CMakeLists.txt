@@ -2,9 +2,11 @@
 add_executable(ray_bench ray_bench.cpp)
 target_link_libraries(ray_bench PRIVATE engine::core embree TBB::tbb)
 
-add_executable(terrain_bench terrain_bench.cpp)
-target_link_libraries(terrain_bench PRIVATE terrain_core engine::core)
-add_dependencies(terrain_bench engine_plugins)
+if(TARGET terrain)
+  add_executable(terrain_bench terrain_bench.cpp)
+  target_link_libraries(terrain_bench PRIVATE terrain_generator engine::core)
+  add_dependencies(terrain_bench engine_plugins)
+endif()
 
 add_executable(shading_bench shading_bench.cpp)
 target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)

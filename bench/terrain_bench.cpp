@@ -3,7 +3,7 @@
 // See docs/benchmarks.md. The last line is always terrain_4097_seconds=<n> (one core,
 // generation only, best of the repeats).
 
-#include "heightfield.h"
+#include <terrain/heightfield.h>
 
 #include <engine/plugin_host.h>
 #include <engine/registry.h>

@@ -6,12 +6,32 @@ target_compile_definitions(engine_test_support PRIVATE
   ENGINE_BINARY_DIR="${PROJECT_BINARY_DIR}"
   ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
 
-# Engine unit tests: one GoogleTest binary from tests/unit/*.cpp.
+# Tests that need a plugin or a library are added only when it is built (docs/plugins.md,
+# "Build options"). The suites that render the shared scenes (tests/golden, scenes/) use the
+# shapes, mesh, csg and terrain plugins all together.
+if(TARGET shapes AND TARGET mesh AND TARGET csg AND TARGET terrain)
+  set(ENGINE_SCENE_PLUGINS_BUILT TRUE)
+else()
+  set(ENGINE_SCENE_PLUGINS_BUILT FALSE)
+  message(STATUS "Tests: the golden, viewer and command tests need the shapes, mesh, csg and terrain plugins; left out")
+endif()
+
+# Engine unit tests: one GoogleTest binary from tests/unit/*.cpp, less those whose plugin or
+# library is not built.
 file(GLOB ENGINE_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 set(engine_unit_libraries engine::core render_options engine_test_support)
 # The CSG library is tested directly as well as through its plugin.
-if(TARGET csg_core)
+if(TARGET csg_core AND TARGET csg AND TARGET shapes)
   list(APPEND engine_unit_libraries csg_core)
+else()
+  list(REMOVE_ITEM ENGINE_UNIT_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/csg_test.cpp)
+endif()
+if(NOT TARGET mesh)
+  list(REMOVE_ITEM ENGINE_UNIT_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/mesh_test.cpp)
+endif()
+if(NOT TARGET shapes)
+  list(REMOVE_ITEM ENGINE_UNIT_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/shapes_test.cpp
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/unit/render_checks_test.cpp)
 endif()
 engine_add_test(engine_tests
   SOURCES ${ENGINE_UNIT_TEST_SOURCES}

@@ -1,6 +1,6 @@
 #include "planet.h"
 
-#include "random.h"
+#include <terrain/random.h>
 
 #include <engine/error.h>
 

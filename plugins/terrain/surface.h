@@ -5,7 +5,7 @@
 // patches) takes its vertices, normals, uvs and cell triangulation from here, so they all
 // describe exactly the same surface.
 
-#include "heightfield.h"
+#include <terrain/heightfield.h>
 
 #include <engine/geometry.h>
 

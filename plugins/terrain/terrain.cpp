@@ -5,7 +5,7 @@
 #include "heightfield_shape.h"
 #include "planet.h"
 #include "surface.h"
-#include "terrain_params.h"
+#include <terrain/terrain_params.h>
 
 #include <engine/geometry.h>
 #include <engine/plugin.h>

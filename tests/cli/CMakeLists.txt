@@ -1,10 +1,12 @@
 # End-to-end tests of the render command: exit codes, messages and the files it writes.
-engine_add_test(cli_tests
-  SOURCES cli_test.cpp
-  LIBRARIES engine::core engine_test_support
-  DEFINITIONS
-    RENDER_BINARY="$<TARGET_FILE:render>"
-    ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CLI_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/cli"
-  DEPENDS render
-  LABELS cli)
+if(TARGET shapes AND TARGET mesh)
+  engine_add_test(cli_tests
+    SOURCES cli_test.cpp
+    LIBRARIES engine::core engine_test_support
+    DEFINITIONS
+      RENDER_BINARY="$<TARGET_FILE:render>"
+      ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CLI_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/cli"
+    DEPENDS render
+    LABELS cli)
+endif()

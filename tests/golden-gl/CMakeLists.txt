@@ -1,8 +1,10 @@
 # Golden images of the OpenGL backend: tests/golden/*.json against tests/golden-gl/references/*.png.
-engine_add_test(gl_golden_tests
-  SOURCES gl_golden_test.cpp
-  LIBRARIES gl_test_support engine_test_support
-  DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DEPENDS engine_plugins
-  LABELS opengl
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/viewer/lsan.supp")
+if(ENGINE_SCENE_PLUGINS_BUILT)
+  engine_add_test(gl_golden_tests
+    SOURCES gl_golden_test.cpp
+    LIBRARIES gl_test_support engine_test_support
+    DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DEPENDS engine_plugins
+    LABELS opengl
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/viewer/lsan.supp")
+endif()

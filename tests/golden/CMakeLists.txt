@@ -1,7 +1,9 @@
 # Golden-image tests: tests/golden/*.json against tests/golden/references/*.png.
-engine_add_test(golden_tests
-  SOURCES golden_test.cpp
-  LIBRARIES engine::core engine_test_support
-  DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DEPENDS engine_plugins
-  LABELS golden)
+if(ENGINE_SCENE_PLUGINS_BUILT)
+  engine_add_test(golden_tests
+    SOURCES golden_test.cpp
+    LIBRARIES engine::core engine_test_support
+    DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DEPENDS engine_plugins
+    LABELS golden)
+endif()

@@ -3,8 +3,8 @@
 // is a standard normal; and the heights are reproducible (threads, runs, a pinned checksum)
 // and tile when asked to.
 
-#include "heightfield.h"
-#include "random.h"
+#include <terrain/heightfield.h>
+#include <terrain/random.h>
 
 #include <engine/error.h>
 

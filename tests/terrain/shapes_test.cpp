@@ -4,7 +4,7 @@
 #include "heightfield_shape.h"
 #include "planet.h"
 #include "plugin_test_support.h"
-#include "random.h"
+#include <terrain/random.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // terrain-gen end to end: the file it writes holds the generator's heights, and bad options
 // fail with exit code 2 and a message naming the option.
 
-#include "heightfield.h"
+#include <terrain/heightfield.h>
 
 #include <engine/image.h>
 

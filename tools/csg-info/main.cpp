@@ -12,9 +12,9 @@
 
 #include <csg/mass.h>
 #include <csg/scene_solids.h>
-#include "brep_options.h"
 
 #include <solid/csg_brep.h>
+#include <solid/csg_brep_options.h>
 
 #include <engine/error.h>
 
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
                                        {"centroid", mass.centroidError},
                                        {"inertia", mass.inertiaError},
                                        {"resolution", mass.resolution}};
-            solid::CsgBrepOptions brepOptions = csg::brepOptions(named.representation);
+            solid::CsgBrepOptions brepOptions = solid::csgBrepOptions(named.representation);
             if (brepResolution) brepOptions.resolution = *brepResolution;
             if (brepTolerance) brepOptions.tolerance = *brepTolerance;
             if (brepAdaptivity) brepOptions.adaptivity = *brepAdaptivity;

@@ -4,7 +4,7 @@
 //
 //   terrain-gen --size 4097 --H 1.1 --d 300 --seed 3 -o heights.exr
 
-#include "terrain_params.h"
+#include <terrain/terrain_params.h>
 
 #include <engine/document.h>
 #include <engine/image.h>

@@ -1,6 +1,6 @@
-#include "heightfield.h"
+#include <terrain/heightfield.h>
 
-#include "random.h"
+#include <terrain/random.h>
 
 #include <engine/error.h>
 

@@ -1,4 +1,4 @@
-#include "random.h"
+#include <terrain/random.h>
 
 #include <cmath>
 

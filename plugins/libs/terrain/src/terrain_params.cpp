@@ -1,4 +1,4 @@
-#include "terrain_params.h"
+#include <terrain/terrain_params.h>
 
 #include <engine/image.h>
 

@@ -12,7 +12,7 @@
 // Each triangle gets the material slot of the CSG surface it lies on (found by a short ray
 // into the solid along its normal), as the ray tracer would report it.
 //
-// Target `solid_csg` (links csg_core, brep, solid_vdb and CGAL).
+// Target `csg_brep` (links csg_core, brep, levelset and CGAL).
 
 #include <solid/brep.h>
 #include <solid/level_set.h>

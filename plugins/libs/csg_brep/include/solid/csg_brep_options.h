@@ -1,18 +1,19 @@
 #pragma once
 
-// The B-rep options of a "csg" geometry's representation keys, for the plugin and csg-info.
-
-#include <csg/parse.h>
+// The B-rep options of a "csg" geometry's representation keys (brep_method, brep_resolution,
+// brep_tolerance, brep_adaptivity), for the csg plugin and csg-info.
 
 #include <solid/csg_brep.h>
 
-namespace csg {
+#include <csg/parse.h>
 
-inline solid::CsgBrepOptions brepOptions(const Representation& representation) {
-    solid::CsgBrepOptions options;
-    options.method = representation.method == "exact"       ? solid::BrepMethod::Exact
-                     : representation.method == "level_set" ? solid::BrepMethod::LevelSet
-                                                            : solid::BrepMethod::Auto;
+namespace solid {
+
+inline CsgBrepOptions csgBrepOptions(const csg::Representation& representation) {
+    CsgBrepOptions options;
+    options.method = representation.method == "exact"       ? BrepMethod::Exact
+                     : representation.method == "level_set" ? BrepMethod::LevelSet
+                                                            : BrepMethod::Auto;
     options.resolution = representation.resolution.value_or(options.resolution);
     // A tolerance, when given, sets the level set's voxel size instead of the resolution.
     options.tolerance = representation.tolerance.value_or(options.tolerance);
@@ -20,4 +21,4 @@ inline solid::CsgBrepOptions brepOptions(const Representation& representation) {
     return options;
 }
 
-}  // namespace csg
+}  // namespace solid

@@ -4,7 +4,7 @@
 // (negative inside) stored only in a narrow band of voxels around the surface; the space
 // farther in or out is summarised by tiles of -background / +background.
 //
-// Target `solid_vdb`; the header keeps OpenVDB out of its users (the grid is held behind a
+// Target `levelset`; the header keeps OpenVDB out of its users (the grid is held behind a
 // pointer to an implementation).
 
 #include <solid/mesh.h>

@@ -3,7 +3,7 @@
 // Reading the generator's keys from a scene object (shared by the plugin and terrain-gen, so
 // that both check them the same way and name the key in every error).
 
-#include "heightfield.h"
+#include <terrain/heightfield.h>
 
 #include <engine/properties.h>
 
