@@ -2,8 +2,9 @@
 # each plugin folder left out in turn still configures, with the others built; the csg
 # plugin configures without CGAL and OpenVDB; and the configure refuses a plugin that links
 # another plugin's code. Configuring takes seconds; building every variant would not.
-set(configure_check ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_check.cmake)
+# The script's -D arguments must come before -P.
+set(configure_check ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR})
+set(check_script -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_check.cmake)
 set(quick_options "-DENGINE_BUILD_TESTS=OFF|-DENGINE_BUILD_BENCHMARKS=OFF|-DCMAKE_BUILD_TYPE=Release")
 set(output_root ${CMAKE_BINARY_DIR}/test-output/configure)
 
@@ -26,7 +27,7 @@ foreach(name ${plugin_names})
   add_test(NAME configure_without_${name}
            COMMAND ${configure_check} -DBINARY=${output_root}/without-${name}
                    "-DOPTIONS=${quick_options}|-DENGINE_WITH_${option_name}=OFF"
-                   "-DEXPECT_OUTPUT=Plugins built: ${others}; left out: ${name}")
+                   "-DEXPECT_OUTPUT=Plugins built: ${others}; left out: ${name}" ${check_script})
   set_tests_properties(configure_without_${name} PROPERTIES LABELS configure)
 endforeach()
 
@@ -37,11 +38,11 @@ set(no_solid_packages "-DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON|-DCMAKE_DISABLE_FIND
 add_test(NAME configure_csg_without_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/csg-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}|-DENGINE_WITH_SOLID=OFF"
-                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: csg mesh shapes terrain; left out: solid")
+                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: csg mesh shapes terrain; left out: solid" ${check_script})
 add_test(NAME configure_solid_needs_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/solid-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}" -DEXPECT_FAILURE=ON
-                 "-DEXPECT_OUTPUT=solid plugin needs the brep and levelset libraries.*-DENGINE_WITH_SOLID=OFF")
+                 "-DEXPECT_OUTPUT=solid plugin needs the brep and levelset libraries.*-DENGINE_WITH_SOLID=OFF" ${check_script})
 
 # cross-plugin/: plugin b links a library from plugin a's folder, which the check refuses.
 add_test(NAME configure_refuses_cross_plugin_link
@@ -49,6 +50,6 @@ add_test(NAME configure_refuses_cross_plugin_link
                  -DBINARY=${output_root}/cross-plugin -DEXPECT_FAILURE=ON
                  "-DOPTIONS=-DENGINE_PROJECT_CMAKE_DIR=${PROJECT_SOURCE_DIR}/cmake"
                  "-DEXPECT_OUTPUT=links a_core, which is defined in the plugin folder .*/plugins/a"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_check.cmake)
+                 ${check_script})
 set_tests_properties(configure_csg_without_cgal_openvdb configure_solid_needs_cgal_openvdb
                      configure_refuses_cross_plugin_link PROPERTIES LABELS configure)

@@ -1,6 +1,7 @@
 # Tests of the terrain plugin: the generator's statistics and determinism (against the
-# plugin's own code in terrain_core), the LOD quadtree, and the plugin's scene-file errors
-# (loading build/plugins/terrain.so like the applications do).
+# plugin's own code: terrain_core and the terrain_generator library it links), the LOD
+# quadtree, and the plugin's scene-file errors (loading build/plugins/terrain.so like the
+# applications do).
 if(TARGET terrain)
   file(GLOB TERRAIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   engine_add_test(terrain_tests
