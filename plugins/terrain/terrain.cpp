@@ -10,6 +10,7 @@
 #include <engine/geometry.h>
 #include <engine/plugin.h>
 #include <engine/properties.h>
+#include <engine/texture.h>
 
 #include <memory>
 #include <optional>
@@ -63,6 +64,7 @@ void registerTypes(engine::Registrar& registrar) {
                                     &createPlanet);
     registrar.add<engine::Material>("terrain.altitude", "colour by altitude and slope {sea_level, peak, ...}",
                                     &createAltitude);
+    registrar.uses<engine::Texture>();  // the altitude material's preview makes a ConstantTexture
 }
 
 }  // namespace

@@ -4,12 +4,19 @@
 set(ENGINE_TEST_PLUGIN_CASES
   good             # registers two types cleanly
   other_good       # a second clean plugin, for a search path of two folders
-  no_entry         # exports no engine_plugin_entry_v1
-  wrong_abi        # descriptor with abi_version 99
+  no_entry         # exports no engine_plugin_entry
+  legacy_entry     # exports the entry point of contracts before 6, engine_plugin_entry_v1
+  wrong_contract   # descriptor with contract_version 99
   wrong_interface  # descriptor with interface "x"
   duplicate_self   # registers the same type twice
   duplicate_good   # registers a type that "good" already registers
   throws           # register function throws
+  # Interface versions (built_against.h gives each its own table):
+  other_geometry_version  # a geometry built against another geometry interface
+  texture_other_geometry  # a texture built against another geometry interface: accepted
+  uses_other_texture      # a material that uses textures, built against another texture interface
+  several_other_versions  # three interfaces at other versions, one matching
+  unstated_interfaces     # a table without the light, and an extension the engine lacks
 )
 set(test_plugin_targets)
 foreach(case ${ENGINE_TEST_PLUGIN_CASES})

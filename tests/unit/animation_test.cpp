@@ -29,7 +29,8 @@ float yAngle(const glm::quat& q) {
 }  // namespace
 
 TEST(Animation, FindKeySpan) {
-    const std::vector<double> times{0.0, 1.0, 3.0};
+    // Only the times matter to the search.
+    const std::vector<Keyframe<float>> times{{0.0, 0.0f}, {1.0, 0.0f}, {3.0, 0.0f}};
     auto span = engine::findKeySpan(times, -1.0, Interpolation::Linear);
     EXPECT_EQ(span.first, 0u);
     EXPECT_EQ(span.s, 0.0);

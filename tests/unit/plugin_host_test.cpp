@@ -46,6 +46,9 @@ void addBuiltin(engine::Registry& registry, Category category, const std::string
     registry.add({category, type, "a type of the engine itself", "<builtin>", {}});
 }
 
+std::string version(unsigned v) { return std::to_string(v); }
+std::string contractVersion() { return version(ENGINE_PLUGIN_CONTRACT_VERSION); }
+
 bool isStillLoaded(const fs::path& library) {
     void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_NOLOAD);
     if (handle) dlclose(handle);
@@ -132,16 +135,60 @@ TEST(PluginHost, RefusesFileThatIsNotALibraryWithDlerror) {
 }
 
 TEST(PluginHost, RefusesLibraryWithoutEntryPoint) {
-    expectRefused("no_entry", LoadStatus::NoEntryPoint, "not a plugin: missing entry point engine_plugin_entry_v1");
+    expectRefused("no_entry", LoadStatus::NoEntryPoint, "not a plugin: missing entry point engine_plugin_entry");
 }
 
-TEST(PluginHost, RefusesOtherAbiVersionWithoutCallingIt) {
-    expectRefused("wrong_abi", LoadStatus::WrongAbiVersion, "plugin ABI version 99, engine expects " + std::to_string(ENGINE_PLUGIN_ABI_VERSION));
+TEST(PluginHost, RefusesPluginOfAnEarlierContractWithoutCallingIt) {
+    expectRefused("legacy_entry", LoadStatus::WrongContractVersion,
+                  "built against a plugin contract before version 6 (it exports engine_plugin_entry_v1); "
+                  "this engine serves version " + contractVersion());
+}
+
+TEST(PluginHost, RefusesOtherContractVersionWithoutCallingIt) {
+    expectRefused("wrong_contract", LoadStatus::WrongContractVersion,
+                  "built against the plugin contract version 99; this engine serves version " + contractVersion());
 }
 
 TEST(PluginHost, RefusesOtherInterfaceWithoutCallingIt) {
     expectRefused("wrong_interface", LoadStatus::WrongInterface,
-                  "plugin interface \"x\", engine expects \"org.fractal-engine.plugin/1\"");
+                  "plugin interface \"x\", engine expects \"org.fractal-engine.plugin\"");
+}
+
+TEST(PluginHost, RefusesPluginBuiltAgainstAnotherVersionOfAnInterfaceItImplements) {
+    expectRefused("other_geometry_version", LoadStatus::WrongInterfaceVersion,
+                  "built against the geometry interface version " + version(ENGINE_GEOMETRY_INTERFACE_VERSION + 1) +
+                      "; this engine serves version " + version(ENGINE_GEOMETRY_INTERFACE_VERSION));
+}
+
+TEST(PluginHost, AcceptsPluginBuiltAgainstAnotherVersionOfAnInterfaceItDoesNotUse) {
+    engine::Registry registry;
+    engine::PluginHost host(registry);
+
+    const engine::LoadResult result = host.load(testPlugin("texture_other_geometry"));
+
+    ASSERT_TRUE(result.ok()) << result.message;
+    EXPECT_NE(registry.find(Category::Texture, "test_texture"), nullptr);
+}
+
+TEST(PluginHost, RefusesPluginBuiltAgainstAnotherVersionOfAnInterfaceItDeclaresItUses) {
+    expectRefused("uses_other_texture", LoadStatus::WrongInterfaceVersion,
+                  "built against the texture interface version " + version(ENGINE_TEXTURE_INTERFACE_VERSION + 1) +
+                      "; this engine serves version " + version(ENGINE_TEXTURE_INTERFACE_VERSION));
+}
+
+TEST(PluginHost, RefusalNamesEveryInterfaceAtAnotherVersion) {
+    expectRefused("several_other_versions", LoadStatus::WrongInterfaceVersion,
+                  "built against the camera interface version " + version(ENGINE_CAMERA_INTERFACE_VERSION + 1) +
+                      ", the geometry interface version " + version(ENGINE_GEOMETRY_INTERFACE_VERSION + 2) +
+                      " and the light interface version " + version(ENGINE_LIGHT_INTERFACE_VERSION + 3) +
+                      "; this engine serves versions " + version(ENGINE_CAMERA_INTERFACE_VERSION) + ", " +
+                      version(ENGINE_GEOMETRY_INTERFACE_VERSION) + " and " + version(ENGINE_LIGHT_INTERFACE_VERSION));
+}
+
+TEST(PluginHost, RefusesPluginThatDoesNotStateAnInterfaceItNeedsOrNeedsOneTheEngineLacks) {
+    expectRefused("unstated_interfaces", LoadStatus::WrongInterfaceVersion,
+                  "does not say which version of the light interface it was built against; "
+                  "uses the test.future_extension interface, which this engine does not serve");
 }
 
 TEST(PluginHost, RefusesPluginRegisteringATypeTwice) {
@@ -229,13 +276,14 @@ TEST(PluginHost, LoadSearchPathListsEveryFailure) {
 
     try {
         host.loadSearchPath({testPluginFolder("no_entry"), missingFolder, testPluginFolder("good"),
-                             testPluginFolder("wrong_abi")});
+                             testPluginFolder("wrong_contract")});
         FAIL() << "expected engine::Error";
     } catch (const engine::Error& e) {
         EXPECT_EQ(std::string(e.what()),
-                  testPlugin("no_entry").string() + ": not a plugin: missing entry point engine_plugin_entry_v1\n" +
-                      missingFolder.string() + ": no such plugin folder\n" + testPlugin("wrong_abi").string() +
-                      ": plugin ABI version 99, engine expects " + std::to_string(ENGINE_PLUGIN_ABI_VERSION));
+                  testPlugin("no_entry").string() + ": not a plugin: missing entry point engine_plugin_entry\n" +
+                      missingFolder.string() + ": no such plugin folder\n" + testPlugin("wrong_contract").string() +
+                      ": built against the plugin contract version 99; this engine serves version " +
+                      contractVersion());
     }
     // The good plugin between the failures still loaded.
     EXPECT_NE(registry.find(Category::Geometry, "test_good"), nullptr);

@@ -6,6 +6,8 @@
 #include <engine/api.h>
 #include <engine/math.h>
 
+#include <algorithm>
+#include <functional>
 #include <vector>
 
 namespace engine {
@@ -37,7 +39,23 @@ struct KeySpan {
     std::size_t first = 0;
     double s = 0.0;
 };
-ENGINE_API KeySpan findKeySpan(const std::vector<double>& times, double time, Interpolation mode);
+
+// The interpolation parameter of `time` between two keys at t0 < t1, shaped by the mode.
+ENGINE_API double keyInterpolation(double t0, double t1, double time, Interpolation mode);
+
+// Searches the keys' times in place: tracks are evaluated every frame, so this must not
+// allocate (tests/allocation checks that evaluation does not).
+template <class T>
+KeySpan findKeySpan(const std::vector<Keyframe<T>>& keys, double time, Interpolation mode) {
+    // Outside the keys a track holds its end value: span {0, 0} before the first key and
+    // {last, 0} from the last key on (callers read keys[first] when first is the last key).
+    if (keys.empty() || time <= keys.front().time) return {0, 0.0};
+    if (time >= keys.back().time) return {keys.size() - 1, 0.0};
+    // The last key at or before `time`; upper_bound finds the first key after it.
+    const auto after = std::ranges::upper_bound(keys, time, std::ranges::less{}, &Keyframe<T>::time);
+    const std::size_t first = static_cast<std::size_t>(after - keys.begin()) - 1;
+    return {first, keyInterpolation(keys[first].time, keys[first + 1].time, time, mode)};
+}
 
 ENGINE_API glm::vec3 evaluateTrack(const Track<glm::vec3>& track, double time);
 ENGINE_API glm::quat evaluateTrack(const Track<glm::quat>& track, double time);

@@ -31,11 +31,15 @@ int registerTrampoline(EngineRegistrarHandle* handle, char* error, uint32_t erro
 
 }  // namespace engine::detail
 
-#define ENGINE_PLUGIN(NAME, DESCRIPTION, REGISTER_FN)                                          \
-    extern "C" __attribute__((visibility("default"))) const EnginePluginDescriptor*           \
-    engine_plugin_entry_v1(void) {                                                             \
-        static const EnginePluginDescriptor descriptor = {                                     \
-            ENGINE_PLUGIN_ABI_VERSION, ENGINE_PLUGIN_INTERFACE_ID, NAME, DESCRIPTION,          \
-            &::engine::detail::registerTrampoline<REGISTER_FN>};                               \
-        return &descriptor;                                                                    \
+// The descriptor carries the interface versions of the headers the plugin is compiled with;
+// which of them the host checks follows from what registerFunction registers (and declares
+// with Registrar::uses), so nothing here can be forgotten or get out of step.
+#define ENGINE_PLUGIN(NAME, DESCRIPTION, REGISTER_FN)                                               \
+    extern "C" __attribute__((visibility("default"))) const EnginePluginDescriptor* ENGINE_PLUGIN_ENTRY(void) { \
+        static const EnginePluginInterfaceVersion interfaces[] = {ENGINE_PLUGIN_INTERFACE_VERSIONS};  \
+        static const EnginePluginDescriptor descriptor = {                                          \
+            ENGINE_PLUGIN_CONTRACT_VERSION, ENGINE_PLUGIN_INTERFACE_ID, NAME, DESCRIPTION,          \
+            &::engine::detail::registerTrampoline<REGISTER_FN>, interfaces,                         \
+            static_cast<uint32_t>(sizeof interfaces / sizeof interfaces[0])};                       \
+        return &descriptor;                                                                         \
     }

@@ -3,10 +3,14 @@
 /* The binary contract between the engine and a plugin library.
  *
  * A plugin exports exactly one C symbol, ENGINE_PLUGIN_ENTRY_NAME, returning a pointer to a
- * static descriptor. The host checks abi_version and interface_id before it calls anything
- * else, so a plugin built against another engine is refused with a message instead of
- * crashing. Only fixed-width integers, C strings and function pointers cross this boundary.
- * Plugins normally use ENGINE_PLUGIN() from <engine/plugin.h> rather than this header. */
+ * static descriptor. The descriptor begins with the contract version and the interface id, at
+ * offsets that never change: the host checks both before it calls anything else, so a plugin
+ * built against another registration contract is refused with a message instead of crashing.
+ * The rest of the descriptor lists the version of every interface the plugin was built
+ * against; once the plugin has staged its registrations, the host refuses it if an interface
+ * it implements or uses is one the host serves at another version (docs/plugins.md, "Interface
+ * versions"). Only fixed-width integers, C strings, function pointers and arrays of plain
+ * structs cross this boundary. Plugins normally use ENGINE_PLUGIN() from <engine/plugin.h>. */
 
 #include <stdint.h>
 
@@ -14,16 +18,46 @@
 extern "C" {
 #endif
 
-/* 2: Camera, Material, Texture and Light gained the virtual functions rasterizing backends use
- *    (parentFromEye/projection, preview, resolution, preview). */
-/* 3: HostServices gained getMaterial (materials by name or inline for composite geometry). */
-/* 4: MaterialPreview gained `shader` (per-fragment colour GLSL) and Shape gained the optional
- *    view-dependent tessellation (viewTessellation) rasterizing backends call per frame. */
-/* 5: Shape::viewTessellation returns pieces (ViewPieces) and ShapeView gained the view's
- *    frustum and a triangle budget. */
-#define ENGINE_PLUGIN_ABI_VERSION 5u
-#define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
-#define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
+/* The registration contract: this descriptor and the entry point, register_types, and the C++
+ * types registration and every factory see (Registrar, TypeInfo, Properties, Value,
+ * HostServices, SceneObject, Error). It continues the numbering of the single ABI version
+ * that covered everything before version 6.
+ * 6: the descriptor lists the interface versions; entry point engine_plugin_entry. */
+#define ENGINE_PLUGIN_CONTRACT_VERSION 6u
+/* Neither changes with a version: a host recognises a plugin of any contract version. */
+#define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin"
+#define ENGINE_PLUGIN_ENTRY engine_plugin_entry
+#define ENGINE_PLUGIN_DETAIL_STRING(x) #x
+#define ENGINE_PLUGIN_DETAIL_NAME(x) ENGINE_PLUGIN_DETAIL_STRING(x)
+#define ENGINE_PLUGIN_ENTRY_NAME ENGINE_PLUGIN_DETAIL_NAME(ENGINE_PLUGIN_ENTRY)
+
+/* One version per interface, raised when a change to it could break a plugin built before
+ * (docs/plugins.md says what counts). Version 1 of each is the interface as of contract 6. */
+#define ENGINE_GEOMETRY_INTERFACE_VERSION 1u    /* Geometry, Shape, TriangleMesh, ShapeView, ViewPieces */
+#define ENGINE_MATERIAL_INTERFACE_VERSION 1u    /* Material, Bsdf, MaterialPreview, MaterialShader */
+#define ENGINE_TEXTURE_INTERFACE_VERSION 1u     /* Texture */
+#define ENGINE_LIGHT_INTERFACE_VERSION 1u       /* Light, LightPreview */
+#define ENGINE_ENVIRONMENT_INTERFACE_VERSION 1u /* Environment and its Light base: raised with light */
+#define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* Camera */
+#define ENGINE_INTEGRATOR_INTERFACE_VERSION 1u  /* Integrator */
+#define ENGINE_ACCELERATOR_INTERFACE_VERSION 1u /* Accelerator */
+
+typedef struct EnginePluginInterfaceVersion {
+    const char* name; /* categoryName() of a core interface, or the kInterface of an extension */
+    uint32_t version;
+} EnginePluginInterfaceVersion;
+
+/* Every interface of this engine with its version: ENGINE_PLUGIN puts the plugin's copy into
+ * its descriptor and the host serves its own. A new interface (a backend extension, say) is
+ * one more entry here, named as its C++ type's kInterface, with a version macro beside the
+ * others; plugins built before it lack the entry, which matters only to those that use it. */
+#define ENGINE_PLUGIN_INTERFACE_VERSIONS                                                          \
+    {"geometry", ENGINE_GEOMETRY_INTERFACE_VERSION}, {"material", ENGINE_MATERIAL_INTERFACE_VERSION}, \
+        {"texture", ENGINE_TEXTURE_INTERFACE_VERSION}, {"light", ENGINE_LIGHT_INTERFACE_VERSION},     \
+        {"environment", ENGINE_ENVIRONMENT_INTERFACE_VERSION},                                        \
+        {"camera", ENGINE_CAMERA_INTERFACE_VERSION},                                                  \
+        {"integrator", ENGINE_INTEGRATOR_INTERFACE_VERSION},                                          \
+        {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION}
 
 /* Opaque handle to the host's registrar, valid only during register_types. */
 typedef struct EngineRegistrarHandle EngineRegistrarHandle;
@@ -34,11 +68,15 @@ typedef int (*EngineRegisterTypesFn)(EngineRegistrarHandle* registrar, char* err
                                      uint32_t error_size);
 
 typedef struct EnginePluginDescriptor {
-    uint32_t abi_version;        /* ENGINE_PLUGIN_ABI_VERSION the plugin was built with */
-    const char* interface_id;    /* ENGINE_PLUGIN_INTERFACE_ID */
-    const char* name;            /* the plugin's name, e.g. "mesh" */
-    const char* description;     /* one line for --list-plugins */
+    /* Never moved, for any contract version: */
+    uint32_t contract_version; /* ENGINE_PLUGIN_CONTRACT_VERSION the plugin was built with */
+    const char* interface_id;  /* ENGINE_PLUGIN_INTERFACE_ID */
+    /* The rest as of contract version 6: */
+    const char* name;          /* the plugin's name, e.g. "mesh" */
+    const char* description;   /* one line for --list-plugins */
     EngineRegisterTypesFn register_types;
+    const EnginePluginInterfaceVersion* interfaces; /* ENGINE_PLUGIN_INTERFACE_VERSIONS as built */
+    uint32_t interface_count;
 } EnginePluginDescriptor;
 
 typedef const EnginePluginDescriptor* (*EnginePluginEntryFn)(void);

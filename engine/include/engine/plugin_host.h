@@ -16,11 +16,12 @@ enum class LoadStatus {
     Loaded,
     NotFound,            // no such file
     LoadFailed,          // dlopen failed (message carries dlerror())
-    NoEntryPoint,        // the library does not export ENGINE_PLUGIN_ENTRY_NAME
-    WrongAbiVersion,     // descriptor.abi_version != ENGINE_PLUGIN_ABI_VERSION
-    WrongInterface,      // descriptor.interface_id differs
-    RegistrationFailed,  // register_types returned an error
-    DuplicateType,       // a type it registers already exists
+    NoEntryPoint,           // the library does not export ENGINE_PLUGIN_ENTRY_NAME
+    WrongInterface,         // descriptor.interface_id differs: not a plugin of this engine
+    WrongContractVersion,   // descriptor.contract_version != ENGINE_PLUGIN_CONTRACT_VERSION
+    RegistrationFailed,     // register_types returned an error
+    WrongInterfaceVersion,  // an interface its registrations need is served at another version
+    DuplicateType,          // a type it registers already exists
 };
 ENGINE_API const char* loadStatusName(LoadStatus status);
 

@@ -103,12 +103,30 @@ public:
     }
     void addFactory(Category category, std::string type, std::string description, Factory factory);
 
+    // Declares an interface the plugin's objects call or implement beyond the categories they
+    // are registered in (a material evaluating the textures it is given, a shape providing a
+    // backend extension): the host then refuses the plugin if it serves that interface at
+    // another version than the plugin was built against. T has `kCategory`, or a backend
+    // extension's `static constexpr const char* kInterface` (its entry in
+    // ENGINE_PLUGIN_INTERFACE_VERSIONS).
+    template <class T>
+    void uses() {
+        if constexpr (requires { T::kInterface; })
+            usesInterface(T::kInterface);
+        else
+            usesInterface(categoryName(T::kCategory));
+    }
+    void usesInterface(std::string name) { used_.push_back(std::move(name)); }
+
     const std::vector<TypeInfo>& staged() const { return staged_; }
     std::vector<TypeInfo> takeStaged() { return std::move(staged_); }
+    // The interfaces the staged registrations need: their categories and those declared by uses().
+    std::vector<std::string> neededInterfaces() const;
 
 private:
     std::string library_;
     std::vector<TypeInfo> staged_;
+    std::vector<std::string> used_;
 };
 
 // Host services without a scene around them: creates through a registry, and takes colour

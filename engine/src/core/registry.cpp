@@ -5,6 +5,7 @@
 #include "suggest.h"
 
 #include <algorithm>
+#include <set>
 
 namespace engine {
 
@@ -100,6 +101,12 @@ std::shared_ptr<SceneObject> Registry::create(Category category, const std::stri
 
 void Registrar::addFactory(Category category, std::string type, std::string description, Factory factory) {
     staged_.push_back({category, std::move(type), std::move(description), library_, std::move(factory)});
+}
+
+std::vector<std::string> Registrar::neededInterfaces() const {
+    std::set<std::string> names(used_.begin(), used_.end());
+    for (const TypeInfo& info : staged_) names.insert(categoryName(info.category));
+    return {names.begin(), names.end()};  // sorted, so that refusals list them in a fixed order
 }
 
 std::shared_ptr<SceneObject> BasicHostServices::create(Category category, const std::string& type,

@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <set>
+#include <string>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 namespace engine {
 
@@ -20,8 +23,9 @@ const char* loadStatusName(LoadStatus status) {
         case LoadStatus::NotFound: return "NotFound";
         case LoadStatus::LoadFailed: return "LoadFailed";
         case LoadStatus::NoEntryPoint: return "NoEntryPoint";
-        case LoadStatus::WrongAbiVersion: return "WrongAbiVersion";
         case LoadStatus::WrongInterface: return "WrongInterface";
+        case LoadStatus::WrongContractVersion: return "WrongContractVersion";
+        case LoadStatus::WrongInterfaceVersion: return "WrongInterfaceVersion";
         case LoadStatus::RegistrationFailed: return "RegistrationFailed";
         case LoadStatus::DuplicateType: return "DuplicateType";
     }
@@ -64,6 +68,53 @@ std::string findCollision(const Registry& registry, const std::vector<TypeInfo>&
     return {};
 }
 
+// The interfaces this engine serves, at the versions its headers define.
+constexpr EnginePluginInterfaceVersion kServedInterfaces[] = {ENGINE_PLUGIN_INTERFACE_VERSIONS};
+
+const EnginePluginInterfaceVersion* findInterface(const EnginePluginInterfaceVersion* table, uint32_t count,
+                                                  const std::string& name) {
+    if (!table) return nullptr;
+    for (uint32_t i = 0; i < count; ++i)
+        if (table[i].name && name == table[i].name) return &table[i];
+    return nullptr;
+}
+
+// "a", "a and b", "a, b and c".
+std::string listOf(const std::vector<std::string>& items) {
+    std::string text;
+    for (std::size_t i = 0; i < items.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
+    return text;
+}
+
+// Why the host cannot serve the interfaces a plugin needs, naming each of them; empty if it
+// serves every one at the version the plugin was built against.
+std::string findVersionMismatch(const EnginePluginDescriptor& descriptor, const std::vector<std::string>& needed) {
+    std::vector<std::string> built, served, unstated, unknown;
+    for (const std::string& name : needed) {
+        const EnginePluginInterfaceVersion* ours = findInterface(kServedInterfaces, std::size(kServedInterfaces), name);
+        const EnginePluginInterfaceVersion* theirs = findInterface(descriptor.interfaces, descriptor.interface_count, name);
+        if (!ours) {
+            unknown.push_back("the " + name + " interface");
+        } else if (!theirs) {
+            unstated.push_back("the " + name + " interface");
+        } else if (theirs->version != ours->version) {
+            built.push_back("the " + name + " interface version " + std::to_string(theirs->version));
+            served.push_back(std::to_string(ours->version));
+        }
+    }
+    std::vector<std::string> reasons;
+    if (!built.empty()) {
+        reasons.push_back("built against " + listOf(built) + "; this engine serves version" +
+                          (served.size() > 1 ? "s " : " ") + listOf(served));
+    }
+    if (!unstated.empty()) reasons.push_back("does not say which version of " + listOf(unstated) + " it was built against");
+    if (!unknown.empty()) reasons.push_back("uses " + listOf(unknown) + ", which this engine does not serve");
+    std::string text;
+    for (const std::string& reason : reasons) text += (text.empty() ? "" : "; ") + reason;
+    return text;
+}
+
 }  // namespace
 
 PluginHost::~PluginHost() = default;  // the registry's factories point into the libraries
@@ -84,6 +135,12 @@ LoadResult PluginHost::load(const fs::path& library) {
     dlerror();
     void* symbol = dlsym(handle.get(), ENGINE_PLUGIN_ENTRY_NAME);
     if (!symbol || dlerror()) {
+        // Engines before contract version 6 named the entry point so; it is not called.
+        if (dlsym(handle.get(), "engine_plugin_entry_v1")) {
+            return refuse(LoadStatus::WrongContractVersion,
+                          "built against a plugin contract before version 6 (it exports engine_plugin_entry_v1); "
+                          "this engine serves version " + std::to_string(ENGINE_PLUGIN_CONTRACT_VERSION));
+        }
         return refuse(LoadStatus::NoEntryPoint, "not a plugin: missing entry point " ENGINE_PLUGIN_ENTRY_NAME);
     }
     const auto entry = reinterpret_cast<EnginePluginEntryFn>(symbol);
@@ -91,21 +148,23 @@ LoadResult PluginHost::load(const fs::path& library) {
     if (!descriptor) {
         return refuse(LoadStatus::NoEntryPoint, "not a plugin: " ENGINE_PLUGIN_ENTRY_NAME " returned no descriptor");
     }
-    // Nothing else in the descriptor may be trusted until the version and interface match.
-    if (descriptor->abi_version != ENGINE_PLUGIN_ABI_VERSION) {
-        return refuse(LoadStatus::WrongAbiVersion, "plugin ABI version " + std::to_string(descriptor->abi_version) +
-                                                       ", engine expects " +
-                                                       std::to_string(ENGINE_PLUGIN_ABI_VERSION));
-    }
+    // Nothing but these two fields, which no contract version moves, may be read until both match.
     const char* interfaceId = descriptor->interface_id ? descriptor->interface_id : "";
     if (std::strcmp(interfaceId, ENGINE_PLUGIN_INTERFACE_ID) != 0) {
         return refuse(LoadStatus::WrongInterface, std::string("plugin interface \"") + interfaceId +
                                                       "\", engine expects \"" ENGINE_PLUGIN_INTERFACE_ID "\"");
     }
+    if (descriptor->contract_version != ENGINE_PLUGIN_CONTRACT_VERSION) {
+        return refuse(LoadStatus::WrongContractVersion,
+                      "built against the plugin contract version " + std::to_string(descriptor->contract_version) +
+                          "; this engine serves version " + std::to_string(ENGINE_PLUGIN_CONTRACT_VERSION));
+    }
     if (!descriptor->register_types) {
         return refuse(LoadStatus::RegistrationFailed, "registration failed: the descriptor has no register_types");
     }
 
+    // Registering calls only the contract checked above; which other interfaces the plugin
+    // needs is known only from what it registers, so their versions are checked before commit.
     std::vector<TypeInfo> staged;
     {
         // The registrar holds factories whose code lives in the library: it must be gone before
@@ -117,6 +176,8 @@ LoadResult PluginHost::load(const fs::path& library) {
             return refuse(LoadStatus::RegistrationFailed,
                           std::string("registration failed: ") + (reason[0] ? reason : "no reason given"));
         }
+        if (std::string mismatch = findVersionMismatch(*descriptor, registrar.neededInterfaces()); !mismatch.empty())
+            return refuse(LoadStatus::WrongInterfaceVersion, mismatch);
         staged = registrar.takeStaged();
     }
     if (std::string collision = findCollision(registry_, staged); !collision.empty()) {

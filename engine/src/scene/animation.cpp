@@ -6,36 +6,15 @@
 
 namespace engine {
 
-KeySpan findKeySpan(const std::vector<double>& times, double time, Interpolation mode) {
-    // Outside the keys a track holds its end value: span {0, 0} before the first key and
-    // {last, 0} from the last key on (callers read keys[first] when first is the last key).
-    if (times.empty() || time <= times.front()) return {0, 0.0};
-    if (time >= times.back()) return {times.size() - 1, 0.0};
-    // The last key at or before `time`; upper_bound finds the first key after it.
-    const std::size_t next = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), time) - times.begin());
-    const std::size_t first = next - 1;
-    if (mode == Interpolation::Step) return {first, 0.0};
-    double s = (time - times[first]) / (times[next] - times[first]);
-    s = std::clamp(s, 0.0, 1.0);
-    if (mode == Interpolation::Smooth) s = s * s * (3.0 - 2.0 * s);
-    return {first, s};
+double keyInterpolation(double t0, double t1, double time, Interpolation mode) {
+    if (mode == Interpolation::Step) return 0.0;
+    const double s = std::clamp((time - t0) / (t1 - t0), 0.0, 1.0);
+    return mode == Interpolation::Smooth ? s * s * (3.0 - 2.0 * s) : s;
 }
-
-namespace {
-
-template <class T>
-KeySpan spanOf(const Track<T>& track, double time) {
-    std::vector<double> times;
-    times.reserve(track.keys.size());
-    for (const Keyframe<T>& key : track.keys) times.push_back(key.time);
-    return findKeySpan(times, time, track.interpolation);
-}
-
-}  // namespace
 
 glm::vec3 evaluateTrack(const Track<glm::vec3>& track, double time) {
     if (track.keys.empty()) return glm::vec3(0.0f);
-    const KeySpan span = spanOf(track, time);
+    const KeySpan span = findKeySpan(track.keys, time, track.interpolation);
     const glm::vec3& a = track.keys[span.first].value;
     if (span.first + 1 >= track.keys.size() || span.s == 0.0) return a;
     const glm::vec3& b = track.keys[span.first + 1].value;
@@ -44,7 +23,7 @@ glm::vec3 evaluateTrack(const Track<glm::vec3>& track, double time) {
 
 glm::quat evaluateTrack(const Track<glm::quat>& track, double time) {
     if (track.keys.empty()) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-    const KeySpan span = spanOf(track, time);
+    const KeySpan span = findKeySpan(track.keys, time, track.interpolation);
     const glm::quat a = glm::normalize(track.keys[span.first].value);
     if (span.first + 1 >= track.keys.size() || span.s == 0.0) return a;
     glm::quat b = glm::normalize(track.keys[span.first + 1].value);

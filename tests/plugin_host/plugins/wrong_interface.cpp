@@ -1,4 +1,4 @@
-// A plugin whose ABI number matches but which implements another interface. Its register
+// A plugin whose contract version matches but which is a plugin of another host. Its register
 // function must never run, so it leaves a trace in the environment that the test looks for.
 #include <engine/plugin_abi.h>
 
@@ -13,8 +13,8 @@ int registerTypes(EngineRegistrarHandle*, char*, uint32_t) {
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) const EnginePluginDescriptor* engine_plugin_entry_v1(void) {
-    static const EnginePluginDescriptor descriptor = {ENGINE_PLUGIN_ABI_VERSION, "x", "wrong_interface",
-                                                      "a plugin for another host", &registerTypes};
+extern "C" __attribute__((visibility("default"))) const EnginePluginDescriptor* ENGINE_PLUGIN_ENTRY(void) {
+    static const EnginePluginDescriptor descriptor = {ENGINE_PLUGIN_CONTRACT_VERSION, "x", "wrong_interface",
+                                                      "a plugin for another host", &registerTypes, nullptr, 0};
     return &descriptor;
 }
