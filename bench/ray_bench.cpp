@@ -216,7 +216,6 @@ int main(int argc, char** argv) {
     request.settings.samplesPerPixel = 1;
     request.settings.filter = engine::PixelFilter::Box;
     request.settings.filterRadius = 1e-3f;  // pixel-centre rays, as in the bare loop
-    request.settings.maxDepth = 1;
 
     // The bare side: the same triangles in one Embree scene of the same build quality.
     RTCDevice device = rtcNewDevice("threads=0");
@@ -238,17 +237,17 @@ int main(int argc, char** argv) {
 
     // Engine and bare runs alternate, so that a change in machine load during the benchmark
     // affects both sides alike.
-    request.settings.integrator = "bench_hit_normal";
+    request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
     const engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
     const double engineBuild = first.accelerator.buildSeconds;
     const std::size_t engineBytes = first.accelerator.memoryBytes;
     bareEmbreeSeconds(bare, *camera, options, false, sink);  // warms up
     double enginePrimary = 1e30, barePrimary = 1e30, engineShadow = 1e30, bareShadow = 1e30;
     for (int r = 0; r < options.repeats; ++r) {
-        request.settings.integrator = "bench_hit_normal";
+        request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
         enginePrimary = std::min(enginePrimary, renderer.render(request).seconds);
         barePrimary = std::min(barePrimary, bareEmbreeSeconds(bare, *camera, options, false, sink));
-        request.settings.integrator = "bench_shadow";
+        request.settings.integrator = engine::RenderObjectChoice("bench_shadow");
         engineShadow = std::min(engineShadow, renderer.render(request).seconds);
         bareShadow = std::min(bareShadow, bareEmbreeSeconds(bare, *camera, options, true, sink));
     }

@@ -123,6 +123,19 @@ TEST(RenderCli, SceneErrorsNameFileLineColumnAndKey) {
     EXPECT_FALSE(fs::exists(folder / "out.png"));
 }
 
+TEST(RenderCli, IntegratorOptionReplacesTheScenesIntegratorAndItsKeys) {
+    const fs::path folder = outputFolder("integrator_option");
+    std::string text = kSmallScene;
+    text.replace(text.find(R"("fps": 10)"), 9, R"("fps": 10, "integrator": {"type": "whitted", "max_depth": 3})");
+    const fs::path scene = writeScene(folder, "s.json", text);
+    // normals has no max_depth: the scene's keys are whitted's own and do not follow.
+    for (const std::string integrator : {"normals", "whitted", "path"}) {
+        const Outcome run = render({scene, "-o", folder / (integrator + ".png"), "--integrator", integrator}, folder);
+        EXPECT_EQ(run.status, 0) << run.output;
+        EXPECT_TRUE(contains(run.output, ", " + integrator + ", ")) << run.output;
+    }
+}
+
 TEST(RenderCli, MissingSceneFileIsAnError) {
     const fs::path folder = outputFolder("missing");
     const Outcome run = render({folder / "nowhere.json"}, folder);

@@ -57,7 +57,7 @@ Rendered render(const std::string& sceneName, const std::string& representation,
                                                   sceneName + "-" + representation);
     engine::RenderSettings settings = scene->settings;
     settings.samplesPerPixel = 1;  // the mask comes from pixel-centre rays; one sample is enough
-    settings.maxDepth = 1;
+    settings.integrator = engine::RenderObjectChoice("normals");  // the colour is not compared: the cheapest
     const engine::RenderResult result = engine_test::renderScene(*scene, settings, {engine::Aov::Albedo}, true);
     return {result.mask, result.aovs.at(0).second};
 }

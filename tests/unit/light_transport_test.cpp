@@ -47,11 +47,11 @@ public:
         accelerator_ = std::static_pointer_cast<Accelerator>(
             services.registry.create(Category::Accelerator, test::properties(R"({"type": "embree"})"), services));
         accelerator_->build(scene_);
+        // max_depth 1: direct light only (the floor cannot light itself anyway).
         integrator_ = std::static_pointer_cast<Integrator>(
-            services.registry.create(Category::Integrator, test::properties(R"({"type": "path"})"), services));
+            services.registry.create(Category::Integrator, test::properties(R"({"type": "path", "max_depth": 1})"), services));
         context_.scene = &scene_;
         context_.accelerator = accelerator_.get();
-        context_.maxDepth = 1;  // direct light only: the floor cannot light itself anyway
     }
 
     // Mean radiance the path integrator finds along `ray`, over many independent paths.

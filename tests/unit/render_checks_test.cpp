@@ -101,8 +101,7 @@ TEST(RenderChecks, WhittedAndPathAgreeOnDirectLight) {
                 {"name": "block", "geometry": "block", "material": "grey", "translate": [0, 0.3, 0]}]})",
                                      "direct_light");
     engine::RenderSettings path = scene->settings, whitted = scene->settings;
-    path.integrator = "path";
-    whitted.integrator = "whitted";
+    whitted.integrator.type = "whitted";  // with the same keys: max_depth 1
     const auto a = renderScene(*scene, path);
     const auto b = renderScene(*scene, whitted);
     double total = 0.0;

@@ -6,6 +6,7 @@
 
 #include <engine/camera.h>
 #include <engine/geometry.h>
+#include <engine/integrator.h>
 #include <engine/light.h>
 #include <engine/material.h>
 #include <engine/registry.h>
@@ -33,6 +34,19 @@ struct FakeMaterial : Material {
     }
     glm::vec3 albedo(const SurfaceInteraction&) const override { return albedoTexture->average(); }
     std::shared_ptr<Texture> albedoTexture;
+};
+
+struct FakeIntegrator : Integrator {
+    explicit FakeIntegrator(int depth) : maxDepth(depth) {}
+    glm::vec3 radiance(const Ray&, const RenderContext&, Rng&) const override { return {}; }
+    int maxDepth;
+};
+
+struct FakeAccelerator : Accelerator {
+    void build(const EvaluatedScene&) override {}
+    bool intersect(const Ray&, Hit&) const override { return false; }
+    bool occluded(const Ray&) const override { return false; }
+    AcceleratorStats stats() const override { return {}; }
 };
 
 // A sphere stand-in: a single triangle spanning [-radius, radius] on x and y.
@@ -102,10 +116,14 @@ inline Registry makeFakeRegistry() {
     addType(registry, Category::Camera, "pinhole", [](const Properties& p, HostServices&) {
         return std::make_shared<FakeCamera>(p.get<float>("fov", 45.0f, Range{0.0, 180.0, true}));
     });
-    // Integrators and accelerators are only looked up by name, never created, by the loader.
-    for (const char* name : {"path", "normals"})
-        addType(registry, Category::Integrator, name, [](const Properties&, HostServices&) { return nullptr; });
-    addType(registry, Category::Accelerator, "embree", [](const Properties&, HostServices&) { return nullptr; });
+    // The loader creates the render block's integrator and accelerator once, to check their keys.
+    addType(registry, Category::Integrator, "path", [](const Properties& p, HostServices&) {
+        return std::make_shared<FakeIntegrator>(p.get<int>("max_depth", 8, Range{1, 1024}));
+    });
+    addType(registry, Category::Integrator, "normals",
+            [](const Properties&, HostServices&) { return std::make_shared<FakeIntegrator>(0); });
+    addType(registry, Category::Accelerator, "embree",
+            [](const Properties&, HostServices&) { return std::make_shared<FakeAccelerator>(); });
     return registry;
 }
 

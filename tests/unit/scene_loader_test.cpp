@@ -37,6 +37,13 @@ protected:
         return path;
     }
     std::unique_ptr<Scene> load(const std::string& text) { return loadScene(write("scene.json", text), registry_); }
+    // The max_depth the (fake) integrator chosen by the settings was made with.
+    int maxDepthOf(const RenderSettings& settings) {
+        BasicHostServices services(registry_);
+        const auto integrator = std::static_pointer_cast<FakeIntegrator>(
+            registry_.create(Category::Integrator, settings.integrator.type, *settings.integrator.parameters, services));
+        return integrator->maxDepth;
+    }
     std::string errorOfFile(const fs::path& path) {
         try {
             loadScene(path, registry_);
@@ -56,7 +63,7 @@ protected:
 
 const char* kFullScene = R"({
   "version": 1,
-  "render": {"width": 320, "height": 200, "spp": 4, "max_depth": 3, "integrator": "normals",
+  "render": {"width": 320, "height": 200, "spp": 4, "integrator": {"type": "path", "max_depth": 3},
              "filter": "box", "filter_radius": 0.5, "camera": "side", "fps": 30, "frames": [2, 9]},
   "textures": {"tiles": {"type": "checker", "a": [1, 0, 0]}},
   "materials": {"red": {"type": "diffuse", "albedo": "tiles"},
@@ -88,11 +95,11 @@ TEST_F(LoaderTest, LoadsEverySection) {
     EXPECT_EQ(s.width, 320);
     EXPECT_EQ(s.height, 200);
     EXPECT_EQ(s.samplesPerPixel, 4);
-    EXPECT_EQ(s.maxDepth, 3);
-    EXPECT_EQ(s.integrator, "normals");
+    EXPECT_EQ(s.integrator.type, "path");
+    EXPECT_EQ(maxDepthOf(s), 3);
     EXPECT_EQ(s.filter, PixelFilter::Box);
     EXPECT_FLOAT_EQ(s.filterRadius, 0.5f);
-    EXPECT_EQ(s.accelerator, "embree");
+    EXPECT_EQ(s.accelerator.type, "embree");
     EXPECT_EQ(s.camera, "side");
     EXPECT_DOUBLE_EQ(s.framesPerSecond, 30.0);
     EXPECT_EQ(s.frameStart, 2);
@@ -151,10 +158,31 @@ TEST_F(LoaderTest, DefaultsForAMinimalFile) {
     EXPECT_EQ(scene->settings.width, 640);
     EXPECT_EQ(scene->settings.height, 480);
     EXPECT_EQ(scene->settings.samplesPerPixel, 16);
-    EXPECT_EQ(scene->settings.integrator, "path");
+    EXPECT_EQ(scene->settings.integrator.type, "path");
+    EXPECT_FALSE(scene->settings.integrator.parameters);  // the defaults
     EXPECT_EQ(scene->settings.filter, PixelFilter::Gaussian);
     EXPECT_TRUE(scene->nodes.empty());
     EXPECT_EQ(scene->file, dir_ / "scene.json");
+}
+
+TEST_F(LoaderTest, IntegratorIsANameOrAnObjectOfItsOwnKeys) {
+    const auto named = load(R"({"version": 1, "render": {"integrator": "normals"}})");
+    EXPECT_EQ(named->settings.integrator.type, "normals");
+    const auto object = load(R"({"version": 1, "render": {"integrator": {"type": "path", "max_depth": 2}}})");
+    EXPECT_EQ(object->settings.integrator.type, "path");
+    EXPECT_EQ(maxDepthOf(object->settings), 2);
+    const auto accelerator = load(R"({"version": 1, "render": {"accelerator": {"type": "embree"}}})");
+    EXPECT_EQ(accelerator->settings.accelerator.type, "embree");
+}
+
+TEST_F(LoaderTest, RenderMaxDepthIsAnAliasOfTheIntegratorsMaxDepth) {
+    const auto named = load(R"({"version": 1, "render": {"max_depth": 5, "integrator": "path"}})");
+    EXPECT_EQ(maxDepthOf(named->settings), 5);
+    const auto object = load(R"({"version": 1, "render": {"max_depth": 6, "integrator": {"type": "path"}}})");
+    EXPECT_EQ(maxDepthOf(object->settings), 6);
+    const auto byDefault = load(R"({"version": 1, "render": {"max_depth": 7}})");
+    EXPECT_EQ(byDefault->settings.integrator.type, "path");
+    EXPECT_EQ(maxDepthOf(byDefault->settings), 7);
 }
 
 TEST_F(LoaderTest, IncludesAppendAndResolveAcrossFiles) {

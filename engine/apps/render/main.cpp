@@ -90,7 +90,9 @@ engine::RenderSettings applyOverrides(engine::RenderSettings settings, const ren
     if (options.width) settings.width = *options.width;
     if (options.height) settings.height = *options.height;
     if (options.samplesPerPixel) settings.samplesPerPixel = *options.samplesPerPixel;
-    if (options.integrator) settings.integrator = *options.integrator;
+    // The scene's integrator keys belong to its type: another type starts from its defaults.
+    if (options.integrator && *options.integrator != settings.integrator.type)
+        settings.integrator = engine::RenderObjectChoice(*options.integrator);
     return settings;
 }
 
@@ -163,7 +165,7 @@ int run(const render_cli::Options& options) {
             engine::writeImage(pathFor(render_cli::taggedPath(output, engine::aovName(aov), ".exr"), frame), image, aovOptions);
         if (!options.quiet) {
             std::cerr << "wrote " << colorPath.string() << " (" << settings.width << "x" << settings.height << ", "
-                      << settings.samplesPerPixel << " spp, " << settings.integrator << ", "
+                      << settings.samplesPerPixel << " spp, " << settings.integrator.type << ", "
                       << formatSeconds(result.seconds) << " tracing, " << formatSeconds(result.accelerator.buildSeconds)
                       << " BVH build)\n";
             if (result.discardedSamples > 0)

@@ -201,6 +201,7 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
                          is frame / render.fps seconds
       --threads N        worker threads (default: every core); the image does not depend on it
       --integrator NAME  path, whitted or normals (or a plugin's), overrides render.integrator
+                         (keeping its keys if NAME is its type, else NAME's defaults)
       --aov LIST         comma-separated extra images written as OUT.<name>.exr:
                          depth, normal, albedo, objectid, coverage
       --mask MASK        8-bit mask: 255 where the pixel-centre camera ray hits geometry

@@ -297,7 +297,7 @@ private:
             status += "  FRAME " + std::to_string(int(std::floor(frame_))) + " [" + std::to_string(scene_.settings.frameStart) +
                       "-" + std::to_string(scene_.settings.frameEnd) + "] " + (playing_ ? "PLAY" : "PAUSE");
         if (offlineActive_) {
-            status += "  OFFLINE " + scene_.settings.integrator + " " + std::to_string(offline_->samples()) + " SPP";
+            status += "  OFFLINE " + scene_.settings.integrator.type + " " + std::to_string(offline_->samples()) + " SPP";
             const std::string error = offline_->error();
             if (!error.empty()) status += "  ERROR: " + error;
         }

@@ -43,7 +43,6 @@ private:
 struct ENGINE_API RenderContext {
     const EvaluatedScene* scene = nullptr;
     const Accelerator* accelerator = nullptr;
-    int maxDepth = 8;
     int imageHeight = 1;
     float pixelSpreadAngle = 0.0f;  // camera's, for texture footprints
 

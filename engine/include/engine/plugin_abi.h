@@ -32,15 +32,16 @@ extern "C" {
 #define ENGINE_PLUGIN_ENTRY_NAME ENGINE_PLUGIN_DETAIL_NAME(ENGINE_PLUGIN_ENTRY)
 
 /* One version per interface, raised when a change to it could break a plugin built before
- * (docs/plugins.md says what counts). Version 1 of each is the interface as of contract 6. */
-#define ENGINE_GEOMETRY_INTERFACE_VERSION 1u    /* Geometry, Shape, TriangleMesh, ShapeView, ViewPieces */
-#define ENGINE_MATERIAL_INTERFACE_VERSION 1u    /* Material, Bsdf, MaterialPreview, MaterialShader */
-#define ENGINE_TEXTURE_INTERFACE_VERSION 1u     /* Texture */
-#define ENGINE_LIGHT_INTERFACE_VERSION 1u       /* Light, LightPreview */
+ * (docs/plugins.md says what counts). Version 1 of each is the interface as of contract 6.
+ * integrator 2: RenderContext lost maxDepth (an integrator reads its own "max_depth"). */
+#define ENGINE_GEOMETRY_INTERFACE_VERSION 1u    /* <engine/geometry.h>: Geometry, Shape, TriangleMesh... */
+#define ENGINE_MATERIAL_INTERFACE_VERSION 1u    /* <engine/material.h>: Material, BsdfSample... */
+#define ENGINE_TEXTURE_INTERFACE_VERSION 1u     /* <engine/texture.h> */
+#define ENGINE_LIGHT_INTERFACE_VERSION 1u       /* <engine/light.h>: Light, LightPreview */
 #define ENGINE_ENVIRONMENT_INTERFACE_VERSION 1u /* Environment and its Light base: raised with light */
-#define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* Camera */
-#define ENGINE_INTEGRATOR_INTERFACE_VERSION 1u  /* Integrator */
-#define ENGINE_ACCELERATOR_INTERFACE_VERSION 1u /* Accelerator */
+#define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* <engine/camera.h> */
+#define ENGINE_INTEGRATOR_INTERFACE_VERSION 2u  /* <engine/integrator.h>: Integrator, RenderContext */
+#define ENGINE_ACCELERATOR_INTERFACE_VERSION 1u /* <engine/accelerator.h> */
 
 typedef struct EnginePluginInterfaceVersion {
     const char* name; /* categoryName() of a core interface, or the kInterface of an extension */
@@ -51,13 +52,15 @@ typedef struct EnginePluginInterfaceVersion {
  * its descriptor and the host serves its own. A new interface (a backend extension, say) is
  * one more entry here, named as its C++ type's kInterface, with a version macro beside the
  * others; plugins built before it lack the entry, which matters only to those that use it. */
-#define ENGINE_PLUGIN_INTERFACE_VERSIONS                                                          \
-    {"geometry", ENGINE_GEOMETRY_INTERFACE_VERSION}, {"material", ENGINE_MATERIAL_INTERFACE_VERSION}, \
-        {"texture", ENGINE_TEXTURE_INTERFACE_VERSION}, {"light", ENGINE_LIGHT_INTERFACE_VERSION},     \
-        {"environment", ENGINE_ENVIRONMENT_INTERFACE_VERSION},                                        \
-        {"camera", ENGINE_CAMERA_INTERFACE_VERSION},                                                  \
-        {"integrator", ENGINE_INTEGRATOR_INTERFACE_VERSION},                                          \
-        {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION}
+#define ENGINE_PLUGIN_INTERFACE_VERSIONS                            \
+    {"geometry", ENGINE_GEOMETRY_INTERFACE_VERSION},                \
+    {"material", ENGINE_MATERIAL_INTERFACE_VERSION},                \
+    {"texture", ENGINE_TEXTURE_INTERFACE_VERSION},                  \
+    {"light", ENGINE_LIGHT_INTERFACE_VERSION},                      \
+    {"environment", ENGINE_ENVIRONMENT_INTERFACE_VERSION},          \
+    {"camera", ENGINE_CAMERA_INTERFACE_VERSION},                    \
+    {"integrator", ENGINE_INTEGRATOR_INTERFACE_VERSION},            \
+    {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION}
 
 /* Opaque handle to the host's registrar, valid only during register_types. */
 typedef struct EngineRegistrarHandle EngineRegistrarHandle;

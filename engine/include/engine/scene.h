@@ -10,26 +10,36 @@
 #include <engine/light.h>
 #include <engine/material.h>
 #include <engine/math.h>
+#include <engine/properties.h>
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace engine {
 
 enum class PixelFilter { Box, Gaussian };
 
+// An integrator or accelerator of the render block: "integrator": "path", or an object
+// {"type": "path", "max_depth": 4} whose other keys its factory reads, like any plugin object.
+struct RenderObjectChoice {
+    RenderObjectChoice() = default;
+    explicit RenderObjectChoice(std::string name) : type(std::move(name)) {}  // a bare name: no keys
+    std::string type;
+    std::optional<Properties> parameters;  // the object's keys ("type" read already); none: defaults
+};
+
 // Image and sampling settings; the scene's "render" block, overridable from the command line.
 struct RenderSettings {
     int width = 640;
     int height = 480;
     int samplesPerPixel = 16;
-    int maxDepth = 8;                  // path vertices / recursion depth
-    std::string integrator = "path";
+    RenderObjectChoice integrator{"path"};  // its max_depth and other settings are its own keys
     PixelFilter filter = PixelFilter::Gaussian;
     float filterRadius = 1.5f;         // pixels: gaussian support radius (sigma = radius / 3), box half-width
-    std::string accelerator = "embree";
+    RenderObjectChoice accelerator{"embree"};
     std::string camera;                // name of the camera to render; empty: the first
     double framesPerSecond = 24.0;
     int frameStart = 0;

@@ -8,6 +8,7 @@
 #include <engine/integrator.h>
 
 #include <algorithm>
+#include <type_traits>
 
 namespace engine {
 
@@ -131,12 +132,17 @@ public:
     }
 };
 
+// The longest path, in bounces after the camera ray: the key "max_depth" of the integrators that follow paths.
+int readMaxDepth(const Properties& properties) { return properties.get<int>("max_depth", 8, Range{1, 1024}); }
+
 class WhittedIntegrator final : public Integrator {
 public:
+    explicit WhittedIntegrator(const Properties& properties) : maxDepth_(readMaxDepth(properties)) {}
+
     glm::vec3 radiance(const Ray& cameraRay, const RenderContext& context, Rng& rng) const override {
         glm::vec3 result(0.0f), throughput(1.0f);
         Ray ray = cameraRay;
-        for (int depth = 0; depth <= context.maxDepth; ++depth) {
+        for (int depth = 0; depth <= maxDepth_; ++depth) {
             Hit hit;
             if (!context.accelerator->intersect(ray, hit)) {
                 result += throughput * environmentRadiance(context, ray.direction);
@@ -166,10 +172,15 @@ public:
         }
         return result;
     }
+
+private:
+    int maxDepth_;
 };
 
 class PathIntegrator final : public Integrator {
 public:
+    explicit PathIntegrator(const Properties& properties) : maxDepth_(readMaxDepth(properties)) {}
+
     glm::vec3 radiance(const Ray& cameraRay, const RenderContext& context, Rng& rng) const override {
         const auto& lights = context.scene->lights;
         const float lightSelectPdf = lights.empty() ? 0.0f : 1.0f / float(lights.size());
@@ -205,7 +216,7 @@ public:
                 }
                 result += throughput * emitted * weight;
             }
-            if (si.lightIndex >= 0 || depth == context.maxDepth) break;
+            if (si.lightIndex >= 0 || depth == maxDepth_) break;
 
             if (!si.material->isDelta() && !lights.empty()) {
                 result += throughput * sampleOneLight(context, si, wo, lightSelectPdf, rng);
@@ -242,18 +253,25 @@ private:
         const float weight = ls->delta ? 1.0f : powerHeuristic(lightPdf, si.material->pdf(si, wo, ls->wi));
         return f * ls->radiance * weight / lightPdf;
     }
+
+    int maxDepth_;
 };
 
 template <class T>
 void addIntegrator(Registrar& registrar, const char* name, const char* description) {
-    registrar.add<Integrator>(name, description, [](const Properties&, HostServices&) { return std::make_shared<T>(); });
+    registrar.add<Integrator>(name, description, [](const Properties& properties, HostServices&) {
+        if constexpr (std::is_constructible_v<T, const Properties&>)
+            return std::make_shared<T>(properties);
+        else
+            return std::make_shared<T>();
+    });
 }
 
 }  // namespace
 
 void registerBuiltinIntegrators(Registrar& registrar) {
-    addIntegrator<PathIntegrator>(registrar, "path", "path tracing with next-event estimation and MIS");
-    addIntegrator<WhittedIntegrator>(registrar, "whitted", "direct light and shadows, mirror and glass recursion");
+    addIntegrator<PathIntegrator>(registrar, "path", "path tracing with next-event estimation and MIS {max_depth}");
+    addIntegrator<WhittedIntegrator>(registrar, "whitted", "direct light and shadows, mirror and glass recursion {max_depth}");
     addIntegrator<NormalsIntegrator>(registrar, "normals", "shading normal of the first hit, as a colour");
 }
 

@@ -92,7 +92,18 @@ std::uint64_t pixelSeed(int x, int y, double time) {
     return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits));
 }
 
-Properties emptyProperties(const std::string& keyPath) { return Properties(Value::makeObject(), keyPath, {}); }
+// The integrator or accelerator a render asks for, with the parameters the scene gave it.
+std::shared_ptr<SceneObject> createChosen(const Registry& registry, HostServices& services, Category category,
+                                          const RenderObjectChoice& choice, const char* keyPath) {
+    const Properties parameters = choice.parameters ? *choice.parameters : Properties(Value::makeObject(), keyPath, {});
+    return registry.create(category, choice.type, parameters, services);
+}
+
+// Whether an object made for `made` serves `wanted`: the same type with the same parameters.
+bool sameChoice(const RenderObjectChoice& made, const RenderObjectChoice& wanted) {
+    const auto object = [](const RenderObjectChoice& c) { return c.parameters ? &c.parameters->value() : nullptr; };
+    return made.type == wanted.type && object(made) == object(wanted);
+}
 
 Image makeAovImage(Aov aov, int width, int height) {
     switch (aov) {
@@ -129,9 +140,9 @@ struct Renderer::State {
     const Registry& registry;
     BasicHostServices services;
     std::shared_ptr<Accelerator> accelerator;
-    std::string acceleratorType;
+    RenderObjectChoice acceleratorChoice;
     std::shared_ptr<Integrator> integrator;
-    std::string integratorType;
+    RenderObjectChoice integratorChoice;
     // The accelerator keeps pointers into the evaluated scene, so it lives here until the
     // next frame replaces both; both are kept for renders of the same time and camera (the
     // passes of a progressive view).
@@ -148,19 +159,18 @@ RenderResult Renderer::render(const RenderRequest& request) {
     const RenderSettings& settings = request.settings;
     checkImageSize(settings.width, settings.height);
     if (settings.samplesPerPixel < 1) throw Error("samples per pixel must be at least 1");
-    if (settings.maxDepth < 1) throw Error("max depth must be at least 1");
     if (!(settings.filterRadius > 0.0f)) throw Error("filter radius must be > 0");
 
     State& state = *state_;
-    if (!state.integrator || state.integratorType != settings.integrator) {
-        state.integrator = std::static_pointer_cast<Integrator>(state.registry.create(
-            Category::Integrator, settings.integrator, emptyProperties("render.integrator"), state.services));
-        state.integratorType = settings.integrator;
+    if (!state.integrator || !sameChoice(state.integratorChoice, settings.integrator)) {
+        state.integrator = std::static_pointer_cast<Integrator>(
+            createChosen(state.registry, state.services, Category::Integrator, settings.integrator, "render.integrator"));
+        state.integratorChoice = settings.integrator;
     }
-    if (!state.accelerator || state.acceleratorType != settings.accelerator) {
-        state.accelerator = std::static_pointer_cast<Accelerator>(state.registry.create(
-            Category::Accelerator, settings.accelerator, emptyProperties("render.accelerator"), state.services));
-        state.acceleratorType = settings.accelerator;
+    if (!state.accelerator || !sameChoice(state.acceleratorChoice, settings.accelerator)) {
+        state.accelerator = std::static_pointer_cast<Accelerator>(createChosen(
+            state.registry, state.services, Category::Accelerator, settings.accelerator, "render.accelerator"));
+        state.acceleratorChoice = settings.accelerator;
         state.builtFor.reset();
     }
 
@@ -193,7 +203,6 @@ RenderResult Renderer::render(const RenderRequest& request) {
     RenderContext context;
     context.scene = &scene;
     context.accelerator = state.accelerator.get();
-    context.maxDepth = settings.maxDepth;
     context.imageHeight = height;
     context.pixelSpreadAngle = camera.pixelSpreadAngle(width, height);
 

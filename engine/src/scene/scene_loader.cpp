@@ -397,10 +397,8 @@ private:
         attempt(loc, "render.width", [&] { s.width = p.get<int>("width", s.width, side); });
         attempt(loc, "render.height", [&] { s.height = p.get<int>("height", s.height, side); });
         attempt(loc, "render.spp", [&] { s.samplesPerPixel = p.get<int>("spp", s.samplesPerPixel, Range{1, 65536}); });
-        attempt(loc, "render.max_depth", [&] { s.maxDepth = p.get<int>("max_depth", s.maxDepth, Range{1, 1024}); });
         attempt(loc, "render.integrator", [&] {
-            s.integrator = p.get<std::string>("integrator", s.integrator);
-            checkRegistered(p, "integrator", Category::Integrator, s.integrator);
+            s.integrator = readObjectChoice(p, "integrator", Category::Integrator, s.integrator, maxDepthAlias(p));
         });
         attempt(loc, "render.filter", [&] {
             s.filter = p.getEnum("filter", "gaussian", {"gaussian", "box"}) == "box" ? PixelFilter::Box : PixelFilter::Gaussian;
@@ -410,8 +408,7 @@ private:
         attempt(loc, "render.filter_radius",
                 [&] { s.filterRadius = p.get<float>("filter_radius", defaultRadius, Range{0.0, 4.0, true}); });
         attempt(loc, "render.accelerator", [&] {
-            s.accelerator = p.get<std::string>("accelerator", s.accelerator);
-            checkRegistered(p, "accelerator", Category::Accelerator, s.accelerator);
+            s.accelerator = readObjectChoice(p, "accelerator", Category::Accelerator, s.accelerator, nullptr);
         });
         attempt(loc, "render.camera", [&] { s.camera = p.get<std::string>("camera", ""); });
         attempt(loc, "render.fps", [&] { s.framesPerSecond = p.get<double>("fps", s.framesPerSecond, Range::positive()); });
@@ -431,12 +428,47 @@ private:
         for (Diagnostic& d : p.unusedKeys()) report(std::move(d));
     }
 
-    void checkRegistered(const Properties& p, const char* key, Category category, const std::string& type) {
-        if (registry_.find(category, type)) return;
-        std::vector<std::string> available;
-        for (const TypeInfo* info : registry_.types(category)) available.push_back(info->type);
-        throw p.error(key, std::string("unknown ") + categoryName(category) + " \"" + type + "\"; available: " +
-                               listNames(available) + didYouMean(type, available));
+    // A member of the render block with the location of its key, for keys moved elsewhere.
+    struct Member {
+        const Value* value;
+        FileLoc keyLoc;
+    };
+
+    // render.max_depth: where the integrator's max_depth was before integrators took keys.
+    static std::optional<Member> maxDepthAlias(const Properties& render) {
+        const auto& members = render.value().members();
+        for (std::size_t i = 0; i < members.size(); ++i)
+            if (members[i].first == "max_depth") return Member{render.getValue("max_depth"), render.value().keyLoc(i)};
+        return std::nullopt;
+    }
+
+    // render.integrator or render.accelerator: a type name or {"type": ..., keys...}. The alias
+    // (render.max_depth) becomes one of the object's keys, reported there if the type has no
+    // such key. The object is created once here, so that an unknown type or key is reported
+    // with the scene's other errors; the renderer creates its own from the same parameters.
+    RenderObjectChoice readObjectChoice(const Properties& render, const char* key, Category category,
+                                        RenderObjectChoice choice, const std::optional<Member>& alias) {
+        const Value* value = render.getValue(key);
+        if (!value && !alias) return choice;  // the default, taking its default parameters
+        Value object = Value::makeObject(value ? value->loc() : render.loc());
+        if (value && value->isObject()) {
+            object = *value;
+        } else if (value && value->isString()) {
+            choice.type = value->asString();
+        } else if (value) {
+            throw render.error(key, "expected a type name or an object {\"type\": ...}, " + got(*value));
+        }
+        if (alias) {
+            if (object.find("max_depth"))
+                throw render.error("max_depth", std::string("max_depth is given in render.") + key +
+                                                    " too; keep that one (render.max_depth is its old alias)");
+            object.set("max_depth", *alias->value, alias->keyLoc);
+        }
+        Properties parameters(std::move(object), render.keyPath(key), render.baseDir());
+        if (value && value->isObject()) choice.type = parameters.getRequired<std::string>("type");
+        registry_.create(category, choice.type, parameters, *this);
+        choice.parameters = parameters;
+        return choice;
     }
 
     // ---- textures, materials, geometries ---------------------------------------------
