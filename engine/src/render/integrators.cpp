@@ -259,7 +259,7 @@ private:
 
 template <class T>
 void addIntegrator(Registrar& registrar, const char* name, const char* description) {
-    registrar.add<Integrator>(name, description, [](const Properties& properties, HostServices&) {
+    registrar.add<Integrator>(name, description, [](const Properties& properties [[maybe_unused]], HostServices&) {
         if constexpr (std::is_constructible_v<T, const Properties&>)
             return std::make_shared<T>(properties);
         else

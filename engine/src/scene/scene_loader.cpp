@@ -408,7 +408,7 @@ private:
         attempt(loc, "render.filter_radius",
                 [&] { s.filterRadius = p.get<float>("filter_radius", defaultRadius, Range{0.0, 4.0, true}); });
         attempt(loc, "render.accelerator", [&] {
-            s.accelerator = readObjectChoice(p, "accelerator", Category::Accelerator, s.accelerator, nullptr);
+            s.accelerator = readObjectChoice(p, "accelerator", Category::Accelerator, s.accelerator, std::nullopt);
         });
         attempt(loc, "render.camera", [&] { s.camera = p.get<std::string>("camera", ""); });
         attempt(loc, "render.fps", [&] { s.framesPerSecond = p.get<double>("fps", s.framesPerSecond, Range::positive()); });
