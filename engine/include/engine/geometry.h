@@ -95,6 +95,13 @@ public:
 
     virtual Bounds3 bounds() const = 0;
 
+    // Shapes evaluated from one deforming geometry at different times that return the same
+    // non-zero topologyId() have the same vertex count, triangle indices, uvs and face
+    // materials; only positions and normals differ. Backends keep their buffers and BVH per
+    // id and update vertex data in place (Embree refits; the GL backend re-uploads only the
+    // positions and normals). Ids come from engine::newTopologyId() and are never reused.
+    virtual std::uint64_t topologyId() const { return 0; }
+
     // Triangle shapes return their mesh: backends use it directly (and the engine interpolates
     // normals and uvs). Procedural shapes return nullptr and implement the methods below.
     virtual const TriangleMesh* triangles() const { return nullptr; }
@@ -138,18 +145,24 @@ public:
     virtual std::shared_ptr<const Shape> evaluate(double time) const = 0;
 };
 
-// A shape made from a fixed triangle mesh: what most plugins return.
+// A shape made from a fixed triangle mesh: what most plugins return. A deforming geometry
+// gives each of its meshes the topology id it keeps for its lifetime (see topologyId()).
 class ENGINE_API MeshShape : public Shape {
 public:
-    explicit MeshShape(TriangleMesh mesh);
+    explicit MeshShape(TriangleMesh mesh, std::uint64_t topologyId = 0);
     Bounds3 bounds() const override { return bounds_; }
+    std::uint64_t topologyId() const override { return topologyId_; }
     const TriangleMesh* triangles() const override { return &mesh_; }
     TriangleMesh tessellate(float) const override { return mesh_; }
 
 private:
     TriangleMesh mesh_;
     Bounds3 bounds_;
+    std::uint64_t topologyId_;
 };
+
+// A fresh id for Shape::topologyId(), unique in the process (thread-safe; never 0).
+ENGINE_API std::uint64_t newTopologyId();
 
 // A geometry whose shape never changes.
 class ENGINE_API StaticGeometry : public Geometry {

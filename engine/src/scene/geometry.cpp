@@ -1,6 +1,7 @@
 #include <engine/geometry.h>
 #include <engine/material.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -28,7 +29,13 @@ TriangleMesh Shape::tessellate(float) const {
     return {};
 }
 
-MeshShape::MeshShape(TriangleMesh mesh) : mesh_(std::move(mesh)), bounds_(mesh_.bounds()) {}
+MeshShape::MeshShape(TriangleMesh mesh, std::uint64_t topologyId)
+    : mesh_(std::move(mesh)), bounds_(mesh_.bounds()), topologyId_(topologyId) {}
+
+std::uint64_t newTopologyId() {
+    static std::atomic<std::uint64_t> last{0};
+    return last.fetch_add(1, std::memory_order_relaxed) + 1;
+}
 
 void validateMesh(const TriangleMesh& mesh, const std::string& what) {
     auto fail = [&](const std::string& reason) { throw Error(what + ": " + reason); };
