@@ -2,6 +2,10 @@
 add_executable(ray_bench ray_bench.cpp)
 target_link_libraries(ray_bench PRIVATE engine::core embree TBB::tbb)
 
+# Embree refit against full rebuild for a deforming mesh of a million triangles.
+add_executable(deform_bench deform_bench.cpp)
+target_link_libraries(deform_bench PRIVATE engine::core TBB::tbb)
+
 add_executable(terrain_bench terrain_bench.cpp)
 target_link_libraries(terrain_bench PRIVATE terrain_core engine::core)
 add_dependencies(terrain_bench engine_plugins)

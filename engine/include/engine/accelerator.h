@@ -29,6 +29,10 @@ struct AcceleratorStats {
     double buildSeconds = 0.0;
     std::size_t memoryBytes = 0;   // the structure's own memory, as far as it can tell
     std::size_t triangleCount = 0;
+    // Deforming shapes (Shape::topologyId() != 0) of the last build whose BVH was refitted in
+    // place, and those whose BVH was built anew (their first frame, or motion-blur steps).
+    std::size_t deformingRefitted = 0;
+    std::size_t deformingBuilt = 0;
     std::string description;       // e.g. "embree 3.13.5, high quality BVH"
 };
 

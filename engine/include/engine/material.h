@@ -25,6 +25,7 @@ struct SurfaceInteraction {
     const class Material* material = nullptr;
     std::uint32_t objectId = 0;                    // index of the scene node that was hit
     int lightIndex = -1;                           // >= 0 when the surface is an area light
+    float time = 0.0f;                             // the hitting ray's Ray::time, which rays leaving keep
 
     TextureCoord textureCoord() const { return {uv, position, duvdx, duvdy}; }
 };

@@ -24,7 +24,7 @@ struct Ray {
     glm::vec3 direction{0.0f, 0.0f, -1.0f};  // not necessarily unit length
     float tMin = 0.0f;
     float tMax = kInfinity;
-    float time = 0.0f;
+    float time = 0.0f;  // within the frame's shutter: 0 at its opening, 1 at its closing (0 if closed)
 
     glm::vec3 at(float t) const { return origin + t * direction; }
 };

@@ -11,14 +11,26 @@
 #include <engine/material.h>
 #include <engine/math.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace engine {
 
 enum class PixelFilter { Box, Gaussian };
+
+// When the camera's shutter is open during a frame ("render.shutter"), in frames relative to
+// the frame's time: [0, 0.5] is a 180-degree shutter opening at the frame's time, [-0.25, 0.25]
+// one centred on it. Closed (open == close, the default): nothing blurs.
+struct Shutter {
+    double open = 0.0;
+    double close = 0.0;
+    bool isOpen() const { return close > open; }
+    bool operator==(const Shutter&) const = default;
+};
 
 // Image and sampling settings; the scene's "render" block, overridable from the command line.
 struct RenderSettings {
@@ -34,6 +46,8 @@ struct RenderSettings {
     double framesPerSecond = 24.0;
     int frameStart = 0;
     int frameEnd = 0;
+    Shutter shutter;
+    int motionSteps = 2;               // times over an open shutter motion is sampled at (render.motion_steps)
 };
 
 struct SceneNode {
@@ -55,17 +69,65 @@ struct SceneCamera {
     int node = -1;                     // follows this node's world transform if >= 0
 };
 
+// The times, in seconds, at which a scene is evaluated for motion blur: `steps` evenly spaced
+// from the shutter's opening to its closing. steps == 0 (the default): no motion blur.
+struct ShutterSamples {
+    double open = 0.0;
+    double close = 0.0;
+    int steps = 0;
+    bool blurs() const { return steps >= 2 && close > open; }
+    double time(int step) const { return open + (close - open) * step / (steps - 1); }
+};
+
+// Where a ray's time (Ray::time: 0 at the shutter's opening, 1 at its closing) falls among
+// `stepCount` evenly spaced steps: the step before it and the fraction of the way to the next.
+// Backends and shading interpolate linearly between those two steps, as Embree does.
+struct MotionSegment {
+    std::size_t step = 0;
+    float fraction = 0.0f;
+};
+inline MotionSegment motionSegment(float shutterTime, std::size_t stepCount) {
+    if (stepCount < 2) return {};
+    const float s = std::clamp(shutterTime, 0.0f, 1.0f) * float(stepCount - 1);
+    const std::size_t step = std::min(std::size_t(s), stepCount - 2);
+    return {step, s - float(step)};
+}
+
 // One geometry placed in the world at the evaluated time.
 struct Instance {
+    // At the frame's time: what backends that draw one time (the OpenGL viewer) use.
     std::shared_ptr<const Shape> shape;
     glm::mat4 worldFromLocal{1.0f};
+    // Over an open shutter (EvaluatedScene::shutter): the transform and the shape at each
+    // sample time, or a single entry where it does not change during the shutter. Shape steps
+    // share one non-zero Shape::topologyId() (a geometry whose topology changes during the
+    // shutter does not deform in the blur: its one entry is `shape`). Empty when the shutter is
+    // closed, and for lights, which do not move: then the frame's values hold throughout.
+    std::vector<glm::mat4> worldFromLocalSteps;
+    std::vector<std::shared_ptr<const Shape>> shapeSteps;
     std::vector<const Material*> materialBySlot;  // resolved; never null entries
     std::uint32_t objectId = 0;                   // node index, or a light's id for light shapes
     int lightIndex = -1;                          // >= 0 for the surface of an area light
+
+    // What ray tracers trace over the shutter: the steps, else the frame's values.
+    std::span<const glm::mat4> transformsOverShutter() const {
+        return worldFromLocalSteps.empty() ? std::span<const glm::mat4>(&worldFromLocal, 1) : worldFromLocalSteps;
+    }
+    std::span<const std::shared_ptr<const Shape>> shapesOverShutter() const {
+        return shapeSteps.empty() ? std::span<const std::shared_ptr<const Shape>>(&shape, 1) : shapeSteps;
+    }
+    // The transform a ray at `shutterTime` (Ray::time) sees.
+    glm::mat4 worldFromLocalAt(float shutterTime) const {
+        const std::span<const glm::mat4> steps = transformsOverShutter();
+        if (steps.size() == 1) return steps[0];
+        const MotionSegment segment = motionSegment(shutterTime, steps.size());
+        return (1.0f - segment.fraction) * steps[segment.step] + segment.fraction * steps[segment.step + 1];
+    }
 };
 
 struct EvaluatedScene {
     double time = 0.0;
+    ShutterSamples shutter;                       // steps == 0: no motion blur
     std::vector<Instance> instances;
     std::vector<const Light*> lights;             // every light, environment included
     const Light* environment = nullptr;
@@ -95,8 +157,9 @@ public:
     glm::mat4 worldFromNode(int node, double time) const;
 
     // Evaluates transforms and geometry at `time` with the named camera (empty: the one in
-    // settings, else the first). Throws engine::Error if the scene has no camera.
-    EvaluatedScene evaluate(double time, const std::string& cameraName = {}) const;
+    // settings, else the first), and at the shutter's sample times if it blurs (the instances'
+    // steps). Throws engine::Error if the scene has no camera.
+    EvaluatedScene evaluate(double time, const std::string& cameraName = {}, const ShutterSamples& shutter = {}) const;
 };
 
 }  // namespace engine

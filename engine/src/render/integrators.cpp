@@ -8,6 +8,7 @@
 #include <engine/integrator.h>
 
 #include <algorithm>
+#include <span>
 
 namespace engine {
 
@@ -21,29 +22,62 @@ glm::vec3 RenderContext::offsetOrigin(const glm::vec3& p, const glm::vec3& ng, c
     return p + (glm::dot(direction, ng) < 0.0f ? -offset : offset) * ng;
 }
 
+namespace {
+
+// A triangle of a mesh in local space as a ray at `shutterTime` sees it: between the two shape
+// steps around that time, its vertices and vertex normals interpolated linearly (as Embree
+// interpolates the vertices it intersects).
+struct TriangleAtTime {
+    glm::vec3 p[3]{};
+    glm::vec3 n[3]{};  // zero if the mesh has no normals
+
+    TriangleAtTime(std::span<const std::shared_ptr<const Shape>> steps, const std::uint32_t index[3], float shutterTime) {
+        const TriangleMesh& mesh = *steps[0]->triangles();
+        if (steps.size() == 1) {
+            for (int k = 0; k < 3; ++k) {
+                p[k] = mesh.positions[index[k]];
+                if (!mesh.normals.empty()) n[k] = mesh.normals[index[k]];
+            }
+            return;
+        }
+        const MotionSegment segment = motionSegment(shutterTime, steps.size());
+        const TriangleMesh& before = *steps[segment.step]->triangles();
+        const TriangleMesh& after = *steps[segment.step + 1]->triangles();
+        const float f = segment.fraction;
+        for (int k = 0; k < 3; ++k) {
+            p[k] = (1.0f - f) * before.positions[index[k]] + f * after.positions[index[k]];
+            if (!mesh.normals.empty()) n[k] = (1.0f - f) * before.normals[index[k]] + f * after.normals[index[k]];
+        }
+    }
+};
+
+}  // namespace
+
 SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) const {
     const Instance& instance = scene->instances[hit.instance];
-    const Shape& shape = *instance.shape;
-    const glm::mat3 linear(instance.worldFromLocal);
+    const std::span<const std::shared_ptr<const Shape>> shapes = instance.shapesOverShutter();
+    const Shape& shape = *shapes[0];
+    const glm::mat4 worldFromLocal = instance.worldFromLocalAt(ray.time);
+    const glm::mat3 linear(worldFromLocal);
     const glm::mat3 normalMatrix = glm::transpose(glm::inverse(linear));
 
     SurfaceInteraction si;
+    si.time = ray.time;
     std::uint32_t slot = 0;
     glm::vec3 dpdu(0.0f), dpdv(0.0f);
     if (const TriangleMesh* mesh = shape.triangles()) {
-        const std::uint32_t i0 = mesh->indices[3 * hit.primitive];
-        const std::uint32_t i1 = mesh->indices[3 * hit.primitive + 1];
-        const std::uint32_t i2 = mesh->indices[3 * hit.primitive + 2];
+        const std::uint32_t index[3] = {mesh->indices[3 * hit.primitive], mesh->indices[3 * hit.primitive + 1],
+                                        mesh->indices[3 * hit.primitive + 2]};
         const float b1 = hit.barycentric.x, b2 = hit.barycentric.y, b0 = 1.0f - b1 - b2;
-        const glm::vec3 &p0 = mesh->positions[i0], &p1 = mesh->positions[i1], &p2 = mesh->positions[i2];
-        si.position = glm::vec3(instance.worldFromLocal * glm::vec4(b0 * p0 + b1 * p1 + b2 * p2, 1.0f));
+        const TriangleAtTime triangle(shapes, index, ray.time);
+        const glm::vec3 &p0 = triangle.p[0], &p1 = triangle.p[1], &p2 = triangle.p[2];
+        si.position = glm::vec3(worldFromLocal * glm::vec4(b0 * p0 + b1 * p1 + b2 * p2, 1.0f));
         si.geometricNormal = glm::normalize(normalMatrix * glm::cross(p1 - p0, p2 - p0));
         si.shadingNormal = mesh->normals.empty()
                                ? si.geometricNormal
-                               : glm::normalize(normalMatrix * (b0 * mesh->normals[i0] + b1 * mesh->normals[i1] +
-                                                                b2 * mesh->normals[i2]));
+                               : glm::normalize(normalMatrix * (b0 * triangle.n[0] + b1 * triangle.n[1] + b2 * triangle.n[2]));
         glm::vec2 uv0(0.0f, 0.0f), uv1(1.0f, 0.0f), uv2(0.0f, 1.0f);
-        if (!mesh->uvs.empty()) uv0 = mesh->uvs[i0], uv1 = mesh->uvs[i1], uv2 = mesh->uvs[i2];
+        if (!mesh->uvs.empty()) uv0 = mesh->uvs[index[0]], uv1 = mesh->uvs[index[1]], uv2 = mesh->uvs[index[2]];
         si.uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
         const glm::vec2 duv02 = uv0 - uv2, duv12 = uv1 - uv2;
         const float determinant = duv02.x * duv12.y - duv02.y * duv12.x;
@@ -81,6 +115,7 @@ bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& dir
     Ray shadow;
     shadow.origin = offsetOrigin(from.position, from.geometricNormal, direction);
     shadow.tMin = 0.0f;
+    shadow.time = from.time;
     if (std::isinf(distance)) {
         shadow.direction = direction;
         shadow.tMax = kInfinity;
@@ -101,6 +136,7 @@ Ray spawnRay(const SurfaceInteraction& si, const glm::vec3& direction) {
     Ray ray;
     ray.origin = RenderContext::offsetOrigin(si.position, si.geometricNormal, direction);
     ray.direction = direction;
+    ray.time = si.time;
     return ray;
 }
 

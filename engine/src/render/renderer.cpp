@@ -122,6 +122,14 @@ Image makeAovImage(Aov aov, int width, int height) {
     return {};
 }
 
+// The shutter of the frame at `time` in seconds, sampled at settings.motionSteps times.
+ShutterSamples shutterSamples(double time, const RenderSettings& settings) {
+    if (!settings.shutter.isOpen()) return {};
+    const double secondsPerFrame = 1.0 / settings.framesPerSecond;
+    return {time + settings.shutter.open * secondsPerFrame, time + settings.shutter.close * secondsPerFrame,
+            settings.motionSteps};
+}
+
 }  // namespace
 
 struct Renderer::State {
@@ -136,7 +144,14 @@ struct Renderer::State {
     // next frame replaces both; both are kept for renders of the same time and camera (the
     // passes of a progressive view).
     EvaluatedScene evaluated;
-    std::optional<std::pair<double, std::string>> builtFor;  // time, camera name
+    struct BuiltFor {
+        double time;
+        std::string camera;
+        Shutter shutter;
+        int motionSteps;
+        bool operator==(const BuiltFor&) const = default;
+    };
+    std::optional<BuiltFor> builtFor;
 
     State(const Scene& s, const Registry& r) : scene(s), registry(r), services(r) {}
 };
@@ -150,6 +165,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
     if (settings.samplesPerPixel < 1) throw Error("samples per pixel must be at least 1");
     if (settings.maxDepth < 1) throw Error("max depth must be at least 1");
     if (!(settings.filterRadius > 0.0f)) throw Error("filter radius must be > 0");
+    if (settings.shutter.close < settings.shutter.open) throw Error("the shutter must close after it opens");
+    if (settings.motionSteps < 2) throw Error("motion steps must be at least 2");
 
     State& state = *state_;
     if (!state.integrator || state.integratorType != settings.integrator) {
@@ -164,13 +181,13 @@ RenderResult Renderer::render(const RenderRequest& request) {
         state.builtFor.reset();
     }
 
-    // The scene is immutable and its evaluation deterministic: the same time and camera give
-    // the same evaluated scene, so its accelerator is kept.
-    const std::pair<double, std::string> wanted{request.time, settings.camera};
+    // The scene is immutable and its evaluation deterministic: the same time, camera and
+    // shutter give the same evaluated scene, so its accelerator is kept.
+    const State::BuiltFor wanted{request.time, settings.camera, settings.shutter, settings.motionSteps};
     const bool rebuild = state.builtFor != wanted;
     if (rebuild) {
         state.builtFor.reset();  // until the build below has succeeded
-        state.evaluated = state.scene.evaluate(request.time, settings.camera);
+        state.evaluated = state.scene.evaluate(request.time, settings.camera, shutterSamples(request.time, settings));
         state.accelerator->build(state.evaluated);
         state.builtFor = wanted;
     }
@@ -224,16 +241,17 @@ RenderResult Renderer::render(const RenderRequest& request) {
 
     const bool cameraInWorld = worldFromCamera == glm::mat4(1.0f);  // not attached to a node
     const glm::vec2 inverseSize(1.0f / float(width), 1.0f / float(height));
-    auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens) {
+    auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens, float shutterTime) {
         Ray ray = camera.generateRay({filmPixels * inverseSize, lens}, aspect);
         if (!cameraInWorld) {
             ray.origin = glm::vec3(worldFromCamera * glm::vec4(ray.origin, 1.0f));
             ray.direction = cameraLinear * ray.direction;
             if (!cameraKeepsLengths) ray.direction = glm::normalize(ray.direction);
         }
-        ray.time = float(request.time);
+        ray.time = shutterTime;
         return ray;
     };
+    const bool blurs = scene.shutter.blurs();
 
     const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
     const int tileCount = tilesX * tilesY;
@@ -267,7 +285,10 @@ RenderResult Renderer::render(const RenderRequest& request) {
                     Rng rng(seed, std::uint64_t(request.firstSample) + std::uint64_t(s));
                     const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
                     const glm::vec2 lens = rng.next2D();
-                    const Ray ray = cameraRay(centre + offset, lens);
+                    // Drawn only when something blurs, so that a closed shutter leaves every
+                    // other sample, and so the image, as it was.
+                    const float shutterTime = blurs ? rng.next1D() : 0.0f;
+                    const Ray ray = cameraRay(centre + offset, lens, shutterTime);
                     if (coverageImage) {
                         Hit coverageHit;
                         covered += accelerator.intersect(ray, coverageHit) ? 1 : 0;
@@ -287,7 +308,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
                 if (coverageImage) coverageImage->at(x, y)[0] = float(covered) / float(settings.samplesPerPixel);
 
                 if (!needCentreRay) continue;
-                const Ray ray = cameraRay(centre, glm::vec2(0.5f));
+                // The middle of the shutter: the AOVs of one ray show where things are on average.
+                const Ray ray = cameraRay(centre, glm::vec2(0.5f), blurs ? 0.5f : 0.0f);
                 Hit hit;
                 const bool isHit = accelerator.intersect(ray, hit);
                 if (request.mask) result.mask.at(x, y)[0] = isHit ? 1.0f : 0.0f;

@@ -47,38 +47,12 @@ std::size_t slotCount(const Shape& shape, const SceneNode& node) {
     return count;
 }
 
-}  // namespace
-
-EvaluatedScene Scene::evaluate(double time, const std::string& cameraName) const {
-    EvaluatedScene result;
-    result.time = time;
-
-    // The camera first: a wrong name should fail before any geometry is evaluated.
-    if (cameras.empty()) throw Error("the scene has no camera; add one to \"cameras\"");
-    const std::string& wanted = cameraName.empty() ? settings.camera : cameraName;
-    const SceneCamera* camera = &cameras.front();
-    if (!wanted.empty()) {
-        auto it = std::find_if(cameras.begin(), cameras.end(), [&](const SceneCamera& c) { return c.name == wanted; });
-        if (it == cameras.end()) {
-            std::string names;
-            for (const SceneCamera& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
-            throw Error("unknown camera \"" + wanted + "\"; the scene's cameras are: " + names);
-        }
-        camera = &*it;
-    }
-    result.camera = camera->camera.get();
-    result.worldFromCamera = camera->node >= 0 ? worldFromNode(camera->node, time) : glm::mat4(1.0f);
-
-    auto defaultMaterialFor = [&](const std::string& what) -> const Material* {
-        if (!defaultMaterial)
-            throw Error(what + " has no material and the scene has no default material (is a \"diffuse\" material type registered?)");
-        return defaultMaterial.get();
-    };
-
-    // World transforms, each node's computed once from its parent's. Visibility is inherited:
-    // hiding a node hides everything under it.
-    std::vector<glm::mat4> world(nodes.size());
-    std::vector<char> shown(nodes.size(), 0);
+// Every node's world transform at `time`, each computed once from its parent's, and whether
+// it is shown. Visibility is inherited: hiding a node hides everything under it.
+void nodeWorldTransforms(const Scene& scene, double time, std::vector<glm::mat4>& world, std::vector<char>& shown) {
+    const std::vector<SceneNode>& nodes = scene.nodes;
+    world.assign(nodes.size(), glm::mat4(1.0f));
+    shown.assign(nodes.size(), 0);
     std::vector<char> done(nodes.size(), 0);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
         if (done[i]) continue;
@@ -104,6 +78,72 @@ EvaluatedScene Scene::evaluate(double time, const std::string& cameraName) const
             done[*it] = 1;
         }
     }
+}
+
+// A node's transforms over an open shutter: one entry if it does not move during it.
+std::vector<glm::mat4> transformSteps(const std::vector<std::vector<glm::mat4>>& worldSteps, std::size_t node) {
+    std::vector<glm::mat4> steps;
+    for (const std::vector<glm::mat4>& world : worldSteps) steps.push_back(world[node]);
+    if (std::all_of(steps.begin(), steps.end(), [&](const glm::mat4& m) { return m == steps.front(); })) steps.resize(1);
+    return steps;
+}
+
+// A geometry's shapes over an open shutter (Instance::shapeSteps): one entry if it does not
+// change during it, or if its topology does (the shapes' ids differ or are 0), `atFrame`.
+std::vector<std::shared_ptr<const Shape>> shapeSteps(const Geometry& geometry, const std::string& geometryName,
+                                                     const ShutterSamples& shutter, const std::shared_ptr<const Shape>& atFrame) {
+    if (!geometry.isAnimated()) return {atFrame};
+    std::vector<std::shared_ptr<const Shape>> steps;
+    for (int step = 0; step < shutter.steps; ++step) {
+        steps.push_back(geometry.evaluate(shutter.time(step)));
+        if (!steps.back())
+            throw Error("geometry \"" + geometryName + "\" gave no shape at time " + std::to_string(shutter.time(step)));
+    }
+    const std::uint64_t topology = steps.front()->topologyId();
+    if (std::all_of(steps.begin(), steps.end(), [&](const auto& shape) { return shape == steps.front(); })) return {steps.front()};
+    if (topology == 0 || !std::all_of(steps.begin(), steps.end(), [&](const auto& shape) { return shape->topologyId() == topology; }))
+        return {atFrame};
+    return steps;
+}
+
+}  // namespace
+
+EvaluatedScene Scene::evaluate(double time, const std::string& cameraName, const ShutterSamples& shutter) const {
+    EvaluatedScene result;
+    result.time = time;
+    if (shutter.blurs()) result.shutter = shutter;
+
+    // The camera first: a wrong name should fail before any geometry is evaluated.
+    if (cameras.empty()) throw Error("the scene has no camera; add one to \"cameras\"");
+    const std::string& wanted = cameraName.empty() ? settings.camera : cameraName;
+    const SceneCamera* camera = &cameras.front();
+    if (!wanted.empty()) {
+        auto it = std::find_if(cameras.begin(), cameras.end(), [&](const SceneCamera& c) { return c.name == wanted; });
+        if (it == cameras.end()) {
+            std::string names;
+            for (const SceneCamera& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+            throw Error("unknown camera \"" + wanted + "\"; the scene's cameras are: " + names);
+        }
+        camera = &*it;
+    }
+    result.camera = camera->camera.get();
+    result.worldFromCamera = camera->node >= 0 ? worldFromNode(camera->node, time) : glm::mat4(1.0f);
+
+    auto defaultMaterialFor = [&](const std::string& what) -> const Material* {
+        if (!defaultMaterial)
+            throw Error(what + " has no material and the scene has no default material (is a \"diffuse\" material type registered?)");
+        return defaultMaterial.get();
+    };
+
+    std::vector<glm::mat4> world;
+    std::vector<char> shown;
+    nodeWorldTransforms(*this, time, world, shown);
+    // Over an open shutter: every node's world transform at each sample time.
+    std::vector<std::vector<glm::mat4>> worldSteps(shutter.blurs() ? std::size_t(shutter.steps) : 0);
+    for (std::size_t step = 0; step < worldSteps.size(); ++step) {
+        std::vector<char> unused;
+        nodeWorldTransforms(*this, shutter.time(int(step)), worldSteps[step], unused);
+    }
 
     Bounds3 geometryBounds;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -119,6 +159,10 @@ EvaluatedScene Scene::evaluate(double time, const std::string& cameraName) const
         if (!instance.shape)
             throw Error("geometry \"" + geometryName + "\" gave no shape at time " + std::to_string(time));
         instance.worldFromLocal = world[i];
+        if (shutter.blurs()) {
+            instance.worldFromLocalSteps = transformSteps(worldSteps, i);
+            instance.shapeSteps = shapeSteps(*geometries[geometryIndex], geometryName, shutter, instance.shape);
+        }
         const std::size_t slots = slotCount(*instance.shape, node);
         instance.materialBySlot.reserve(slots);
         for (std::size_t slot = 0; slot < slots; ++slot) {
@@ -131,6 +175,8 @@ EvaluatedScene Scene::evaluate(double time, const std::string& cameraName) const
         }
         instance.objectId = static_cast<std::uint32_t>(i + 1);  // 0 means "no object" in the objectid AOV
         geometryBounds.extend(instance.shape->bounds().transformed(instance.worldFromLocal));
+        for (const glm::mat4& worldFromLocal : instance.worldFromLocalSteps)
+            for (const auto& shape : instance.shapeSteps) geometryBounds.extend(shape->bounds().transformed(worldFromLocal));
         result.instances.push_back(std::move(instance));
     }
 

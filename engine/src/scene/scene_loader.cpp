@@ -28,6 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Embree's limit on time steps per geometry (RTC_MAX_TIME_STEP_COUNT), for render.motion_steps.
+constexpr int kMaxMotionSteps = 129;
+
 // Thrown when the DiagnosticSink is full. Deliberately not a std::exception, so that no
 // per-entry handler (nor Registry::create's) mistakes it for one more error to collect.
 struct TooManyErrors {
@@ -423,6 +426,18 @@ private:
             s.frameStart = frames.x;
             s.frameEnd = frames.y;
         });
+        attempt(loc, "render.shutter", [&] {
+            const glm::vec2 shutter = p.get<glm::vec2>("shutter", glm::vec2(0.0f));
+            if (shutter.y < shutter.x) {
+                char message[96];
+                std::snprintf(message, sizeof message, "the shutter closes (frame %g) before it opens (frame %g)",
+                              double(shutter.y), double(shutter.x));
+                throw p.error("shutter", message);
+            }
+            s.shutter = {shutter.x, shutter.y};
+        });
+        attempt(loc, "render.motion_steps",
+                [&] { s.motionSteps = p.get<int>("motion_steps", s.motionSteps, Range{2, kMaxMotionSteps}); });
         if (std::int64_t(s.width) * s.height > kMaxImagePixels) {
             report(p.error(p.has("width") ? "width" : "height",
                            std::to_string(s.width) + " x " + std::to_string(s.height) + " is more than the limit of " +

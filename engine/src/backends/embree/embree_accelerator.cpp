@@ -5,6 +5,17 @@
 // a scene of their own, instanced with RTC_GEOMETRY_TYPE_INSTANCE. Procedural shapes always go
 // through an instance, so that their intersect callbacks see rays in the shape's local space.
 // Static scenes use RTC_BUILD_QUALITY_HIGH (an SAH BVH with spatial splits for triangles).
+//
+// Deforming meshes (Shape::topologyId() != 0) get a scene of their own, kept per topology id
+// across builds: the next frame's positions are written into its vertex buffers in place and
+// Embree refits its BVH (a two-level scene of RTC_BUILD_QUALITY_LOW whose geometry has
+// RTC_BUILD_QUALITY_REFIT) instead of building a new one.
+//
+// Motion blur: an instance that moves or deforms during the shutter gets one Embree time step
+// per sample time (Instance::transformsOverShutter, shapesOverShutter): instance transforms per
+// step, and a vertex buffer per step. Embree maps Ray::time in [0, 1] over the steps. Embree
+// refits only geometry of one time step, so a deforming mesh with several steps keeps its
+// buffers but has its BVH rebuilt.
 
 #include "builtins.h"
 
@@ -13,9 +24,11 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <span>
 #include <unordered_map>
 #include <utility>
 
@@ -77,6 +90,9 @@ void proceduralOccluded(const RTCOccludedFunctionNArguments* args) {
     if (shape->occluded(ray, args->primID)) r->tfar = -kInfinity;
 }
 
+using ShapeSteps = std::span<const std::shared_ptr<const Shape>>;
+using TransformSteps = std::span<const glm::mat4>;
+
 class EmbreeAccelerator final : public Accelerator {
 public:
     EmbreeAccelerator() {
@@ -88,6 +104,7 @@ public:
     ~EmbreeAccelerator() override {
         releaseScenes();
         for (auto& [shape, cached] : shapeScenes_) rtcReleaseScene(cached);
+        for (auto& [topology, deforming] : deformingScenes_) rtcReleaseScene(deforming.scene);
         rtcReleaseDevice(device_);
     }
 
@@ -98,31 +115,44 @@ public:
         rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_HIGH);
 
         std::unordered_map<const Shape*, int> uses;
-        for (const Instance& instance : scene.instances) ++uses[instance.shape.get()];
+        for (const Instance& instance : scene.instances) ++uses[instance.shapesOverShutter()[0].get()];
 
         instanceOfGeometry_.clear();
         triangleCount_ = 0;
+        deformingRefitted_ = deformingBuilt_ = 0;
         std::unordered_map<const Shape*, RTCScene> keptScenes;
+        std::unordered_map<std::uint64_t, DeformingScene> keptDeforming;
+        // The one shape each topology id stands for in this build. Another shape with the same
+        // id (a geometry evaluated once per node) is flattened like an unshared mesh.
+        std::unordered_map<std::uint64_t, const Shape*> shapeOfTopology;
         for (std::uint32_t index = 0; index < scene.instances.size(); ++index) {
             const Instance& instance = scene.instances[index];
-            const Shape* shape = instance.shape.get();
+            const ShapeSteps shapes = instance.shapesOverShutter();
+            const TransformSteps transforms = instance.transformsOverShutter();
+            const Shape* shape = shapes[0].get();
             const TriangleMesh* mesh = shape->triangles();
             if (mesh) triangleCount_ += mesh->triangleCount();
+            const std::uint64_t topology = mesh ? shape->topologyId() : 0;
             unsigned geomID;
-            if (mesh && uses[shape] == 1) {
-                geomID = attachWorldTriangles(*mesh, instance.worldFromLocal);
+            if (topology != 0 && shapeOfTopology.try_emplace(topology, shape).first->second == shape) {
+                geomID = attachInstance(deformingScene(topology, shapes, keptDeforming), transforms);
+            } else if (mesh && (uses[shape] == 1 || topology != 0)) {
+                geomID = attachWorldTriangles(shapes, transforms);
             } else {
-                RTCScene local = sceneForShape(*shape);
+                RTCScene local = sceneForShape(shapes[0]);
                 keptScenes[shape] = local;
-                geomID = attachInstance(local, instance.worldFromLocal);
+                geomID = attachInstance(local, transforms);
             }
             if (instanceOfGeometry_.size() <= geomID) instanceOfGeometry_.resize(geomID + 1);
             instanceOfGeometry_[geomID] = index;
         }
-        // Scenes of shapes no longer in use are released; the others carry over to the next frame.
+        // Scenes of shapes and topologies no longer in use are released; the others carry over
+        // to the next frame.
         for (auto& [shape, cached] : shapeScenes_)
             if (!keptScenes.count(shape)) rtcReleaseScene(cached);
         shapeScenes_ = std::move(keptScenes);
+        for (auto& [topology, deforming] : deformingScenes_) rtcReleaseScene(deforming.scene);
+        deformingScenes_ = std::move(keptDeforming);
 
         rtcCommitScene(top_);
         if (!deviceError_.empty()) throw Error(std::exchange(deviceError_, {}));
@@ -164,12 +194,22 @@ public:
         s.buildSeconds = buildSeconds_;
         s.memoryBytes = std::size_t(std::max<std::int64_t>(0, memoryBytes_.load()));
         s.triangleCount = triangleCount_;
+        s.deformingRefitted = deformingRefitted_;
+        s.deformingBuilt = deformingBuilt_;
         s.description = "embree " + std::to_string(RTC_VERSION_MAJOR) + "." + std::to_string(RTC_VERSION_MINOR) + "." +
                         std::to_string(RTC_VERSION_PATCH) + ", high-quality BVH";
         return s;
     }
 
 private:
+    // A deforming mesh's own scene and its one triangle geometry (owned by the scene).
+    struct DeformingScene {
+        RTCScene scene = nullptr;
+        RTCGeometry geometry = nullptr;
+        std::size_t timeSteps = 0;
+        std::size_t vertexCount = 0;
+    };
+
     static void setRay(const Ray& ray, RTCRay& r) {
         r.org_x = ray.origin.x;
         r.org_y = ray.origin.y;
@@ -185,58 +225,109 @@ private:
         r.flags = 0;
     }
 
-    unsigned attachTriangles(RTCScene target, const TriangleMesh& mesh, const glm::mat4* worldFromLocal) {
-        RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                     3 * sizeof(float), mesh.positions.size()));
+    static void writeVertices(void* buffer, const TriangleMesh& mesh, const glm::mat4* worldFromLocal) {
+        auto* vertices = static_cast<float*>(buffer);
         for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::vec3 p = worldFromLocal ? glm::vec3(*worldFromLocal * glm::vec4(mesh.positions[i], 1.0f)) : mesh.positions[i];
             std::memcpy(vertices + 3 * i, &p, sizeof(p));
         }
+    }
+
+    // The mesh of shapes[step] placed by transforms[step] (no transforms: local space), one
+    // vertex buffer per time step; where shapes or transforms have a single entry, it holds
+    // for every step.
+    RTCGeometry newTriangles(ShapeSteps shapes, TransformSteps transforms, RTCBuildQuality quality) {
+        const std::size_t steps = std::max(shapes.size(), transforms.size());
+        const TriangleMesh& mesh = *shapes[0]->triangles();
+        RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetGeometryTimeStepCount(geometry, unsigned(steps));
+        for (std::size_t step = 0; step < steps; ++step) {
+            void* vertices = rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, unsigned(step), RTC_FORMAT_FLOAT3,
+                                                     3 * sizeof(float), mesh.positions.size());
+            writeVertices(vertices, *shapes[std::min(step, shapes.size() - 1)]->triangles(),
+                          transforms.empty() ? nullptr : &transforms[std::min(step, transforms.size() - 1)]);
+        }
         auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                             3 * sizeof(std::uint32_t), mesh.triangleCount()));
         std::memcpy(indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
-        rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
+        rtcSetGeometryBuildQuality(geometry, quality);
         rtcCommitGeometry(geometry);
+        return geometry;
+    }
+
+    static unsigned attach(RTCScene target, RTCGeometry geometry) {
         const unsigned id = rtcAttachGeometry(target, geometry);
-        rtcReleaseGeometry(geometry);
+        rtcReleaseGeometry(geometry);  // the scene holds it now
         return id;
     }
 
-    unsigned attachWorldTriangles(const TriangleMesh& mesh, const glm::mat4& worldFromLocal) {
-        return attachTriangles(top_, mesh, &worldFromLocal);
+    unsigned attachWorldTriangles(ShapeSteps shapes, TransformSteps worldFromLocal) {
+        return attach(top_, newTriangles(shapes, worldFromLocal, RTC_BUILD_QUALITY_HIGH));
     }
 
-    RTCScene sceneForShape(const Shape& shape) {
-        if (auto it = shapeScenes_.find(&shape); it != shapeScenes_.end()) return it->second;
+    RTCScene sceneForShape(const std::shared_ptr<const Shape>& shape) {
+        if (auto it = shapeScenes_.find(shape.get()); it != shapeScenes_.end()) return it->second;
         RTCScene local = rtcNewScene(device_);
         rtcSetSceneBuildQuality(local, RTC_BUILD_QUALITY_HIGH);
-        if (const TriangleMesh* mesh = shape.triangles()) {
-            attachTriangles(local, *mesh, nullptr);
+        if (shape->triangles()) {
+            attach(local, newTriangles(ShapeSteps(&shape, 1), {}, RTC_BUILD_QUALITY_HIGH));
         } else {
             RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-            rtcSetGeometryUserPrimitiveCount(geometry, shape.primitiveCount());
-            rtcSetGeometryUserData(geometry, const_cast<Shape*>(&shape));
+            rtcSetGeometryUserPrimitiveCount(geometry, shape->primitiveCount());
+            rtcSetGeometryUserData(geometry, const_cast<Shape*>(shape.get()));
             rtcSetGeometryBoundsFunction(geometry, proceduralBounds, nullptr);
             rtcSetGeometryIntersectFunction(geometry, proceduralIntersect);
             rtcSetGeometryOccludedFunction(geometry, proceduralOccluded);
             rtcCommitGeometry(geometry);
-            rtcAttachGeometry(local, geometry);
-            rtcReleaseGeometry(geometry);
+            attach(local, geometry);
         }
         rtcCommitScene(local);
-        shapeScenes_[&shape] = local;  // owns the one reference; released when the shape goes
+        shapeScenes_[shape.get()] = local;  // owns the one reference; released when the shape goes
         return local;
     }
 
-    unsigned attachInstance(RTCScene local, const glm::mat4& worldFromLocal) {
+    // The scene of the deforming mesh `topology`, in local space: last build's, with these
+    // shapes' positions written into its vertex buffers and its BVH refitted, if the topology
+    // and the number of time steps are the same; else a new one.
+    RTCScene deformingScene(std::uint64_t topology, ShapeSteps shapes,
+                            std::unordered_map<std::uint64_t, DeformingScene>& kept) {
+        if (auto it = kept.find(topology); it != kept.end()) return it->second.scene;  // several instances of it
+        const std::size_t vertexCount = shapes[0]->triangles()->positions.size();
+        auto previous = deformingScenes_.extract(topology);
+        if (previous && previous.mapped().timeSteps == shapes.size() && previous.mapped().vertexCount == vertexCount) {
+            const DeformingScene& deforming = previous.mapped();
+            for (std::size_t step = 0; step < shapes.size(); ++step) {
+                writeVertices(rtcGetGeometryBufferData(deforming.geometry, RTC_BUFFER_TYPE_VERTEX, unsigned(step)),
+                              *shapes[step]->triangles(), nullptr);
+                rtcUpdateGeometryBuffer(deforming.geometry, RTC_BUFFER_TYPE_VERTEX, unsigned(step));
+            }
+            rtcCommitGeometry(deforming.geometry);
+            rtcCommitScene(deforming.scene);
+            ++(shapes.size() == 1 ? deformingRefitted_ : deformingBuilt_);
+            return kept.insert(std::move(previous)).position->second.scene;
+        }
+        if (previous) rtcReleaseScene(previous.mapped().scene);
+        DeformingScene deforming;
+        deforming.scene = rtcNewScene(device_);
+        // A two-level structure, the only kind in which Embree honours a geometry's own quality.
+        rtcSetSceneBuildQuality(deforming.scene, RTC_BUILD_QUALITY_LOW);
+        deforming.geometry = newTriangles(shapes, {}, RTC_BUILD_QUALITY_REFIT);
+        attach(deforming.scene, deforming.geometry);
+        deforming.timeSteps = shapes.size();
+        deforming.vertexCount = vertexCount;
+        rtcCommitScene(deforming.scene);
+        ++deformingBuilt_;
+        return kept.emplace(topology, deforming).first->second.scene;
+    }
+
+    unsigned attachInstance(RTCScene local, TransformSteps worldFromLocal) {
         RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(geometry, local);
-        rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &worldFromLocal[0][0]);
+        rtcSetGeometryTimeStepCount(geometry, unsigned(worldFromLocal.size()));
+        for (std::size_t step = 0; step < worldFromLocal.size(); ++step)
+            rtcSetGeometryTransform(geometry, unsigned(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &worldFromLocal[step][0][0]);
         rtcCommitGeometry(geometry);
-        const unsigned id = rtcAttachGeometry(top_, geometry);
-        rtcReleaseGeometry(geometry);
-        return id;
+        return attach(top_, geometry);
     }
 
     void releaseScenes() {
@@ -248,9 +339,12 @@ private:
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
     std::unordered_map<const Shape*, RTCScene> shapeScenes_;
+    std::unordered_map<std::uint64_t, DeformingScene> deformingScenes_;  // by Shape::topologyId()
     std::vector<std::uint32_t> instanceOfGeometry_;
     std::atomic<std::int64_t> memoryBytes_{0};
     std::size_t triangleCount_ = 0;
+    std::size_t deformingRefitted_ = 0;
+    std::size_t deformingBuilt_ = 0;
     double buildSeconds_ = 0.0;
 };
 
