@@ -7,11 +7,12 @@
 // frames go to two accelerators: one sees a deforming shape (one Shape::topologyId() for every
 // frame), so it writes the new positions into its vertex buffers and refits its BVH; the other
 // sees a new shape without a topology id each frame, as every mesh was treated before, and
-// builds a high-quality BVH from scratch. The figures are Accelerator::build() wall times
-// (vertex copies included, mesh generation not), best and mean over the frames after the
-// first, and the trace time of N x N rays straight down after the last frame: a refitted BVH
-// is looser than a fresh one. The last line is refit_vs_rebuild_speedup=<rebuild / refit>,
-// from the mean times.
+// builds a high-quality BVH from scratch. The figures are Accelerator::build() times (vertex
+// copies included, mesh generation not) over the frames after the first: best and mean wall
+// time, and the process CPU time (all threads) in all, which a machine busy with other work
+// disturbs less; then the trace time of N x N rays straight down after the last frame (a
+// refitted BVH is looser than a fresh one). The last line is
+// refit_vs_rebuild_speedup=<rebuild / refit>, from the total wall times.
 
 #include <engine/accelerator.h>
 #include <engine/geometry.h>
@@ -25,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 namespace {
@@ -92,17 +94,27 @@ double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+double cpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
 struct BuildTimes {
     double first = 0.0;
     double best = 1e30;
-    double total = 0.0;  // of the frames after the first
-    void add(int frame, double s) {
+    double total = 0.0;     // wall, of the frames after the first
+    double totalCpu = 0.0;  // CPU, of the frames after the first
+
+    template <class F>
+    void time(int frame, F&& build) {
+        const double cpuStart = cpuSeconds();
+        const auto start = std::chrono::steady_clock::now();
+        build();
+        const double wall = seconds(start), cpu = cpuSeconds() - cpuStart;
         if (frame == 0) {
-            first = s;
+            first = wall;
             return;
         }
-        best = std::min(best, s);
-        total += s;
+        best = std::min(best, wall);
+        total += wall;
+        totalCpu += cpu;
     }
 };
 
@@ -148,14 +160,9 @@ int main(int argc, char** argv) {
         rebuildScene = oneMeshScene(mesh, 0);
         refitScene = oneMeshScene(std::move(mesh), topology);
 
-        auto start = std::chrono::steady_clock::now();
-        refitting->build(refitScene);
-        refit.add(frame, seconds(start));
+        refit.time(frame, [&] { refitting->build(refitScene); });
         refits += refitting->stats().deformingRefitted;
-
-        start = std::chrono::steady_clock::now();
-        rebuilding->build(rebuildScene);
-        rebuild.add(frame, seconds(start));
+        rebuild.time(frame, [&] { rebuilding->build(rebuildScene); });
     }
     const int timed = options.frames - 1;
     std::size_t refitHits = 0, rebuildHits = 0;
@@ -163,10 +170,11 @@ int main(int argc, char** argv) {
     const double rebuildTrace = traceSeconds(*rebuilding, options.rays, rebuildHits);
 
     std::printf("mesh: %zu triangles, %d frames (the first builds both from scratch)\n", triangles, options.frames);
-    std::printf("refit   (deforming shape):   first build %8.2f ms, then best %8.2f ms, mean %8.2f ms (%zu refits)\n",
-                1e3 * refit.first, 1e3 * refit.best, 1e3 * refit.total / timed, refits);
-    std::printf("rebuild (high-quality BVH):  first build %8.2f ms, then best %8.2f ms, mean %8.2f ms\n",
-                1e3 * rebuild.first, 1e3 * rebuild.best, 1e3 * rebuild.total / timed);
+    std::printf("refit   (deforming shape):  first build %8.2f ms, then best %8.2f ms, mean %8.2f ms, CPU %8.2f ms (%zu refits)\n",
+                1e3 * refit.first, 1e3 * refit.best, 1e3 * refit.total / timed, 1e3 * refit.totalCpu / timed, refits);
+    std::printf("rebuild (high-quality BVH): first build %8.2f ms, then best %8.2f ms, mean %8.2f ms, CPU %8.2f ms\n",
+                1e3 * rebuild.first, 1e3 * rebuild.best, 1e3 * rebuild.total / timed, 1e3 * rebuild.totalCpu / timed);
+    std::printf("refit_vs_rebuild_cpu_speedup=%.2f\n", rebuild.totalCpu / refit.totalCpu);
     std::printf("trace after the last frame, %d^2 rays: refitted %.2f ms (%zu hits), rebuilt %.2f ms (%zu hits)\n",
                 options.rays, 1e3 * refitTrace, refitHits, 1e3 * rebuildTrace, rebuildHits);
     std::printf("refit_vs_rebuild_speedup=%.2f\n", rebuild.total / refit.total);

@@ -141,7 +141,7 @@ struct Renderer::State {
     std::shared_ptr<Integrator> integrator;
     std::string integratorType;
     // The accelerator keeps pointers into the evaluated scene, so it lives here until the
-    // next frame replaces both; both are kept for renders of the same time and camera (the
+    // next frame replaces both; both are kept for renders of the same time, camera and shutter (the
     // passes of a progressive view).
     EvaluatedScene evaluated;
     struct BuiltFor {
@@ -285,8 +285,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
                     Rng rng(seed, std::uint64_t(request.firstSample) + std::uint64_t(s));
                     const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
                     const glm::vec2 lens = rng.next2D();
-                    // Drawn only when something blurs, so that a closed shutter leaves every
-                    // other sample, and so the image, as it was.
+                    // Drawn only while the shutter is open, so that a closed one leaves every
+                    // other random number, and so the image, as it was.
                     const float shutterTime = blurs ? rng.next1D() : 0.0f;
                     const Ray ray = cameraRay(centre + offset, lens, shutterTime);
                     if (coverageImage) {

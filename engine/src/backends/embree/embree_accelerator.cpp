@@ -8,8 +8,8 @@
 //
 // Deforming meshes (Shape::topologyId() != 0) get a scene of their own, kept per topology id
 // across builds: the next frame's positions are written into its vertex buffers in place and
-// Embree refits its BVH (a two-level scene of RTC_BUILD_QUALITY_LOW whose geometry has
-// RTC_BUILD_QUALITY_REFIT) instead of building a new one.
+// Embree refits its BVH (a dynamic two-level scene of RTC_BUILD_QUALITY_LOW whose geometry
+// has RTC_BUILD_QUALITY_REFIT) instead of building a new one.
 //
 // Motion blur: an instance that moves or deforms during the shutter gets one Embree time step
 // per sample time (Instance::transformsOverShutter, shapesOverShutter): instance transforms per
@@ -309,8 +309,12 @@ private:
         if (previous) rtcReleaseScene(previous.mapped().scene);
         DeformingScene deforming;
         deforming.scene = rtcNewScene(device_);
-        // A two-level structure, the only kind in which Embree honours a geometry's own quality.
+        // A two-level structure, the only kind in which Embree honours a geometry's own quality,
+        // and dynamic: a static scene drops its per-geometry builders (the refitter among them)
+        // after each commit, so that the next commit builds from scratch; on one thread 0.64 s
+        // instead of 0.05 s for a million triangles.
         rtcSetSceneBuildQuality(deforming.scene, RTC_BUILD_QUALITY_LOW);
+        rtcSetSceneFlags(deforming.scene, RTC_SCENE_FLAG_DYNAMIC);
         deforming.geometry = newTriangles(shapes, {}, RTC_BUILD_QUALITY_REFIT);
         attach(deforming.scene, deforming.geometry);
         deforming.timeSteps = shapes.size();
