@@ -15,6 +15,8 @@
 // refit_vs_rebuild_speedup=<rebuild / refit>, from the total wall times.
 
 #include <engine/accelerator.h>
+#include "grid_mesh.h"
+
 #include <engine/geometry.h>
 #include <engine/properties.h>
 #include <engine/scene.h>
@@ -72,12 +74,7 @@ engine::TriangleMesh wave(int n, int frame) {
             mesh.normals[std::size_t(j) * n + i] = glm::normalize(glm::vec3(-slope.x, 1.0f, -slope.z));
         }
     });
-    mesh.indices.reserve(std::size_t(n - 1) * (n - 1) * 6);
-    for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
-            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
-        }
+    bench::addGridTriangles(mesh, n);
     return mesh;
 }
 

@@ -12,6 +12,8 @@
 // Both loops run over the same 32x32 tiles with TBB on every core. Each figure is the best
 // of N repeats. The last line is engine_vs_embree_primary_ratio=<engine / bare>.
 
+#include "grid_mesh.h"
+
 #include <engine/geometry.h>
 #include <engine/integrator.h>
 #include <engine/render.h>
@@ -66,12 +68,7 @@ engine::TriangleMesh heightfield(int n) {
             const float y = 0.08f * std::sin(9.0f * x) * std::cos(7.0f * z) + 0.03f * std::sin(31.0f * x + 17.0f * z);
             mesh.positions.emplace_back(x, y, z);
         }
-    mesh.indices.reserve(std::size_t(n - 1) * (n - 1) * 6);
-    for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
-            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
-        }
+    bench::addGridTriangles(mesh, n);
     return mesh;
 }
 

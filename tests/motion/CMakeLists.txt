@@ -12,6 +12,6 @@ engine_add_test(motion_tests
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/motion_test.cpp
   LIBRARIES engine::core engine_test_support
   DEFINITIONS
-    ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
-    DEFORMING_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins/deforming"
-  DEPENDS engine_plugins test_plugin_deforming)
+    SHAPES_PLUGIN="$<TARGET_FILE:shapes>"
+    DEFORMING_PLUGIN="$<TARGET_FILE:test_plugin_deforming>"
+  DEPENDS shapes test_plugin_deforming)

@@ -4,6 +4,7 @@
 // analytic fraction of the shutter during which each pixel is covered.
 
 #include <engine/accelerator.h>
+#include <engine/error.h>
 #include <engine/plugin_host.h>
 #include <engine/properties.h>
 #include <engine/render.h>
@@ -19,13 +20,14 @@
 
 namespace {
 
-// The built-in types, this build's plugins and the deforming test grid.
+// The built-in types, the shapes plugin (sphere) and the deforming test grid.
 const engine::Registry& motionRegistry() {
     static engine::Registry registry;
     static engine::PluginHost host(registry);
     static const bool loaded = [] {
         engine::registerBuiltinTypes(registry);
-        host.loadSearchPath({ENGINE_PLUGIN_DIR, DEFORMING_PLUGIN_DIR});
+        for (const char* library : {SHAPES_PLUGIN, DEFORMING_PLUGIN})
+            if (const engine::LoadResult result = host.load(library); !result.ok()) throw engine::Error(result.message);
         return true;
     }();
     (void)loaded;
@@ -125,6 +127,18 @@ std::string smearScene(const std::string& shutter, const std::string& geometry, 
       "nodes": [)" + node + R"(]})";
 }
 
+std::string movingSphereScene(const std::string& shutter) {
+    return smearScene(shutter, R"({"type": "sphere", "radius": 1})", R"({"name": "ball", "geometry": "shape",
+        "animation": {"translation": {"interpolation": "linear", "keys": [
+          {"time": 0, "value": [-3, 0, 0]}, {"time": 2, "value": [9, 0, 0]}]}}})");
+}
+
+// The same motion, made by the grid's vertices (its velocity) instead of its node.
+std::string deformingGridScene(const std::string& shutter) {
+    return smearScene(shutter, R"({"type": "test_deforming_grid", "size": 2, "divisions": 4, "velocity": [6, 0, 0]})",
+                      R"({"name": "grid", "geometry": "shape", "translate": [-3, 0, 0]})");
+}
+
 // The fraction of a shutter of `length` frames, from t = 0, during which the point (x, y) lies
 // inside the moving shape, whose half-width at height y is halfWidth(y): its centre sweeps
 // [kStart, kStart + kSpeed length] uniformly.
@@ -135,77 +149,68 @@ double coveredFraction(double x, double y, double length, HalfWidth halfWidth) {
     return std::max(0.0, std::min(b, x + h) - std::max(a, x - h)) / (b - a);
 }
 
-// The expected coverage AOV of each pixel of the middle row: coveredFraction averaged over
-// the pixel (the box filter spreads the samples uniformly over it).
+// The expected coverage AOV of each column of pixels, averaged over the column:
+// coveredFraction averaged over each pixel (the box filter spreads the samples uniformly over
+// it). Whole columns, not one row, so that the 256 samples of each of 20 pixels average out
+// the noise: the measured profile is then off by about 0.007 (one standard deviation).
 template <class HalfWidth>
-std::vector<double> expectedRow(double length, HalfWidth halfWidth) {
-    constexpr int kSub = 16;
-    const int row = kHeight / 2;
+std::vector<double> expectedProfile(double length, HalfWidth halfWidth) {
+    constexpr int kSub = 8;
     std::vector<double> expected(kWidth);
     for (int px = 0; px < kWidth; ++px) {
         double sum = 0.0;
-        for (int sy = 0; sy < kSub; ++sy)
+        for (int sy = 0; sy < kHeight * kSub; ++sy)
             for (int sx = 0; sx < kSub; ++sx) {
                 const double x = -5.0 + kPixel * (px + (sx + 0.5) / kSub);
-                const double y = 0.5 - kPixel * (row + (sy + 0.5) / kSub);
+                const double y = 0.5 - kPixel * (sy + 0.5) / kSub;
                 sum += coveredFraction(x, y, length, halfWidth);
             }
-        expected[std::size_t(px)] = sum / (kSub * kSub);
+        expected[std::size_t(px)] = sum / (kHeight * kSub * kSub);
     }
     return expected;
 }
 
 double meanAbsoluteError(const engine::Image& coverage, const std::vector<double>& expected) {
     double sum = 0.0;
-    for (int px = 0; px < kWidth; ++px) sum += std::abs(coverage.at(px, kHeight / 2)[0] - expected[std::size_t(px)]);
+    for (int px = 0; px < kWidth; ++px) {
+        double column = 0.0;
+        for (int py = 0; py < kHeight; ++py) column += coverage.at(px, py)[0];
+        sum += std::abs(column / kHeight - expected[std::size_t(px)]);
+    }
     return sum / kWidth;
 }
 
 const engine::Image& coverageOf(const engine::RenderResult& result) { return result.aovs.at(0).second; }
 
-// 256 samples per pixel: a coverage fraction is off by at most 0.031 (one standard
-// deviation) per pixel, and much less on average over the row.
+// About half the columns are smeared, each off by 0.0055 on average: 0.003 over the profile.
 constexpr double kTolerance = 0.01;
 
-void expectSmear(const engine::Image& coverage, double halfWidth) {
-    auto width = [&](double y) { return std::sqrt(std::max(0.0, halfWidth * halfWidth - y * y)); };
-    EXPECT_LT(meanAbsoluteError(coverage, expectedRow(0.5, width)), kTolerance);
+// Checks a [0, 0.5] shutter's smear of a shape whose half-width at height y is halfWidth(y).
+template <class HalfWidth>
+void expectHalfFrameSmear(const engine::Image& coverage, HalfWidth halfWidth) {
+    EXPECT_LT(meanAbsoluteError(coverage, expectedProfile(0.5, halfWidth)), kTolerance);
     // The tolerance tells shutters apart: a shutter 20% shorter or longer is far outside it.
-    EXPECT_GT(meanAbsoluteError(coverage, expectedRow(0.4, width)), 3 * kTolerance);
-    EXPECT_GT(meanAbsoluteError(coverage, expectedRow(0.6, width)), 3 * kTolerance);
+    EXPECT_GT(meanAbsoluteError(coverage, expectedProfile(0.4, halfWidth)), 3 * kTolerance);
+    EXPECT_GT(meanAbsoluteError(coverage, expectedProfile(0.6, halfWidth)), 3 * kTolerance);
 }
 
 }  // namespace
 
 TEST(MotionBlur, MovingSphereSmearsAsTheAnalyticCoverage) {
-    const auto scene = loadMotionScene(
-        smearScene("[0, 0.5]", R"({"type": "sphere", "radius": 1})", R"({"name": "ball", "geometry": "shape",
-            "animation": {"translation": {"interpolation": "linear", "keys": [
-              {"time": 0, "value": [-3, 0, 0]}, {"time": 1, "value": [3, 0, 0]}]}}})"),
-        "smear_sphere");
+    const auto scene = loadMotionScene(movingSphereScene("[0, 0.5]"), "smear_sphere");
     const auto result = engine_test::renderScene(*scene, scene->settings, {engine::Aov::Coverage});
-    expectSmear(coverageOf(result), 1.0);
+    expectHalfFrameSmear(coverageOf(result), [](double y) { return std::sqrt(std::max(0.0, 1.0 - y * y)); });
 }
 
 TEST(MotionBlur, DeformingGridSmearsAsTheAnalyticCoverage) {
-    // The grid's vertices move (velocity), not its node: deformation blur through vertex steps.
-    // A square's half-width is 1 on every row, which a disk of radius 1e6 approximates to 1e-6.
-    const auto scene = loadMotionScene(
-        smearScene("[0, 0.5]", R"({"type": "test_deforming_grid", "size": 2, "divisions": 4, "velocity": [6, 0, 0]})",
-                   R"({"name": "grid", "geometry": "shape", "translate": [-3, 0, 0]})"),
-        "smear_grid");
+    // The grid's vertices move, not its node: deformation blur through vertex steps.
+    const auto scene = loadMotionScene(deformingGridScene("[0, 0.5]"), "smear_grid");
     const auto result = engine_test::renderScene(*scene, scene->settings, {engine::Aov::Coverage});
-    const engine::Image& coverage = coverageOf(result);
-    auto square = [](double) { return 1.0; };
-    EXPECT_LT(meanAbsoluteError(coverage, expectedRow(0.5, square)), kTolerance);
-    EXPECT_GT(meanAbsoluteError(coverage, expectedRow(0.4, square)), 3 * kTolerance);
+    expectHalfFrameSmear(coverageOf(result), [](double) { return 1.0; });
 }
 
 TEST(MotionBlur, ClosedShutterShowsTheShapeAtTheFrameTime) {
-    const auto scene = loadMotionScene(
-        smearScene("[0, 0]", R"({"type": "test_deforming_grid", "size": 2, "divisions": 4, "velocity": [6, 0, 0]})",
-                   R"({"name": "grid", "geometry": "shape", "translate": [-3, 0, 0]})"),
-        "sharp_grid");
+    const auto scene = loadMotionScene(deformingGridScene("[0, 0]"), "sharp_grid");
     const auto result = engine_test::renderScene(*scene, scene->settings, {engine::Aov::Coverage});
     // Sharp: covered exactly where the square is at t = 0, x in (-4, -2).
     const engine::Image& coverage = coverageOf(result);
@@ -216,11 +221,7 @@ TEST(MotionBlur, ClosedShutterShowsTheShapeAtTheFrameTime) {
 }
 
 TEST(MotionBlur, BlurredImageIsTheSameForAnyThreadCount) {
-    const auto scene = loadMotionScene(
-        smearScene("[-0.25, 0.25]", R"({"type": "sphere", "radius": 1})", R"({"name": "ball", "geometry": "shape",
-            "animation": {"translation": {"interpolation": "linear", "keys": [
-              {"time": 0, "value": [-3, 0, 0]}, {"time": 1, "value": [3, 0, 0]}]}}})"),
-        "smear_threads");
+    const auto scene = loadMotionScene(movingSphereScene("[-0.25, 0.25]"), "smear_threads");
     engine::RenderSettings settings = scene->settings;
     settings.samplesPerPixel = 8;
     settings.integrator = "path";
@@ -233,11 +234,7 @@ TEST(MotionBlur, BlurredImageIsTheSameForAnyThreadCount) {
 TEST(MotionBlur, ShutterIsInFramesRelativeToTheFrameTime) {
     // At 4 frames per second, frame 4 (t = 1 s) with a shutter [-0.5, 0.5] spans t in
     // [0.875, 1.125] s: the sphere's centre sweeps [2.25, 3.75].
-    const auto scene = loadMotionScene(
-        smearScene("[-0.5, 0.5]", R"({"type": "sphere", "radius": 1})", R"({"name": "ball", "geometry": "shape",
-            "animation": {"translation": {"interpolation": "linear", "keys": [
-              {"time": 0, "value": [-3, 0, 0]}, {"time": 2, "value": [9, 0, 0]}]}}})"),
-        "smear_frames");
+    const auto scene = loadMotionScene(movingSphereScene("[-0.5, 0.5]"), "smear_frames");
     engine::RenderSettings settings = scene->settings;
     settings.framesPerSecond = 4.0;
     const engine::EvaluatedScene evaluated = scene->evaluate(1.0, {}, {0.875, 1.125, 2});

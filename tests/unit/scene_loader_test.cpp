@@ -232,6 +232,15 @@ TEST_F(LoaderTest, NoDiffuseTypeMeansNoDefaultMaterial) {
     EXPECT_EQ(scene->defaultMaterial, nullptr);
 }
 
+TEST_F(LoaderTest, ReadsTheShutterInFramesAndTheMotionSteps) {
+    const auto closed = load(R"({"version": 1})");
+    EXPECT_FALSE(closed->settings.shutter.isOpen());
+    EXPECT_EQ(closed->settings.motionSteps, 2);
+    const auto open = load(R"({"version": 1, "render": {"shutter": [-0.25, 0.25], "motion_steps": 5}})");
+    EXPECT_EQ(open->settings.shutter, (Shutter{-0.25, 0.25}));
+    EXPECT_EQ(open->settings.motionSteps, 5);
+}
+
 // ---- tests/scene_errors: one malformed file per case, with the substrings its error must contain.
 
 namespace {
