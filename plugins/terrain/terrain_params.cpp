@@ -109,6 +109,14 @@ HeightGrid buildHeightGrid(const HeightFieldConfig& config, const engine::Proper
         }
         if (image.width < 2 || image.height < 2 || image.channels < 1)
             throw properties.getObject("base").error("file", config.baseFile->string() + ": a base map needs at least 2 x 2 pixels");
+        // A NaN or infinite height (float files can hold them) would spread through the
+        // resampling into the whole grid and the BVH.
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x)
+                if (!std::isfinite(image.at(x, y)[0]))
+                    throw properties.getObject("base").error(
+                        "file", config.baseFile->string() + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                    ") is not a finite number");
         // The first channel: grey height maps have one, RGB exports repeat it.
         addBase(grid, image.pixels.data(), image.width, image.height, image.channels, config.baseScale);
     }

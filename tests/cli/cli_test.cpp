@@ -8,6 +8,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 namespace {
@@ -50,6 +51,33 @@ std::vector<fs::path> filesIn(const fs::path& folder) {
         if (entry.path().filename() != "log.txt") files.push_back(entry.path().filename());
     std::sort(files.begin(), files.end());
     return files;
+}
+
+// A scene that takes minutes to render: long enough to interrupt in the middle.
+const std::string kSlowScene = R"({"version": 1,
+  "render": {"width": 1024, "height": 1024, "spp": 1024, "max_depth": 16},
+  "geometries": {"ball": {"type": "sphere", "radius": 1}, "floor": {"type": "quad", "size": [10, 10]}},
+  "cameras": [{"name": "c", "type": "perspective", "from": [0, 1, 5], "to": [0, 0, 0]}],
+  "environment": {"type": "constant", "radiance": 1},
+  "nodes": [{"name": "ball", "geometry": "ball"}, {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0],
+             "translate": [0, -1, 0]}]})";
+
+// Starts render with `arguments`, sends it SIGINT once `ready` holds (polled) or after 60 s,
+// and waits for it to end.
+template <class Ready>
+Outcome interruptWhen(const std::vector<std::string>& arguments, const fs::path& log, Ready ready) {
+    const pid_t pid = start(arguments, log);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!ready() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    kill(pid, SIGINT);
+    return finish(pid, log);
+}
+
+std::string fileBytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    return bytes.str();
 }
 
 }  // namespace
@@ -169,21 +197,78 @@ TEST(RenderCli, BadMeshFilesAreClearErrors) {
 
 TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
     const fs::path folder = outputFolder("interrupt");
-    const fs::path scene = writeScene(folder, "slow.json", R"({"version": 1,
-      "render": {"width": 1024, "height": 1024, "spp": 1024, "max_depth": 16},
+    const fs::path scene = writeScene(folder, "slow.json", kSlowScene);
+    const auto begun = std::chrono::steady_clock::now();
+    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt",
+                                      [&] { return std::chrono::steady_clock::now() - begun > std::chrono::milliseconds(1500); });
+    EXPECT_EQ(run.status, 130) << run.output;
+    EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
+    EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
+}
+
+// An image from an earlier render at the output path is still there, unchanged, after an
+// interrupted render (the new image would only have replaced it by a rename once complete).
+TEST(RenderCli, InterruptLeavesAnEarlierImageAtTheOutputIntact) {
+    const fs::path folder = outputFolder("interrupt_existing");
+    const fs::path scene = writeScene(folder, "slow.json", kSlowScene);
+    ASSERT_EQ(render({writeScene(folder, "small.json", kSmallScene), "-o", folder / "out.png", "--quiet"}, folder).status, 0);
+    fs::remove(folder / "small.json");
+    const std::string before = fileBytes(folder / "out.png");
+    const auto begun = std::chrono::steady_clock::now();
+    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt",
+                                      [&] { return std::chrono::steady_clock::now() - begun > std::chrono::milliseconds(1500); });
+    EXPECT_EQ(run.status, 130) << run.output;
+    EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"out.png", "slow.json"}));  // no temporary beside it
+    EXPECT_EQ(fileBytes(folder / "out.png"), before) << "the earlier image was changed";
+}
+
+// Ctrl-C during a sequence: the frames finished before it stay, complete; the frame being
+// rendered is not written at all (not even in part), nor any later one; the exit status says
+// the run was interrupted.
+TEST(RenderCli, InterruptDuringASequenceKeepsTheFinishedFrames) {
+    const fs::path folder = outputFolder("interrupt_sequence");
+    // A few seconds per frame: the interrupt comes as soon as frame 0 is written, early in frame 1.
+    const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
+      "render": {"width": 160, "height": 120, "spp": 512, "max_depth": 8, "fps": 10},
       "geometries": {"ball": {"type": "sphere", "radius": 1}, "floor": {"type": "quad", "size": [10, 10]}},
       "cameras": [{"name": "c", "type": "perspective", "from": [0, 1, 5], "to": [0, 0, 0]}],
       "environment": {"type": "constant", "radiance": 1},
       "nodes": [{"name": "ball", "geometry": "ball"}, {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0],
                  "translate": [0, -1, 0]}]})");
-    const fs::path log = folder / "log.txt";
-    const pid_t pid = start({scene, "-o", folder / "out.png"}, log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    kill(pid, SIGINT);
-    const Outcome run = finish(pid, log);
+    const fs::path firstFrame = folder / "anim.0000.png";
+    const Outcome run = interruptWhen({scene, "-o", folder / "anim.png", "--frames", "0-3"}, folder / "log.txt",
+                                      [&] { return fs::exists(firstFrame); });
     EXPECT_EQ(run.status, 130) << run.output;
     EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
-    EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
+    EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"anim.0000.png", "s.json"}));
+    const engine::Image frame = engine::readImage(firstFrame);  // complete: it decodes
+    EXPECT_EQ(frame.width, 160);
+    EXPECT_EQ(frame.height, 120);
+}
+
+// --threads end to end: the files of one and of two worker threads are the same bytes (float
+// EXR, so no difference hides under 8-bit quantisation). The image spans several tiles in
+// both directions, so the threads share it.
+TEST(RenderCli, ThreadCountDoesNotChangeTheFile) {
+    const fs::path folder = outputFolder("threads");
+    const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
+      "render": {"width": 100, "height": 70, "spp": 8, "max_depth": 6},
+      "materials": {"shiny": {"type": "glossy", "albedo": [0.6, 0.3, 0.2], "roughness": 0.3}},
+      "geometries": {"ball": {"type": "sphere", "radius": 1}, "floor": {"type": "quad", "size": [10, 10]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 1, 5], "to": [0, 0, 0]}],
+      "environment": {"type": "constant", "radiance": 0.6},
+      "lights": [{"type": "sphere", "center": [2, 3, 2], "radius": 0.5, "radiance": 20}],
+      "nodes": [{"name": "ball", "geometry": "ball", "material": "shiny"},
+                {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0], "translate": [0, -1, 0]}]})");
+    for (const char* threads : {"1", "2"}) {
+        const Outcome run = render({scene, "-o", folder / ("t" + std::string(threads) + ".exr"), "--pixel-format", "float",
+                                    "--threads", threads, "--quiet"},
+                                   folder);
+        ASSERT_EQ(run.status, 0) << run.output;
+    }
+    const std::string one = fileBytes(folder / "t1.exr"), two = fileBytes(folder / "t2.exr");
+    ASSERT_GT(one.size(), 100u * 70u);
+    EXPECT_TRUE(one == two) << "the image depends on the thread count";
 }
 
 TEST(RenderCli, WritesEightAndSixteenBitPngAndFloatExr) {

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 
@@ -112,6 +113,35 @@ TEST_F(TerrainPlugin, BaseMapsAreReadAsDataWhateverTheirColourSpace) {
     // Grid column 2k lies on pixel column k.
     for (int k = 0; k <= 32; k += 4)
         EXPECT_NEAR(s->triangles()->positions[std::size_t(5 * 65 + 2 * k)].y, 10.0f * *stored.at(k, 0), 1e-4f) << "column " << k;
+}
+
+// A base map that cannot serve as heights is a clear error at base.file naming the file:
+// bytes that are no image, a pixel that is not a finite number (NaN or infinity in a float
+// file would spread through the fractal and the BVH), and a header claiming a size past the
+// engine's image limits (refused before the pixels are allocated).
+TEST_F(TerrainPlugin, BadBaseMapsAreClearErrors) {
+    const std::filesystem::path folder = std::filesystem::path(TERRAIN_TEST_OUTPUT) / "bad-base";
+    std::filesystem::create_directories(folder);
+    std::ofstream(folder / "corrupt.png", std::ios::binary) << "\x89PNG\r\n\x1a\nnot really a png";
+    engine::Image heights(9, 9, 1);
+    heights.at(4, 6)[0] = std::numeric_limits<float>::quiet_NaN();
+    engine::writeImage(folder / "nan.exr", heights, {engine::PixelFormat::Float, false});
+    heights.at(4, 6)[0] = std::numeric_limits<float>::infinity();
+    engine::writeImage(folder / "infinite.exr", heights, {engine::PixelFormat::Float, false});
+    // A binary PGM's header says 100000 x 100000 (10^10 pixels); the pixels are not there.
+    std::ofstream(folder / "huge.pgm", std::ios::binary) << "P5\n100000 100000\n255\n";
+    struct Case {
+        const char* file;
+        const char* message;
+    };
+    for (const Case& c : {Case{"corrupt.png", "cannot read image"}, Case{"nan.exr", "pixel (4, 6) is not a finite number"},
+                          Case{"infinite.exr", "pixel (4, 6) is not a finite number"}, Case{"huge.pgm", "exceeds the limit"}}) {
+        const engine::Diagnostic d = creationError(
+            std::string(R"({"type": "terrain.fractal", "size": 33, "base": {"file": ")") + c.file + R"("}})", folder);
+        EXPECT_EQ(d.keyPath, "geometry.base.file") << d.toString();
+        EXPECT_NE(d.message.find(c.file), std::string::npos) << d.toString();
+        EXPECT_NE(d.message.find(c.message), std::string::npos) << d.toString();
+    }
 }
 
 TEST_F(TerrainPlugin, ErrorsNameTheKey) {

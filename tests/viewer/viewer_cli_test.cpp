@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 
 namespace {
@@ -77,6 +78,28 @@ TEST(ViewerCli, NoDisplayWithoutHeadlessIsAClearError) {
     EXPECT_EQ(outcome.status, 1) << outcome.output;
     EXPECT_NE(outcome.output.find("no display"), std::string::npos) << outcome.output;
     EXPECT_NE(outcome.output.find("--headless"), std::string::npos) << outcome.output;
+}
+
+// An image past the engine's limits (16384 x 16384: each side allowed, the pixel count not) is
+// refused before anything is allocated, whether the size comes from the scene or the command
+// line: a clear error within seconds, not an 8 GB multisampled framebuffer.
+TEST(ViewerCli, RefusesOversizedImagesBeforeAllocating) {
+    const fs::path folder = outputFolder("oversized");
+    const fs::path scene = folder / "huge.json";
+    std::ofstream(scene) << R"({"version": 1, "render": {"width": 16384, "height": 16384},
+      "geometries": {"ball": {"type": "sphere"}}, "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 5]}],
+      "nodes": [{"name": "ball", "geometry": "ball"}]})";
+    for (const std::vector<std::string>& size : {std::vector<std::string>{}, {"--width", "12000", "--height", "12000"}}) {
+        std::vector<std::string> arguments = {size.empty() ? scene.string() : kCornell, "--headless", "-o",
+                                              (folder / "out.png").string()};
+        arguments.insert(arguments.end(), size.begin(), size.end());
+        const auto begun = std::chrono::steady_clock::now();
+        const Outcome outcome = viewer(arguments, folder);
+        EXPECT_LT(std::chrono::steady_clock::now() - begun, std::chrono::seconds(20));
+        EXPECT_EQ(outcome.status, 1) << outcome.output;
+        EXPECT_NE(outcome.output.find("exceeds the limit"), std::string::npos) << outcome.output;
+        EXPECT_FALSE(fs::exists(folder / "out.png"));
+    }
 }
 
 TEST(ViewerCli, ABrokenShaderFailsNamingFileAndLine) {

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -18,10 +21,23 @@ using viewer_test::viewer;
 
 const fs::path kSource = ENGINE_SOURCE_DIR;
 
+// Without xvfb-run the window tests cannot run: a developer's machine skips them, but CI
+// (CI=true, as .ci/run and the usual CI services set) fails, so they never go missing there
+// unnoticed.
+class ViewerWindow : public testing::Test {
+protected:
+    void SetUp() override {
+        if (system("command -v xvfb-run > /dev/null 2>&1") == 0) return;
+        const char* ci = std::getenv("CI");
+        if (ci && std::string(ci) == "true")
+            FAIL() << "xvfb-run is not installed and CI=true: the window tests must run in CI (tools/install-deps installs it)";
+        GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
+    }
+};
+
 // A real window on a virtual X server: the screenshot of its last frame is the image the
 // headless path draws.
-TEST(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
-    if (system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
+TEST_F(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
     const fs::path folder = outputFolder("xvfb");
     const std::string scene = (kSource / "scenes/cornell-box.json").string();
     const Outcome window = run("xvfb-run", {"-a", "-s", "-screen 0 640x480x24", VIEWER_BINARY, scene, "--exit-after", "3",
@@ -43,8 +59,7 @@ TEST(ViewerWindow, ScreenshotUnderXvfbMatchesHeadless) {
 
 // --offline starts in the offline view: the screenshot is the Embree renderer's progressive
 // image, which for the Whitted Cornell box looks like the renderer's own (mean brightness).
-TEST(ViewerWindow, OfflineViewShowsTheRenderersImage) {
-    if (system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "xvfb-run is not installed (tools/install-deps installs it)";
+TEST_F(ViewerWindow, OfflineViewShowsTheRenderersImage) {
     const fs::path folder = outputFolder("xvfb-offline");
     const std::string scene = (kSource / "tests/golden/cornell-whitted.json").string();
     const Outcome window = run("xvfb-run", {"-a", "-s", "-screen 0 640x480x24", VIEWER_BINARY, scene, "--offline", "--exit-after",

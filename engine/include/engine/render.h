@@ -32,6 +32,9 @@ struct RenderRequest {
     // Index of the first sample: passes of N samples starting at 0, N, 2N, ... average to
     // the image one pass of all the samples gives (progressive rendering).
     std::int64_t firstSample = 0;
+    // Varies every pixel's random stream: renders with different seeds differ only by Monte
+    // Carlo noise (the golden tests measure it). 0, the default, is the engine's own image.
+    std::uint64_t seed = 0;
     // Renders through this camera instead of the scene's (an interactive view), placed by
     // worldFromCamera.
     std::shared_ptr<const Camera> camera;

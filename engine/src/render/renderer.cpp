@@ -85,11 +85,13 @@ std::uint64_t mix(std::uint64_t x) {
     return x;
 }
 
-std::uint64_t pixelSeed(int x, int y, double time) {
+// mix(0) is 0, so request seed 0 leaves every stream as it was before seeds existed.
+std::uint64_t pixelSeed(int x, int y, double time, std::uint64_t requestSeed) {
     std::uint64_t timeBits;
     static_assert(sizeof timeBits == sizeof time);
     std::memcpy(&timeBits, &time, sizeof time);
-    return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits));
+    return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits)) ^
+           mix(requestSeed);
 }
 
 Properties emptyProperties(const std::string& keyPath) { return Properties(Value::makeObject(), keyPath, {}); }
@@ -257,7 +259,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
         for (int y = y0; y < y1; ++y) {
             if (cancelRequested()) return;
             for (int x = x0; x < x1; ++x) {
-                const std::uint64_t seed = pixelSeed(x, y, request.time);
+                const std::uint64_t seed = pixelSeed(x, y, request.time, request.seed);
                 const glm::vec2 centre(x + 0.5f, y + 0.5f);
                 glm::dvec3 sum(0.0);
                 int kept = 0, covered = 0;
