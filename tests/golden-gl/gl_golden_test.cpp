@@ -1,6 +1,6 @@
 // Golden images of the OpenGL backend: every scene in tests/golden/ drawn headless (OSMesa,
 // llvmpipe) at its own settings and compared with tests/golden-gl/references/<name>.png, as
-// the renderer's golden test compares (idiff -fail T -failpercent P). A failure writes the
+// the renderer's golden test compares them (in 8-bit display space, golden_support.h). A failure writes the
 // actual image and a difference image into the build tree and names them.
 // `tools/update-goldens --gl` regenerates the references; nothing here ever writes them.
 
@@ -11,6 +11,11 @@
 
 namespace {
 
+// One set of limits for every scene: llvmpipe draws deterministically (no Monte Carlo noise),
+// so on this machine the images match exactly; the margin absorbs another Mesa version
+// rounding a few edge pixels, or every pixel by a fraction of a level, differently.
+const engine_test::GoldenLimits kGlGoldenLimits{2, 0.002, 0.05, 0.25, 1.0, "OpenGL: deterministic; margin for another Mesa's rounding"};
+
 const std::filesystem::path kReferenceFolder = std::filesystem::path(ENGINE_SOURCE_DIR) / "tests" / "golden-gl" / "references";
 
 class GlGoldenImage : public testing::TestWithParam<std::string> {};
@@ -20,7 +25,7 @@ TEST_P(GlGoldenImage, MatchesReference) {
     const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (name + ".json"), engine_test::fullRegistry());
     const gl_test::GlFrame frame = gl_test::drawScene(*scene, scene->frameTime(scene->settings.frameStart));
     engine_test::expectMatchesReference(frame.color, kReferenceFolder / (name + ".png"), name, "golden-gl",
-                                        "tools/update-goldens --gl " + name);
+                                        "tools/update-goldens --gl " + name, kGlGoldenLimits);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GlGoldenImage, testing::ValuesIn(engine_test::goldenScenes()), engine_test::goldenTestName);
