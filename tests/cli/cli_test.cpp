@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -62,15 +64,32 @@ const std::string kSlowScene = R"({"version": 1,
   "nodes": [{"name": "ball", "geometry": "ball"}, {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0],
              "translate": [0, -1, 0]}]})";
 
-// Starts render with `arguments`, sends it SIGINT once `ready` holds (polled) or after 60 s,
-// and waits for it to end.
+// Starts render with `arguments`, sends it SIGINT once `ready(pid)` holds (polled) or after
+// 120 s, and waits for it to end.
 template <class Ready>
 Outcome interruptWhen(const std::vector<std::string>& arguments, const fs::path& log, Ready ready) {
     const pid_t pid = start(arguments, log);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!ready() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!ready(pid) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     kill(pid, SIGINT);
     return finish(pid, log);
+}
+
+// True once the process has installed its SIGINT handler (the SigCgt mask of
+// /proc/PID/status): a signal before that would simply kill it, and on a loaded machine the
+// start can take seconds.
+bool catchesInterrupts(pid_t pid) {
+    std::ifstream status(fs::path("/proc") / std::to_string(pid) / "status");
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1u;
+    return false;
+}
+
+// The name render gives frame `frame` of -o anim.png.
+fs::path sequenceFrameName(std::size_t frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "anim.%04zu.png", frame);
+    return name;
 }
 
 std::string fileBytes(const fs::path& path) {
@@ -198,9 +217,7 @@ TEST(RenderCli, BadMeshFilesAreClearErrors) {
 TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
     const fs::path folder = outputFolder("interrupt");
     const fs::path scene = writeScene(folder, "slow.json", kSlowScene);
-    const auto begun = std::chrono::steady_clock::now();
-    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt",
-                                      [&] { return std::chrono::steady_clock::now() - begun > std::chrono::milliseconds(1500); });
+    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt", catchesInterrupts);
     EXPECT_EQ(run.status, 130) << run.output;
     EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
     EXPECT_EQ(filesIn(folder), std::vector<fs::path>{"slow.json"});  // no image, no temporary
@@ -214,41 +231,48 @@ TEST(RenderCli, InterruptLeavesAnEarlierImageAtTheOutputIntact) {
     ASSERT_EQ(render({writeScene(folder, "small.json", kSmallScene), "-o", folder / "out.png", "--quiet"}, folder).status, 0);
     fs::remove(folder / "small.json");
     const std::string before = fileBytes(folder / "out.png");
-    const auto begun = std::chrono::steady_clock::now();
-    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt",
-                                      [&] { return std::chrono::steady_clock::now() - begun > std::chrono::milliseconds(1500); });
+    const Outcome run = interruptWhen({scene, "-o", folder / "out.png"}, folder / "log.txt", catchesInterrupts);
     EXPECT_EQ(run.status, 130) << run.output;
+    EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
     EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"out.png", "slow.json"}));  // no temporary beside it
     EXPECT_EQ(fileBytes(folder / "out.png"), before) << "the earlier image was changed";
 }
 
 // Ctrl-C during a sequence: the frames finished before it stay, complete; the frame being
 // rendered is not written at all (not even in part), nor any later one; the exit status says
-// the run was interrupted.
+// the run was interrupted. The interrupt comes as soon as frame 0 is written.
 TEST(RenderCli, InterruptDuringASequenceKeepsTheFinishedFrames) {
     const fs::path folder = outputFolder("interrupt_sequence");
-    // A few seconds per frame: the interrupt comes as soon as frame 0 is written, early in frame 1.
     const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
-      "render": {"width": 160, "height": 120, "spp": 512, "max_depth": 8, "fps": 10},
+      "render": {"width": 64, "height": 48, "spp": 256, "max_depth": 8, "fps": 10},
       "geometries": {"ball": {"type": "sphere", "radius": 1}, "floor": {"type": "quad", "size": [10, 10]}},
       "cameras": [{"name": "c", "type": "perspective", "from": [0, 1, 5], "to": [0, 0, 0]}],
       "environment": {"type": "constant", "radiance": 1},
       "nodes": [{"name": "ball", "geometry": "ball"}, {"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0],
                  "translate": [0, -1, 0]}]})");
-    const fs::path firstFrame = folder / "anim.0000.png";
-    const Outcome run = interruptWhen({scene, "-o", folder / "anim.png", "--frames", "0-3"}, folder / "log.txt",
-                                      [&] { return fs::exists(firstFrame); });
+    const Outcome run = interruptWhen({scene, "-o", folder / "anim.png", "--frames", "0-7"}, folder / "log.txt",
+                                      [&](pid_t) { return fs::exists(folder / "anim.0000.png"); });
     EXPECT_EQ(run.status, 130) << run.output;
     EXPECT_TRUE(contains(run.output, "interrupted")) << run.output;
-    EXPECT_EQ(filesIn(folder), (std::vector<fs::path>{"anim.0000.png", "s.json"}));
-    const engine::Image frame = engine::readImage(firstFrame);  // complete: it decodes
-    EXPECT_EQ(frame.width, 160);
-    EXPECT_EQ(frame.height, 120);
+    // Frames 0 to k - 1, each complete, and nothing else: no part of frame k, no temporary.
+    const std::vector<fs::path> files = filesIn(folder);
+    ASSERT_GE(files.size(), 2u) << "frame 0 was never written";
+    ASSERT_LT(files.size(), 9u) << "the interrupt came after the last frame";
+    std::vector<fs::path> expected;
+    for (std::size_t frame = 0; frame + 1 < files.size(); ++frame)
+        expected.push_back(sequenceFrameName(frame));
+    expected.push_back("s.json");
+    EXPECT_EQ(files, expected);
+    for (std::size_t frame = 0; frame + 1 < files.size(); ++frame) {
+        const engine::Image image = engine::readImage(folder / expected[frame]);  // complete: it decodes
+        EXPECT_EQ(image.width, 64);
+        EXPECT_EQ(image.height, 48);
+    }
 }
 
-// --threads end to end: the files of one and of two worker threads are the same bytes (float
-// EXR, so no difference hides under 8-bit quantisation). The image spans several tiles in
-// both directions, so the threads share it.
+// --threads end to end: the images of one and of two worker threads are the same floats, bit
+// for bit (float EXR, so no difference hides under 8-bit quantisation; the files differ only
+// in their DateTime). The image spans several tiles in both directions, so the threads share it.
 TEST(RenderCli, ThreadCountDoesNotChangeTheFile) {
     const fs::path folder = outputFolder("threads");
     const fs::path scene = writeScene(folder, "s.json", R"({"version": 1,
@@ -266,9 +290,10 @@ TEST(RenderCli, ThreadCountDoesNotChangeTheFile) {
                                    folder);
         ASSERT_EQ(run.status, 0) << run.output;
     }
-    const std::string one = fileBytes(folder / "t1.exr"), two = fileBytes(folder / "t2.exr");
-    ASSERT_GT(one.size(), 100u * 70u);
-    EXPECT_TRUE(one == two) << "the image depends on the thread count";
+    const engine::Image one = engine::readImage(folder / "t1.exr"), two = engine::readImage(folder / "t2.exr");
+    ASSERT_EQ(one.pixels.size(), 100u * 70u * 3u);
+    EXPECT_TRUE(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)) == 0)
+        << "the image depends on the thread count";
 }
 
 TEST(RenderCli, WritesEightAndSixteenBitPngAndFloatExr) {

@@ -139,7 +139,7 @@ TEST_F(TerrainPlugin, BadBaseMapsAreClearErrors) {
         const engine::Diagnostic d = creationError(
             std::string(R"({"type": "terrain.fractal", "size": 33, "base": {"file": ")") + c.file + R"("}})", folder);
         EXPECT_EQ(d.keyPath, "geometry.base.file") << d.toString();
-        EXPECT_NE(d.message.find(c.file), std::string::npos) << d.toString();
+        EXPECT_NE(d.message.find(c.file), std::string::npos) << c.file << ": " << d.toString();
         EXPECT_NE(d.message.find(c.message), std::string::npos) << d.toString();
     }
 }

@@ -1,7 +1,8 @@
 // The OpenGL backend against the Embree renderer: the same scene files, the same cameras and
-// resolutions must cover the same pixels, and a diffuse scene lit directly (no shadows, no
-// environment) must have the same colours, and so must the altitude-coloured terrain (a material with
-// its own preview shader).
+// resolutions must cover the same pixels, and scenes of tests/viewer/data must have the same
+// colours within limits set from the backends' documented differences: diffuse light, the
+// altitude-coloured terrain (a material with its own preview shader), shadows, an image
+// environment and glossy materials.
 
 #include "gl_support.h"
 #include "render_support.h"
@@ -24,25 +25,17 @@ const fs::path kGoldenFolder = fs::path(ENGINE_SOURCE_DIR) / "tests" / "golden";
 constexpr double kMaskTolerance = 0.005;
 
 // Colour agreement, in sRGB-encoded [0, 1] units (8-bit levels / 255) over interior pixels
-// (see gl_support.h): the mean difference at most 0.004 (about one level), and at most 2% of
-// the pixels differing by more than 0.02 (five levels) in some channel. The backends differ
-// only in how they sample a pixel: the renderer averages 16 samples of a box filter, OpenGL
-// shades the centre of each of its 4 MSAA samples' triangles and interpolates the tessellated
-// sphere's normals. The pixels over five levels are on the cube's creases, where the two
-// average the two faces with different sample positions.
-constexpr double kColourMeanTolerance = 0.004;
+// (see gl_support.h): a pixel differs when some channel differs by more than
+// kColourPixelThreshold (0.02, five levels); each scene has limits on the median and the mean
+// difference and on the fraction of differing pixels, set from measured values with a margin
+// and a reason in the backends' documented differences (docs/viewer.md).
 constexpr float kColourPixelThreshold = 0.02f;
-constexpr double kColourFailingFraction = 0.02;
-// The altitude-coloured terrain (tests/viewer/data/terrain-direct.json, the notes' terrain at
-// 320x240): inside the faces the backends agree as for diffuse-direct (median pixel within
-// 0.004, about one level); the mean is at most 0.012 and at most 14% of the pixels differ by
-// more than five levels (measured: median 0.0013, mean 0.0089, 10.5%). Those are all on the
-// steep terrain's many occluding ridges and at colour-band borders, sub-pixel features the
-// renderer's 16 box-filter samples and the 4 MSAA samples cover differently. Drawn with the
-// backend's old plain diffuse colour the terrain fails all three.
-constexpr float kTerrainColourMedianTolerance = 0.004f;
-constexpr double kTerrainColourMeanTolerance = 0.012;
-constexpr double kTerrainColourFailingFraction = 0.14;
+
+struct ColourLimits {
+    float median;            // of each pixel's largest channel difference
+    double mean;             // difference per channel
+    double failingFraction;  // of the pixels over kColourPixelThreshold
+};
 
 std::vector<std::string> goldenScenes() {
     std::vector<std::string> names;
@@ -127,30 +120,72 @@ ColourDifference compareColours(const fs::path& file, const engine::gl::DrawOpti
     return result;
 }
 
+// Compares `scene` (a file in tests/viewer/data) drawn by both backends against `limits`.
+void expectColoursAgree(const std::string& scene, const engine::gl::DrawOptions& options, const ColourLimits& limits,
+                        std::size_t minimumPixels) {
+    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data" / scene, options);
+    ASSERT_GT(d.pixels, minimumPixels) << scene << ": too few interior pixels to compare";
+    testing::Test::RecordProperty("mean_difference", std::to_string(d.mean));
+    EXPECT_LE(d.median, limits.median) << scene << ": over " << d.pixels << " interior pixels";
+    EXPECT_LE(d.mean, limits.mean) << scene << ": over " << d.pixels << " interior pixels (worst " << d.worst << ")";
+    EXPECT_LE(double(d.failing) / double(d.pixels), limits.failingFraction)
+        << scene << ": " << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold
+        << " (worst " << d.worst << ")";
+}
+
+// Diffuse materials, a directional and a point light, no shadows, no environment: the mean
+// at most 0.004 (about one level), at most 2% of the pixels over five levels. The backends
+// differ only in how they sample a pixel: the renderer averages 16 samples of a box filter,
+// OpenGL shades the centre of each of its 4 MSAA samples' triangles and interpolates the
+// tessellated sphere's normals. The pixels over five levels are on the cube's creases, where
+// the two average the two faces with different sample positions (measured: median 0.00016,
+// mean 0.0008, 0.8%; the median within one level).
 TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
     engine::gl::DrawOptions options;
     options.shadows = false;
-    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/diffuse-direct.json", options);
-    ASSERT_GT(d.pixels, 2000u) << "too few interior pixels to compare";
-    RecordProperty("mean_difference", std::to_string(d.mean));
-    EXPECT_LE(d.mean, kColourMeanTolerance) << "over " << d.pixels << " interior pixels (worst " << d.worst << ")";
-    EXPECT_LE(double(d.failing) / double(d.pixels), kColourFailingFraction)
-        << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold << " (worst "
-        << d.worst << ")";
+    expectColoursAgree("diffuse-direct.json", options, {0.004f, 0.004, 0.02}, 2000);
 }
 
 // The terrain.altitude material (MaterialPreview::shader in the viewer, altitudeColor() in
-// the renderer) on the notes' terrain, lit from high above by a directional light, shadows
-// on in both (the renderer's shadow rays, the viewer's shadow map).
+// the renderer) on the notes' terrain at 320x240, lit from high above by a directional light,
+// shadows on in both (the renderer's shadow rays, the viewer's shadow map). Inside the faces
+// the backends agree as for diffuse-direct (median within 0.004, about one level); the mean is
+// at most 0.012 and at most 14% of the pixels differ by more than five levels (measured: median
+// 0.0013, mean 0.0089, 10.5%). Those are all on the steep terrain's many occluding ridges and
+// at colour-band borders, sub-pixel features the renderer's 16 box-filter samples and the 4
+// MSAA samples cover differently. Drawn with the backend's old plain diffuse colour the
+// terrain fails all three.
 TEST(ColourAgreement, AltitudeColouredTerrainMatchesTheRenderer) {
-    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/terrain-direct.json", {});
-    ASSERT_GT(d.pixels, 5000u) << "too few interior pixels to compare";
-    RecordProperty("mean_difference", std::to_string(d.mean));
-    EXPECT_LE(d.median, kTerrainColourMedianTolerance) << "over " << d.pixels << " interior pixels";
-    EXPECT_LE(d.mean, kTerrainColourMeanTolerance) << "over " << d.pixels << " interior pixels (worst " << d.worst << ")";
-    EXPECT_LE(double(d.failing) / double(d.pixels), kTerrainColourFailingFraction)
-        << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold << " (worst "
-        << d.worst << ")";
+    expectColoursAgree("terrain-direct.json", {}, {0.004f, 0.012, 0.14}, 5000);
+}
+
+// Shadows: diffuse objects on a floor under a directional and a point light, shadows in both
+// (ray-traced in the renderer, a 1024² shadow map with one 2x2 PCF tap and slope-scaled bias in
+// the viewer). Measured: median 0.0002, mean 0.0015, 1.6% of the pixels over five levels, along
+// the shadows' edges, which the map's texels and filtering move by a fraction of a pixel;
+// limits about twice that (median within one level). Without shadows in the viewer every
+// shadowed pixel differs.
+TEST(ColourAgreement, ShadowedSceneMatchesTheRenderer) {
+    expectColoursAgree("shadows-direct.json", {}, {0.004f, 0.003, 0.032}, 5000);
+}
+
+// An environment: diffuse objects apart from each other, lit only by an image environment
+// (the renderer samples it with shadow rays, 64 samples; the viewer uses its order-2 spherical
+// harmonics without occlusion, docs/viewer.md). Order 2 keeps only the environment's smooth
+// part, so the two differ everywhere by a few levels: measured median 0.030 (7.5 levels), mean
+// 0.033, 64% of the pixels over five levels. Limits 1.5 times the median and mean, 80% of the
+// pixels: an environment ignored, doubled or turned around fails them.
+TEST(ColourAgreement, EnvironmentLitSceneMatchesTheRenderer) {
+    expectColoursAgree("environment-diffuse.json", {}, {0.045f, 0.05, 0.8}, 2000);
+}
+
+// Glossy materials (GGX + Schlick over a Lambertian base, both backends the same formulas):
+// a plastic, a satin and a metal under a directional and a point light, no environment.
+// Measured: median 0.0004, mean 0.0016, 1.6% of the pixels over five levels, in the highlights
+// (the tessellated cube's creases and the sampled pixel footprint against MSAA); limits about
+// twice that, the median within one level.
+TEST(ColourAgreement, GlossySceneMatchesTheRenderer) {
+    expectColoursAgree("glossy-direct.json", {}, {0.004f, 0.003, 0.032}, 2000);
 }
 
 }  // namespace

@@ -130,7 +130,12 @@ StoredImage readStored(const std::filesystem::path& path) {
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
-    checkImageSize(spec.width, spec.height);
+    // The header's size, checked before the pixels are allocated; the error names the file.
+    try {
+        checkImageSize(spec.width, spec.height);
+    } catch (const Error& e) {
+        throw Error(path.string() + ": " + e.what());
+    }
     StoredImage stored;
     stored.image = Image(spec.width, spec.height, spec.nchannels);
     stored.image.channelNames = spec.channelnames;
