@@ -81,8 +81,9 @@ TEST(ViewerCli, NoDisplayWithoutHeadlessIsAClearError) {
 }
 
 // An image past the engine's limits (16384 x 16384: each side allowed, the pixel count not) is
-// refused before anything is allocated, whether the size comes from the scene or the command
-// line: a clear error within seconds, not an 8 GB multisampled framebuffer.
+// refused before anything is allocated, whether the size comes from the scene (the loader names
+// render.width) or the command line: a clear error within seconds, not an 8 GB multisampled
+// framebuffer.
 TEST(ViewerCli, RefusesOversizedImagesBeforeAllocating) {
     const fs::path folder = outputFolder("oversized");
     const fs::path scene = folder / "huge.json";
@@ -97,7 +98,7 @@ TEST(ViewerCli, RefusesOversizedImagesBeforeAllocating) {
         const Outcome outcome = viewer(arguments, folder);
         EXPECT_LT(std::chrono::steady_clock::now() - begun, std::chrono::seconds(20));
         EXPECT_EQ(outcome.status, 1) << outcome.output;
-        EXPECT_NE(outcome.output.find("exceeds the limit"), std::string::npos) << outcome.output;
+        EXPECT_NE(outcome.output.find("the limit of"), std::string::npos) << outcome.output;
         EXPECT_FALSE(fs::exists(folder / "out.png"));
     }
 }
