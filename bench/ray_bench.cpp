@@ -12,6 +12,8 @@
 // Both loops run over the same 32x32 tiles with TBB on every core. Each figure is the best
 // of N repeats. The last line is engine_vs_embree_primary_ratio=<engine / bare>.
 
+#include "grid_mesh.h"
+
 #include <engine/geometry.h>
 #include <engine/integrator.h>
 #include <engine/render.h>
@@ -66,12 +68,7 @@ engine::TriangleMesh heightfield(int n) {
             const float y = 0.08f * std::sin(9.0f * x) * std::cos(7.0f * z) + 0.03f * std::sin(31.0f * x + 17.0f * z);
             mesh.positions.emplace_back(x, y, z);
         }
-    mesh.indices.reserve(std::size_t(n - 1) * (n - 1) * 6);
-    for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
-            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
-        }
+    bench::addGridTriangles(mesh, n);
     return mesh;
 }
 
@@ -216,7 +213,6 @@ int main(int argc, char** argv) {
     request.settings.samplesPerPixel = 1;
     request.settings.filter = engine::PixelFilter::Box;
     request.settings.filterRadius = 1e-3f;  // pixel-centre rays, as in the bare loop
-    request.settings.maxDepth = 1;
 
     // The bare side: the same triangles in one Embree scene of the same build quality.
     RTCDevice device = rtcNewDevice("threads=0");
@@ -238,17 +234,17 @@ int main(int argc, char** argv) {
 
     // Engine and bare runs alternate, so that a change in machine load during the benchmark
     // affects both sides alike.
-    request.settings.integrator = "bench_hit_normal";
+    request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
     const engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
     const double engineBuild = first.accelerator.buildSeconds;
     const std::size_t engineBytes = first.accelerator.memoryBytes;
     bareEmbreeSeconds(bare, *camera, options, false, sink);  // warms up
     double enginePrimary = 1e30, barePrimary = 1e30, engineShadow = 1e30, bareShadow = 1e30;
     for (int r = 0; r < options.repeats; ++r) {
-        request.settings.integrator = "bench_hit_normal";
+        request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
         enginePrimary = std::min(enginePrimary, renderer.render(request).seconds);
         barePrimary = std::min(barePrimary, bareEmbreeSeconds(bare, *camera, options, false, sink));
-        request.settings.integrator = "bench_shadow";
+        request.settings.integrator = engine::RenderObjectChoice("bench_shadow");
         engineShadow = std::min(engineShadow, renderer.render(request).seconds);
         bareShadow = std::min(bareShadow, bareEmbreeSeconds(bare, *camera, options, true, sink));
     }
