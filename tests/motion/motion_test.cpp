@@ -224,7 +224,7 @@ TEST(MotionBlur, BlurredImageIsTheSameForAnyThreadCount) {
     const auto scene = loadMotionScene(movingSphereScene("[-0.25, 0.25]"), "smear_threads");
     engine::RenderSettings settings = scene->settings;
     settings.samplesPerPixel = 8;
-    settings.integrator = "path";
+    settings.integrator = engine::RenderObjectChoice("path");
     const auto one = engine_test::renderScene(*scene, settings, {engine::Aov::Coverage}, false, 1, 1.0);
     const auto three = engine_test::renderScene(*scene, settings, {engine::Aov::Coverage}, false, 3, 1.0);
     EXPECT_EQ(one.color.pixels, three.color.pixels);
