@@ -7,6 +7,7 @@
 #include <engine/registry.h>
 #include <engine/render.h>
 #include <engine/scene_loader.h>
+#include <engine/simulation.h>
 
 #include <atomic>
 #include <chrono>
@@ -94,6 +95,36 @@ engine::RenderSettings applyOverrides(engine::RenderSettings settings, const ren
     return settings;
 }
 
+// Steps taken and baked states read by every simulated geometry of the scene so far.
+engine::SimulationStats simulationTotals(const engine::Scene& scene) {
+    engine::SimulationStats totals;
+    for (const auto& [name, geometry] : engine::simulatedGeometries(scene)) {
+        const engine::SimulationStats stats = geometry->stats();
+        totals.steps += stats.steps;
+        totals.statesRead += stats.statesRead;
+    }
+    return totals;
+}
+
+// render --bake: simulates the frames once and writes their states; no image.
+int bake(const engine::Scene& scene, const render_cli::Options& options, bool showProgress) {
+    const render_cli::FrameRange& range = *options.bake;
+    ProgressBar progress(showProgress, "baking");
+    const engine::BakeReport report = engine::bakeSimulations(
+        scene, {range.first, range.last, range.step}, *options.cache, [&](int done, int total) { progress.update(done, total); },
+        &interrupted);
+    progress.finish();
+    if (report.cancelled) {
+        std::cerr << "render: interrupted; the bake into " << options.cache->string() << " did not finish (it has no manifest)\n";
+        return kExitInterrupted;
+    }
+    if (!options.quiet)
+        std::cerr << "baked " << report.framesWritten << " frames of " << report.geometries << " simulated geometr"
+                  << (report.geometries == 1 ? "y" : "ies") << " into " << options.cache->string() << " ("
+                  << simulationTotals(scene).steps << " steps)\n";
+    return 0;
+}
+
 int run(const render_cli::Options& options) {
     engine::Registry registry;
     engine::registerBuiltinTypes(registry);
@@ -105,6 +136,13 @@ int run(const render_cli::Options& options) {
     }
 
     const std::unique_ptr<engine::Scene> scene = engine::loadScene(options.scene, registry);
+    const bool showProgress = !options.quiet && ::isatty(STDERR_FILENO);
+    engine::SimulationSettings simulation;
+    simulation.threads = options.threads.value_or(0);
+    if (options.cache && !options.bake) simulation.cacheFolder = *options.cache;
+    engine::configureSimulations(*scene, simulation);
+    if (options.bake) return bake(*scene, options, showProgress);
+
     const engine::RenderSettings settings = applyOverrides(scene->settings, options);
     engine::checkImageSize(settings.width, settings.height);
     if (options.integrator && !registry.find(engine::Category::Integrator, *options.integrator)) {
@@ -133,7 +171,6 @@ int run(const render_cli::Options& options) {
         return sequence ? render_cli::framePath(path, frame) : path;
     };
 
-    const bool showProgress = !options.quiet && ::isatty(STDERR_FILENO);
     engine::Renderer renderer(*scene, registry);
     for (std::size_t index = 0; index < frames.size(); ++index) {
         const int frame = frames[index];
@@ -149,7 +186,9 @@ int run(const render_cli::Options& options) {
                                            : "rendering";
         ProgressBar progress(showProgress, label);
         request.progress = [&progress](int done, int total) { progress.update(done, total); };
+        const engine::SimulationStats simulatedBefore = simulationTotals(*scene);
         engine::RenderResult result = renderer.render(request);
+        const engine::SimulationStats simulatedAfter = simulationTotals(*scene);
         progress.finish();
         if (result.cancelled) {
             std::cerr << "render: interrupted; frame " << frame << " was not written\n";
@@ -165,7 +204,11 @@ int run(const render_cli::Options& options) {
             std::cerr << "wrote " << colorPath.string() << " (" << settings.width << "x" << settings.height << ", "
                       << settings.samplesPerPixel << " spp, " << settings.integrator << ", "
                       << formatSeconds(result.seconds) << " tracing, " << formatSeconds(result.accelerator.buildSeconds)
-                      << " BVH build)\n";
+                      << " BVH build";
+            if (!engine::simulatedGeometries(*scene).empty())
+                std::cerr << ", " << simulatedAfter.steps - simulatedBefore.steps << " simulation steps, "
+                          << simulatedAfter.statesRead - simulatedBefore.statesRead << " baked states read";
+            std::cerr << ")\n";
             if (result.discardedSamples > 0)
                 std::cerr << "render: warning: " << result.discardedSamples << " samples had non-finite radiance and were dropped\n";
         }

@@ -102,8 +102,7 @@ std::vector<int> FrameRange::frames() const {
     return result;
 }
 
-FrameRange parseFrameRange(const std::string& text) {
-    const std::string flag = "--frames";
+FrameRange parseFrameRange(const std::string& text, const std::string& flag) {
     FrameRange range;
     std::string span = text;
     if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
@@ -158,6 +157,10 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.height = parseBoundedInt(argument, value(), 1, engine::kMaxImageSide);
         } else if (argument == "--frames") {
             options.frames = parseFrameRange(value());
+        } else if (argument == "--bake") {
+            options.bake = parseFrameRange(value(), argument);
+        } else if (argument == "--cache") {
+            options.cache = value();
         } else if (argument == "--threads") {
             options.threads = parseBoundedInt(argument, value(), 1, kMaxThreads);
         } else if (argument == "--integrator") {
@@ -185,6 +188,19 @@ Options parseOptions(const std::vector<std::string>& arguments) {
         }
     }
     if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");
+    if (options.bake) {
+        if (!options.cache) throw UsageError("--bake needs --cache DIR, the folder to write the states into");
+        // A bake writes no image: image options would be silently ignored.
+        const std::pair<bool, const char*> imageOptions[] = {
+            {!options.output.empty(), "-o"}, {options.frames.has_value(), "--frames"}, {!options.aovs.empty(), "--aov"},
+            {options.mask.has_value(), "--mask"}, {options.samplesPerPixel.has_value(), "--spp"},
+            {options.width.has_value(), "--width"}, {options.height.has_value(), "--height"},
+            {options.integrator.has_value(), "--integrator"}, {options.pixelFormat != engine::PixelFormat::Auto, "--pixel-format"}};
+        for (const auto& [given, flag] : imageOptions)
+            if (given)
+                throw UsageError(std::string("--bake writes simulation states, not images: drop ") + flag +
+                                 " (render the baked frames afterwards with --cache)");
+    }
     return options;
 }
 
@@ -199,6 +215,10 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
       --height H         image height in pixels (1..16384), overrides render.height
       --frames A-B[:S]   render frames A to B every S frames to OUT.####.ext; a frame's time
                          is frame / render.fps seconds
+      --bake A-B[:S]     simulate the scene's simulated geometries through frames A to B
+                         (every S) and write each frame's state into --cache DIR; no image
+      --cache DIR        with --bake: the folder to bake into; without: read the states of
+                         simulated geometries from DIR instead of simulating (docs/simulation.md)
       --threads N        worker threads (default: every core); the image does not depend on it
       --integrator NAME  path, whitted or normals (or a plugin's), overrides render.integrator
       --aov LIST         comma-separated extra images written as OUT.<name>.exr:

@@ -67,7 +67,8 @@ struct FrameRange {
 
     std::vector<int> frames() const;
 };
-FrameRange parseFrameRange(const std::string& text);  // throws UsageError
+// Throws UsageError naming `flag`.
+FrameRange parseFrameRange(const std::string& text, const std::string& flag = "--frames");
 
 // "out/name.png" at frame 7 -> "out/name.0007.png" (at least four digits; negative frames
 // keep their sign: "name.-0003.png").
@@ -87,6 +88,10 @@ struct Options {
     std::optional<int> width;
     std::optional<int> height;
     std::optional<FrameRange> frames;
+    // --bake: simulate these frames and write their states into `cache` (no images).
+    // Without --bake, `cache` holds baked states to read instead of simulating.
+    std::optional<FrameRange> bake;
+    std::optional<std::filesystem::path> cache;
     std::optional<int> threads;
     std::optional<std::string> integrator;
     std::vector<engine::Aov> aovs;

@@ -7,6 +7,7 @@
 #include <engine/plugin_host.h>
 #include <engine/registry.h>
 #include <engine/scene_loader.h>
+#include <engine/simulation.h>
 #include <engine_gl/offscreen_context.h>
 #include <engine_gl/scene_renderer.h>
 #include <engine_gl/shader.h>
@@ -65,6 +66,11 @@ int run(const viewer::Options& options) {
     engine::PluginHost host(registry);
     host.loadSearchPath(options.pluginPaths.empty() ? engine::PluginHost::defaultSearchPath() : options.pluginPaths);
     const std::unique_ptr<engine::Scene> scene = engine::loadScene(options.scene, registry);
+    // Simulated geometry steps on from in-memory checkpoints when the timeline jumps, forward
+    // or back, or reads a baked cache.
+    engine::SimulationSettings simulation;
+    if (options.cache) simulation.cacheFolder = *options.cache;
+    engine::configureSimulations(*scene, simulation);
     if (options.headless) return runHeadless(options, *scene);
     return viewer::runWindow(options, *scene, registry);
 }

@@ -41,6 +41,7 @@ struct Options {
     bool offline = false;                          // window: start in the offline (Embree) view
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;
+    std::optional<std::filesystem::path> cache;    // baked simulation states (render --bake)
     bool quiet = false;
     bool help = false;
 };
