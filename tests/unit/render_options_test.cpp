@@ -46,6 +46,20 @@ TEST(RenderOptions, ReadsEveryFlag) {
     EXPECT_EQ(o.pixelFormat, engine::PixelFormat::Float);
 }
 
+TEST(RenderOptions, ReadsBakeAndCache) {
+    const Options bake = parse({"s.json", "--bake", "0-8:2", "--cache", "sim", "--threads", "2"});
+    ASSERT_TRUE(bake.bake);
+    EXPECT_EQ(bake.bake->frames(), (std::vector<int>{0, 2, 4, 6, 8}));
+    EXPECT_EQ(bake.cache, std::filesystem::path("sim"));
+    const Options read = parse({"s.json", "--frames", "3", "--cache", "sim"});
+    EXPECT_FALSE(read.bake);
+    EXPECT_EQ(read.cache, std::filesystem::path("sim"));
+    EXPECT_NE(usageErrorOf({"s.json", "--bake", "0-8"}).find("--bake needs --cache"), std::string::npos);
+    EXPECT_NE(usageErrorOf({"s.json", "--bake", "8-0", "--cache", "c"}).find("--bake: the range 8-0 ends before it starts"),
+              std::string::npos);
+    EXPECT_NE(usageErrorOf({"s.json", "--bake", "0-8", "--cache", "c", "--spp", "4"}).find("drop --spp"), std::string::npos);
+}
+
 TEST(RenderOptions, HelpAndListPluginsNeedNoScene) {
     EXPECT_TRUE(parse({"--help"}).help);
     EXPECT_TRUE(parse({"--list-plugins"}).listPlugins);

@@ -565,7 +565,7 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     const viewer::Options o = parse({"s.json", "--headless", "-o", "x.png", "--mask", "m.png", "--width", "30", "--height",
                                      "20", "--frames", "2-4", "--camera", "side", "--samples", "8", "--no-shadows",
                                      "--shader-dir", "sh", "--plugin-path", "a:b", "-q", "--pixel-error", "2.5",
-                                     "--triangle-budget", "0"});
+                                     "--triangle-budget", "0", "--cache", "sim"});
     EXPECT_TRUE(o.headless);
     EXPECT_EQ(o.output, "x.png");
     EXPECT_EQ(o.mask, fs::path("m.png"));
@@ -578,6 +578,7 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     EXPECT_FALSE(o.shadows);
     EXPECT_EQ(o.shaderDir, fs::path("sh"));
     EXPECT_EQ(o.pluginPaths, (std::vector<fs::path>{"a", "b"}));
+    EXPECT_EQ(o.cache, fs::path("sim"));
     EXPECT_TRUE(o.quiet);
     EXPECT_TRUE(o.raycast);
     EXPECT_EQ(o.pixelError, 2.5f);

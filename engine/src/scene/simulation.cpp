@@ -347,8 +347,8 @@ void checkCacheName(const std::string& name) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     });
     if (!plain)
-        throw Error("simulated geometry \"" + name + "\" cannot name cache files: use letters, digits, '_', '-' and '.' "
-                    "(not first)");
+        throw Error("simulated geometry \"" + name + "\" cannot name cache files: name it in \"geometries\" with letters, "
+                    "digits, '_', '-' and '.' (not first)");
 }
 
 template <class T>
