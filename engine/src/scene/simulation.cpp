@@ -2,6 +2,7 @@
 // the baked cache (manifest and state files).
 
 #include <engine/atomic_file.h>
+#include <engine/integrator.h>
 #include <engine/scene.h>
 #include <engine/simulation.h>
 
@@ -70,16 +71,6 @@ Simulation::~Simulation() = default;
 
 namespace {
 
-// splitmix64's finalizer: neighbouring inputs give unrelated outputs.
-std::uint64_t mix(std::uint64_t x) {
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ULL;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebULL;
-    x ^= x >> 31;
-    return x;
-}
-
 std::size_t chunkCount(std::size_t count, std::size_t grain) { return grain == 0 ? 0 : (count + grain - 1) / grain; }
 
 // Runs work() on `threads` threads (0: TBB's default arena, every core).
@@ -118,8 +109,12 @@ double StepContext::sum(std::size_t count, std::size_t grain, const std::functio
 }
 
 float StepContext::random(std::uint64_t seed, std::uint64_t item) const {
-    const std::uint64_t bits = mix(mix(mix(seed) ^ std::uint64_t(stepIndex)) ^ item);
-    return float(bits >> 40) * 0x1p-24f;  // 24 bits: every value exactly representable, below 1
+    // The renderer's PCG32: a stream per (seed, step) gives the seed of a stream per item.
+    Rng stepStream(seed, std::uint64_t(stepIndex));
+    const std::uint64_t high = stepStream.nextUInt();
+    const std::uint64_t stepSeed = (high << 32) | stepStream.nextUInt();
+    Rng itemStream(stepSeed, item);
+    return itemStream.next1D();
 }
 
 // ---- the timeline of one simulated geometry -----------------------------------------------
