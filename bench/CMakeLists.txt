@@ -2,9 +2,15 @@
 add_executable(ray_bench ray_bench.cpp)
 target_link_libraries(ray_bench PRIVATE engine::core embree TBB::tbb)
 
-add_executable(terrain_bench terrain_bench.cpp)
-target_link_libraries(terrain_bench PRIVATE terrain_core engine::core)
-add_dependencies(terrain_bench engine_plugins)
+# Embree refit against full rebuild for a deforming mesh of a million triangles.
+add_executable(deform_bench deform_bench.cpp)
+target_link_libraries(deform_bench PRIVATE engine::core TBB::tbb)
+
+if(TARGET terrain)
+  add_executable(terrain_bench terrain_bench.cpp)
+  target_link_libraries(terrain_bench PRIVATE terrain_generator engine::core)
+  add_dependencies(terrain_bench engine_plugins)
+endif()
 
 add_executable(shading_bench shading_bench.cpp)
 target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)
@@ -19,4 +25,11 @@ if(TARGET csg_core)
   target_link_libraries(csg_bench PRIVATE csg_core engine::core embree TBB::tbb)
   target_compile_definitions(csg_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(csg_bench engine_plugins)
+endif()
+
+# Fractal image compression against baseline JPEG at the same file size (see docs/fic.md).
+if(TARGET fic)
+  add_executable(fic_bench fic_bench.cpp)
+  target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
+  target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()

@@ -82,7 +82,11 @@ TEST_F(SimulationTest, TheSameStepGivesTheSameShape) {
     const std::uint64_t before = stepsTaken();
     EXPECT_EQ(geometry->evaluate(frameTime(5) + 0.1 * kTimeStep), shape);
     EXPECT_EQ(stepsTaken(), before);
-    EXPECT_NE(geometry->evaluate(frameTime(6)), shape);
+    const auto next = geometry->evaluate(frameTime(6));
+    EXPECT_NE(next, shape);
+    // The chain's topology never changes: one non-zero id for every step.
+    EXPECT_NE(shape->topologyId(), 0u);
+    EXPECT_EQ(next->topologyId(), shape->topologyId());
 }
 
 TEST_F(SimulationTest, AnyEvaluationOrderGivesTheSameStates) {

@@ -34,7 +34,8 @@ public:
         : masses_(properties.get<int>("masses", 8, {2, 1000})),
           seed_(std::uint64_t(properties.get<int>("seed", 1, engine::Range::nonNegative()))),
           timeStep_(properties.get<double>("time_step", 1.0 / 240.0, engine::Range::positive())),
-          startTime_(properties.get<double>("start_time", 0.0)) {}
+          startTime_(properties.get<double>("start_time", 0.0)),
+          topologyId_(engine::newTopologyId()) {}
 
     std::string stateFormat() const override { return "test-spring-chain/1"; }
     double timeStep() const override { return timeStep_; }
@@ -101,7 +102,8 @@ public:
             for (const auto& face : faces)
                 for (std::uint32_t corner : face) mesh.indices.push_back(base + corner);
         }
-        return std::make_shared<engine::MeshShape>(std::move(mesh));
+        // One topology for every state: backends refit instead of rebuilding.
+        return std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
     }
 
 private:
@@ -112,9 +114,11 @@ private:
     std::uint64_t seed_;
     double timeStep_;
     double startTime_;
+    std::uint64_t topologyId_;
 };
 
 void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::Simulation>();
     registrar.add<engine::Geometry>("test_spring_chain", "a damped spring chain (simulation contract tests)",
                                     [](const engine::Properties& properties, engine::HostServices&) {
                                         return std::make_shared<engine::SimulatedGeometry>(

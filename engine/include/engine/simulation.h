@@ -143,6 +143,9 @@ public:
 // everything that changes lives in the SimulationState.
 class ENGINE_API Simulation {
 public:
+    // Its entry in ENGINE_PLUGIN_INTERFACE_VERSIONS: a plugin declares registrar.uses<Simulation>().
+    static constexpr const char* kInterface = "simulation";
+
     virtual ~Simulation();
 
     // The state format, e.g. "cloth/2": change it whenever write() changes.

@@ -85,14 +85,27 @@ std::uint64_t mix(std::uint64_t x) {
     return x;
 }
 
-std::uint64_t pixelSeed(int x, int y, double time) {
+// mix(0) is 0, so request seed 0 leaves every stream as it was before seeds existed.
+std::uint64_t pixelSeed(int x, int y, double time, std::uint64_t requestSeed) {
     std::uint64_t timeBits;
     static_assert(sizeof timeBits == sizeof time);
     std::memcpy(&timeBits, &time, sizeof time);
-    return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits));
+    return mix(mix(std::uint64_t(std::uint32_t(x)) | (std::uint64_t(std::uint32_t(y)) << 32)) ^ mix(timeBits)) ^
+           mix(requestSeed);
 }
 
-Properties emptyProperties(const std::string& keyPath) { return Properties(Value::makeObject(), keyPath, {}); }
+// The integrator or accelerator a render asks for, with the parameters the scene gave it.
+std::shared_ptr<SceneObject> createChosen(const Registry& registry, HostServices& services, Category category,
+                                          const RenderObjectChoice& choice, const char* keyPath) {
+    const Properties parameters = choice.parameters ? *choice.parameters : Properties(Value::makeObject(), keyPath, {});
+    return registry.create(category, choice.type, parameters, services);
+}
+
+// Whether an object made for `made` serves `wanted`: the same type with the same parameters.
+bool sameChoice(const RenderObjectChoice& made, const RenderObjectChoice& wanted) {
+    const auto object = [](const RenderObjectChoice& c) { return c.parameters ? &c.parameters->value() : nullptr; };
+    return made.type == wanted.type && object(made) == object(wanted);
+}
 
 Image makeAovImage(Aov aov, int width, int height) {
     switch (aov) {
@@ -122,6 +135,14 @@ Image makeAovImage(Aov aov, int width, int height) {
     return {};
 }
 
+// The shutter of the frame at `time` in seconds, sampled at settings.motionSteps times.
+ShutterSamples shutterSamples(double time, const RenderSettings& settings) {
+    if (!settings.shutter.isOpen()) return {};
+    const double secondsPerFrame = 1.0 / settings.framesPerSecond;
+    return {time + settings.shutter.open * secondsPerFrame, time + settings.shutter.close * secondsPerFrame,
+            settings.motionSteps};
+}
+
 }  // namespace
 
 struct Renderer::State {
@@ -129,14 +150,21 @@ struct Renderer::State {
     const Registry& registry;
     BasicHostServices services;
     std::shared_ptr<Accelerator> accelerator;
-    std::string acceleratorType;
+    RenderObjectChoice acceleratorChoice;
     std::shared_ptr<Integrator> integrator;
-    std::string integratorType;
+    RenderObjectChoice integratorChoice;
     // The accelerator keeps pointers into the evaluated scene, so it lives here until the
-    // next frame replaces both; both are kept for renders of the same time and camera (the
+    // next frame replaces both; both are kept for renders of the same time, camera and shutter (the
     // passes of a progressive view).
     EvaluatedScene evaluated;
-    std::optional<std::pair<double, std::string>> builtFor;  // time, camera name
+    struct BuiltFor {
+        double time;
+        std::string camera;
+        Shutter shutter;
+        int motionSteps;
+        bool operator==(const BuiltFor&) const = default;
+    };
+    std::optional<BuiltFor> builtFor;
 
     State(const Scene& s, const Registry& r) : scene(s), registry(r), services(r) {}
 };
@@ -148,29 +176,30 @@ RenderResult Renderer::render(const RenderRequest& request) {
     const RenderSettings& settings = request.settings;
     checkImageSize(settings.width, settings.height);
     if (settings.samplesPerPixel < 1) throw Error("samples per pixel must be at least 1");
-    if (settings.maxDepth < 1) throw Error("max depth must be at least 1");
     if (!(settings.filterRadius > 0.0f)) throw Error("filter radius must be > 0");
+    if (settings.shutter.close < settings.shutter.open) throw Error("the shutter must close after it opens");
+    if (settings.motionSteps < 2) throw Error("motion steps must be at least 2");
 
     State& state = *state_;
-    if (!state.integrator || state.integratorType != settings.integrator) {
-        state.integrator = std::static_pointer_cast<Integrator>(state.registry.create(
-            Category::Integrator, settings.integrator, emptyProperties("render.integrator"), state.services));
-        state.integratorType = settings.integrator;
+    if (!state.integrator || !sameChoice(state.integratorChoice, settings.integrator)) {
+        state.integrator = std::static_pointer_cast<Integrator>(
+            createChosen(state.registry, state.services, Category::Integrator, settings.integrator, "render.integrator"));
+        state.integratorChoice = settings.integrator;
     }
-    if (!state.accelerator || state.acceleratorType != settings.accelerator) {
-        state.accelerator = std::static_pointer_cast<Accelerator>(state.registry.create(
-            Category::Accelerator, settings.accelerator, emptyProperties("render.accelerator"), state.services));
-        state.acceleratorType = settings.accelerator;
+    if (!state.accelerator || !sameChoice(state.acceleratorChoice, settings.accelerator)) {
+        state.accelerator = std::static_pointer_cast<Accelerator>(createChosen(
+            state.registry, state.services, Category::Accelerator, settings.accelerator, "render.accelerator"));
+        state.acceleratorChoice = settings.accelerator;
         state.builtFor.reset();
     }
 
-    // The scene is immutable and its evaluation deterministic: the same time and camera give
-    // the same evaluated scene, so its accelerator is kept.
-    const std::pair<double, std::string> wanted{request.time, settings.camera};
+    // The scene is immutable and its evaluation deterministic: the same time, camera and
+    // shutter give the same evaluated scene, so its accelerator is kept.
+    const State::BuiltFor wanted{request.time, settings.camera, settings.shutter, settings.motionSteps};
     const bool rebuild = state.builtFor != wanted;
     if (rebuild) {
         state.builtFor.reset();  // until the build below has succeeded
-        state.evaluated = state.scene.evaluate(request.time, settings.camera);
+        state.evaluated = state.scene.evaluate(request.time, settings.camera, shutterSamples(request.time, settings));
         state.accelerator->build(state.evaluated);
         state.builtFor = wanted;
     }
@@ -193,7 +222,6 @@ RenderResult Renderer::render(const RenderRequest& request) {
     RenderContext context;
     context.scene = &scene;
     context.accelerator = state.accelerator.get();
-    context.maxDepth = settings.maxDepth;
     context.imageHeight = height;
     context.pixelSpreadAngle = camera.pixelSpreadAngle(width, height);
 
@@ -224,16 +252,17 @@ RenderResult Renderer::render(const RenderRequest& request) {
 
     const bool cameraInWorld = worldFromCamera == glm::mat4(1.0f);  // not attached to a node
     const glm::vec2 inverseSize(1.0f / float(width), 1.0f / float(height));
-    auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens) {
+    auto cameraRay = [&](glm::vec2 filmPixels, glm::vec2 lens, float shutterTime) {
         Ray ray = camera.generateRay({filmPixels * inverseSize, lens}, aspect);
         if (!cameraInWorld) {
             ray.origin = glm::vec3(worldFromCamera * glm::vec4(ray.origin, 1.0f));
             ray.direction = cameraLinear * ray.direction;
             if (!cameraKeepsLengths) ray.direction = glm::normalize(ray.direction);
         }
-        ray.time = float(request.time);
+        ray.time = shutterTime;
         return ray;
     };
+    const bool blurs = scene.shutter.blurs();
 
     const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
     const int tileCount = tilesX * tilesY;
@@ -257,7 +286,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
         for (int y = y0; y < y1; ++y) {
             if (cancelRequested()) return;
             for (int x = x0; x < x1; ++x) {
-                const std::uint64_t seed = pixelSeed(x, y, request.time);
+                const std::uint64_t seed = pixelSeed(x, y, request.time, request.seed);
                 const glm::vec2 centre(x + 0.5f, y + 0.5f);
                 glm::dvec3 sum(0.0);
                 int kept = 0, covered = 0;
@@ -267,7 +296,10 @@ RenderResult Renderer::render(const RenderRequest& request) {
                     Rng rng(seed, std::uint64_t(request.firstSample) + std::uint64_t(s));
                     const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
                     const glm::vec2 lens = rng.next2D();
-                    const Ray ray = cameraRay(centre + offset, lens);
+                    // Drawn only while the shutter is open, so that a closed one leaves every
+                    // other random number, and so the image, as it was.
+                    const float shutterTime = blurs ? rng.next1D() : 0.0f;
+                    const Ray ray = cameraRay(centre + offset, lens, shutterTime);
                     if (coverageImage) {
                         Hit coverageHit;
                         covered += accelerator.intersect(ray, coverageHit) ? 1 : 0;
@@ -287,7 +319,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
                 if (coverageImage) coverageImage->at(x, y)[0] = float(covered) / float(settings.samplesPerPixel);
 
                 if (!needCentreRay) continue;
-                const Ray ray = cameraRay(centre, glm::vec2(0.5f));
+                // The middle of the shutter: the AOVs of one ray show where things are on average.
+                const Ray ray = cameraRay(centre, glm::vec2(0.5f), blurs ? 0.5f : 0.0f);
                 Hit hit;
                 const bool isHit = accelerator.intersect(ray, hit);
                 if (request.mask) result.mask.at(x, y)[0] = isHit ? 1.0f : 0.0f;

@@ -1,0 +1,15 @@
+# fic: fractal image compression (docs/fic.md) — the encoder, the decoder and the .fic file
+# format, as a static library that the fic tool, the tests and the benchmark link
+# (include <fic/...>).
+add_library(fic STATIC
+  src/arithmetic_coder.cpp src/crc32.cpp src/feature_tree.cpp src/isometry.cpp src/ifs.cpp src/plane.cpp
+  src/colour.cpp src/plane_encoder.cpp src/encoder.cpp src/decoder.cpp src/file_format.cpp)
+target_include_directories(fic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fic PUBLIC engine::core PRIVATE OpenImageIO::OpenImageIO)
+
+# The test images of the fic tests and benchmark (README and licences beside them).
+set(fic_default_images "${PROJECT_SOURCE_DIR}/../shared/data/images")
+if(NOT EXISTS "${fic_default_images}" AND EXISTS "${PROJECT_SOURCE_DIR}/../../shared/data/images")
+  set(fic_default_images "${PROJECT_SOURCE_DIR}/../../shared/data/images")
+endif()
+set(FIC_TEST_IMAGES "${fic_default_images}" CACHE PATH "Folder of the fic tests' and benchmark's images (camera_512.png, ...)")
