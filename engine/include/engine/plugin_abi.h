@@ -42,6 +42,7 @@ extern "C" {
 #define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* <engine/camera.h> */
 #define ENGINE_INTEGRATOR_INTERFACE_VERSION 2u  /* <engine/integrator.h>: Integrator, RenderContext */
 #define ENGINE_ACCELERATOR_INTERFACE_VERSION 1u /* <engine/accelerator.h> */
+#define ENGINE_SIMULATION_INTERFACE_VERSION 1u  /* <engine/simulation.h>: Simulation, SimulationState, StepContext... */
 
 typedef struct EnginePluginInterfaceVersion {
     const char* name; /* categoryName() of a core interface, or the kInterface of an extension */
@@ -60,7 +61,8 @@ typedef struct EnginePluginInterfaceVersion {
     {"environment", ENGINE_ENVIRONMENT_INTERFACE_VERSION},          \
     {"camera", ENGINE_CAMERA_INTERFACE_VERSION},                    \
     {"integrator", ENGINE_INTEGRATOR_INTERFACE_VERSION},            \
-    {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION}
+    {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION},          \
+    {"simulation", ENGINE_SIMULATION_INTERFACE_VERSION}
 
 /* Opaque handle to the host's registrar, valid only during register_types. */
 typedef struct EngineRegistrarHandle EngineRegistrarHandle;
