@@ -104,7 +104,9 @@ int run(const render_cli::Options& options) {
         if (options.scene.empty()) return 0;
     }
 
-    const std::unique_ptr<engine::Scene> scene = engine::loadScene(options.scene, registry);
+    const std::unique_ptr<engine::Scene> scene =
+        engine::loadScene(options.scene, registry, engine::SceneLoadOptions{options.strictImport});
+    const std::size_t importWarnings = render_cli::printImportWarnings("render", scene->importWarnings);
     const engine::RenderSettings settings = applyOverrides(scene->settings, options);
     engine::checkImageSize(settings.width, settings.height);
     if (options.integrator && !registry.find(engine::Category::Integrator, *options.integrator)) {
@@ -165,7 +167,7 @@ int run(const render_cli::Options& options) {
             std::cerr << "wrote " << colorPath.string() << " (" << settings.width << "x" << settings.height << ", "
                       << settings.samplesPerPixel << " spp, " << settings.integrator << ", "
                       << formatSeconds(result.seconds) << " tracing, " << formatSeconds(result.accelerator.buildSeconds)
-                      << " BVH build)\n";
+                      << " BVH build" << render_cli::importWarningsNote(importWarnings) << ")\n";
             if (result.discardedSamples > 0)
                 std::cerr << "render: warning: " << result.discardedSamples << " samples had non-finite radiance and were dropped\n";
         }

@@ -89,6 +89,16 @@ void ArgumentCursor::takeScene(std::filesystem::path& scene) const {
     scene = text;
 }
 
+std::size_t printImportWarnings(const std::string& program, const std::vector<engine::Diagnostic>& warnings) {
+    for (const engine::Diagnostic& warning : warnings) std::cerr << program << ": warning: " << warning.toString() << "\n";
+    return warnings.size();
+}
+
+std::string importWarningsNote(std::size_t count) {
+    if (count == 0) return {};
+    return ", " + std::to_string(count) + (count == 1 ? " import warning" : " import warnings");
+}
+
 std::vector<std::filesystem::path> parsePluginPath(const std::string& text) {
     std::vector<std::filesystem::path> folders;
     for (const std::string& folder : splitList(text, ':'))
@@ -176,6 +186,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             for (std::filesystem::path& folder : parsePluginPath(value())) options.pluginPaths.push_back(std::move(folder));
         } else if (argument == "--pixel-format") {
             options.pixelFormat = parsePixelFormat(value());
+        } else if (argument == "--strict-import") {
+            options.strictImport = true;
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
         } else if (argument == "--list-plugins") {
@@ -208,6 +220,8 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
                          (default half)
       --plugin-path DIRS ':'-separated plugin folders (default: $ENGINE_PLUGIN_PATH, else the
                          plugins folder beside the executable's folder)
+      --strict-import    recoverable problems of imported files (a mesh's unknown material,
+                         a PLY header line no standard defines) are errors, not warnings
   -q, --quiet            no progress bar and no summary
       --list-plugins     list the loaded plugin libraries and the types they register
   -h, --help             show this text

@@ -56,6 +56,12 @@ private:
     std::size_t index_ = 0;
 };
 
+// Prints the scene's import warnings as "PROGRAM: warning: <diagnostic>" to stderr, and
+// returns the count for the summary line (importWarningsNote).
+std::size_t printImportWarnings(const std::string& program, const std::vector<engine::Diagnostic>& warnings);
+// ", N import warnings" for a summary line, empty without any.
+std::string importWarningsNote(std::size_t count);
+
 // "a:b::c" -> {"a", "b", "c"}: the folders of --plugin-path, empty ones dropped.
 std::vector<std::filesystem::path> parsePluginPath(const std::string& text);
 
@@ -93,6 +99,7 @@ struct Options {
     std::optional<std::filesystem::path> mask;
     std::vector<std::filesystem::path> pluginPaths;
     engine::PixelFormat pixelFormat = engine::PixelFormat::Auto;
+    bool strictImport = false;  // import warnings of meshes (and other files) are errors
     bool quiet = false;
     bool listPlugins = false;
     bool help = false;

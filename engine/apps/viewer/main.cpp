@@ -16,7 +16,7 @@
 
 namespace {
 
-int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
+int runHeadless(const viewer::Options& options, const engine::Scene& scene, std::size_t importWarnings) {
     const int width = options.width.value_or(scene.settings.width);
     const int height = options.height.value_or(scene.settings.height);
     engine::checkImageSize(width, height);
@@ -53,7 +53,8 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene) {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             std::cerr << "wrote " << colorPath.string() << " (" << width << "x" << height << ", "
                       << renderer.stats().triangles << " triangles, OpenGL " << engine::gl::contextDescription() << ", "
-                      << int(seconds * 1000.0 + 0.5) << " ms since start)\n";
+                      << int(seconds * 1000.0 + 0.5) << " ms since start"
+                      << render_cli::importWarningsNote(importWarnings) << ")\n";
         }
     }
     return 0;
@@ -64,8 +65,10 @@ int run(const viewer::Options& options) {
     engine::registerBuiltinTypes(registry);
     engine::PluginHost host(registry);
     host.loadSearchPath(options.pluginPaths.empty() ? engine::PluginHost::defaultSearchPath() : options.pluginPaths);
-    const std::unique_ptr<engine::Scene> scene = engine::loadScene(options.scene, registry);
-    if (options.headless) return runHeadless(options, *scene);
+    const std::unique_ptr<engine::Scene> scene =
+        engine::loadScene(options.scene, registry, engine::SceneLoadOptions{options.strictImport});
+    const std::size_t importWarnings = render_cli::printImportWarnings("viewer", scene->importWarnings);
+    if (options.headless) return runHeadless(options, *scene, importWarnings);
     return viewer::runWindow(options, *scene, registry);
 }
 

@@ -50,6 +50,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.shaderDir = value();
         } else if (argument == "--plugin-path") {
             for (std::filesystem::path& folder : render_cli::parsePluginPath(value())) options.pluginPaths.push_back(std::move(folder));
+        } else if (argument == "--strict-import") {
+            options.strictImport = true;
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
         } else {
@@ -106,6 +108,7 @@ control), or headless through OSMesa into an image.
       --shader-dir DIR   the GLSL shaders (default: $ENGINE_SHADER_DIR, else the shaders
                          folder beside the executable's folder, else the source tree's)
       --plugin-path DIRS ':'-separated plugin folders (as render)
+      --strict-import    import warnings of meshes are errors (as render)
   -q, --quiet            no summary lines
   -h, --help             show this text
 

@@ -41,6 +41,7 @@ struct Options {
     bool offline = false;                          // window: start in the offline (Embree) view
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;
+    bool strictImport = false;                     // import warnings are errors (as render)
     bool quiet = false;
     bool help = false;
 };

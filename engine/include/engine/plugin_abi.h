@@ -21,7 +21,8 @@ extern "C" {
  *    view-dependent tessellation (viewTessellation) rasterizing backends call per frame. */
 /* 5: Shape::viewTessellation returns pieces (ViewPieces) and ShapeView gained the view's
  *    frustum and a triangle budget. */
-#define ENGINE_PLUGIN_ABI_VERSION 5u
+/* 6: HostServices gained warn and strictImport (import warnings and --strict-import). */
+#define ENGINE_PLUGIN_ABI_VERSION 6u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 

@@ -52,6 +52,17 @@ public:
     // objects and refuses names; the scene loader resolves names too.
     virtual std::shared_ptr<const Material> getMaterial(const Properties& properties, std::string_view key);
 
+    // Import warnings: a recoverable problem of a file another tool wrote (an OBJ's unknown
+    // material, a PLY header line no standard defines) that the plugin works around with a
+    // documented fallback. `warning.loc` is in the imported file (line 0 if unknown) and
+    // `warning.keyPath` the scene key that named it. A plugin reports each distinct problem
+    // once per file. The scene loader collects them (Scene::importWarnings); this default
+    // prints "warning: <diagnostic>" to stderr.
+    virtual void warn(const Diagnostic& warning);
+    // True when every import warning must be the error instead (the applications'
+    // --strict-import). A geometry's own "strict" key takes precedence.
+    virtual bool strictImport() const { return false; }
+
     template <class T>
     std::shared_ptr<T> create(const std::string& type, const Properties& properties) {
         return std::static_pointer_cast<T>(create(T::kCategory, type, properties));

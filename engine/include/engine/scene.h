@@ -6,6 +6,7 @@
 #include <engine/animation.h>
 #include <engine/api.h>
 #include <engine/camera.h>
+#include <engine/error.h>
 #include <engine/geometry.h>
 #include <engine/light.h>
 #include <engine/material.h>
@@ -88,6 +89,8 @@ public:
     std::shared_ptr<Environment> environment;     // may be null: black background
     std::vector<SceneCamera> cameras;
     std::shared_ptr<const Material> defaultMaterial;
+    // Recoverable problems of imported files (HostServices::warn), in the order reported.
+    std::vector<Diagnostic> importWarnings;
 
     bool isAnimated() const;
     double frameTime(int frame) const { return frame / settings.framesPerSecond; }

@@ -5,6 +5,7 @@
 #include "suggest.h"
 
 #include <algorithm>
+#include <iostream>
 
 namespace engine {
 
@@ -22,6 +23,8 @@ std::shared_ptr<const Material> HostServices::getMaterial(const Properties& prop
     if (!material) throw properties.error(key, "the factory made something that is not a material");
     return material;
 }
+
+void HostServices::warn(const Diagnostic& warning) { std::cerr << "warning: " << warning.toString() << "\n"; }
 
 const char* categoryName(Category category) {
     switch (category) {

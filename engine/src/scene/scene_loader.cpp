@@ -124,7 +124,8 @@ struct NamedEntry {
 
 class Loader final : public HostServices {
 public:
-    Loader(const Registry& registry, Scene& scene) : registry_(registry), scene_(scene) {}
+    Loader(const Registry& registry, Scene& scene, const SceneLoadOptions& options)
+        : registry_(registry), scene_(scene), options_(options) {}
 
     void load(const fs::path& file) {
         scene_.file = file;
@@ -187,6 +188,9 @@ public:
             throw properties.error(key, "expected a material name or a material object, " + got(*value));
         return resolveMaterial(*value, keyPath, properties.baseDir());
     }
+
+    void warn(const Diagnostic& warning) override { scene_.importWarnings.push_back(warning); }
+    bool strictImport() const override { return options_.strictImport; }
 
 private:
     // ---- error collection ------------------------------------------------------------
@@ -734,6 +738,7 @@ private:
 
     const Registry& registry_;
     Scene& scene_;
+    SceneLoadOptions options_;
     DiagnosticSink sink_;
     std::vector<std::unique_ptr<SourceFile>> files_;  // [0] is the main file
     std::set<fs::path> loaded_;
@@ -746,9 +751,10 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Scene> loadScene(const std::filesystem::path& file, const Registry& registry) {
+std::unique_ptr<Scene> loadScene(const std::filesystem::path& file, const Registry& registry,
+                                 const SceneLoadOptions& options) {
     auto scene = std::make_unique<Scene>();
-    Loader loader(registry, *scene);
+    Loader loader(registry, *scene, options);
     try {
         loader.load(file);
     } catch (const TooManyErrors& full) {
