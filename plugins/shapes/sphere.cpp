@@ -1,5 +1,7 @@
 #include "sphere.h"
 
+#include <engine/ray_sphere.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -30,46 +32,10 @@ SphereShape::SphereShape(glm::vec3 center, float radius) : center_(center), radi
     bounds_.extend(center + glm::vec3(radius));
 }
 
-bool SphereShape::nearestHit(const engine::Ray& ray, double& tRoot, float& tHit) const {
-    // Double precision and the formulation of Haines et al., "Precision Improvements for
-    // Ray/Sphere Intersection" (Ray Tracing Gems, ch. 7): the discriminant is computed from
-    // the distance of the centre to the ray's closest point instead of b^2 - ac, and the two
-    // roots without subtracting nearly equal numbers, so hits stay exact for rays that start
-    // far away (large t) or graze the sphere.
-    const glm::dvec3 f = glm::dvec3(ray.origin) - glm::dvec3(center_);
-    const glm::dvec3 d(ray.direction);
-    const double a = glm::dot(d, d);
-    if (!(a > 0.0) || !std::isfinite(a)) return false;
-    const double r2 = double(radius_) * double(radius_);
-    const double b = -glm::dot(f, d);  // roots are (b -+ sqrt(disc)) / a
-    const glm::dvec3 closest = f + (b / a) * d;
-    const double disc = a * (r2 - glm::dot(closest, closest));
-    if (disc < 0.0) return false;
-    const double q = b + std::copysign(std::sqrt(disc), b);
-    double t0, t1;
-    if (q == 0.0) {
-        t0 = t1 = 0.0;  // tangent at the origin itself (b = 0 and disc = 0)
-    } else {
-        t0 = (glm::dot(f, f) - r2) / q;
-        t1 = q / a;
-    }
-    if (t0 > t1) std::swap(t0, t1);
-    // Compare the float value the caller receives, so that rounding cannot put t on tMin.
-    for (const double t : {t0, t1}) {
-        const float candidate = static_cast<float>(t);
-        if (candidate > ray.tMin && candidate < ray.tMax) {
-            tRoot = t;
-            tHit = candidate;
-            return true;
-        }
-    }
-    return false;
-}
-
 bool SphereShape::intersect(const engine::Ray& ray, std::uint32_t, engine::ShapeHit& hit) const {
     double root;
     float t;
-    if (!nearestHit(ray, root, t)) return false;
+    if (!engine::nearestSphereHit(ray, center_, radius_, root, t)) return false;
     const glm::dvec3 p = glm::dvec3(ray.origin) + root * glm::dvec3(ray.direction);
     glm::dvec3 n = p - glm::dvec3(center_);
     const double length = glm::length(n);
@@ -85,7 +51,7 @@ bool SphereShape::intersect(const engine::Ray& ray, std::uint32_t, engine::Shape
 bool SphereShape::occluded(const engine::Ray& ray, std::uint32_t) const {
     double root;
     float t;
-    return nearestHit(ray, root, t);
+    return engine::nearestSphereHit(ray, center_, radius_, root, t);
 }
 
 SphereShape::Resolution SphereShape::resolutionFor(float tolerance) const {
@@ -154,7 +120,7 @@ engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
 namespace shapes {
 
 // The same hit and uv parameterisation as intersect(), in GLSL. The discriminant comes from
-// the distance of the centre to the line, as in nearestHit(), which keeps small spheres far
+// the distance of the centre to the line, as in engine::nearestSphereHit(), which keeps small spheres far
 // away accurate in float.
 std::optional<engine::ShaderShape> SphereShape::shaderShape() const {
     static const char* const kSource = R"glsl(

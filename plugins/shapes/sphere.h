@@ -40,10 +40,6 @@ public:
     Resolution resolutionFor(float tolerance) const;
 
 private:
-    // The smallest root of the ray-sphere equation whose float value lies in (tMin, tMax).
-    // `t` is the root in double, for a hit point that stays exact when tHit is large.
-    bool nearestHit(const engine::Ray& ray, double& t, float& tHit) const;
-
     glm::vec3 center_;
     float radius_;
     engine::Bounds3 bounds_;

@@ -10,6 +10,7 @@
 #include "render/sampling.h"
 
 #include <engine/light.h>
+#include <engine/ray_sphere.h>
 
 #include <cmath>
 
@@ -188,30 +189,9 @@ public:
     }
 
 private:
-    // Ray Tracing Gems, chapter 7: the discriminant from the distance of the centre to the
-    // line, which stays accurate for small spheres far from the origin.
     bool nearestHit(const Ray& ray, float& t) const {
-        const glm::vec3 f = ray.origin - center_;
-        const glm::vec3& d = ray.direction;
-        const float a = glm::dot(d, d);
-        if (!(a > 0.0f)) return false;
-        const float b = glm::dot(f, d);
-        const glm::vec3 closest = f - (b / a) * d;
-        const float discriminant = radius_ * radius_ - glm::dot(closest, closest);
-        if (discriminant < 0.0f) return false;
-        const float c = glm::dot(f, f) - radius_ * radius_;
-        const float q = -b - std::copysign(std::sqrt(a * discriminant), b);
-        float t0 = q != 0.0f ? c / q : 0.0f, t1 = q / a;
-        if (t0 > t1) std::swap(t0, t1);
-        if (t0 > ray.tMin && t0 < ray.tMax) {
-            t = t0;
-            return true;
-        }
-        if (t1 > ray.tMin && t1 < ray.tMax) {
-            t = t1;
-            return true;
-        }
-        return false;
+        double root;
+        return nearestSphereHit(ray, center_, radius_, root, t);
     }
 
     glm::vec3 center_;
