@@ -2,30 +2,28 @@
 
 // Wavefront OBJ meshes and their MTL materials, read with tinyobjloader.
 
-#include <engine/geometry.h>
-#include <engine/material.h>
+#include "imported_mesh.h"
+#include "import_report.h"
+
 #include <engine/properties.h>
+#include <engine/registry.h>
 
 #include <filesystem>
-#include <memory>
-#include <string>
-#include <vector>
 
 namespace meshio {
-
-struct ObjMesh {
-    engine::TriangleMesh mesh;  // faceMaterials set when the file uses materials
-    // One entry per material slot of mesh.faceMaterials; a null material is a slot for faces
-    // that name none (the scene's default applies there).
-    std::vector<std::shared_ptr<const engine::Material>> materials;
-    std::vector<std::string> materialNames;
-};
 
 // Reads `file` (all its objects and groups merged into one mesh) and creates an engine
 // material for every MTL material a face uses, through `services`. `properties` is the
 // geometry's own bag: material errors are located at its "file" key.
+//
+// Lenient (docs/geometry.md): the text may be UTF-8 with a byte order mark or UTF-16; MTL
+// files are read wherever their mtllib statements are; a missing MTL file, a usemtl naming no
+// material and a missing texture leave the faces to the default material (or to Kd); '\\' in
+// file names is a path separator; point (p) and line (l) statements beside faces are
+// skipped. Each is a warning in `report`. A file with vertices and no faces is a point cloud:
+// its p statements' vertices, or all vertices (with their colours, v x y z r g b).
 // Throws engine::Error "<file>: ..." for problems of the OBJ or MTL file.
-ObjMesh loadObj(const std::filesystem::path& file, const engine::Properties& properties,
-                engine::HostServices& services);
+ImportedMesh loadObj(const std::filesystem::path& file, const engine::Properties& properties,
+                     engine::HostServices& services, ImportReport& report);
 
 }  // namespace meshio

@@ -1,5 +1,7 @@
 #include "ply_reader.h"
 
+#include "text_file.h"
+
 #include <engine/error.h>
 
 #include <algorithm>
@@ -114,9 +116,10 @@ std::vector<std::string_view> splitWords(std::string_view line) {
 
 class PlyParser {
 public:
-    PlyParser(const fs::path& file, std::string_view data) : file_(file.string()), data_(data) {}
+    PlyParser(const fs::path& file, std::string_view data, ImportReport& report)
+        : path_(file), file_(file.string()), data_(data), report_(report) {}
 
-    engine::TriangleMesh parse() {
+    ImportedMesh parse() {
         const Header header = parseHeader();
         checkSizes(header);
         if (header.format == Format::Ascii) {
@@ -138,7 +141,7 @@ private:
         fail("line " + std::to_string(line), message);
     }
 
-    Header parseHeader() const {
+    Header parseHeader() {
         Header header;
         std::size_t pos = 0;
         int line = 0;
@@ -215,7 +218,7 @@ private:
                 header.dataLine = line + 1;
                 return header;
             } else {
-                failAtLine(line, "unknown header keyword " + inQuotes(keyword));
+                report_.warn(path_, line, "a header line with the unknown keyword " + inQuotes(keyword), "skipped");
             }
         }
     }
@@ -317,6 +320,7 @@ private:
         std::array<std::size_t, 3> position{};
         std::optional<std::array<std::size_t, 3>> normal;
         std::optional<std::array<std::size_t, 2>> uv;
+        std::optional<std::array<std::size_t, 3>> color;
     };
 
     VertexLayout vertexLayout(const Element& element) const {
@@ -343,6 +347,15 @@ private:
             const std::optional<std::size_t> u = scalarProperty(uName), v = scalarProperty(vName);
             if (u && v) {
                 layout.uv = std::array<std::size_t, 2>{*u, *v};
+                break;
+            }
+        }
+        constexpr std::array<std::array<std::string_view, 3>, 2> kColorNames{
+            {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}}};
+        for (const auto& [r, g, b] : kColorNames) {
+            const std::optional<std::size_t> red = scalarProperty(r), green = scalarProperty(g), blue = scalarProperty(b);
+            if (red && green && blue) {
+                layout.color = std::array<std::size_t, 3>{*red, *green, *blue};
                 break;
             }
         }
@@ -399,9 +412,8 @@ private:
             if (element.name == "face") faces = &element;
         }
         if (!vertices) fail("", "the file has no element \"vertex\"");
-        if (!faces) fail("", "the file has no element \"face\" (point clouds are not meshes)");
         const VertexLayout layout = vertexLayout(*vertices);
-        const std::size_t indexProperty = faceIndexProperty(*faces);
+        const std::size_t indexProperty = faces ? faceIndexProperty(*faces) : 0;
         vertexCount_ = vertices->count;
 
         for (const Element& element : header.elements) {
@@ -426,6 +438,7 @@ private:
         mesh_.positions.resize(element.count);
         if (layout.normal) mesh_.normals.resize(element.count);
         if (layout.uv) mesh_.uvs.resize(element.count);
+        if (layout.color) colors_.resize(element.count);
         std::vector<double> values(element.properties.size());
         for (; item < element.count; ++item) {
             for (std::size_t p = 0; p < element.properties.size(); ++p) {
@@ -443,7 +456,19 @@ private:
                 mesh_.uvs[item] = glm::vec2(toFloat(values[(*layout.uv)[0]], "texture coordinate"),
                                             toFloat(values[(*layout.uv)[1]], "texture coordinate"));
             }
+            if (layout.color) {
+                for (int channel = 0; channel < 3; ++channel) {
+                    const std::size_t p = (*layout.color)[std::size_t(channel)];
+                    colors_[item][channel] = linearColor(values[p], *element.properties[p].type);
+                }
+            }
         }
+    }
+
+    // PLY colours are sRGB: integers scaled by their type's maximum, floats taken as 0..1.
+    static float linearColor(double value, const ScalarInfo& type) {
+        const double encoded = std::clamp(isInteger(type) ? value / type.max : value, 0.0, 1.0);
+        return static_cast<float>(encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4));
     }
 
     template <class Source>
@@ -476,7 +501,7 @@ private:
         }
     }
 
-    engine::TriangleMesh finish() {
+    ImportedMesh finish() {
         // Normals that cannot be normalised (zero, from some exporters) would shade as NaN:
         // then the whole mesh falls back to flat shading.
         for (glm::vec3& normal : mesh_.normals) {
@@ -487,29 +512,32 @@ private:
             }
             normal /= length;
         }
-        if (mesh_.indices.empty()) fail("", "the file has no faces");
-        return std::move(mesh_);
+        ImportedMesh result;
+        if (!mesh_.indices.empty()) {
+            result.mesh = std::move(mesh_);
+            return result;
+        }
+        // No faces: the vertices are a point cloud.
+        if (mesh_.positions.empty()) fail("", "the file has no faces and no vertices");
+        result.points.positions = std::move(mesh_.positions);
+        result.points.colors = std::move(colors_);
+        return result;
     }
 
+    fs::path path_;
     std::string file_;
     std::string_view data_;
+    ImportReport& report_;
     std::uint64_t vertexCount_ = 0;
     engine::TriangleMesh mesh_;
+    std::vector<glm::vec3> colors_;  // linear RGB, one per vertex if the file has colours
 };
 
 }  // namespace
 
-engine::TriangleMesh readPly(const fs::path& file) {
-    std::ifstream stream(file, std::ios::binary);
-    if (!stream) throw engine::Error(file.string() + ": cannot open the file");
-    std::string data;
-    stream.seekg(0, std::ios::end);
-    const std::streamoff size = stream.tellg();
-    if (size < 0) throw engine::Error(file.string() + ": cannot read the file");
-    data.resize(static_cast<std::size_t>(size));
-    stream.seekg(0, std::ios::beg);
-    if (!stream.read(data.data(), size)) throw engine::Error(file.string() + ": cannot read the file");
-    return PlyParser(file, data).parse();
+ImportedMesh readPly(const fs::path& file, ImportReport& report) {
+    const std::string data = decodeText(readFileBytes(file), file, report);
+    return PlyParser(file, data, report).parse();
 }
 
 }  // namespace meshio

@@ -6,9 +6,17 @@
 // From element "vertex" it takes x y z, optionally nx ny nz and one uv pair (u v, s t,
 // texture_u texture_v or texture_s texture_t); from element "face" the list vertex_indices
 // (or vertex_index), fan-triangulating polygons. Other elements and properties are skipped.
+// A file without faces (no element "face", or none in it) is a point cloud: its vertices, with
+// their colours (red green blue or diffuse_red diffuse_green diffuse_blue) where it has them.
+//
+// Lenient: a UTF-8 byte order mark and header lines with keywords the format does not define
+// (Blender 2.4 wrote "Created by Blender3D ...") are skipped, with a warning.
 //
 // The whole file is read into memory first so that every count in the header can be checked
 // against the bytes that are really there before anything is allocated.
+
+#include "imported_mesh.h"
+#include "import_report.h"
 
 #include <engine/geometry.h>
 
@@ -22,6 +30,6 @@ inline constexpr std::uint64_t kMaxPlyElementCount = std::uint64_t(1) << 28;
 
 // Throws engine::Error "<file>: line N: ..." for header and ascii data problems and
 // "<file>: <element> I: ..." for binary data problems.
-engine::TriangleMesh readPly(const std::filesystem::path& file);
+ImportedMesh readPly(const std::filesystem::path& file, ImportReport& report);
 
 }  // namespace meshio

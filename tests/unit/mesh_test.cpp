@@ -1,4 +1,4 @@
-// The "mesh" plugin, loaded from build/plugins: OBJ/MTL and PLY files written by the tests into
+// The "mesh" plugin, loaded from build/plugins: OBJ/MTL, PLY and STL files written by the tests into
 // a temporary folder, the materials an MTL file asks for (made by fake material types
 // registered here), and the errors malformed files give.
 
@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -330,45 +331,30 @@ TEST_F(MeshPlugin, MaterialTypeNobodyProvidesIsAnError) {
     }
 }
 
-TEST_F(MeshPlugin, MtlTextureThatDoesNotExistIsAnError) {
-    write("t.mtl", "newmtl wood\nmap_Kd missing.png\n");
-    write("t.obj", "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\n");
-    const engine::Diagnostic d = creationError(json("t.obj"), folder_);
-    EXPECT_EQ(d.keyPath, "geometry.file#wood.albedo.file");
-    EXPECT_CONTAINS(d.message, "missing.png");
-}
-
 TEST_F(MeshPlugin, ObjProblemsAreErrorsAtTheFileKey) {
-    write("nomtl.obj", "mtllib absent.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    std::string message = loadError("nomtl.obj");
-    EXPECT_CONTAINS(message, (folder_ / "nomtl.obj").string() + ": ");
-    EXPECT_CONTAINS(message, "absent.mtl");
-
-    write("known.mtl", "newmtl red\nKd 1 0 0\n");
-    write("unknown.obj", "mtllib known.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl blue\nf 1 2 3\n");
-    EXPECT_CONTAINS(loadError("unknown.obj"), "blue");
-
     write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
     EXPECT_CONTAINS(loadError("range.obj"), (folder_ / "range.obj").string() + ": ");
 
     write("normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n");
     EXPECT_CONTAINS(loadError("normal.obj"), "normal");
 
-    write("empty.obj", "# nothing\nv 0 0 0\n");
+    write("empty.obj", "# nothing\n");
     EXPECT_CONTAINS(loadError("empty.obj"), "no faces");
+
+    write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n");
+    EXPECT_CONTAINS(loadError("lines.obj"), "the file has no faces (only lines)");
 }
 
 TEST_F(MeshPlugin, FileMustExistAndHaveAKnownExtension) {
-    write("model.stl", "solid nothing\n");
-    const std::string message = loadError("model.stl");
-    EXPECT_CONTAINS(message, "unsupported mesh format \".stl\"");
-    EXPECT_CONTAINS(message, ".obj, .ply");
+    write("model.3ds", "MM");
+    const std::string message = loadError("model.3ds");
+    EXPECT_CONTAINS(message, "unsupported mesh format \".3ds\"");
+    EXPECT_CONTAINS(message, ".obj, .ply, .stl");
     EXPECT_CONTAINS(loadError("absent.obj"), "file not found");
 
     write("CUBE.OBJ", kCubeObj);
     EXPECT_EQ(meshOf("CUBE.OBJ").triangleCount(), 12u) << "extensions are case-insensitive";
 }
-
 // ---------------------------------------------------------------------------------------
 // PLY
 
@@ -521,14 +507,12 @@ TEST_F(MeshPlugin, MalformedPlyHeadersNameTheLine) {
         {"ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\n", "line 4: a list count must have an integer type"},
         {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float x\n", "line 5: property \"x\" is declared twice"},
         {"ply\nformat ascii 1.0\nelement vertex 3\nelement vertex 3\n", "line 4: element \"vertex\" is declared twice"},
-        {"ply\nformat ascii 1.0\nmaterial shiny\n", "line 3: unknown header keyword \"material\""},
         {"ply\nformat ascii 1.0\n" + vertexHeader + faceHeader, "line 8: the header has no end_header line"},
         {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n" + faceHeader + "end_header\n" + data,
          "line 3: element \"vertex\" has no property \"z\""},
         {"ply\nformat ascii 1.0\n" + vertexHeader + "element face 1\nproperty list uchar float vertex_indices\nend_header\n" + data,
          "line 7: face property \"vertex_indices\" must have an integer item type, not \"float\""},
-        {"ply\nformat ascii 1.0\n" + vertexHeader + "end_header\n0 0 0\n1 0 0\n0 1 0\n",
-         "the file has no element \"face\" (point clouds are not meshes)"},
+        {"ply\nformat ascii 1.0\n" + faceHeader + "end_header\n3 0 1 2\n", "the file has no element \"vertex\""},
     };
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const std::string name = "header" + std::to_string(i) + ".ply";
@@ -596,6 +580,376 @@ TEST_F(MeshPlugin, TruncatedPlyFilesAreErrorsNotCrashes) {
                 // Only a cut that removes nothing but the final newline leaves a complete file.
                 EXPECT_EQ(full.find_first_not_of('\n', length), std::string::npos)
                     << "a truncated file loaded, length " << length;
+            } catch (const engine::SceneError& e) {
+                ASSERT_EQ(e.diagnostics().size(), 1u);
+                ASSERT_EQ(e.diagnostics()[0].keyPath, "geometry.file") << e.what();
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Lenient import: a corpus of files with the quirks of real exporters. Each loads with a
+// documented fallback and one warning (located at the file and line, at the scene's "file"
+// key), and strict mode (the "strict" key or the host's --strict-import) turns the warning
+// into the error.
+
+namespace {
+
+struct Quirk {
+    std::string name;                                        // what exporters do
+    std::vector<std::pair<std::string, std::string>> files;  // written first; the last is loaded
+    std::string warning;                                     // the whole message
+    int line;                                                // where it points, 0: the file
+    std::string warnedFile;                                  // empty: the loaded one
+};
+
+std::string utf16(const std::string& ascii, bool bigEndian, bool mark) {
+    std::string out = mark ? (bigEndian ? std::string("\xFE\xFF") : std::string("\xFF\xFE")) : std::string();
+    for (const char c : ascii) {
+        if (bigEndian) out += '\0';
+        out += c;
+        if (!bigEndian) out += '\0';
+    }
+    return out;
+}
+
+const char* kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+std::vector<Quirk> quirks() {
+    const std::string cube = kCubeObj;
+    const std::string red = "newmtl red\nKd 1 0 0\n";
+    return {
+        {"usemtl naming a material the MTL file does not define (3ds Max's \"Default\")",
+         {{"m.mtl", red}, {"a.obj", "mtllib m.mtl\n" + std::string(kTriangleObj) + "usemtl Default\nf 1 2 3\n"}},
+         "usemtl \"Default\": no material of that name in m.mtl; its faces get the default material", 5, ""},
+        {"usemtl without any mtllib",
+         {{"a.obj", std::string(kTriangleObj) + "usemtl wood\nf 1 2 3\n"}},
+         "usemtl \"wood\": the file reads no material library; its faces get the default material", 4, ""},
+        {"mtllib naming a file that is not there",
+         {{"a.obj", "mtllib absent.mtl\n" + std::string(kTriangleObj) + "f 1 2 3\n"}},
+         "mtllib \"absent.mtl\": the file is not found; faces using its materials get the default material", 1, ""},
+        {"mtllib after the first usemtl",
+         {{"m.mtl", red}, {"a.obj", "# exported\n" + std::string(kTriangleObj) + "usemtl red\nf 1 2 3\nmtllib m.mtl\n"}},
+         "mtllib comes after the first usemtl (line 5); its materials apply to the whole file", 7, ""},
+        {"mtllib with a Windows path",
+         {{"m.mtl", red}, {"a.obj", "mtllib .\\m.mtl\n" + std::string(kTriangleObj) + "usemtl red\nf 1 2 3\n"}},
+         "file names use '\\' as the path separator; read as '/'", 1, ""},
+        {"mtllib with an absolute path of the exporting machine",
+         {{"m.mtl", red}, {"a.obj", "mtllib C:/Users/artist/m.mtl\n" + std::string(kTriangleObj) + "usemtl red\nf 1 2 3\n"}},
+         "mtllib \"C:/Users/artist/m.mtl\" is not there; read m.mtl beside the OBJ file", 1, ""},
+        {"a texture path with backslashes",
+         {{"textures/wall.png", "an image"}, {"m.mtl", "newmtl wall\nKd 1 1 1\nmap_Kd .\\textures\\wall.png\n"},
+          {"a.obj", "mtllib m.mtl\n" + std::string(kTriangleObj) + "usemtl wall\nf 1 2 3\n"}},
+         "file names use '\\' as the path separator; read as '/'", 3, "m.mtl"},
+        {"a texture that is not there",
+         {{"m.mtl", "newmtl wall\nKd 0.5 0.5 0.5\nmap_Kd wall.jpg\n"},
+          {"a.obj", "mtllib m.mtl\n" + std::string(kTriangleObj) + "usemtl wall\nf 1 2 3\n"}},
+         "material \"wall\": texture \"wall.jpg\" is not found; its Kd colour is used", 0, ""},
+        {"an OBJ with a UTF-8 byte order mark", {{"a.obj", "\xEF\xBB\xBF" + cube}},
+         "the file starts with a UTF-8 byte order mark; skipped", 1, ""},
+        {"an OBJ in UTF-16 (Windows Notepad)", {{"a.obj", utf16(cube, false, true)}},
+         "the file is UTF-16 (little-endian); decoded to UTF-8", 1, ""},
+        {"an OBJ in UTF-16 big-endian without a byte order mark", {{"a.obj", utf16(cube, true, false)}},
+         "the file is UTF-16 (big-endian, without a byte order mark); decoded to UTF-8", 1, ""},
+        {"an OBJ with lines beside its faces",
+         {{"a.obj", std::string(kTriangleObj) + "f 1 2 3\nl 1 2\nl 2 3\n"}},
+         "2 line statements (l); skipped: lines are not rendered", 5, ""},
+        {"an OBJ with points beside its faces",
+         {{"a.obj", std::string(kTriangleObj) + "f 1 2 3\np 1\n"}},
+         "1 points (p) beside the faces; skipped: the faces are the mesh", 5, ""},
+        {"a PLY header line no standard defines (Blender 2.4)",
+         {{"a.ply", "ply\nformat ascii 1.0\nCreated by Blender3D 249 - www.blender.org\nelement vertex 3\n"
+                    "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                    "property list uchar uint vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}},
+         "a header line with the unknown keyword \"Created\"; skipped", 3, ""},
+        {"a PLY with a UTF-8 byte order mark",
+         {{"a.ply", "\xEF\xBB\xBFply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}},
+         "the file starts with a UTF-8 byte order mark; skipped", 1, ""},
+        {"an STL with an empty solid (3ds Max, upper-case extension)",
+         {{"A.STL", "solid empty\nendsolid empty\nsolid tri\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                    "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid tri\n"}},
+         "solid \"empty\" is empty; it adds nothing", 1, ""},
+        {"an STL without endsolid",
+         {{"a.stl", "solid cut\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                    "endloop\nendfacet\n"}},
+         "solid \"cut\" has no \"endsolid\"; it ends with the file", 1, ""},
+    };
+}
+
+}  // namespace
+
+TEST_F(MeshPlugin, ExporterQuirksLoadWithOneWarningEach) {
+    for (const Quirk& quirk : quirks()) {
+        SCOPED_TRACE(quirk.name);
+        fs::remove_all(folder_);
+        fs::create_directories(folder_ / "textures");
+        for (const auto& [name, content] : quirk.files) write(name, content);
+        const std::string loaded = quirk.files.back().first;
+        services_.warnings.clear();
+        const auto s = load(loaded);
+        ASSERT_NE(s, nullptr);
+        ASSERT_NE(s->triangles(), nullptr);
+        EXPECT_GE(s->triangles()->triangleCount(), 1u);
+        ASSERT_EQ(services_.warnings.size(), 1u);
+        const engine::Diagnostic& warning = services_.warnings[0];
+        EXPECT_EQ(warning.message, quirk.warning);
+        EXPECT_EQ(warning.loc.file, (folder_ / (quirk.warnedFile.empty() ? loaded : quirk.warnedFile)).string());
+        EXPECT_EQ(warning.loc.line, quirk.line);
+        EXPECT_EQ(warning.keyPath, "geometry.file");
+    }
+}
+
+TEST_F(MeshPlugin, StrictImportTurnsEachWarningIntoTheError) {
+    for (const bool byKey : {true, false}) {
+        for (const Quirk& quirk : quirks()) {
+            SCOPED_TRACE(quirk.name + (byKey ? " (strict key)" : " (--strict-import)"));
+            fs::remove_all(folder_);
+            fs::create_directories(folder_ / "textures");
+            for (const auto& [name, content] : quirk.files) write(name, content);
+            const std::string loaded = quirk.files.back().first;
+            services_.strict = !byKey;
+            const std::string json = R"({"type": "mesh", "file": ")" + loaded + "\"" + (byKey ? R"(, "strict": true)" : "") + "}";
+            const engine::Diagnostic d = creationError(json, folder_);
+            EXPECT_EQ(d.keyPath, "geometry.file");
+            const fs::path warned = folder_ / (quirk.warnedFile.empty() ? loaded : quirk.warnedFile);
+            const std::string where = warned.string() + ": " + (quirk.line > 0 ? "line " + std::to_string(quirk.line) + ": " : "");
+            const std::string problem = quirk.warning.substr(0, quirk.warning.find("; "));
+            EXPECT_CONTAINS(d.message, where + problem + " (strict import)");
+        }
+    }
+    // "strict": false wins over the host's flag.
+    services_.strict = true;
+    write("bom.obj", std::string("\xEF\xBB\xBF") + kCubeObj);
+    EXPECT_NE(shape(R"({"type": "mesh", "file": "bom.obj", "strict": false})", folder_), nullptr);
+}
+
+TEST_F(MeshPlugin, FallbacksKeepWhatTheFileMeans) {
+    // Unknown and missing materials: the default slot; known ones stay.
+    write("m.mtl", "newmtl red\nKd 1 0 0\n");
+    write("late.obj", std::string(kTriangleObj) + "usemtl red\nf 1 2 3\nusemtl Default\nf 1 2 3\nusemtl Default\nf 1 2 3\n"
+                                                  "mtllib m.mtl\n");
+    const auto late = load("late.obj");
+    EXPECT_EQ(late->materialNames, (std::vector<std::string>{"red", ""}));
+    EXPECT_EQ(late->triangles()->faceMaterials, (std::vector<std::uint32_t>{0, 1, 1}));
+    EXPECT_EQ(fake(late->materials[0])->albedoColor, glm::vec3(1, 0, 0));
+    // Each problem is one warning per file, however often it occurs.
+    ASSERT_EQ(services_.warnings.size(), 2u);
+    EXPECT_EQ(services_.warnings[0].message,
+              "usemtl \"Default\": no material of that name in m.mtl; its faces get the default material (2 times, the "
+              "first here)");
+    EXPECT_EQ(services_.warnings[0].loc.line, 6);
+    EXPECT_EQ(services_.warnings[1].message,
+              "mtllib comes after the first usemtl (line 4); its materials apply to the whole file");
+
+    // A Windows texture path finds the texture.
+    fs::create_directories(folder_ / "textures");
+    write("textures/wall.png", "an image");
+    write("w.mtl", "newmtl wall\nmap_Kd .\\textures\\wall.png\n");
+    write("w.obj", "mtllib w.mtl\n" + std::string(kTriangleObj) + "usemtl wall\nf 1 2 3\n");
+    EXPECT_EQ(fake(load("w.obj")->materials[0])->albedoTextureFile, (folder_ / "textures/wall.png").lexically_normal());
+
+    // A missing texture: Kd instead.
+    write("t.mtl", "newmtl wood\nKd 0.5 0.25 0\nmap_Kd missing.png\n");
+    write("t.obj", "mtllib t.mtl\n" + std::string(kTriangleObj) + "usemtl wood\nf 1 2 3\n");
+    EXPECT_EQ(fake(load("t.obj")->materials[0])->albedoColor, glm::vec3(0.5f, 0.25f, 0.0f));
+
+    // UTF-16 decodes to the same mesh; names with non-ASCII characters survive.
+    write("u.obj", utf16(std::string("o caf\xC3\xA9\n") + kCubeObj, false, true));
+    EXPECT_EQ(meshOf("u.obj").triangleCount(), 12u);
+    write("odd.obj", utf16(kCubeObj, false, true) + "x");
+    EXPECT_CONTAINS(loadError("odd.obj"), "looks like UTF-16 but has an odd number of bytes");
+
+    // Faces, lines and points of one file are kept apart: the faces are the mesh.
+    write("mixed.obj", std::string(kTriangleObj) + "v 5 5 5\nf 1 2 3\nl 1 4\np 4\n");
+    const TriangleMesh mixed = meshOf("mixed.obj");
+    EXPECT_EQ(mixed.triangleCount(), 1u);
+    EXPECT_EQ(mixed.positions.size(), 3u) << "the line's and point's vertex is not in the mesh";
+}
+
+// ---------------------------------------------------------------------------------------
+// Point clouds
+
+TEST_F(MeshPlugin, PlyWithVerticesOnlyIsAPointCloudWithColours) {
+    write("scan.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n"
+                      "0 0 0 255 0 0\n2 0 0 0 255 0\n4 0 0 255 0 0\n");
+    const auto s = shape(R"({"type": "mesh", "file": "scan.ply", "point_radius": 0.5})", folder_);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->triangles(), nullptr) << "procedural: one sphere per point";
+    ASSERT_EQ(s->primitiveCount(), 3u);
+    EXPECT_EQ(s->bounds().lower, glm::vec3(-0.5f));
+    EXPECT_EQ(s->bounds().upper, glm::vec3(4.5f, 0.5f, 0.5f));
+    EXPECT_EQ(s->primitiveBounds(1).lower, glm::vec3(1.5f, -0.5f, -0.5f));
+    // One diffuse material per distinct colour (sRGB 255 is linear 1).
+    ASSERT_EQ(s->materials.size(), 2u);
+    EXPECT_EQ(fake(s->materials[0])->albedoColor, glm::vec3(1, 0, 0));
+    EXPECT_EQ(fake(s->materials[1])->albedoColor, glm::vec3(0, 1, 0));
+    EXPECT_EQ(s->materialNames[1], "point color 1");
+
+    // A ray down onto the middle point hits its sphere's top with the point's colour slot.
+    engine::Ray ray;
+    ray.origin = glm::vec3(2, 5, 0);
+    ray.direction = glm::vec3(0, -1, 0);
+    engine::ShapeHit hit;
+    ASSERT_TRUE(s->intersect(ray, 1, hit));
+    EXPECT_FLOAT_EQ(hit.t, 4.5f);
+    EXPECT_EQ(hit.shadingNormal, glm::vec3(0, 1, 0));
+    EXPECT_EQ(hit.materialSlot, 1u);
+    EXPECT_TRUE(s->occluded(ray, 1));
+    EXPECT_FALSE(s->intersect(ray, 0, hit)) << "the ray passes beside the first point";
+
+    // The rasterizer's form: an octahedron per point, each face with its point's slot.
+    const TriangleMesh octahedra = s->tessellate(0.01f);
+    EXPECT_EQ(octahedra.triangleCount(), 24u);
+    EXPECT_EQ(octahedra.positions.size(), 18u);
+    EXPECT_EQ(octahedra.faceMaterials[8], 1u);
+    for (std::size_t t = 0; t < octahedra.triangleCount(); ++t) {
+        const glm::vec3 a = octahedra.positions[octahedra.indices[3 * t]], b = octahedra.positions[octahedra.indices[3 * t + 1]],
+                        c = octahedra.positions[octahedra.indices[3 * t + 2]];
+        const glm::vec3 center(float(2 * (t / 8)), 0, 0);
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), (a + b + c) / 3.0f - center), 0.0f) << "outward, triangle " << t;
+    }
+    EXPECT_TRUE(services_.warnings.empty()) << "a point cloud is not a problem";
+}
+
+TEST_F(MeshPlugin, ObjPointCloudsFromVerticesOrPointStatements) {
+    // MeshLab's coloured vertices, no faces: every vertex, default radius.
+    write("cloud.obj", "v 0 0 0 1 0 0\nv 10 0 0 1 0 0\n");
+    const auto cloud = load("cloud.obj");
+    ASSERT_EQ(cloud->primitiveCount(), 2u);
+    EXPECT_NEAR(cloud->bounds().upper.x - 10.0f, 0.05f, 1e-5f) << "default radius: 0.5% of the diagonal";
+    ASSERT_EQ(cloud->materials.size(), 1u);
+    EXPECT_EQ(fake(cloud->materials[0])->albedoColor, glm::vec3(1, 0, 0));
+
+    // p statements pick their vertices; no colours, no materials.
+    write("points.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\np 1 3\n");
+    const auto points = shape(R"({"type": "mesh", "file": "points.obj", "point_radius": 0.1})", folder_);
+    ASSERT_EQ(points->primitiveCount(), 2u);
+    EXPECT_EQ(points->primitiveBounds(1).lower, glm::vec3(1.9f, -0.1f, -0.1f));
+    EXPECT_TRUE(points->materials.empty());
+
+    // point_radius on a file with faces is a mistake in the scene.
+    write("cube.obj", kCubeObj);
+    const engine::Diagnostic d = creationError(R"({"type": "mesh", "file": "cube.obj", "point_radius": 0.1})", folder_);
+    EXPECT_EQ(d.keyPath, "geometry.point_radius");
+    EXPECT_CONTAINS(d.message, "is for point clouds");
+}
+
+// ---------------------------------------------------------------------------------------
+// STL
+
+namespace {
+
+// A binary STL of the given triangles (9 floats each); the header may start with "solid", as
+// many exporters write it.
+std::string binaryStl(const std::vector<std::array<float, 9>>& triangles, const std::string& header = "binary") {
+    std::string out = header;
+    out.resize(80, ' ');
+    append<std::uint32_t>(out, std::uint32_t(triangles.size()), false);
+    for (const auto& t : triangles) {
+        for (int i = 0; i < 3; ++i) append(out, 0.0f, false);  // a normal the reader ignores
+        for (const float f : t) append(out, f, false);
+        append<std::uint16_t>(out, 0, false);
+    }
+    return out;
+}
+
+// The 12 triangles of the unit cube of kCubeObj, counter-clockwise from outside.
+std::vector<std::array<float, 9>> cubeTriangles() {
+    const float v[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+    std::vector<std::array<float, 9>> out;
+    for (const auto& q : quads) {
+        for (const auto& tri : {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
+            std::array<float, 9> t{};
+            for (int c = 0; c < 3; ++c)
+                for (int a = 0; a < 3; ++a) t[std::size_t(3 * c + a)] = v[tri[std::size_t(c)]][a];
+            out.push_back(t);
+        }
+    }
+    return out;
+}
+
+std::string asciiStl(const std::vector<std::array<float, 9>>& triangles, const std::string& name) {
+    std::string out = "solid " + name + "\n";
+    for (const auto& t : triangles) {
+        out += "  facet normal 0 0 0\n    outer loop\n";
+        for (int c = 0; c < 3; ++c)
+            out += "      vertex " + std::to_string(t[3 * c]) + " " + std::to_string(t[3 * c + 1]) + " " +
+                   std::to_string(t[3 * c + 2]) + "\n";
+        out += "    endloop\n  endfacet\n";
+    }
+    return out + "endsolid " + name + "\n";
+}
+
+void expectWeldedCube(const TriangleMesh& mesh) {
+    EXPECT_EQ(mesh.triangleCount(), 12u);
+    EXPECT_EQ(mesh.positions.size(), 8u) << "corners welded";
+    EXPECT_TRUE(mesh.normals.empty()) << "flat shaded";
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const glm::vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+                        c = mesh.positions[mesh.indices[3 * t + 2]];
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), (a + b + c) / 3.0f - glm::vec3(0.5f)), 0.0f) << "triangle " << t;
+    }
+}
+
+}  // namespace
+
+TEST_F(MeshPlugin, StlAsciiAndBinaryGiveTheSameWeldedMesh) {
+    const auto cube = cubeTriangles();
+    write("ascii.stl", asciiStl({cube.begin(), cube.begin() + 6}, "bottom half") +
+                           asciiStl({cube.begin() + 6, cube.end()}, "top half"));
+    write("binary.stl", binaryStl(cube));
+    write("solid_header.STL", binaryStl(cube, "solid exported by a CAD tool"));
+    for (const char* file : {"ascii.stl", "binary.stl", "solid_header.STL"}) {
+        SCOPED_TRACE(file);
+        expectWeldedCube(meshOf(file));
+    }
+    EXPECT_TRUE(services_.warnings.empty());
+
+    // Corners a rounding error apart weld; degenerate triangles that leaves are dropped.
+    auto jittered = cube;
+    jittered[3][0] += 2e-7f;
+    jittered.push_back({0, 0, 0, 1e-7f, 0, 0, 0, 1, 0});
+    write("jitter.stl", binaryStl(jittered));
+    expectWeldedCube(meshOf("jitter.stl"));
+    ASSERT_EQ(services_.warnings.size(), 1u);
+    EXPECT_EQ(services_.warnings[0].message,
+              "1 of 13 triangles are degenerate (two corners within the weld tolerance); dropped");
+}
+
+TEST_F(MeshPlugin, MalformedStlFilesAreErrors) {
+    const std::string file = (folder_ / "bad.stl").string();
+    write("bad.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 zero\n");
+    EXPECT_CONTAINS(loadError("bad.stl"), file + ": line 4: expected a finite number, got \"zero\"");
+    write("bad.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n");
+    EXPECT_CONTAINS(loadError("bad.stl"), file + ": line 6: expected \"vertex\", got \"endloop\"");
+    write("bad.stl", "solid x\nendsolid x\n");
+    EXPECT_CONTAINS(loadError("bad.stl"), file + ": the file has no triangles");
+    write("bad.stl", "short");
+    EXPECT_CONTAINS(loadError("bad.stl"), "fewer than the 84 of a binary STL's header");
+    // A count far beyond the file's size is refused before anything is allocated.
+    std::string huge = binaryStl(cubeTriangles());
+    huge[80] = huge[81] = huge[82] = huge[83] = '\xFF';
+    write("bad.stl", huge);
+    EXPECT_CONTAINS(loadError("bad.stl"), file + ": the binary STL declares 4294967295 triangles, which need "
+                                                 "214748364834 bytes, but the file has 684");
+    // Trailing bytes are a warning.
+    write("tail.stl", binaryStl(cubeTriangles()) + "junk");
+    expectWeldedCube(meshOf("tail.stl"));
+    ASSERT_EQ(services_.warnings.size(), 1u);
+    EXPECT_EQ(services_.warnings[0].message, "4 bytes after the 12 triangles the binary STL declares; ignored");
+}
+
+TEST_F(MeshPlugin, TruncatedStlFilesAreErrorsNotCrashes) {
+    for (const std::string& full : {asciiStl(cubeTriangles(), "cube"), binaryStl(cubeTriangles())}) {
+        for (std::size_t length = 0; length + 1 < full.size(); ++length) {
+            write("cut.stl", full.substr(0, length));
+            try {
+                load("cut.stl");
             } catch (const engine::SceneError& e) {
                 ASSERT_EQ(e.diagnostics().size(), 1u);
                 ASSERT_EQ(e.diagnostics()[0].keyPath, "geometry.file") << e.what();

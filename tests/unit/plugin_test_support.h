@@ -16,11 +16,13 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace plugintest {
 
 // What a factory sees while a scene is built: creation goes through the registry (so unused
-// keys are checked), textures are constants only.
+// keys are checked), textures are constants only, import warnings are collected in
+// `warnings` and `strict` is the --strict-import flag.
 class TestServices final : public engine::HostServices {
 public:
     explicit TestServices(const engine::Registry& registry) : registry_(registry) {}
@@ -33,6 +35,11 @@ public:
                                                 glm::vec3 defaultValue) override {
         return std::make_shared<engine::ConstantTexture>(properties.getColor(key, defaultValue));
     }
+    void warn(const engine::Diagnostic& warning) override { warnings.push_back(warning); }
+    bool strictImport() const override { return strict; }
+
+    std::vector<engine::Diagnostic> warnings;
+    bool strict = false;
 
 private:
     const engine::Registry& registry_;
