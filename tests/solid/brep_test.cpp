@@ -5,11 +5,17 @@
 
 #include "test_shapes.h"
 
+#include <engine/document.h>
 #include <engine/error.h>
+#include <engine/geometry.h>
+#include <engine/properties.h>
+
+#include "render_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -356,6 +362,55 @@ TEST(Brep, ObjAndPlyExports) {
     EXPECT_NE(header.find("element vertex 24\n"), std::string::npos);
     EXPECT_NE(header.find("element face 48\n"), std::string::npos);
     EXPECT_THROW(solid::writeObj(b, dir / "no-such-dir" / "x.obj"), engine::Error);
+}
+
+// Binary STL out, then back in through the mesh plugin: the same closed surface.
+TEST(Brep, StlExportIsWatertightWithOutwardNormalsAndReadsBack) {
+    const std::filesystem::path dir = std::filesystem::path(SOLID_TEST_OUTPUT) / "brep_export";
+    std::filesystem::create_directories(dir);
+    const Brep b = steppedHoleBlock();
+    const std::filesystem::path path = dir / "block.stl";
+    solid::writeStl(b, path);
+
+    std::ifstream file(path, std::ios::binary);
+    const std::string data((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(data.size(), 84u + 48u * 50u);
+    std::uint32_t count = 0;
+    std::memcpy(&count, data.data() + 80, 4);  // little-endian, as this machine
+    ASSERT_EQ(count, 48u);
+    double signedVolume = 0.0;
+    for (std::uint32_t t = 0; t < count; ++t) {
+        float f[12];
+        std::memcpy(f, data.data() + 84 + 50 * t, sizeof f);
+        const glm::dvec3 n(f[0], f[1], f[2]), p0(f[3], f[4], f[5]), p1(f[6], f[7], f[8]), p2(f[9], f[10], f[11]);
+        const glm::dvec3 cross = glm::cross(p1 - p0, p2 - p0);
+        EXPECT_NEAR(glm::length(n), 1.0, 1e-6) << "triangle " << t;
+        EXPECT_NEAR(glm::dot(n, glm::normalize(cross)), 1.0, 1e-6) << "the normal agrees with the winding, triangle " << t;
+        signedVolume += glm::dot(p0, cross) / 6.0;
+    }
+    EXPECT_NEAR(signedVolume, solid::volume(b), 1e-9) << "outward: the enclosed volume is positive";
+
+    engine::BasicHostServices services(engine_test::fullRegistry());
+    const engine::Properties properties(engine::parseJson(R"({"type": "mesh", "file": ")" + path.string() + R"("})", "t.json"),
+                                        "geometry", dir);
+    const auto geometry = std::dynamic_pointer_cast<engine::Geometry>(
+        engine_test::fullRegistry().create(engine::Category::Geometry, properties, services));
+    ASSERT_NE(geometry, nullptr);
+    const engine::TriangleMesh* mesh = geometry->evaluate(0.0)->triangles();
+    ASSERT_NE(mesh, nullptr);
+    ASSERT_EQ(mesh->triangleCount(), 48u);
+    ASSERT_EQ(mesh->positions.size(), b.surfacePoints().size()) << "every shared corner welded";
+    for (const glm::vec3& p : mesh->positions) {
+        const auto nearest = std::min_element(b.surfacePoints().begin(), b.surfacePoints().end(), [&](const auto& x, const auto& y) {
+            return glm::distance(glm::dvec3(p), x) < glm::distance(glm::dvec3(p), y);
+        });
+        EXPECT_LE(glm::distance(glm::dvec3(p), *nearest), 1e-6) << "within float rounding of a B-rep point";
+    }
+    // The read-back mesh is a closed solid again.
+    const std::vector<glm::dvec3> points(mesh->positions.begin(), mesh->positions.end());
+    const BrepReport report = solid::validate(Brep::fromTriangles(points, mesh->indices));
+    EXPECT_TRUE(report.valid()) << (report.violations.empty() ? "" : report.violations.front().message);
+    EXPECT_NEAR(solid::volume(Brep::fromTriangles(points, mesh->indices)), solid::volume(b), 1e-5);
 }
 
 }  // namespace

@@ -7,16 +7,20 @@
 #include <engine/atomic_file.h>
 #include <engine/error.h>
 
+#include <array>
+#include <bit>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <string>
 
 namespace solid {
 
 namespace {
 
-// Writes a text file atomically; `write` fills the stream.
+// Writes a file atomically; `write` fills the stream (set to print doubles exactly).
 template <class Write>
-void writeText(const std::filesystem::path& path, const Write& write) {
+void writeFile(const std::filesystem::path& path, const Write& write) {
     engine::writeAtomically(path, [&](const std::filesystem::path& temporary) {
         std::ofstream file(temporary, std::ios::binary);
         if (!file) throw engine::Error(path.string() + ": cannot open for writing");
@@ -27,12 +31,17 @@ void writeText(const std::filesystem::path& path, const Write& write) {
     });
 }
 
+// Appends `value` as 4 little-endian bytes, as binary STL stores every number.
+void appendLittleEndian(std::string& out, std::uint32_t value) {
+    for (int i = 0; i < 4; ++i) out += char((value >> (8 * i)) & 0xFF);
+}
+
 }  // namespace
 
 void writeObj(const Brep& input, const std::filesystem::path& path) {
     Brep copy;
     const Brep& brep = triangulated(input, copy);
-    writeText(path, [&](std::ofstream& file) {
+    writeFile(path, [&](std::ofstream& file) {
         file << "# B-rep: " << brep.vertices().size() << " vertices, " << brep.edges().size() << " edges, "
              << brep.faces().size() << " faces; its faces' triangles follow, one group per face\n";
         for (const glm::dvec3& p : brep.surfacePoints()) file << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
@@ -53,7 +62,7 @@ void writeObj(const Brep& input, const std::filesystem::path& path) {
 void writePly(const Brep& input, const std::filesystem::path& path) {
     Brep copy;
     const Brep& brep = triangulated(input, copy);
-    writeText(path, [&](std::ofstream& file) {
+    writeFile(path, [&](std::ofstream& file) {
         file << "ply\nformat ascii 1.0\ncomment B-rep surface: each triangle names its B-rep face and material\n"
              << "element vertex " << brep.surfacePoints().size() << "\nproperty double x\nproperty double y\nproperty double z\n"
              << "element face " << brep.triangles().size()
@@ -64,6 +73,33 @@ void writePly(const Brep& input, const std::filesystem::path& path) {
             file << "3 " << t.point[0] << ' ' << t.point[1] << ' ' << t.point[2] << ' ' << t.face << ' ' << material << '\n';
         }
     });
+}
+
+void writeStl(const Brep& input, const std::filesystem::path& path) {
+    Brep copy;
+    const Brep& brep = triangulated(input, copy);
+    std::string data(80, '\0');
+    const std::string header = "binary STL of a B-rep surface, written by the fractal engine";
+    std::memcpy(data.data(), header.data(), header.size());
+    appendLittleEndian(data, static_cast<std::uint32_t>(brep.triangles().size()));
+    const auto appendVector = [&](const glm::vec3& v) {
+        for (int axis = 0; axis < 3; ++axis) appendLittleEndian(data, std::bit_cast<std::uint32_t>(v[axis]));
+    };
+    for (const Brep::Triangle& t : brep.triangles()) {
+        // Each point is rounded to float once, the same way in every triangle that uses it,
+        // so that shared corners stay equal and the surface stays closed.
+        const std::array<glm::vec3, 3> corners{glm::vec3(brep.surfacePoints()[t.point[0]]),
+                                               glm::vec3(brep.surfacePoints()[t.point[1]]),
+                                               glm::vec3(brep.surfacePoints()[t.point[2]])};
+        // The normal from the exact points: outward for the B-rep's counter-clockwise faces.
+        const glm::dvec3& a = brep.surfacePoints()[t.point[0]];
+        const glm::dvec3 n = glm::cross(brep.surfacePoints()[t.point[1]] - a, brep.surfacePoints()[t.point[2]] - a);
+        const double length = glm::length(n);
+        appendVector(length > 0.0 ? glm::vec3(n / length) : glm::vec3(0.0f));
+        for (const glm::vec3& corner : corners) appendVector(corner);
+        data += std::string(2, '\0');  // the attribute byte count, unused
+    }
+    writeFile(path, [&](std::ofstream& file) { file.write(data.data(), std::streamsize(data.size())); });
 }
 
 }  // namespace solid

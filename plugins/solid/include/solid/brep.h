@@ -222,9 +222,12 @@ BrepCounts countElements(const Brep& brep);
 double volume(const Brep& brep);
 
 // Writes the surface beneath: OBJ with one group per face (`g face<i>`) and `usemtl
-// material<slot>`; PLY (ASCII) with face and material properties per triangle. Throws
-// engine::Error if the file cannot be written.
+// material<slot>`; PLY (ASCII) with face and material properties per triangle; binary STL
+// (little-endian floats, each triangle with its outward unit normal; every surface point is
+// rounded to float once, so a closed B-rep gives a watertight STL). Throws engine::Error if
+// the file cannot be written.
 void writeObj(const Brep& brep, const std::filesystem::path& path);
 void writePly(const Brep& brep, const std::filesystem::path& path);
+void writeStl(const Brep& brep, const std::filesystem::path& path);
 
 }  // namespace solid
