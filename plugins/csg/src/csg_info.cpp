@@ -1,5 +1,5 @@
 // csg-info SCENE [--resolution N] [--brep-resolution N] [--brep-tolerance T] [--adaptivity A]
-//          [--export-mesh DIR] [--mesh-format obj|ply] [--export-vdb DIR]
+//          [--export-mesh DIR] [--mesh-format obj|ply|stl] [--export-vdb DIR]
 // The mass properties of every CSG solid in a scene file, as a JSON array with one object per
 // solid: name, volume, centroid, inertia (3x3 about the centroid, unit density), bounds, and
 // the estimated error bounds of the method (see <csg/mass.h>); and `brep`, the solid's
@@ -7,7 +7,7 @@
 // method, and for the level-set method its voxel size and measured deviation, built with the
 // solid's own brep_* keys unless --brep-resolution, --brep-tolerance or --adaptivity override
 // them. --export-mesh
-// writes each B-rep as DIR/NAME.obj (or .ply), --export-vdb its level set and fog volume as
+// writes each B-rep as DIR/NAME.obj (or .ply, or binary .stl), --export-vdb its level set and fog volume as
 // DIR/NAME.vdb. Units are the scene's; quantities are in the solid's own (geometry) space.
 
 #include <csg/mass.h>
@@ -34,7 +34,7 @@ nlohmann::json vector(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 int usage() {
     std::fprintf(stderr,
                  "usage: csg-info SCENE [--resolution N] [--brep-resolution N] [--brep-tolerance T] [--adaptivity A]\n"
-                 "                [--export-mesh DIR] [--mesh-format obj|ply] [--export-vdb DIR]\n");
+                 "                [--export-mesh DIR] [--mesh-format obj|ply|stl] [--export-vdb DIR]\n");
     return 2;
 }
 
@@ -67,6 +67,8 @@ nlohmann::json brepEntry(const csg::Solid& solid, const std::string& name, const
             const std::filesystem::path path = std::filesystem::path(meshDir) / (fileName(name) + "." + meshFormat);
             if (meshFormat == "ply")
                 solid::writePly(result.brep, path);
+            else if (meshFormat == "stl")
+                solid::writeStl(result.brep, path);
             else
                 solid::writeObj(result.brep, path);
             entry["mesh_file"] = path.string();
@@ -115,8 +117,8 @@ int main(int argc, char** argv) {
             meshDir = argv[++i];
         } else if (!std::strcmp(argv[i], "--mesh-format") && hasValue) {
             meshFormat = argv[++i];
-            if (meshFormat != "obj" && meshFormat != "ply") {
-                std::fprintf(stderr, "csg-info: --mesh-format must be obj or ply\n");
+            if (meshFormat != "obj" && meshFormat != "ply" && meshFormat != "stl") {
+                std::fprintf(stderr, "csg-info: --mesh-format must be obj, ply or stl\n");
                 return 2;
             }
         } else if (!std::strcmp(argv[i], "--export-vdb") && hasValue) {
