@@ -167,6 +167,27 @@ TEST(RenderCli, BadMeshFilesAreClearErrors) {
     }
 }
 
+TEST(RenderCli, ImportWarningsArePrintedAndCountedAndStrictImportRefusesThem) {
+    const fs::path folder = outputFolder("import_warnings");
+    std::ofstream(folder / "bom.obj", std::ios::binary) << "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    const fs::path scene = writeScene(folder, "s.json", R"({"version": 1, "render": {"width": 8, "height": 8, "spp": 1},
+      "geometries": {"m": {"type": "mesh", "file": "bom.obj"}},
+      "cameras": [{"name": "c", "type": "perspective"}],
+      "nodes": [{"name": "m", "geometry": "m"}]})");
+    const Outcome lenient = render({scene, "-o", folder / "out.png"}, folder);
+    ASSERT_EQ(lenient.status, 0) << lenient.output;
+    EXPECT_TRUE(contains(lenient.output, "render: warning: " + (folder / "bom.obj").string() +
+                                             ":1: geometries.m.file: the file starts with a UTF-8 byte order mark; skipped\n"))
+        << lenient.output;
+    EXPECT_TRUE(contains(lenient.output, ", 1 import warning)\n")) << lenient.output;
+
+    fs::remove(folder / "out.png");
+    const Outcome strict = render({scene, "-o", folder / "out.png", "--strict-import"}, folder);
+    EXPECT_EQ(strict.status, 1);
+    EXPECT_TRUE(contains(strict.output, "line 1: the file starts with a UTF-8 byte order mark (strict import)")) << strict.output;
+    EXPECT_FALSE(fs::exists(folder / "out.png"));
+}
+
 TEST(RenderCli, InterruptStopsCleanlyWithoutWritingAnImage) {
     const fs::path folder = outputFolder("interrupt");
     const fs::path scene = writeScene(folder, "slow.json", R"({"version": 1,

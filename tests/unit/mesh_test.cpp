@@ -3,8 +3,10 @@
 // registered here), and the errors malformed files give.
 
 #include "plugin_test_support.h"
+#include "render_support.h"
 
 #include <engine/material.h>
+#include <engine/scene_loader.h>
 
 #include <gtest/gtest.h>
 
@@ -955,5 +957,63 @@ TEST_F(MeshPlugin, TruncatedStlFilesAreErrorsNotCrashes) {
                 ASSERT_EQ(e.diagnostics()[0].keyPath, "geometry.file") << e.what();
             }
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Through the scene loader and the ray tracer
+
+TEST(MeshImport, SceneLoaderCollectsWarningsAndStrictImportRefuses) {
+    const fs::path folder = engine_test::testOutputFolder("scenes");
+    std::ofstream(folder / "bom_cube.obj", std::ios::binary) << "\xEF\xBB\xBF" << kCubeObj;
+    const std::string text = R"({"version": 1, "geometries": {"cube": {"type": "mesh", "file": "bom_cube.obj"}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0]}],
+      "nodes": [{"name": "cube", "geometry": "cube"}]})";
+    const auto scene = engine_test::loadSceneText(text, "mesh_import_warnings");
+    ASSERT_EQ(scene->importWarnings.size(), 1u);
+    EXPECT_EQ(scene->importWarnings[0].toString(),
+              (folder / "bom_cube.obj").string() +
+                  ":1: geometries.cube.file: the file starts with a UTF-8 byte order mark; skipped");
+
+    try {
+        engine::loadScene(folder / "mesh_import_warnings.json", engine_test::fullRegistry(), engine::SceneLoadOptions{true});
+        FAIL() << "strict import loaded a file with a byte order mark";
+    } catch (const engine::SceneError& e) {
+        ASSERT_EQ(e.diagnostics().size(), 1u);
+        EXPECT_EQ(e.diagnostics()[0].keyPath, "geometries.cube.file");
+        EXPECT_CONTAINS(e.diagnostics()[0].message, "line 1: the file starts with a UTF-8 byte order mark (strict import)");
+    }
+}
+
+TEST(MeshImport, PointCloudsRenderAsColouredSpheres) {
+    const fs::path folder = engine_test::testOutputFolder("scenes");
+    std::ofstream(folder / "three_points.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                                  "property float y\nproperty float z\nproperty uchar red\n"
+                                                  "property uchar green\nproperty uchar blue\nend_header\n"
+                                                  "-1 0 0 255 0 0\n0 0 0 0 255 0\n1 0 0 255 0 0\n";
+    const double radius = 0.3;
+    const auto scene = engine_test::loadSceneText(R"({"version": 1,
+      "render": {"width": 200, "height": 200, "spp": 1},
+      "geometries": {"cloud": {"type": "mesh", "file": "three_points.ply", "point_radius": 0.3}},
+      "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 10], "to": [0, 0, 0], "height": 4}],
+      "nodes": [{"name": "cloud", "geometry": "cloud"}]})",
+                                                  "point_cloud_render");
+    EXPECT_TRUE(scene->importWarnings.empty());
+    const auto result = engine_test::renderScene(*scene, scene->settings, {engine::Aov::Albedo}, true);
+    double covered = 0.0;
+    for (const float value : result.mask.pixels) covered += value > 0.5f ? 1.0 : 0.0;
+    const double pixelArea = (4.0 / 200.0) * (4.0 / 200.0);
+    const double expected = 3.0 * 3.14159265358979 * radius * radius / pixelArea;
+    EXPECT_NEAR(covered, expected, 0.01 * expected) << "three discs of radius " << radius;
+    ASSERT_EQ(result.aovs.size(), 1u);
+    const engine::Image& albedo = result.aovs[0].second;
+    // The middle point is green, the outer ones (50 pixels to either side) red.
+    const float* middle = albedo.at(100, 100);
+    EXPECT_GT(middle[1], 0.5f);
+    EXPECT_LT(middle[0], 0.1f);
+    for (const int x : {50, 150}) {
+        const float* outer = albedo.at(x, 100);
+        EXPECT_GT(outer[0], 0.5f) << "x " << x;
+        EXPECT_LT(outer[1], 0.1f) << "x " << x;
     }
 }

@@ -29,7 +29,7 @@ TEST(RenderOptions, ReadsEveryFlag) {
     const Options o = parse({"scene.json", "-o", "out.exr", "--spp", "64", "--width", "320", "--height", "200",
                              "--frames", "2-10:4", "--threads", "3", "--integrator", "whitted", "--aov",
                              "depth,normal", "--mask", "m.png", "--plugin-path", "a:b", "--quiet",
-                             "--pixel-format", "float"});
+                             "--pixel-format", "float", "--strict-import"});
     EXPECT_EQ(o.scene, "scene.json");
     EXPECT_EQ(o.output, "out.exr");
     EXPECT_EQ(o.samplesPerPixel, 64);
@@ -44,6 +44,8 @@ TEST(RenderOptions, ReadsEveryFlag) {
     EXPECT_EQ(o.pluginPaths, (std::vector<std::filesystem::path>{"a", "b"}));
     EXPECT_TRUE(o.quiet);
     EXPECT_EQ(o.pixelFormat, engine::PixelFormat::Float);
+    EXPECT_TRUE(o.strictImport);
+    EXPECT_FALSE(parse({"scene.json"}).strictImport);
 }
 
 TEST(RenderOptions, HelpAndListPluginsNeedNoScene) {
