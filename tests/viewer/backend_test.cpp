@@ -268,6 +268,30 @@ TEST(SceneRenderer, LightsBeyondTheLimitAreCounted) {
     EXPECT_EQ(renderer.stats().lightsLeftOut, 2u);
 }
 
+// A point cloud (the mesh plugin) is drawn as an octahedron per point: seen along an axis, each
+// is a square of diagonal 2r, area 2r^2.
+TEST(SceneRenderer, PointCloudsAreDrawnAsOctahedra) {
+    gl_test::ensureContext();
+    const fs::path folder = engine_test::testOutputFolder("scenes");
+    std::ofstream(folder / "gl_points.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                               "property float y\nproperty float z\nend_header\n-1 0 0\n0 0 0\n1 0 0\n";
+    const auto scene = engine_test::loadSceneText(R"({"version": 1, "render": {"width": 200, "height": 200},
+      "geometries": {"cloud": {"type": "mesh", "file": "gl_points.ply", "point_radius": 0.3}},
+      "cameras": [{"name": "c", "type": "orthographic", "from": [0, 0, 10], "to": [0, 0, 0], "height": 4}],
+      "nodes": [{"name": "cloud", "geometry": "cloud"}]})",
+                                                  "gl-point-cloud");
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    const engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, 200, 200};
+    renderer.draw(evaluated, view);
+    EXPECT_EQ(renderer.stats().triangles, 3u * 8u);
+    const engine::Image mask = renderer.drawMask(evaluated, view);
+    double covered = 0.0;
+    for (const float value : mask.pixels) covered += value > 0.5f ? 1.0 : 0.0;
+    const double expected = 3.0 * 2.0 * 0.3 * 0.3 / ((4.0 / 200.0) * (4.0 / 200.0));
+    EXPECT_NEAR(covered, expected, 0.03 * expected);
+}
+
 // A material that keeps the default preview(), which makes a new constant texture per call.
 class PlainGrey final : public engine::Material {
 public:
