@@ -381,20 +381,17 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
                     "its faces get the default material");
     }
 
-    tinyobj::attrib_t attribStorage;
-    std::vector<tinyobj::shape_t> shapeStorage;
-    std::vector<tinyobj::material_t> materialStorage;
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
     std::string warnings, errors;
     std::istringstream stream(textForTinyObj(text, statements, file, report));
     PreloadedMaterials reader(library);
-    const bool ok = tinyobj::LoadObj(&attribStorage, &shapeStorage, &materialStorage, &warnings, &errors, &stream, &reader,
+    const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, &stream, &reader,
                                      /*triangulate=*/true, /*default_vcols_fallback=*/false);
     if (!ok || !errors.empty()) throw engine::Error(name + ": " + trimmed(errors.empty() ? "cannot read the file" : errors));
     checkWarnings(name, warnings);
 
-    const tinyobj::attrib_t& attrib = attribStorage;
-    const std::vector<tinyobj::shape_t>& shapes = shapeStorage;
-    const std::vector<tinyobj::material_t>& materials = materialStorage;
     const std::size_t positionCount = attrib.vertices.size() / 3;
     const std::size_t normalCount = attrib.normals.size() / 3;
     const std::size_t texcoordCount = attrib.texcoords.size() / 2;

@@ -18,7 +18,7 @@ namespace meshio {
 //
 // Lenient (docs/geometry.md): the text may be UTF-8 with a byte order mark or UTF-16; MTL
 // files are read wherever their mtllib statements are; a missing MTL file, a usemtl naming no
-// material and a missing texture leave the faces to the default material (or to Kd); '\\' in
+// material and a missing texture leave the faces to the default material (or to Kd); '\' in
 // file names is a path separator; point (p) and line (l) statements beside faces are
 // skipped. Each is a warning in `report`. A file with vertices and no faces is a point cloud:
 // its p statements' vertices, or all vertices (with their colours, v x y z r g b).
