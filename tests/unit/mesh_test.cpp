@@ -1004,7 +1004,8 @@ TEST(MeshImport, PointCloudsRenderAsColouredSpheres) {
     for (const float value : result.mask.pixels) covered += value > 0.5f ? 1.0 : 0.0;
     const double pixelArea = (4.0 / 200.0) * (4.0 / 200.0);
     const double expected = 3.0 * 3.14159265358979 * radius * radius / pixelArea;
-    EXPECT_NEAR(covered, expected, 0.01 * expected) << "three discs of radius " << radius;
+    // Discs 15 pixels across: counting pixel centres is within a few percent of the area.
+    EXPECT_NEAR(covered, expected, 0.03 * expected) << "three discs of radius " << radius;
     ASSERT_EQ(result.aovs.size(), 1u);
     const engine::Image& albedo = result.aovs[0].second;
     // The middle point is green, the outer ones (50 pixels to either side) red.
