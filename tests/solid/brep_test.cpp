@@ -379,6 +379,7 @@ TEST(Brep, StlExportIsWatertightWithOutwardNormalsAndReadsBack) {
     std::memcpy(&count, data.data() + 80, 4);  // little-endian, as this machine
     ASSERT_EQ(count, 48u);
     double signedVolume = 0.0;
+    std::vector<glm::vec3> corners;  // distinct, as written
     for (std::uint32_t t = 0; t < count; ++t) {
         float f[12];
         std::memcpy(f, data.data() + 84 + 50 * t, sizeof f);
@@ -387,7 +388,10 @@ TEST(Brep, StlExportIsWatertightWithOutwardNormalsAndReadsBack) {
         EXPECT_NEAR(glm::length(n), 1.0, 1e-6) << "triangle " << t;
         EXPECT_NEAR(glm::dot(n, glm::normalize(cross)), 1.0, 1e-6) << "the normal agrees with the winding, triangle " << t;
         signedVolume += glm::dot(p0, cross) / 6.0;
+        for (const glm::dvec3& p : {p0, p1, p2})
+            if (std::find(corners.begin(), corners.end(), glm::vec3(p)) == corners.end()) corners.push_back(glm::vec3(p));
     }
+    EXPECT_EQ(corners.size(), 24u) << "each B-rep point written the same way in every triangle";
     EXPECT_NEAR(signedVolume, solid::volume(b), 1e-9) << "outward: the enclosed volume is positive";
 
     engine::BasicHostServices services(engine_test::fullRegistry());
@@ -399,13 +403,9 @@ TEST(Brep, StlExportIsWatertightWithOutwardNormalsAndReadsBack) {
     const engine::TriangleMesh* mesh = geometry->evaluate(0.0)->triangles();
     ASSERT_NE(mesh, nullptr);
     ASSERT_EQ(mesh->triangleCount(), 48u);
-    ASSERT_EQ(mesh->positions.size(), b.surfacePoints().size()) << "every shared corner welded";
-    for (const glm::vec3& p : mesh->positions) {
-        const auto nearest = std::min_element(b.surfacePoints().begin(), b.surfacePoints().end(), [&](const auto& x, const auto& y) {
-            return glm::distance(glm::dvec3(p), x) < glm::distance(glm::dvec3(p), y);
-        });
-        EXPECT_LE(glm::distance(glm::dvec3(p), *nearest), 1e-6) << "within float rounding of a B-rep point";
-    }
+    ASSERT_EQ(mesh->positions.size(), corners.size()) << "every shared corner welded";
+    for (const glm::vec3& p : mesh->positions)
+        EXPECT_NE(std::find(corners.begin(), corners.end(), p), corners.end()) << "a welded vertex is a written corner";
     // The read-back mesh is a closed solid again.
     const std::vector<glm::dvec3> points(mesh->positions.begin(), mesh->positions.end());
     const BrepReport report = solid::validate(Brep::fromTriangles(points, mesh->indices));
