@@ -16,7 +16,8 @@ struct ENGINE_API FileLoc {
     int line = 0;
     int column = 0;
 
-    // "file:line:column", or just "file" when the position is unknown.
+    // "file:line:column", "file:line" when the column is unknown (a line of an imported mesh
+    // file), or just "file" when the position is unknown.
     std::string toString() const;
 };
 
