@@ -137,7 +137,9 @@ int run(const render_cli::Options& options) {
         if (options.scene.empty()) return 0;
     }
 
-    const std::unique_ptr<engine::Scene> scene = engine::loadScene(options.scene, registry);
+    const std::unique_ptr<engine::Scene> scene =
+        engine::loadScene(options.scene, registry, engine::SceneLoadOptions{options.strictImport});
+    const std::size_t importWarnings = render_cli::printImportWarnings("render", scene->importWarnings);
     const bool showProgress = !options.quiet && ::isatty(STDERR_FILENO);
     engine::SimulationSettings simulation;
     simulation.threads = options.threads.value_or(0);
@@ -210,7 +212,7 @@ int run(const render_cli::Options& options) {
             if (!engine::simulatedGeometries(*scene).empty())
                 std::cerr << ", " << simulatedAfter.steps - simulatedBefore.steps << " simulation steps, "
                           << simulatedAfter.statesRead - simulatedBefore.statesRead << " baked states read";
-            std::cerr << ")\n";
+            std::cerr << render_cli::importWarningsNote(importWarnings) << ")\n";
             if (result.discardedSamples > 0)
                 std::cerr << "render: warning: " << result.discardedSamples << " samples had non-finite radiance and were dropped\n";
         }

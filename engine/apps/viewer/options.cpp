@@ -52,6 +52,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             for (std::filesystem::path& folder : render_cli::parsePluginPath(value())) options.pluginPaths.push_back(std::move(folder));
         } else if (argument == "--cache") {
             options.cache = value();
+        } else if (argument == "--strict-import") {
+            options.strictImport = true;
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
         } else {
@@ -109,6 +111,7 @@ control), or headless through OSMesa into an image.
                          folder beside the executable's folder, else the source tree's)
       --plugin-path DIRS ':'-separated plugin folders (as render)
       --cache DIR        read simulated geometries' states from a folder render --bake wrote
+      --strict-import    import warnings of meshes are errors (as render)
   -q, --quiet            no summary lines
   -h, --help             show this text
 

@@ -42,6 +42,7 @@ struct Options {
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;
     std::optional<std::filesystem::path> cache;    // baked simulation states (render --bake)
+    bool strictImport = false;                     // import warnings are errors (as render)
     bool quiet = false;
     bool help = false;
 };

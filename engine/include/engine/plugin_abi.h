@@ -22,7 +22,8 @@ extern "C" {
  * types registration and every factory see (Registrar, TypeInfo, Properties, Value,
  * HostServices, SceneObject, Error). It continues the numbering of the single ABI version
  * that covered everything before version 6.
- * 6: the descriptor lists the interface versions; entry point engine_plugin_entry. */
+ * 6: the descriptor lists the interface versions; entry point engine_plugin_entry;
+ *    HostServices gained warn and strictImport (import warnings, --strict-import). */
 #define ENGINE_PLUGIN_CONTRACT_VERSION 6u
 /* Neither changes with a version: a host recognises a plugin of any contract version. */
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin"
