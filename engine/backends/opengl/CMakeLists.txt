@@ -5,6 +5,17 @@ add_library(engine_gl STATIC
   src/offscreen_context.cpp
   src/shader.cpp
   src/scene_renderer.cpp
+  src/color_pass.cpp
+  src/environment_map.cpp
+  src/gpu_mesh.cpp
+  src/lines_pass.cpp
+  src/mask_pass.cpp
+  src/mesh_cache.cpp
+  src/program_cache.cpp
+  src/raycast_shapes.cpp
+  src/render_target.cpp
+  src/shadow_pass.cpp
+  src/texture_cache.cpp
   src/overlay.cpp)
 target_include_directories(engine_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engine_gl PUBLIC engine::core glad PRIVATE PkgConfig::OSMesa)

@@ -211,18 +211,18 @@ ShaderProgram& ShaderProgram::operator=(ShaderProgram&& other) noexcept {
     return *this;
 }
 
-GLint ShaderProgram::location(const std::string& name) const {
+GLint ShaderProgram::location(std::string_view name) const {
     auto it = locations_.find(name);
-    if (it == locations_.end()) it = locations_.emplace(name, glGetUniformLocation(id_, name.c_str())).first;
+    if (it == locations_.end()) {
+        std::string key(name);
+        const GLint location = glGetUniformLocation(id_, key.c_str());
+        it = locations_.emplace(std::move(key), location).first;
+    }
     return it->second;
 }
 
-void ShaderProgram::set(const std::string& name, const glm::mat3& m) const {
-    glUniformMatrix3fv(location(name), 1, GL_FALSE, glm::value_ptr(m));
-}
+void setUniform(GLint location, const glm::mat3& m) { glUniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(m)); }
 
-void ShaderProgram::set(const std::string& name, const glm::mat4& m) const {
-    glUniformMatrix4fv(location(name), 1, GL_FALSE, glm::value_ptr(m));
-}
+void setUniform(GLint location, const glm::mat4& m) { glUniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(m)); }
 
 }  // namespace engine::gl

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -39,6 +40,17 @@ struct InjectedSource {
     std::string text;
 };
 
+// Setting a uniform by location (-1, a uniform the compiler removed, is a no-op, as in
+// OpenGL): what per-frame code uses with locations it resolved once per program.
+inline void setUniform(GLint location, int value) { glUniform1i(location, value); }
+inline void setUniform(GLint location, bool value) { glUniform1i(location, value ? 1 : 0); }
+inline void setUniform(GLint location, float value) { glUniform1f(location, value); }
+inline void setUniform(GLint location, const glm::vec2& v) { glUniform2f(location, v.x, v.y); }
+inline void setUniform(GLint location, const glm::vec3& v) { glUniform3f(location, v.x, v.y, v.z); }
+inline void setUniform(GLint location, const glm::vec4& v) { glUniform4f(location, v.x, v.y, v.z, v.w); }
+void setUniform(GLint location, const glm::mat3& m);
+void setUniform(GLint location, const glm::mat4& m);
+
 class ShaderProgram {
 public:
     ShaderProgram() = default;
@@ -56,21 +68,24 @@ public:
 
     void use() const { glUseProgram(id_); }
     GLuint id() const { return id_; }
-    // -1 for uniforms the compiler removed; setting those is a no-op, as in OpenGL.
-    GLint location(const std::string& name) const;
+    // -1 for uniforms the compiler removed. Looked up once per name and program; later
+    // lookups of the same name build no string.
+    GLint location(std::string_view name) const;
 
-    void set(const std::string& name, int value) const { glUniform1i(location(name), value); }
-    void set(const std::string& name, bool value) const { glUniform1i(location(name), value ? 1 : 0); }
-    void set(const std::string& name, float value) const { glUniform1f(location(name), value); }
-    void set(const std::string& name, const glm::vec2& v) const { glUniform2f(location(name), v.x, v.y); }
-    void set(const std::string& name, const glm::vec3& v) const { glUniform3f(location(name), v.x, v.y, v.z); }
-    void set(const std::string& name, const glm::vec4& v) const { glUniform4f(location(name), v.x, v.y, v.z, v.w); }
-    void set(const std::string& name, const glm::mat3& m) const;
-    void set(const std::string& name, const glm::mat4& m) const;
+    template <class Value>
+    void set(std::string_view name, const Value& value) const {
+        setUniform(location(name), value);
+    }
 
 private:
+    // Heterogeneous lookup: find() takes the string_view as it is.
+    struct NameHash {
+        using is_transparent = void;
+        std::size_t operator()(std::string_view name) const { return std::hash<std::string_view>{}(name); }
+    };
+
     GLuint id_ = 0;
-    mutable std::unordered_map<std::string, GLint> locations_;
+    mutable std::unordered_map<std::string, GLint, NameHash, std::equal_to<>> locations_;
 };
 
 }  // namespace engine::gl

@@ -1,0 +1,63 @@
+#pragma once
+
+// A triangle mesh's buffers on the GPU: one vertex buffer (position, normal, uv) and one index
+// buffer ordered by material slot.
+
+#include "engine_gl/gl.h"
+
+#include <engine/geometry.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace engine::gl {
+
+struct LineVertex {
+    glm::vec3 position;
+    glm::vec3 color;
+};
+
+// Sets attributes 0 (position) and 1 (colour) of the bound vertex array to LineVertex.
+void lineVertexLayout();
+
+// The faces of one material slot: a range of the index buffer.
+struct SlotRange {
+    std::uint32_t slot = 0;
+    GLsizei first = 0;
+    GLsizei count = 0;
+};
+
+// Holding the Shape keeps its address from being reused by a different shape while a cache
+// is keyed by it.
+struct GpuMesh {
+    std::shared_ptr<const Shape> shape;
+    GLuint vao = 0, vertexBuffer = 0, indexBuffer = 0;
+    std::vector<SlotRange> slots;
+    std::size_t triangles = 0;
+    glm::vec3 firstFaceNormal{0.0f, 0.0f, 1.0f};  // local; the front of area-light surfaces
+    // Normal lines, made when first shown.
+    GLuint normalVao = 0, normalBuffer = 0;
+    GLsizei normalVertices = 0;
+    std::uint64_t lastUsed = 0;
+    float diagonal = 1.0f;
+    Bounds3 bounds;  // local
+    // A view piece (Shape::viewTessellation): the mesh these buffers hold, kept alive so that
+    // the cache keyed by its address stays right.
+    std::shared_ptr<const TriangleMesh> piece;
+    // The shadow caster of a shape with level of detail: its tolerance, local units.
+    float casterTolerance = 0.0f;
+
+    void release() const;
+    // Draws every triangle (the vertex array bound).
+    void drawAll() const;
+};
+
+// Uploads `mesh` as `shape`'s buffers.
+GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh);
+
+// Makes gpu's normal lines (a short line along each vertex normal, or each face's for flat
+// meshes) unless it has them.
+void buildNormalLines(GpuMesh& gpu);
+
+}  // namespace engine::gl

@@ -1,0 +1,123 @@
+#include "lines_pass.h"
+
+namespace engine::gl {
+
+namespace {
+
+void addBoxEdges(const Bounds3& b, std::vector<LineVertex>& world) {
+    const glm::vec3 color(1.0f, 0.55f, 0.1f);
+    for (int edge = 0; edge < 12; ++edge) {
+        // Edge along axis `axis`, at the corner picked by the two other bits.
+        const int axis = edge / 4, bits = edge % 4;
+        glm::vec3 a, c;
+        for (int k = 0, bit = 0; k < 3; ++k) {
+            if (k == axis) {
+                a[k] = b.lower[k];
+                c[k] = b.upper[k];
+            } else {
+                a[k] = c[k] = (bits >> bit++) & 1 ? b.upper[k] : b.lower[k];
+            }
+        }
+        world.push_back({a, color});
+        world.push_back({c, color});
+    }
+}
+
+void addLightMarkers(const EvaluatedScene& scene, const std::vector<ShadowLight>& lights, std::vector<LineVertex>& world) {
+    const float size = scene.bounds.empty() ? 0.1f : 0.04f * glm::length(scene.bounds.extent());
+    const glm::vec3 color(1.0f, 0.95f, 0.2f);
+    for (const ShadowLight& light : lights) {
+        if (light.preview.kind == LightPreview::Kind::Point) {
+            const glm::vec3 p = light.preview.position;
+            for (int k = 0; k < 3; ++k) {
+                glm::vec3 d(0.0f);
+                d[k] = size;
+                world.push_back({p - d, color});
+                world.push_back({p + d, color});
+            }
+        } else {
+            // An arrow into the scene's centre along the light's direction.
+            const glm::vec3 d = glm::normalize(light.preview.direction);
+            const glm::vec3 centre = scene.bounds.empty() ? glm::vec3(0.0f) : scene.bounds.center();
+            const glm::vec3 tail = centre - 12.0f * size * d, head = centre - 6.0f * size * d;
+            world.push_back({tail, color});
+            world.push_back({head, color});
+        }
+    }
+}
+
+}  // namespace
+
+LinesPass::LinesPass(const std::filesystem::path& shaderFolder) : program_(shaderFolder, "lines.vert.glsl", "lines.frag.glsl") {
+    glGenVertexArrays(1, &vao_);
+    glGenBuffers(1, &buffer_);
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer_);
+    lineVertexLayout();
+    glBindVertexArray(0);
+}
+
+LinesPass::~LinesPass() {
+    glDeleteVertexArrays(1, &vao_);
+    glDeleteBuffers(1, &buffer_);
+}
+
+void LinesPass::drawWireframe(const EvaluatedScene& scene, const FrameCamera& camera, SceneResources& resources) {
+    // Pulled towards the viewer so that edges win the depth test against their faces.
+    glEnable(GL_POLYGON_OFFSET_LINE);
+    glPolygonOffset(-1.0f, -1.0f);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    program_.set("useOverride", true);
+    program_.set("colorOverride", glm::vec3(0.05f, 0.05f, 0.05f));
+    for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+        const Instance& instance = scene.instances[index];
+        if (resources.raycast.find(instance.shape)) continue;  // no triangles to outline
+        program_.set("worldFromLocal", instance.worldFromLocal);
+        for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
+            glBindVertexArray(gpu->vao);
+            gpu->drawAll();
+        }
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glDisable(GL_POLYGON_OFFSET_LINE);
+}
+
+void LinesPass::drawNormals(const EvaluatedScene& scene, const FrameCamera& camera, SceneResources& resources) {
+    for (std::size_t index = 0; index < scene.instances.size(); ++index) {
+        const Instance& instance = scene.instances[index];
+        if (resources.raycast.find(instance.shape)) continue;  // no vertices
+        program_.set("worldFromLocal", instance.worldFromLocal);
+        for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
+            buildNormalLines(*gpu);
+            glBindVertexArray(gpu->normalVao);
+            glDrawArrays(GL_LINES, 0, gpu->normalVertices);
+        }
+    }
+}
+
+void LinesPass::draw(const EvaluatedScene& scene, const FrameCamera& camera, const std::vector<ShadowLight>& lights,
+                     const DrawOptions& options, SceneResources& resources) {
+    if (!options.wireframe && !options.normals && !options.bounds && !options.lights) return;
+    program_.use();
+    program_.set("clipFromWorld", camera.clipFromWorld);
+    if (options.wireframe) drawWireframe(scene, camera, resources);
+    program_.set("useOverride", false);
+    if (options.normals) drawNormals(scene, camera, resources);
+    std::vector<LineVertex> world;
+    if (options.bounds)
+        for (const Instance& instance : scene.instances) {
+            const Bounds3 b = instance.shape->bounds().transformed(instance.worldFromLocal);
+            if (!b.empty()) addBoxEdges(b, world);
+        }
+    if (options.lights) addLightMarkers(scene, lights, world);
+    if (!world.empty()) {
+        program_.set("worldFromLocal", glm::mat4(1.0f));
+        glBindVertexArray(vao_);
+        glBindBuffer(GL_ARRAY_BUFFER, buffer_);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(world.size() * sizeof(LineVertex)), world.data(), GL_STREAM_DRAW);
+        glDrawArrays(GL_LINES, 0, GLsizei(world.size()));
+    }
+    checkErrors("drawing overlays");
+}
+
+}  // namespace engine::gl

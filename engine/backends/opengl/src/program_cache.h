@@ -1,0 +1,60 @@
+#pragma once
+
+// The shading programs: scene.frag.glsl per material source and raycast.frag.glsl per shape
+// and material source, compiled on first use, with the locations of their uniform arrays
+// resolved once per program so that no pass builds "lightPosition[3]" every frame.
+
+#include "engine_gl/scene_renderer.h"
+#include "engine_gl/shader.h"
+
+#include <engine/geometry.h>
+#include <engine/material.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <unordered_map>
+
+namespace engine::gl {
+
+// The <material> of scene.frag.glsl and raycast.frag.glsl for materials without their own
+// MaterialPreview::shader: the texture's colour as it is.
+extern const std::string kDefaultMaterialSource;
+
+// The GLSL a material preview colours with.
+const std::string& materialSource(const MaterialPreview& preview);
+
+// A program of shading.glsl's family and the locations of its array elements (-1 where the
+// program has no such array, e.g. shapeParameters in scene programs).
+struct ShadingProgram {
+    struct Light {
+        GLint position, axis, intensity, shadowLayer, texel, shadowMatrix, depthParams;
+    };
+
+    explicit ShadingProgram(ShaderProgram built);
+
+    ShaderProgram program;
+    std::array<Light, kMaxDrawnLights> lights;
+    std::array<GLint, 9> irradianceSH;
+    std::array<GLint, MaterialShader::kMaxParameters> materialParameters;
+    std::array<GLint, ShaderShape::kMaxParameters> shapeParameters;
+};
+
+class ProgramCache {
+public:
+    explicit ProgramCache(std::filesystem::path shaderFolder);
+
+    // scene.frag.glsl with `material` at <material>.
+    const ShadingProgram& scene(const std::string& material);
+    // raycast.frag.glsl with `shape` at <shape> and `material` at <material>. The mask and
+    // shadow passes shade nothing: any material source does, the default one.
+    const ShadingProgram& raycast(const std::string& shape, const std::string& material = kDefaultMaterialSource);
+
+private:
+    std::filesystem::path folder_;
+    std::unordered_map<std::string, ShadingProgram> scenePrograms_;
+    // Keyed by the shape and material sources joined with a NUL.
+    std::unordered_map<std::string, ShadingProgram> raycastPrograms_;
+};
+
+}  // namespace engine::gl

@@ -1,0 +1,71 @@
+#include "raycast_shapes.h"
+
+#include "frame.h"
+
+#include <string>
+
+namespace engine::gl {
+
+RaycastShapes::RaycastShapes() {
+    const float corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+    // Counter-clockwise seen from outside.
+    const std::uint32_t indices[36] = {0, 3, 2, 0, 2, 1, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                       3, 7, 6, 3, 6, 2, 0, 4, 7, 0, 7, 3, 1, 2, 6, 1, 6, 5};
+    glGenVertexArrays(1, &cubeVao_);
+    glBindVertexArray(cubeVao_);
+    glGenBuffers(1, &cubeVertices_);
+    glBindBuffer(GL_ARRAY_BUFFER, cubeVertices_);
+    glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    glGenBuffers(1, &cubeIndices_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, cubeIndices_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof indices, indices, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glBindVertexArray(0);
+}
+
+RaycastShapes::~RaycastShapes() {
+    glDeleteVertexArrays(1, &cubeVao_);
+    glDeleteBuffers(1, &cubeVertices_);
+    glDeleteBuffers(1, &cubeIndices_);
+}
+
+RaycastShape* RaycastShapes::find(const std::shared_ptr<const Shape>& shape) {
+    if (!enabled_) return nullptr;
+    auto it = shapes_.find(shape.get());
+    if (it == shapes_.end()) {
+        if (shape->triangles()) return nullptr;
+        std::optional<ShaderShape> shader = shape->shaderShape();
+        if (!shader) return nullptr;
+        if (shader->parameters.size() > ShaderShape::kMaxParameters)
+            throw Error("a shape's shaderShape() has " + std::to_string(shader->parameters.size()) + " parameters; at most " +
+                        std::to_string(ShaderShape::kMaxParameters) + " are allowed");
+        it = shapes_.emplace(shape.get(), RaycastShape{shape, std::move(*shader), shape->bounds()}).first;
+    }
+    it->second.lastUsed = frame_;
+    return &it->second;
+}
+
+void RaycastShapes::draw(const ShadingProgram& shading, const RaycastShape& entry, const Instance& instance,
+                         const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode) const {
+    const ShaderProgram& program = shading.program;
+    for (std::size_t i = 0; i < ShaderShape::kMaxParameters; ++i)
+        setUniform(shading.shapeParameters[i], i < entry.shader.parameters.size() ? entry.shader.parameters[i] : 0.0f);
+    program.set("boundsLower", entry.bounds.lower);
+    program.set("boundsExtent", glm::max(entry.bounds.extent(), glm::vec3(1e-6f)));
+    program.set("clipFromWorld", clipFromWorld);
+    program.set("worldFromClip", glm::inverse(clipFromWorld));
+    program.set("localFromWorld", glm::inverse(instance.worldFromLocal));
+    program.set("viewportSize", viewport);
+    program.set("mode", int(mode));
+    setInstance(program, instance);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);
+    glBindVertexArray(cubeVao_);
+    glDrawElements(GL_TRIANGLES, 36, GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_CULL_FACE);
+}
+
+void RaycastShapes::dropUnused() { gl::dropUnused(shapes_, frame_, [](const RaycastShape&) {}); }
+
+}  // namespace engine::gl

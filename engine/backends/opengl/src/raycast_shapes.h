@@ -1,0 +1,55 @@
+#pragma once
+
+// Shapes drawn by ray-casting their GLSL (Shape::shaderShape) in a fragment shader over their
+// bounding box, and the unit cube that box is drawn from.
+
+#include "program_cache.h"
+
+#include <engine/geometry.h>
+#include <engine/scene.h>
+
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+
+namespace engine::gl {
+
+struct RaycastShape {
+    std::shared_ptr<const Shape> shape;  // held: the cache is keyed by its address
+    ShaderShape shader;
+    Bounds3 bounds;  // local
+    std::uint64_t lastUsed = 0;
+};
+
+// What raycast.frag.glsl writes: shaded colour, coverage only, or depth only.
+enum class RaycastMode { Shade = 0, Mask = 1, Shadow = 2 };
+
+class RaycastShapes {
+public:
+    RaycastShapes();
+    ~RaycastShapes();
+    RaycastShapes(const RaycastShapes&) = delete;
+    RaycastShapes& operator=(const RaycastShapes&) = delete;
+
+    // enabled: the frame's DrawOptions::raycast.
+    void beginFrame(std::uint64_t frame, bool enabled) { frame_ = frame, enabled_ = enabled; }
+    // The ray-cast form of a shape, or null if it has none (or ray-casting is off this frame).
+    RaycastShape* find(const std::shared_ptr<const Shape>& shape);
+
+    // Draws a ray-cast shape's bounding box with its program (in use, with the camera's or
+    // the light's uniforms set): back faces only, so that the box also covers the view when
+    // the eye is inside it.
+    void draw(const ShadingProgram& program, const RaycastShape& entry, const Instance& instance,
+              const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode) const;
+
+    void dropUnused();
+    std::size_t size() const { return shapes_.size(); }
+
+private:
+    std::unordered_map<const Shape*, RaycastShape> shapes_;
+    GLuint cubeVao_ = 0, cubeVertices_ = 0, cubeIndices_ = 0;  // the unit cube, outward winding
+    std::uint64_t frame_ = 0;
+    bool enabled_ = true;
+};
+
+}  // namespace engine::gl
