@@ -8,12 +8,13 @@
 #include <csg/solid.h>
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 #include <memory>
 
 namespace csg {
 
-class CsgShape final : public engine::Shape {
+class CsgShape final : public engine::Shape, public engine::RasterShape {
 public:
     explicit CsgShape(ParsedSolid parsed);
 
