@@ -21,7 +21,7 @@
 //
 // --terrain draws the terrain plugin's 4097 x 4097 height field (docs/terrain.md, the scene of
 // terrain_bench) at 1920x1080 unless told otherwise, through its level of detail
-// (Shape::viewTessellation, P pixels of error, default 1, at most N triangles, default no
+// (RasterShape::viewTessellation, P pixels of error, default 1, at most N triangles, default no
 // limit): the frames fly towards the terrain, so the selection changes every frame, and each
 // frame's time includes selecting the patches and building and uploading the new ones. With
 // --frame-time the flying frames go through the viewer's navigation quality

@@ -11,10 +11,11 @@
 // it) appears upright, as on the engine's sphere lights and the other shapes.
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 namespace shapes {
 
-class SphereShape final : public engine::Shape {
+class SphereShape final : public engine::Shape, public engine::RasterShape {
 public:
     // Limits of tessellate(): above them the tolerance is not met, but the mesh stays a
     // reasonable size (about one million triangles).

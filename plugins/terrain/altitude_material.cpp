@@ -90,6 +90,10 @@ engine::MaterialPreview AltitudeMaterial::preview() const {
     // once and keeps it, so a new one per call would pile up.
     static const auto white = std::make_shared<const engine::ConstantTexture>(glm::vec3(1.0f));
     preview.color = white;
+    return preview;
+}
+
+engine::MaterialShader AltitudeMaterial::previewShader() const {
     engine::MaterialShader shader;
     shader.source = kAltitudeGlsl;
     // The layout terrain_altitude.glsl reads (listed at its top).
@@ -99,8 +103,7 @@ engine::MaterialPreview AltitudeMaterial::preview() const {
         shader.parameters.insert(shader.parameters.end(), {c.x, c.y, c.z});
     shader.parameters.insert(shader.parameters.end(), {reference_.sphere ? 1.0f : 0.0f, reference_.center.x,
                                                        reference_.center.y, reference_.center.z, reference_.radius});
-    preview.shader = std::move(shader);
-    return preview;
+    return shader;
 }
 
 std::shared_ptr<engine::Material> createAltitudeMaterial(const engine::Properties& properties) {

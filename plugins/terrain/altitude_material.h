@@ -7,6 +7,7 @@
 #include "altitude_color.h"
 
 #include <engine/material.h>
+#include <engine/raster.h>
 #include <engine/properties.h>
 
 #include <memory>
@@ -19,7 +20,7 @@ struct AltitudeReference {
     float radius = 0.0f;
 };
 
-class AltitudeMaterial final : public engine::Material {
+class AltitudeMaterial final : public engine::Material, public engine::RasterMaterial {
 public:
     AltitudeMaterial(AltitudePalette palette, AltitudeReference reference) : palette_(palette), reference_(reference) {}
 
@@ -28,9 +29,11 @@ public:
     std::optional<engine::BsdfSample> sample(const engine::SurfaceInteraction& si, const glm::vec3& wo, glm::vec2 u,
                                              float uLobe) const override;
     glm::vec3 albedo(const engine::SurfaceInteraction& si) const override;
-    // Diffuse, coloured per fragment by shaders/terrain_altitude.glsl with this palette and
-    // reference as its parameters: the viewer shows the same colours as the renderer.
+    // Diffuse, coloured per fragment by previewShader(): the viewer shows the same colours as
+    // the renderer.
     engine::MaterialPreview preview() const override;
+    // shaders/terrain_altitude.glsl with this palette and reference as its parameters.
+    engine::MaterialShader previewShader() const override;
 
     const AltitudePalette& palette() const { return palette_; }
 

@@ -13,6 +13,7 @@
 #include "surface.h"
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 #include <memory>
 #include <mutex>
@@ -21,7 +22,7 @@
 
 namespace terrain {
 
-class HeightFieldShape final : public engine::Shape {
+class HeightFieldShape final : public engine::Shape, public engine::RasterShape {
 public:
     static constexpr int kTileCells = 16;
     // Cap on tessellate(): a tolerance so small that the mesh would exceed this many triangles

@@ -25,6 +25,7 @@
 #include "surface.h"
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 #include <cstdint>
 #include <vector>

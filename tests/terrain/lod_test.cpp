@@ -294,7 +294,7 @@ engine::TriangleMesh joined(const engine::ViewPieces& pieces) {
     return all;
 }
 
-// The viewer's hook (Shape::viewTessellation): the camera's selection as one piece per patch,
+// The viewer's hook (RasterShape::viewTessellation): the camera's selection as one piece per patch,
 // finer near the eye, watertight, and the same piece objects for patches selected again.
 TEST(TerrainLod, ViewTessellationFollowsTheCameraAndReusesItsPieces) {
     const terrain::HeightFieldShape shape(makeSurface(9));

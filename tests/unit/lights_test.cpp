@@ -6,6 +6,7 @@
 
 #include <engine/image.h>
 #include <engine/light.h>
+#include <engine/raster.h>
 
 #include <gtest/gtest.h>
 
@@ -272,7 +273,9 @@ TEST(SphereLight, ProceduralShapeIntersectsAndTessellates) {
     EXPECT_TRUE(shape->occluded(Ray{{0, 1.9f, 0}, {0, 0, -1}, 0.0f, kInfinity}, 0));
 
     const float tolerance = 0.01f;
-    const TriangleMesh mesh = shape->tessellate(tolerance);
+    const RasterShape* raster = rasterShape(*shape);
+    ASSERT_NE(raster, nullptr) << "the viewer draws the sphere light's surface through its rasterizer extension";
+    const TriangleMesh mesh = raster->tessellate(tolerance);
     validateMesh(mesh, "tessellated sphere");
     ASSERT_GT(mesh.triangleCount(), 100u);
     for (const glm::vec3& p : mesh.positions) EXPECT_NEAR(glm::distance(p, glm::vec3(0, 0, -4)), 2.0f, 1e-5f);

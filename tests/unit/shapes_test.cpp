@@ -4,12 +4,15 @@
 
 #include "plugin_test_support.h"
 
+#include <engine/raster.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,13 @@ using engine::Category;
 using engine::Ray;
 using engine::ShapeHit;
 using engine::TriangleMesh;
+
+// The sphere's rasterizer extension (tessellate), which it has.
+const engine::RasterShape& raster(const engine::Shape& shape) {
+    const engine::RasterShape* extension = engine::rasterShape(shape);
+    if (!extension) throw std::logic_error("the shape has no rasterizer extension");
+    return *extension;
+}
 
 class ShapesPlugin : public plugintest::PluginTest {
 protected:
@@ -281,7 +291,7 @@ TEST_F(ShapesPlugin, SphereTessellationMeetsTheChordTolerance) {
     const auto sphere = shape(R"({"type": "sphere", "radius": 2, "center": [1, 2, -3]})");
     std::size_t previousTriangles = 0;
     for (const float tolerance : {1.0f, 0.1f, 0.01f, 0.001f}) {
-        const TriangleMesh mesh = sphere->tessellate(tolerance);
+        const TriangleMesh mesh = raster(*sphere).tessellate(tolerance);
         ASSERT_NO_THROW(engine::validateMesh(mesh, "tessellation"));
         ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
         ASSERT_EQ(mesh.uvs.size(), mesh.positions.size());
@@ -308,7 +318,7 @@ TEST_F(ShapesPlugin, SphereTessellationMeetsTheChordTolerance) {
 TEST_F(ShapesPlugin, SphereTessellationUvsMatchRayTracedUvs) {
     // A textured sphere must look the same in the viewer as in the ray tracer.
     const auto sphere = shape(R"({"type": "sphere"})");
-    const TriangleMesh mesh = sphere->tessellate(0.01f);
+    const TriangleMesh mesh = raster(*sphere).tessellate(0.01f);
     int compared = 0;
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         const glm::vec3 p = mesh.positions[i];
@@ -327,13 +337,13 @@ TEST_F(ShapesPlugin, SphereTessellationUvsMatchRayTracedUvs) {
 
 TEST_F(ShapesPlugin, SphereTessellationIsCapped) {
     const auto sphere = shape(R"({"type": "sphere", "radius": 1000})");
-    const std::size_t cap = sphere->tessellate(1e-9f).triangleCount();
+    const std::size_t cap = raster(*sphere).tessellate(1e-9f).triangleCount();
     EXPECT_EQ(cap, 1024u * (2u * 512u - 2u));
-    EXPECT_EQ(sphere->tessellate(0.0f).triangleCount(), cap);
-    EXPECT_EQ(sphere->tessellate(-1.0f).triangleCount(), cap);
-    EXPECT_EQ(sphere->tessellate(std::nanf("")).triangleCount(), cap);
+    EXPECT_EQ(raster(*sphere).tessellate(0.0f).triangleCount(), cap);
+    EXPECT_EQ(raster(*sphere).tessellate(-1.0f).triangleCount(), cap);
+    EXPECT_EQ(raster(*sphere).tessellate(std::nanf("")).triangleCount(), cap);
     // A huge tolerance still gives a closed solid.
-    EXPECT_EQ(sphere->tessellate(1e9f).triangleCount(), 6u * (2u * 3u - 2u));
+    EXPECT_EQ(raster(*sphere).tessellate(1e9f).triangleCount(), 6u * (2u * 3u - 2u));
 }
 
 TEST_F(ShapesPlugin, SphereRejectsBadParameters) {

@@ -139,7 +139,7 @@ TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
         << d.worst << ")";
 }
 
-// The terrain.altitude material (MaterialPreview::shader in the viewer, altitudeColor() in
+// The terrain.altitude material (RasterMaterial::previewShader in the viewer, altitudeColor() in
 // the renderer) on the notes' terrain, lit from high above by a directional light, shadows
 // on in both (the renderer's shadow rays, the viewer's shadow map).
 TEST(ColourAgreement, AltitudeColouredTerrainMatchesTheRenderer) {

@@ -14,6 +14,7 @@
 #include <engine/light.h>
 #include <engine/material.h>
 #include <engine/properties.h>
+#include <engine/raster.h>
 #include <engine/scene_loader.h>
 #include <engine_gl/overlay.h>
 #include <engine_gl/shader.h>
@@ -141,7 +142,7 @@ TEST(SceneRenderer, StaticShapesAreUploadedOnceAcrossFrames) {
         renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 64, 48});
         if (frame == 0) firstUploads = renderer.stats().meshUploads;
     }
-    // The sphere is ray-cast (Shape::shaderShape): it has no buffers of its own.
+    // The sphere is ray-cast (RasterShape::shaderShape): it has no buffers of its own.
     EXPECT_EQ(renderer.stats().raycastShapes, 1u);
     EXPECT_EQ(firstUploads, scene->geometries.size() - 1) << "one upload per distinct triangle shape";
     EXPECT_EQ(renderer.stats().meshUploads, firstUploads) << "animated transforms must not re-upload geometry";
@@ -164,7 +165,7 @@ TEST(SceneRenderer, GeometryIsUploadedAgainOnlyWhenItsShapeChanges) {
     EXPECT_EQ(renderer.stats().residentMeshes, scene->geometries.size()) << "the old shape's buffers are released";
 }
 
-// Shapes with level of detail (Shape::viewTessellation, here the height-field terrain's
+// Shapes with level of detail (RasterShape::viewTessellation, here the height-field terrain's
 // quadtree): the backend asks for the view's pieces, uploads only pieces it does not hold,
 // culls those outside the frustum, draws more triangles near the terrain than far from it,
 // keeps within a triangle budget, and does not redraw the shadow maps because the camera moved
@@ -297,6 +298,150 @@ TEST(SceneRenderer, TexturesDoNotAccumulateAcrossFrames) {
         EXPECT_EQ(renderer.stats().residentTextures, resident) << "frame " << frame;
     }
     EXPECT_GT(resident, 0u);
+}
+
+// -----------------------------------------------------------------------------------------
+// Rasterizer extensions (engine/raster.h) and deforming shapes
+
+// A procedural shape for ray tracers only: no triangles, no RasterShape.
+class RayTracedOnlyShape final : public engine::Shape {
+public:
+    engine::Bounds3 bounds() const override { return {glm::vec3(-1.0f), glm::vec3(1.0f)}; }
+    std::uint32_t primitiveCount() const override { return 1; }
+    bool intersect(const engine::Ray&, std::uint32_t, engine::ShapeHit&) const override { return false; }
+};
+
+// A procedural shape that a rasterizer draws through its extension's tessellate(): a quad.
+class TessellatedQuadShape final : public engine::Shape, public engine::RasterShape {
+public:
+    engine::Bounds3 bounds() const override { return {glm::vec3(-1.0f, -1.0f, 0.0f), glm::vec3(1.0f, 1.0f, 0.0f)}; }
+    std::uint32_t primitiveCount() const override { return 1; }
+    bool intersect(const engine::Ray&, std::uint32_t, engine::ShapeHit&) const override { return false; }
+    engine::TriangleMesh tessellate(float) const override {
+        engine::TriangleMesh mesh;
+        mesh.positions = {{-1.0f, -1.0f, 0.0f}, {1.0f, -1.0f, 0.0f}, {1.0f, 1.0f, 0.0f}, {-1.0f, 1.0f, 0.0f}};
+        mesh.indices = {0, 1, 2, 0, 2, 3};
+        return mesh;
+    }
+};
+
+// A shape no backend extension draws is an error naming its type and the backend, in both the
+// camera's pass and the mask, instead of a silent blank.
+TEST(RasterExtensions, AShapeTheBackendCannotDrawIsAnErrorNamingItsType) {
+    gl_test::ensureContext();
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    scene->geometries[0] = std::make_shared<engine::StaticGeometry>(std::make_shared<RayTracedOnlyShape>());
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    const engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, 32, 24};
+    for (const bool mask : {false, true}) {
+        try {
+            if (mask) renderer.drawMask(evaluated, view);
+            else renderer.draw(evaluated, view);
+            ADD_FAILURE() << "an undrawable shape was drawn (mask: " << mask << ")";
+        } catch (const engine::Error& e) {
+            const std::string message = e.what();
+            EXPECT_NE(message.find("RayTracedOnlyShape"), std::string::npos) << message;
+            EXPECT_NE(message.find("OpenGL backend"), std::string::npos) << message;
+            EXPECT_NE(message.find("engine::RasterShape"), std::string::npos) << message;
+        }
+    }
+}
+
+TEST(RasterExtensions, AProceduralShapeIsDrawnFromItsExtensionsTessellation) {
+    gl_test::ensureContext();
+    const TessellatedQuadShape quad;
+    const engine::Shape& shape = quad;
+    EXPECT_EQ(engine::rasterShape(shape), &quad);
+    EXPECT_EQ(engine::rasterShape(engine::MeshShape(quad.tessellate(0.0f))), nullptr) << "triangle shapes need no extension";
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    scene->geometries[0] = std::make_shared<engine::StaticGeometry>(std::make_shared<TessellatedQuadShape>());
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24});
+    // The quad, in the ray-cast ball's place, is uploaded with the two triangle shapes.
+    EXPECT_EQ(renderer.stats().meshUploads, scene->geometries.size()) << "the quad's tessellation is drawn";
+    EXPECT_GT(renderer.stats().triangles, 0u);
+}
+
+// A material whose rasterizer extension colours it red in GLSL, with a parameter.
+class RedInGlsl final : public engine::Material, public engine::RasterMaterial {
+public:
+    glm::vec3 eval(const engine::SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return glm::vec3(0.5f * engine::kInvPi); }
+    float pdf(const engine::SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return 0.0f; }
+    std::optional<engine::BsdfSample> sample(const engine::SurfaceInteraction&, const glm::vec3&, glm::vec2, float) const override {
+        return std::nullopt;
+    }
+    glm::vec3 albedo(const engine::SurfaceInteraction&) const override { return glm::vec3(0.5f); }
+    engine::MaterialPreview preview() const override { return {engine::MaterialPreview::Model::Diffuse, white_}; }
+    engine::MaterialShader previewShader() const override {
+        return {"vec3 materialColor(vec3 worldPosition, vec3 shadingNormal, vec2 uv, vec3 textureColor) {\n"
+                "    return vec3(materialParameters[0], 0.0, 0.0);\n"
+                "}\n",
+                {0.8f}};
+    }
+
+private:
+    std::shared_ptr<const engine::Texture> white_ = std::make_shared<engine::ConstantTexture>(glm::vec3(1.0f));
+};
+
+TEST(RasterExtensions, AMaterialsPreviewShaderColoursItsSurface) {
+    gl_test::ensureContext();
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    scene->nodes[std::size_t(scene->findNode("floor"))].materials = {std::make_shared<RedInGlsl>()};
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24});
+    const engine::Image image = renderer.readColor();
+    const float* floor = image.at(16, 22);  // bottom centre: the floor
+    EXPECT_GT(floor[0], 0.01f);
+    EXPECT_EQ(floor[1], 0.0f) << "the white preview texture, not the shader's red";
+    EXPECT_EQ(floor[2], 0.0f);
+}
+
+// Geometry that deforms: a quad whose corners move with time, one topology throughout.
+class WavingQuad final : public engine::Geometry {
+public:
+    bool isAnimated() const override { return true; }
+    std::shared_ptr<const engine::Shape> evaluate(double time) const override {
+        const float lift = 0.5f * float(time);
+        engine::TriangleMesh mesh;
+        mesh.positions = {{-1.0f, -1.0f, 0.0f}, {1.0f, -1.0f, lift}, {1.0f, 1.0f, 0.0f}, {-1.0f, 1.0f, -lift}};
+        mesh.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+        mesh.uvs = {{0.0f, 0.0f}, {1.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 1.0f}};
+        mesh.indices = {0, 1, 2, 0, 2, 3};
+        return std::make_shared<engine::MeshShape>(std::move(mesh), topology_);
+    }
+
+private:
+    std::uint64_t topology_ = engine::newTopologyId();
+};
+
+// A deforming shape's new Shape every frame re-uploads its positions and normals into the
+// buffers it has, and draws as a fresh upload of the same shape would.
+TEST(SceneRenderer, ADeformingShapeReuploadsItsVerticesInsteadOfNewBuffers) {
+    gl_test::ensureContext();
+    auto scene = engine::loadScene(kAnimated, engine_test::fullRegistry());
+    scene->geometries[0] = std::make_shared<WavingQuad>();
+    const engine::gl::DrawOptions options;
+    auto drawAt = [&](engine::gl::SceneRenderer& renderer, double time) {
+        const engine::EvaluatedScene evaluated = scene->evaluate(time);
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, 32, 24}, options);
+        return renderer.readColor();
+    };
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    drawAt(renderer, 0.0);
+    const std::size_t uploads = renderer.stats().meshUploads;
+    drawAt(renderer, 0.5);
+    const engine::Image deformed = drawAt(renderer, 1.0);
+    EXPECT_EQ(renderer.stats().meshUploads, uploads) << "no new buffers for the deformed quad";
+    EXPECT_EQ(renderer.stats().meshVertexUpdates, 2u);
+    EXPECT_EQ(renderer.stats().residentMeshes, scene->geometries.size()) << "one set of buffers per shape";
+
+    engine::gl::SceneRenderer fresh(gl_test::shaderFolder());
+    const engine::Image uploaded = drawAt(fresh, 1.0);
+    EXPECT_EQ(fresh.stats().meshVertexUpdates, 0u);
+    EXPECT_EQ(deformed.pixels, uploaded.pixels) << "the re-uploaded vertices are the deformed ones";
 }
 
 TEST(SceneRenderer, ShadowMapsAreRedrawnOnlyWhenTheLitSceneChanges) {

@@ -36,23 +36,12 @@ struct BsdfSample {
     bool delta = false;      // chosen from a mirror or refraction lobe
 };
 
-// What a rasterizing backend (the OpenGL viewer) draws for a material: the reflection model
-// closest to it and its textures. Backends evaluate the renderer's own formulas for Diffuse
-// and Glossy; Mirror and Glass reflect (and let through) the environment only.
-// Optional GLSL that computes a Diffuse or Glossy preview's base colour per fragment, for
-// materials whose colour depends on where the surface is (e.g. terrain coloured by altitude).
-// `source` is GLSL 3.30 without #version defining
-//     vec3 materialColor(vec3 worldPosition, vec3 shadingNormal, vec2 uv, vec3 textureColor);
-// (shadingNormal: unit, world space, turned towards the viewer; textureColor: `color` sampled
-// at uv) and may read `parameters` as materialParameters[0 .. kMaxParameters - 1]. Materials
-// of one type share `source` (the backend compiles one program per distinct source); only
-// `parameters` differ. See docs/plugins.md.
-struct MaterialShader {
-    static constexpr std::size_t kMaxParameters = 32;
-    std::string source;
-    std::vector<float> parameters;  // at most kMaxParameters
-};
-
+// What a backend that cannot evaluate the BSDF (the OpenGL viewer; an exporter to a real-time
+// format) draws for a material: the standard reflection model closest to it and its textures.
+// It is plain data, not GLSL, so it stays in the core; per-fragment GLSL colour is the
+// rasterizer extension engine::RasterMaterial (<engine/raster.h>). Backends evaluate the
+// renderer's own formulas for Diffuse and Glossy; Mirror and Glass reflect (and let through)
+// the environment only.
 struct MaterialPreview {
     enum class Model { Diffuse, Glossy, Mirror, Glass, Emissive };
     Model model = Model::Diffuse;
@@ -63,7 +52,6 @@ struct MaterialPreview {
     float roughness = 1.0f;                   // Glossy: GGX alpha = max(roughness^2, 1e-3)
     float ior = 1.5f;                         // Glass
     float emissionScale = 1.0f;               // Emissive
-    std::optional<MaterialShader> shader;     // Diffuse and Glossy: per-fragment base colour
 };
 
 class ENGINE_API Material : public SceneObject {
@@ -84,7 +72,7 @@ public:
     virtual bool isDelta() const { return false; }
     // The reflectance colour at the point, for the albedo AOV.
     virtual glm::vec3 albedo(const SurfaceInteraction& si) const = 0;
-    // For rasterizing backends. The default is a diffuse surface of the constant colour
+    // For backends that do not evaluate the BSDF. The default is a diffuse surface of the constant colour
     // albedo() gives at a default SurfaceInteraction; plugin materials override it to show
     // their textures and highlights.
     virtual MaterialPreview preview() const;

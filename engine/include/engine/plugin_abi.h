@@ -21,7 +21,10 @@ extern "C" {
  *    view-dependent tessellation (viewTessellation) rasterizing backends call per frame. */
 /* 5: Shape::viewTessellation returns pieces (ViewPieces) and ShapeView gained the view's
  *    frustum and a triangle budget. */
-#define ENGINE_PLUGIN_ABI_VERSION 5u
+/* 6: Shape's rasterizer hooks (tessellate, shaderShape, viewTessellation) and
+ *    MaterialPreview::shader moved into the extension interfaces of <engine/raster.h>, which
+ *    have versions of their own (ENGINE_RASTER_*_INTERFACE_VERSION); Shape gained topologyId. */
+#define ENGINE_PLUGIN_ABI_VERSION 6u
 #define ENGINE_PLUGIN_INTERFACE_ID "org.fractal-engine.plugin/1"
 #define ENGINE_PLUGIN_ENTRY_NAME "engine_plugin_entry_v1"
 

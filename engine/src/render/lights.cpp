@@ -10,6 +10,7 @@
 #include "render/sampling.h"
 
 #include <engine/light.h>
+#include <engine/raster.h>
 
 #include <cmath>
 
@@ -129,7 +130,7 @@ private:
 
 // The exact sphere as a procedural shape (one primitive), so that the rays that hit it are
 // exactly the directions the light samples from its cone.
-class SphereShape final : public Shape {
+class SphereShape final : public Shape, public RasterShape {
 public:
     SphereShape(glm::vec3 center, float radius) : center_(center), radius_(radius) {}
 

@@ -1,5 +1,6 @@
 #include <engine/geometry.h>
 #include <engine/material.h>
+#include <engine/raster.h>
 
 #include <atomic>
 #include <cmath>
@@ -15,6 +16,10 @@ Bounds3 TriangleMesh::bounds() const {
 
 Shape::~Shape() = default;
 
+RasterShape::~RasterShape() = default;
+
+RasterMaterial::~RasterMaterial() = default;
+
 Bounds3 Shape::primitiveBounds(std::uint32_t) const { return bounds(); }
 
 bool Shape::intersect(const Ray&, std::uint32_t, ShapeHit&) const { return false; }
@@ -22,11 +27,6 @@ bool Shape::intersect(const Ray&, std::uint32_t, ShapeHit&) const { return false
 bool Shape::occluded(const Ray& ray, std::uint32_t primitive) const {
     ShapeHit hit;
     return intersect(ray, primitive, hit);
-}
-
-TriangleMesh Shape::tessellate(float) const {
-    if (const TriangleMesh* mesh = triangles()) return *mesh;
-    return {};
 }
 
 MeshShape::MeshShape(TriangleMesh mesh, std::uint64_t topologyId)

@@ -21,8 +21,9 @@ void setLightSurface(const ShaderProgram& program, const EvaluatedScene& scene, 
     program.set("emissionBack", light->emitted(n, -n));
 }
 
-void bindMaterial(const ShadingProgram& shading, const MaterialPreview& preview, TextureCache& textures) {
+void bindMaterial(const ShadingProgram& shading, const MaterialLook& look, TextureCache& textures) {
     const ShaderProgram& program = shading.program;
+    const MaterialPreview& preview = look.preview;
     int model = kDiffuse;
     switch (preview.model) {
         case MaterialPreview::Model::Diffuse: model = kDiffuse; break;
@@ -39,10 +40,10 @@ void bindMaterial(const ShadingProgram& shading, const MaterialPreview& preview,
     program.set("alpha", std::max(preview.roughness * preview.roughness, 1e-3f));
     program.set("ior", preview.ior);
     program.set("emissionScale", preview.emissionScale);
-    if (preview.shader) {
-        const std::vector<float>& parameters = preview.shader->parameters;
+    if (look.shader) {
+        const std::vector<float>& parameters = look.shader->parameters;
         if (parameters.size() > MaterialShader::kMaxParameters)
-            throw Error("a material's preview() shader has " + std::to_string(parameters.size()) + " parameters; at most " +
+            throw Error("a material's previewShader() has " + std::to_string(parameters.size()) + " parameters; at most " +
                         std::to_string(MaterialShader::kMaxParameters) + " are allowed");
         for (std::size_t i = 0; i < MaterialShader::kMaxParameters; ++i)
             setUniform(shading.materialParameters[i], i < parameters.size() ? parameters[i] : 0.0f);
@@ -138,8 +139,8 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
     for (const Instance& instance : scene.instances) {
         RaycastShape* entry = resources.raycast.find(instance.shape);
         if (!entry) continue;
-        const MaterialPreview preview = instance.lightIndex >= 0 ? MaterialPreview{} : instance.materialBySlot[0]->preview();
-        const ShadingProgram& caster = resources.programs.raycast(entry->shader.source, materialSource(preview));
+        const MaterialLook look = instance.lightIndex >= 0 ? MaterialLook{} : MaterialLook(*instance.materialBySlot[0]);
+        const ShadingProgram& caster = resources.programs.raycast(entry->shader.source, look.source());
         useProgram(caster);
         if (instance.lightIndex >= 0) {
             // The outside of a ray-cast light is its front: the side its preview's lobe
@@ -149,7 +150,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
                                                                                                 : glm::vec3(0.0f, 1.0f, 0.0f);
             setLightSurface(caster.program, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
         } else {
-            bindMaterial(caster, preview, resources.textures);
+            bindMaterial(caster, look, resources.textures);
         }
         caster.program.set("subsamples", samples > 1 ? 4 : 1);
         if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
@@ -161,7 +162,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
         const Instance& instance = scene.instances[index];
         if (resources.raycast.find(instance.shape)) continue;
         // Materials are looked up once per instance and slot, not once per piece.
-        std::vector<std::optional<MaterialPreview>> previews(instance.materialBySlot.size());
+        std::vector<std::optional<MaterialLook>> looks(instance.materialBySlot.size());
         std::uint32_t boundSlot = ~0u;
         for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
             glBindVertexArray(gpu->vao);
@@ -177,12 +178,12 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
             for (const SlotRange& range : gpu->slots) {
                 const std::size_t slot = std::min<std::size_t>(range.slot, instance.materialBySlot.size() - 1);
                 if (slot != boundSlot) {
-                    if (!previews[slot]) previews[slot] = instance.materialBySlot[slot]->preview();
-                    const ShadingProgram& program = resources.programs.scene(materialSource(*previews[slot]));
+                    if (!looks[slot]) looks[slot].emplace(*instance.materialBySlot[slot]);
+                    const ShadingProgram& program = resources.programs.scene(looks[slot]->source());
                     useProgram(program);
                     setInstance(program.program, instance);
                     program.program.set("shadowSlack", resources.meshes.shadowSlack(instance));
-                    bindMaterial(program, *previews[slot], resources.textures);
+                    bindMaterial(program, *looks[slot], resources.textures);
                     boundSlot = std::uint32_t(slot);
                 }
                 glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,

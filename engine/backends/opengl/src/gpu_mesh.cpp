@@ -3,8 +3,11 @@
 #include "engine_gl/scene_renderer.h"
 
 #include <algorithm>
+#include <cxxabi.h>
 #include <cstddef>
 #include <numeric>
+#include <string>
+#include <typeinfo>
 
 namespace engine::gl {
 
@@ -12,13 +15,24 @@ namespace {
 
 constexpr std::size_t kMaxNormalLines = 200000;
 
-struct Vertex {
-    glm::vec3 position;
-    glm::vec3 normal;
-    glm::vec2 uv;
-};
+// The C++ type of a shape as its source names it ("shapes::SphereShape").
+std::string typeName(const Shape& shape) {
+    const char* mangled = typeid(shape).name();
+    int status = 0;
+    char* demangled = abi::__cxa_demangle(mangled, nullptr, nullptr, &status);
+    std::string result = status == 0 && demangled ? demangled : mangled;
+    std::free(demangled);
+    return result;
+}
 
 }  // namespace
+
+const RasterShape& rasterExtension(const Shape& shape) {
+    if (const RasterShape* extension = rasterShape(shape)) return *extension;
+    throw Error("the OpenGL backend cannot draw a shape of type " + typeName(shape) +
+                ": it has no triangles() and does not implement engine::RasterShape (<engine/raster.h>: "
+                "tessellate, and optionally ray-casting GLSL or level of detail)");
+}
 
 void lineVertexLayout() {
     glEnableVertexAttribArray(0);
@@ -29,7 +43,8 @@ void lineVertexLayout() {
 
 void GpuMesh::release() const {
     glDeleteVertexArrays(1, &vao);
-    glDeleteBuffers(1, &vertexBuffer);
+    glDeleteBuffers(1, &surfaceBuffer);
+    glDeleteBuffers(1, &uvBuffer);
     glDeleteBuffers(1, &indexBuffer);
     if (normalVao) {
         glDeleteVertexArrays(1, &normalVao);
@@ -39,40 +54,75 @@ void GpuMesh::release() const {
 
 void GpuMesh::drawAll() const { glDrawElements(GL_TRIANGLES, GLsizei(3 * triangles), GL_UNSIGNED_INT, nullptr); }
 
-GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
-    GpuMesh gpu;
+namespace {
+
+// What a deforming shape changes of a vertex, interleaved in the surface buffer.
+struct SurfaceVertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+};
+
+// Without vertex normals the renderer shades with the face normal, and without uvs it gives
+// each triangle (0,0), (1,0), (0,1): both need a vertex per triangle corner.
+bool perCorner(const TriangleMesh& m) { return m.normals.empty() || m.uvs.empty(); }
+
+std::vector<SurfaceVertex> surfaceVertices(const TriangleMesh& m) {
+    std::vector<SurfaceVertex> vertices;
+    if (perCorner(m)) {
+        vertices.reserve(m.indices.size());
+        for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+            const std::uint32_t* i = &m.indices[3 * t];
+            const glm::vec3 faceNormal = glm::cross(m.positions[i[1]] - m.positions[i[0]], m.positions[i[2]] - m.positions[i[0]]);
+            for (int corner = 0; corner < 3; ++corner)
+                vertices.push_back({m.positions[i[corner]], m.normals.empty() ? faceNormal : m.normals[i[corner]]});
+        }
+    } else {
+        vertices.resize(m.positions.size());
+        for (std::size_t v = 0; v < m.positions.size(); ++v) vertices[v] = {m.positions[v], m.normals[v]};
+    }
+    return vertices;
+}
+
+std::vector<glm::vec2> vertexUvs(const TriangleMesh& m) {
+    if (!perCorner(m)) return m.uvs;
+    constexpr glm::vec2 kDefaultUv[3] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}};
+    std::vector<glm::vec2> uvs;
+    uvs.reserve(m.indices.size());
+    for (std::size_t t = 0; t < m.triangleCount(); ++t)
+        for (int corner = 0; corner < 3; ++corner) uvs.push_back(m.uvs.empty() ? kDefaultUv[corner] : m.uvs[m.indices[3 * t + std::size_t(corner)]]);
+    return uvs;
+}
+
+// What gpu knows of the mesh's shape besides its buffers.
+void describe(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
     gpu.shape = shape;
     gpu.triangles = m.triangleCount();
     gpu.bounds = m.bounds();
     gpu.diagonal = std::max(glm::length(gpu.bounds.extent()), 1e-6f);
-
-    // Without vertex normals the renderer shades with the face normal, and without uvs it
-    // gives each triangle (0,0), (1,0), (0,1): both need a vertex per triangle corner.
-    const bool perCorner = m.normals.empty() || m.uvs.empty();
-    std::vector<Vertex> vertices;
-    if (perCorner) {
-        vertices.reserve(m.indices.size());
-        constexpr glm::vec2 kDefaultUv[3] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}};
-        for (std::size_t t = 0; t < gpu.triangles; ++t) {
-            const std::uint32_t* i = &m.indices[3 * t];
-            const glm::vec3 faceNormal = glm::cross(m.positions[i[1]] - m.positions[i[0]], m.positions[i[2]] - m.positions[i[0]]);
-            for (int corner = 0; corner < 3; ++corner) {
-                Vertex v;
-                v.position = m.positions[i[corner]];
-                v.normal = m.normals.empty() ? faceNormal : m.normals[i[corner]];
-                v.uv = m.uvs.empty() ? kDefaultUv[corner] : m.uvs[i[corner]];
-                vertices.push_back(v);
-            }
-        }
-    } else {
-        vertices.resize(m.positions.size());
-        for (std::size_t v = 0; v < m.positions.size(); ++v) vertices[v] = {m.positions[v], m.normals[v], m.uvs[v]};
-    }
+    gpu.firstFaceNormal = glm::vec3(0.0f, 0.0f, 1.0f);
     if (gpu.triangles > 0) {
         const std::uint32_t* i = &m.indices[0];
         const glm::vec3 n = glm::cross(m.positions[i[1]] - m.positions[i[0]], m.positions[i[2]] - m.positions[i[0]]);
         if (glm::dot(n, n) > 0.0f) gpu.firstFaceNormal = glm::normalize(n);
     }
+}
+
+void releaseNormalLines(GpuMesh& gpu) {
+    if (!gpu.normalVao) return;
+    glDeleteVertexArrays(1, &gpu.normalVao);
+    glDeleteBuffers(1, &gpu.normalBuffer);
+    gpu.normalVao = gpu.normalBuffer = 0;
+    gpu.normalVertices = 0;
+}
+
+}  // namespace
+
+GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
+    GpuMesh gpu;
+    describe(gpu, shape, m);
+    const std::vector<SurfaceVertex> surface = surfaceVertices(m);
+    const std::vector<glm::vec2> uvs = vertexUvs(m);
+    gpu.vertices = surface.size();
 
     // Triangles ordered by material slot, one draw range per slot.
     std::vector<std::uint32_t> order(gpu.triangles);
@@ -80,33 +130,50 @@ GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh
     auto slotOf = [&](std::uint32_t t) { return m.faceMaterials.empty() ? 0u : m.faceMaterials[t]; };
     if (!m.faceMaterials.empty())
         std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return slotOf(a) < slotOf(b); });
+    const bool corners = perCorner(m);
     std::vector<std::uint32_t> indices;
     indices.reserve(3 * gpu.triangles);
     for (std::uint32_t t : order) {
         const std::uint32_t slot = slotOf(t);
         if (gpu.slots.empty() || gpu.slots.back().slot != slot) gpu.slots.push_back({slot, GLsizei(indices.size()), 0});
         for (int corner = 0; corner < 3; ++corner)
-            indices.push_back(perCorner ? std::uint32_t(3 * t + std::uint32_t(corner)) : m.indices[3 * t + std::size_t(corner)]);
+            indices.push_back(corners ? std::uint32_t(3 * t + std::uint32_t(corner)) : m.indices[3 * t + std::size_t(corner)]);
         gpu.slots.back().count += 3;
     }
 
     glGenVertexArrays(1, &gpu.vao);
     glBindVertexArray(gpu.vao);
-    glGenBuffers(1, &gpu.vertexBuffer);
-    glBindBuffer(GL_ARRAY_BUFFER, gpu.vertexBuffer);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), GL_STATIC_DRAW);
+    glGenBuffers(1, &gpu.surfaceBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.surfaceBuffer);
+    // Deforming shapes rewrite it (updateMeshVertices); the driver may place it accordingly.
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(surface.size() * sizeof(SurfaceVertex)), surface.data(),
+                 shape->topologyId() != 0 ? GL_DYNAMIC_DRAW : GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(SurfaceVertex), reinterpret_cast<const void*>(offsetof(SurfaceVertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(SurfaceVertex), reinterpret_cast<const void*>(offsetof(SurfaceVertex, normal)));
+    glGenBuffers(1, &gpu.uvBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.uvBuffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(uvs.size() * sizeof(glm::vec2)), uvs.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(glm::vec2), nullptr);
     glGenBuffers(1, &gpu.indexBuffer);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.indexBuffer);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, position)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, normal)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, uv)));
     glBindVertexArray(0);
     checkErrors("uploading a shape");
     return gpu;
+}
+
+bool updateMeshVertices(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const TriangleMesh& m) {
+    const std::vector<SurfaceVertex> surface = surfaceVertices(m);
+    if (surface.size() != gpu.vertices || m.triangleCount() != gpu.triangles) return false;
+    describe(gpu, shape, m);
+    releaseNormalLines(gpu);  // of the old positions; made again when next shown
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.surfaceBuffer);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(surface.size() * sizeof(SurfaceVertex)), surface.data());
+    checkErrors("updating a deforming shape's vertices");
+    return true;
 }
 
 void buildNormalLines(GpuMesh& gpu) {
@@ -116,7 +183,7 @@ void buildNormalLines(GpuMesh& gpu) {
     TriangleMesh tessellated;
     const TriangleMesh* m = gpu.piece ? gpu.piece.get() : gpu.shape->triangles();
     if (!m) {
-        tessellated = gpu.shape->tessellate(tessellationTolerance(gpu.shape->bounds()));
+        tessellated = rasterExtension(*gpu.shape).tessellate(tessellationTolerance(gpu.shape->bounds()));
         m = &tessellated;
     }
     std::vector<LineVertex> lineVertices;

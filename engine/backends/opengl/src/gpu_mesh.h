@@ -1,11 +1,12 @@
 #pragma once
 
-// A triangle mesh's buffers on the GPU: one vertex buffer (position, normal, uv) and one index
-// buffer ordered by material slot.
+// A triangle mesh's buffers on the GPU: a vertex buffer of positions and normals (what a
+// deforming shape changes), one of uvs, and an index buffer ordered by material slot.
 
 #include "engine_gl/gl.h"
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 #include <cstdint>
 #include <memory>
@@ -32,7 +33,8 @@ struct SlotRange {
 // is keyed by it.
 struct GpuMesh {
     std::shared_ptr<const Shape> shape;
-    GLuint vao = 0, vertexBuffer = 0, indexBuffer = 0;
+    GLuint vao = 0, surfaceBuffer = 0, uvBuffer = 0, indexBuffer = 0;
+    std::size_t vertices = 0;  // in each vertex buffer
     std::vector<SlotRange> slots;
     std::size_t triangles = 0;
     glm::vec3 firstFaceNormal{0.0f, 0.0f, 1.0f};  // local; the front of area-light surfaces
@@ -42,7 +44,7 @@ struct GpuMesh {
     std::uint64_t lastUsed = 0;
     float diagonal = 1.0f;
     Bounds3 bounds;  // local
-    // A view piece (Shape::viewTessellation): the mesh these buffers hold, kept alive so that
+    // A view piece (RasterShape::viewTessellation): the mesh these buffers hold, kept alive so that
     // the cache keyed by its address stays right.
     std::shared_ptr<const TriangleMesh> piece;
     // The shadow caster of a shape with level of detail: its tolerance, local units.
@@ -53,8 +55,18 @@ struct GpuMesh {
     void drawAll() const;
 };
 
+// The rasterizer extension of a shape without triangles(). A shape with neither cannot be
+// drawn: throws engine::Error naming its type and this backend.
+const RasterShape& rasterExtension(const Shape& shape);
+
 // Uploads `mesh` as `shape`'s buffers.
 GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh);
+
+// Makes gpu `shape`'s buffers by re-uploading only the positions and normals of `mesh` into
+// them, for a deforming shape whose earlier form gpu holds (the same Shape::topologyId()).
+// False, with nothing changed, if the mesh does not have gpu's vertex and triangle counts
+// (a shape that broke the topologyId contract): it then needs a full upload.
+bool updateMeshVertices(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh);
 
 // Makes gpu's normal lines (a short line along each vertex normal, or each face's for flat
 // meshes) unless it has them.

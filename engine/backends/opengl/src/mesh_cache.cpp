@@ -34,9 +34,36 @@ MeshCache::~MeshCache() {
 
 GpuMesh& MeshCache::mesh(const std::shared_ptr<const Shape>& shape) {
     auto it = meshes_.find(shape.get());
-    if (it == meshes_.end()) it = meshes_.emplace(shape.get(), upload(shape)).first;
-    it->second.lastUsed = frame_;
-    return it->second;
+    if (it != meshes_.end()) {
+        it->second.lastUsed = frame_;
+        return it->second;
+    }
+    if (GpuMesh* deformed = takeOverDeformed(shape)) return *deformed;
+    GpuMesh& gpu = meshes_.emplace(shape.get(), upload(shape)).first->second;
+    gpu.lastUsed = frame_;
+    if (const std::uint64_t id = shape->topologyId(); id != 0 && shape->triangles()) deforming_[id] = shape.get();
+    return gpu;
+}
+
+GpuMesh* MeshCache::takeOverDeformed(const std::shared_ptr<const Shape>& shape) {
+    const std::uint64_t id = shape->topologyId();
+    const TriangleMesh* triangles = shape->triangles();
+    if (id == 0 || !triangles) return nullptr;
+    const auto owner = deforming_.find(id);
+    if (owner == deforming_.end()) return nullptr;
+    const auto previous = meshes_.find(owner->second);
+    // Still drawn this frame (the geometry evaluated at two times at once): it keeps them.
+    if (previous == meshes_.end() || previous->second.lastUsed == frame_) return nullptr;
+    auto node = meshes_.extract(previous);
+    if (!updateMeshVertices(node.mapped(), shape, *triangles)) {
+        meshes_.insert(std::move(node));
+        return nullptr;
+    }
+    ++stats_.meshVertexUpdates;
+    node.key() = shape.get();
+    node.mapped().lastUsed = frame_;
+    owner->second = shape.get();
+    return &meshes_.insert(std::move(node)).position->second;
 }
 
 GpuMesh MeshCache::upload(const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh) {
@@ -50,7 +77,7 @@ GpuMesh MeshCache::upload(const std::shared_ptr<const Shape>& shape) {
     if (triangles) return upload(shape, *triangles);
     const auto view = viewShapes_.find(shape.get());
     if (view != viewShapes_.end() && view->second.hasViewForm) return uploadShadowCaster(shape);
-    return upload(shape, shape->tessellate(tessellationTolerance(shape->bounds())));
+    return upload(shape, rasterExtension(*shape).tessellate(tessellationTolerance(shape->bounds())));
 }
 
 // A shape with level of detail shows the camera its view pieces: its one mesh is drawn only
@@ -60,14 +87,15 @@ GpuMesh MeshCache::upload(const std::shared_ptr<const Shape>& shape) {
 // one, whose mesh has at most kMaxShadowCasterTriangles. Surfaces that receive shadows from
 // it look their shadow up that tolerance further off the surface (shadowSlack).
 GpuMesh MeshCache::uploadShadowCaster(const std::shared_ptr<const Shape>& shape) {
+    const RasterShape& raster = rasterExtension(*shape);
     const Bounds3 bounds = shape->bounds();
     const float diagonal = bounds.empty() ? 1.0f : glm::length(bounds.extent());
     const float finest = std::max(tessellationTolerance(bounds), diagonal / float(std::max(shadowMapSize_, 1)));
     float tolerance = std::max(finest, diagonal / 16.0f);
-    TriangleMesh caster = shape->tessellate(tolerance);
+    TriangleMesh caster = raster.tessellate(tolerance);
     while (tolerance > finest) {
         const float finer = std::max(0.5f * tolerance, finest);
-        TriangleMesh candidate = shape->tessellate(finer);
+        TriangleMesh candidate = raster.tessellate(finer);
         if (candidate.triangleCount() > kMaxShadowCasterTriangles) break;
         caster = std::move(candidate);
         tolerance = finer;
@@ -83,6 +111,7 @@ void MeshCache::updateViewMeshes(const EvaluatedScene& scene, const FrameCamera&
         const Instance& instance = scene.instances[index];
         const Shape* shape = instance.shape.get();
         if (raycast_.find(instance.shape) || shape->triangles()) continue;
+        const RasterShape& raster = rasterExtension(*shape);  // or the error, at first sight
         auto [it, isNew] = viewShapes_.try_emplace(shape);
         ViewShape& entry = it->second;
         entry.lastUsed = frame_;
@@ -92,7 +121,7 @@ void MeshCache::updateViewMeshes(const EvaluatedScene& scene, const FrameCamera&
         auto [seen, firstTime] = entry.instances.try_emplace(index);
         InstanceView& instanceView = seen->second;
         if (firstTime || !(instanceView.view == view)) {
-            const ViewPieces viewPieces = shape->viewTessellation(view);
+            const ViewPieces viewPieces = raster.viewTessellation(view);
             if (isNew && viewPieces.empty()) {
                 entry.instances.clear();  // no view-dependent form: drawn as any shape
                 continue;
@@ -156,6 +185,7 @@ float MeshCache::shadowSlack(const Instance& instance) const {
 void MeshCache::dropUnused() {
     const auto nothing = [](const auto&) {};
     gl::dropUnused(meshes_, frame_, [](const GpuMesh& gpu) { gpu.release(); });
+    std::erase_if(deforming_, [&](const auto& entry) { return !meshes_.contains(entry.second); });
     gl::dropUnused(viewShapes_, frame_, nothing);
     // Views of instances gone (their pieces may be released below).
     for (auto& [shape, entry] : viewShapes_) gl::dropUnused(entry.instances, frame_, nothing);

@@ -1,7 +1,8 @@
 #pragma once
 
 // The triangles the GPU holds for the scene's shapes: one mesh per Shape (its triangles(),
-// else its tessellation), and for shapes with level of detail (Shape::viewTessellation) the
+// else its tessellation; a deforming shape's new Shape takes over the buffers of the one with
+// its topologyId() and re-uploads only positions and normals), and for shapes with level of detail (RasterShape::viewTessellation) the
 // pieces each instance's view selects, with their shape's view-independent mesh kept as its
 // shadow caster.
 
@@ -72,12 +73,17 @@ private:
     };
 
     GpuMesh upload(const std::shared_ptr<const Shape>& shape);
+    // The buffers of an earlier Shape of `shape`'s deforming geometry (same topologyId()),
+    // moved to `shape` with its vertices re-uploaded; null if there are none to take.
+    GpuMesh* takeOverDeformed(const std::shared_ptr<const Shape>& shape);
     GpuMesh upload(const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh);
     GpuMesh uploadShadowCaster(const std::shared_ptr<const Shape>& shape);
 
     FrameStats& stats_;
     RaycastShapes& raycast_;
     std::unordered_map<const Shape*, GpuMesh> meshes_;
+    // The shape whose entry in meshes_ holds each deforming topology's buffers.
+    std::unordered_map<std::uint64_t, const Shape*> deforming_;
     std::unordered_map<const Shape*, ViewShape> viewShapes_;
     std::unordered_map<const TriangleMesh*, GpuMesh> pieces_;
     std::vector<GpuMesh*> drawList_;  // instanceMeshes()'s result

@@ -7,8 +7,8 @@ namespace engine::gl {
 const std::string kDefaultMaterialSource =
     "vec3 materialColor(vec3 worldPosition, vec3 shadingNormal, vec2 uv, vec3 textureColor) { return textureColor; }\n";
 
-const std::string& materialSource(const MaterialPreview& preview) {
-    return preview.shader ? preview.shader->source : kDefaultMaterialSource;
+MaterialLook::MaterialLook(const Material& material) : preview(material.preview()) {
+    if (const RasterMaterial* raster = rasterMaterial(material)) shader = raster->previewShader();
 }
 
 namespace {
@@ -63,7 +63,7 @@ const ShadingProgram& ProgramCache::scene(const std::string& material) {
     if (it == scenePrograms_.end())
         it = scenePrograms_
                  .emplace(material, ShaderProgram(folder_, "scene.vert.glsl", "scene.frag.glsl",
-                                                  {{"material", "MaterialPreview::shader source", material}}))
+                                                  {{"material", "RasterMaterial::previewShader() source", material}}))
                  .first;
     return it->second;
 }
@@ -76,8 +76,8 @@ const ShadingProgram& ProgramCache::raycast(const std::string& shape, const std:
     if (it == raycastPrograms_.end())
         it = raycastPrograms_
                  .emplace(std::move(key), ShaderProgram(folder_, "raycast.vert.glsl", "raycast.frag.glsl",
-                                                        {{"shape", "Shape::shaderShape() source", shape},
-                                                         {"material", "MaterialPreview::shader source", material}}))
+                                                        {{"shape", "RasterShape::shaderShape() source", shape},
+                                                         {"material", "RasterMaterial::previewShader() source", material}}))
                  .first;
     return it->second;
 }

@@ -9,6 +9,7 @@
 
 #include <engine/geometry.h>
 #include <engine/material.h>
+#include <engine/raster.h>
 
 #include <array>
 #include <filesystem>
@@ -18,11 +19,20 @@
 namespace engine::gl {
 
 // The <material> of scene.frag.glsl and raycast.frag.glsl for materials without their own
-// MaterialPreview::shader: the texture's colour as it is.
+// RasterMaterial::previewShader: the texture's colour as it is.
 extern const std::string kDefaultMaterialSource;
 
-// The GLSL a material preview colours with.
-const std::string& materialSource(const MaterialPreview& preview);
+// What a material slot is drawn with: its preview and, from its rasterizer extension, the
+// GLSL that colours it.
+struct MaterialLook {
+    MaterialPreview preview;
+    std::optional<MaterialShader> shader;
+
+    explicit MaterialLook(const Material& material);
+    MaterialLook() = default;  // the default preview: what light surfaces are drawn with
+    // The GLSL the look colours with.
+    const std::string& source() const { return shader ? shader->source : kDefaultMaterialSource; }
+};
 
 // A program of shading.glsl's family and the locations of its array elements (-1 where the
 // program has no such array, e.g. shapeParameters in scene programs).

@@ -35,7 +35,9 @@ RaycastShape* RaycastShapes::find(const std::shared_ptr<const Shape>& shape) {
     auto it = shapes_.find(shape.get());
     if (it == shapes_.end()) {
         if (shape->triangles()) return nullptr;
-        std::optional<ShaderShape> shader = shape->shaderShape();
+        const RasterShape* raster = rasterShape(*shape);
+        if (!raster) return nullptr;  // the mesh cache says why it cannot be drawn
+        std::optional<ShaderShape> shader = raster->shaderShape();
         if (!shader) return nullptr;
         if (shader->parameters.size() > ShaderShape::kMaxParameters)
             throw Error("a shape's shaderShape() has " + std::to_string(shader->parameters.size()) + " parameters; at most " +

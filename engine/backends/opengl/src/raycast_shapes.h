@@ -1,11 +1,12 @@
 #pragma once
 
-// Shapes drawn by ray-casting their GLSL (Shape::shaderShape) in a fragment shader over their
+// Shapes drawn by ray-casting their GLSL (RasterShape::shaderShape) in a fragment shader over their
 // bounding box, and the unit cube that box is drawn from.
 
 #include "program_cache.h"
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 #include <engine/scene.h>
 
 #include <cstdint>

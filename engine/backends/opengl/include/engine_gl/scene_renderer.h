@@ -2,11 +2,14 @@
 
 // Draws an EvaluatedScene with OpenGL: the viewer's backend, fed exactly as the Embree
 // renderer is (scene->evaluate(t)). Geometry comes from each Shape's triangles() or, for
-// procedural shapes, their GLSL (shaderShape(), ray-cast per fragment over the shape's
-// bounding box) or else tessellate(); materials from Material::preview(), lights from
-// Light::preview() and the environment through Light::environment(). Shape buffers are
+// procedural shapes, their rasterizer extension (engine::RasterShape: GLSL ray-cast per
+// fragment over the shape's bounding box, or else tessellate(); a procedural shape without
+// it is an error naming its type, the first time a frame meets it); materials from
+// Material::preview() and their RasterMaterial's GLSL, lights from Light::preview() and the
+// environment through Light::environment(). Shape buffers are
 // uploaded once per Shape and kept while the evaluated scene still uses that Shape, so static
-// geometry is uploaded once and animated geometry whenever its evaluate() gives a new Shape.
+// geometry is uploaded once and animated geometry whenever its evaluate() gives a new Shape; a
+// deforming one (the same non-zero Shape::topologyId()) re-uploads only positions and normals.
 //
 // Needs a current OpenGL 3.3 core context with the functions loaded (gl.h).
 
@@ -35,9 +38,9 @@ struct DrawOptions {
     bool normals = false;     // a short line along each vertex normal
     bool bounds = false;      // each instance's world-space bounding box
     bool lights = false;      // markers at the lights
-    bool raycast = true;      // ray-cast shapes that offer Shape::shaderShape() (else tessellate them)
+    bool raycast = true;      // ray-cast shapes that offer RasterShape::shaderShape() (else tessellate them)
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
-    // Shapes with level of detail (Shape::viewTessellation): the screen-space error wanted, in
+    // Shapes with level of detail (RasterShape::viewTessellation): the screen-space error wanted, in
     // pixels, and the most triangles each may give (0: no limit), past which it coarsens
     // where that shows least.
     float pixelError = 1.0f;
@@ -51,10 +54,13 @@ inline constexpr int kMaxDrawnLights = 8;
 struct FrameStats {
     std::size_t instances = 0;
     std::size_t triangles = 0;        // drawn this frame
-    std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made
+    std::size_t meshUploads = 0;      // shapes uploaded since the renderer was made (new buffers)
+    // Deforming shapes (the same Shape::topologyId() as one drawn before) whose positions and
+    // normals were re-uploaded into that one's buffers instead, since the renderer was made.
+    std::size_t meshVertexUpdates = 0;
     std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
     std::size_t raycastShapes = 0;    // shapes drawn by ray-casting their GLSL
-    std::size_t viewMeshUpdates = 0;  // times a shape's view pieces (Shape::viewTessellation) changed since the renderer was made
+    std::size_t viewMeshUpdates = 0;  // times a shape's view pieces (RasterShape::viewTessellation) changed since the renderer was made
     std::size_t viewPiecesDrawn = 0;  // this frame: view pieces inside the frustum, drawn
     std::size_t viewPiecesCulled = 0; // this frame: view pieces outside it, not drawn
     std::size_t residentPieces = 0;   // view pieces with buffers on the GPU now
