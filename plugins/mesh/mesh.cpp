@@ -16,6 +16,7 @@
 
 #include <engine/geometry.h>
 #include <engine/plugin.h>
+#include <engine/raster.h>
 #include <engine/properties.h>
 
 #include <algorithm>
@@ -103,6 +104,7 @@ std::shared_ptr<engine::Geometry> createMesh(const engine::Properties& propertie
 }
 
 void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::RasterShape>();  // point clouds are drawn as octahedra
     registrar.add<engine::Geometry>(
         "mesh", "triangle mesh from an OBJ (with MTL), PLY or STL file, or a point cloud {file, point_radius, strict}",
         &createMesh);

@@ -6,13 +6,14 @@
 #include "imported_mesh.h"
 
 #include <engine/geometry.h>
+#include <engine/raster.h>
 
 #include <cstdint>
 #include <vector>
 
 namespace meshio {
 
-class PointCloudShape final : public engine::Shape {
+class PointCloudShape final : public engine::Shape, public engine::RasterShape {
 public:
     // `slots` is empty (every point uses slot 0) or the material slot of each point.
     PointCloudShape(std::vector<glm::vec3> centers, float radius, std::vector<std::uint32_t> slots);

@@ -6,6 +6,7 @@
 
 #include <engine/geometry.h>
 #include <engine/plugin.h>
+#include <engine/raster.h>
 #include <engine/properties.h>
 
 #include <memory>
@@ -58,6 +59,7 @@ std::shared_ptr<Geometry> createTriangleMesh(const Properties& properties, HostS
 }
 
 void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::RasterShape>();  // the sphere is ray-cast in GLSL
     registrar.add<Geometry>("sphere", "exact sphere {radius, center}", &createSphere);
     registrar.add<Geometry>("quad", "rectangle in the xy plane facing +z {size}", &createQuad);
     registrar.add<Geometry>("box", "axis-aligned box {size}", &createBox);

@@ -9,6 +9,7 @@
 
 #include <engine/geometry.h>
 #include <engine/plugin.h>
+#include <engine/raster.h>
 #include <engine/properties.h>
 #include <engine/texture.h>
 
@@ -64,6 +65,8 @@ void registerTypes(engine::Registrar& registrar) {
                                     &createPlanet);
     registrar.add<engine::Material>("terrain.altitude", "colour by altitude and slope {sea_level, peak, ...}",
                                     &createAltitude);
+    registrar.uses<engine::RasterShape>();     // level of detail in the viewer
+    registrar.uses<engine::RasterMaterial>();  // the altitude colours in GLSL
     registrar.uses<engine::Texture>();  // the altitude material's preview makes a ConstantTexture
 }
 

@@ -146,7 +146,7 @@ TEST(ColourAgreement, DiffuseDirectlyLitSceneMatchesTheRenderer) {
     expectColoursAgree("diffuse-direct.json", options, {0.004f, 0.004, 0.02}, 2000);
 }
 
-// The terrain.altitude material (MaterialPreview::shader in the viewer, altitudeColor() in
+// The terrain.altitude material (RasterMaterial::previewShader in the viewer, altitudeColor() in
 // the renderer) on the notes' terrain at 320x240, lit from high above by a directional light,
 // shadows on in both (the renderer's shadow rays, the viewer's shadow map). Inside the faces
 // the backends agree as for diffuse-direct (median within 0.004, about one level); the mean is

@@ -6,6 +6,7 @@
 #include <csg/parse.h>
 
 #include <engine/plugin.h>
+#include <engine/raster.h>
 
 namespace {
 
@@ -18,6 +19,7 @@ std::shared_ptr<engine::Geometry> createCsg(const engine::Properties& properties
 }
 
 void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::RasterShape>();  // the viewer draws the tree's tessellation
     registrar.add<engine::Geometry>(
         "csg", "constructive solid geometry {solid, solids, representation, brep_method, brep_resolution, "
                "brep_tolerance, brep_adaptivity}",
