@@ -6,6 +6,7 @@
 #include "render_support.h"
 
 #include <engine/material.h>
+#include <engine/raster.h>
 #include <engine/scene_loader.h>
 
 #include <gtest/gtest.h>
@@ -803,8 +804,11 @@ TEST_F(MeshPlugin, PlyWithVerticesOnlyIsAPointCloudWithColours) {
     EXPECT_TRUE(s->occluded(ray, 1));
     EXPECT_FALSE(s->intersect(ray, 0, hit)) << "the ray passes beside the first point";
 
-    // The rasterizer's form: an octahedron per point, each face with its point's slot.
-    const TriangleMesh octahedra = s->tessellate(0.01f);
+    // The rasterizer's form (its RasterShape extension): an octahedron per point, each face
+    // with its point's slot.
+    const engine::RasterShape* raster = engine::rasterShape(*s);
+    ASSERT_NE(raster, nullptr) << "a point cloud the viewer cannot draw";
+    const TriangleMesh octahedra = raster->tessellate(0.01f);
     EXPECT_EQ(octahedra.triangleCount(), 24u);
     EXPECT_EQ(octahedra.positions.size(), 18u);
     EXPECT_EQ(octahedra.faceMaterials[8], 1u);
