@@ -11,7 +11,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,23 +43,33 @@ RunResult run(const std::string& arguments) { return runAll({arguments}).front()
 
 std::string path(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
+// The number between `before` and `after` in `text` ("PSNR 31.2 dB"), if the text has one
+// there. (Not std::regex: GCC 12 warns falsely inside it under the sanitizers' -O2 build.)
+std::optional<double> numberBetween(const std::string& text, const std::string& before, const std::string& after) {
+    const std::size_t start = text.find(before);
+    if (start == std::string::npos) return std::nullopt;
+    const std::size_t first = start + before.size();
+    const std::size_t end = text.find_first_not_of("0123456789.", first);
+    if (end == first || end == std::string::npos || text.compare(end, after.size(), after) != 0) return std::nullopt;
+    return std::stod(text.substr(first, end - first));
+}
+
 TEST(FicCli, EncodesDecodesAndDescribesAFile) {
     const std::filesystem::path fic = fic_test::outputFolder() / "cli-camera.fic";
     const std::filesystem::path png = fic_test::outputFolder() / "cli-camera.png";
     const RunResult encode = run("encode " + path(fic_test::imagePath("camera_256.png")) + " -o " + path(fic) + " --ratio 10");
     ASSERT_EQ(encode.exitCode, 0) << encode.output;
     EXPECT_LE(std::filesystem::file_size(fic), std::uintmax_t(256 * 256 / 10));
-    std::smatch match;
-    ASSERT_TRUE(std::regex_search(encode.output, match, std::regex("PSNR ([0-9.]+) dB"))) << encode.output;
-    const double reported = std::stod(match[1]);
+    const std::optional<double> reported = numberBetween(encode.output, "PSNR ", " dB");
+    ASSERT_TRUE(reported) << encode.output;
 
     const RunResult decode = run("decode " + path(fic) + " -o " + path(png));
     ASSERT_EQ(decode.exitCode, 0) << decode.output;
-    EXPECT_TRUE(std::regex_search(decode.output, std::regex("256x256, [0-9]+ iterations"))) << decode.output;
+    EXPECT_TRUE(numberBetween(decode.output, "256x256, ", " iterations")) << decode.output;
     const engine::Image decoded = engine::readDataImage(png);
     ASSERT_EQ(decoded.channels, 1);
     const double measured = fic::psnr(fic::channelPlanes(fic_test::loadImage("camera_256.png"))[0], fic::channelPlanes(decoded)[0]);
-    EXPECT_NEAR(measured, reported, 0.1);  // the PNG holds the decoded 8-bit levels
+    EXPECT_NEAR(measured, *reported, 0.1);  // the PNG holds the decoded 8-bit levels
 
     const RunResult info = run("info " + path(fic));
     ASSERT_EQ(info.exitCode, 0) << info.output;
