@@ -1,17 +1,36 @@
 # engine_add_test(NAME SOURCES src...
 #                 [LIBRARIES lib...] [INCLUDES dir...] [DEFINITIONS def...] [DEPENDS target...]
-#                 [LABELS label...] [ENVIRONMENT VAR=value...] [RUN_SERIAL])
+#                 [LABELS label...] [ENVIRONMENT VAR=value...] [RUN_SERIAL] [SHARDS n])
 #
-# A GoogleTest binary (linked with gtest_main) whose tests CTest discovers one by one, with
-# the labels tools/run-tests and `ctest -L` select by and the environment they run in.
-# DEPENDS names what the tests run or load (applications, engine_plugins) so that it is built
-# first.
+# A GoogleTest binary (linked with gtest_main) with the labels tools/run-tests and `ctest -L`
+# select by and the environment it runs in. DEPENDS names what the tests run or load
+# (applications, engine_plugins) so that it is built first.
+#
+# CTest runs the binary as SHARDS processes (default 1), NAME/0 .. NAME/<n-1>, each the
+# GoogleTest shard of that index (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX), so that `-j` spreads a
+# big binary over the cores. Whole shards rather than a process per case: a process that loads
+# the engine and its plugins takes most of a second to start under AddressSanitizer, which
+# over five hundred cases was a third of the sanitizer pass. With ENGINE_TEST_PER_CASE=ON
+# every case is a CTest test of its own instead (`ctest -R Suite.Case`); either way
+# `build/bin/NAME --gtest_filter=Suite.Case` runs one case.
+option(ENGINE_TEST_PER_CASE "Register every GoogleTest case as a CTest test of its own" OFF)
+
 function(engine_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "RUN_SERIAL" "" "SOURCES;LIBRARIES;INCLUDES;DEFINITIONS;DEPENDS;LABELS;ENVIRONMENT")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "RUN_SERIAL" "SHARDS" "SOURCES;LIBRARIES;INCLUDES;DEFINITIONS;DEPENDS;LABELS;ENVIRONMENT")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "engine_add_test(${name}): unknown arguments ${arg_UNPARSED_ARGUMENTS}")
   endif()
+  if(NOT arg_SHARDS)
+    set(arg_SHARDS 1)
+  endif()
   add_executable(${name} ${arg_SOURCES})
+  # Compiled to build fast: test code was half of the build at -O3, most of it GoogleTest's
+  # macros, while the engine and plugins under test keep the build's optimisation.
+  target_compile_options(${name} PRIVATE -Og)
+  # The headers nearly every test reads, parsed once per binary instead of once per file.
+  target_precompile_headers(${name} PRIVATE
+    <gtest/gtest.h> <engine/scene.h> <engine/image.h> <engine/properties.h> <engine/registry.h>
+    <algorithm> <cmath> <filesystem> <fstream> <memory> <string> <vector>)
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main)
   if(arg_INCLUDES)
     target_include_directories(${name} PRIVATE ${arg_INCLUDES})
@@ -26,11 +45,22 @@ function(engine_add_test name)
   if(arg_LABELS)
     list(APPEND properties LABELS "${arg_LABELS}")
   endif()
-  if(arg_ENVIRONMENT)
-    list(APPEND properties ENVIRONMENT "${arg_ENVIRONMENT}")
-  endif()
   if(arg_RUN_SERIAL)
     list(APPEND properties RUN_SERIAL TRUE)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+
+  if(ENGINE_TEST_PER_CASE)
+    if(arg_ENVIRONMENT)
+      list(APPEND properties ENVIRONMENT "${arg_ENVIRONMENT}")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+    return()
+  endif()
+  math(EXPR last_shard "${arg_SHARDS} - 1")
+  foreach(shard RANGE ${last_shard})
+    set(test ${name}/${shard})
+    add_test(NAME ${test} COMMAND ${name})
+    set(environment GTEST_TOTAL_SHARDS=${arg_SHARDS} GTEST_SHARD_INDEX=${shard} ${arg_ENVIRONMENT})
+    set_tests_properties(${test} PROPERTIES ${properties} ENVIRONMENT "${environment}")
+  endforeach()
 endfunction()

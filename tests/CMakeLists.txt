@@ -1,3 +1,8 @@
+# What LeakSanitizer ignores in the sanitizer pass (leaks in system libraries): tests that meet
+# such leaks set LSAN_OPTIONS=suppressions=${ENGINE_TEST_LSAN_SUPPRESSIONS}, and the programs
+# they spawn inherit it. No effect outside the sanitizer build.
+set(ENGINE_TEST_LSAN_SUPPRESSIONS ${CMAKE_CURRENT_SOURCE_DIR}/support/lsan.supp)
+
 # Helpers for the tests that render scenes (unit tests and golden-image tests).
 add_library(engine_test_support STATIC support/render_support.cpp)
 target_include_directories(engine_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -42,6 +47,7 @@ engine_add_test(engine_tests
     ENGINE_BINARY_DIR="${PROJECT_BINARY_DIR}"
     ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
   DEPENDS engine_plugins
+  SHARDS 4
   ENVIRONMENT "ENGINE_PLUGIN_PATH=${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
 
 file(GLOB test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

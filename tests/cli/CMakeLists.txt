@@ -8,5 +8,6 @@ if(TARGET shapes AND TARGET mesh)
       ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CLI_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/cli"
     DEPENDS render
-    LABELS cli)
+    LABELS cli
+    SHARDS 2)
 endif()

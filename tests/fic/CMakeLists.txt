@@ -13,4 +13,5 @@ engine_add_test(fic_tests
     FIC_BINARY="$<TARGET_FILE:fic-tool>"
     FIC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/fic"
   DEPENDS fic-tool
-  LABELS fic)
+  LABELS fic
+  SHARDS 2)

@@ -6,5 +6,6 @@ if(ENGINE_SCENE_PLUGINS_BUILT)
     LIBRARIES engine::core engine_test_support
     DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEPENDS engine_plugins
-    LABELS golden)
+    LABELS golden
+    SHARDS 4)
 endif()

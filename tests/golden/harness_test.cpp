@@ -90,8 +90,9 @@ int leastVisibleNode(const engine::Scene& scene) {
     const engine::Image& ids = result.aovs.front().second;
     std::map<int, std::size_t> pixelsOf;
     for (float id : ids.pixels) {
-        const auto node = int(std::lround(id)) - 1;  // the AOV holds node index + 1
-        if (node >= 0 && std::size_t(node) < scene.nodes.size()) ++pixelsOf[node];
+        // The AOV holds node index + 1; other values (0 for no object, ids of what no node
+        // holds) are compared as floats first, as they need not fit an int.
+        if (id >= 1.0f && id <= float(scene.nodes.size())) ++pixelsOf[int(std::lround(id)) - 1];
     }
     int least = -1;
     for (const auto& [node, pixels] : pixelsOf)

@@ -22,4 +22,5 @@ engine_add_test(solid_tests
     CSG_INFO_BINARY="$<TARGET_FILE:csg-info>"
   DEPENDS csg-info engine_plugins
   LABELS solid
+  SHARDS 2
   ENVIRONMENT "ENGINE_PLUGIN_PATH=${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")

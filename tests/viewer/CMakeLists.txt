@@ -1,9 +1,8 @@
 # The OpenGL backend and the viewer: agreement with the Embree renderer, backend behaviour,
 # and the viewer command (headless and, under Xvfb, in a window).
 
-# Mesa leaks inside its own libraries; under the sanitizer build LeakSanitizer is told to
-# ignore exactly those (lsan.supp). Spawned viewers inherit the setting. No effect otherwise.
-set(viewer_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# Mesa leaks inside its own libraries (tests/support/lsan.supp).
+set(viewer_lsan "LSAN_OPTIONS=suppressions=${ENGINE_TEST_LSAN_SUPPRESSIONS}")
 add_library(gl_test_support STATIC gl_support.cpp)
 target_include_directories(gl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gl_test_support PUBLIC engine_gl engine::core)
@@ -16,6 +15,7 @@ if(ENGINE_SCENE_PLUGINS_BUILT)
     DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEPENDS engine_plugins
     LABELS opengl
+    SHARDS 3
     ENVIRONMENT "${viewer_lsan}")
 endif()
 

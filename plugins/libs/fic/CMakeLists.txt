@@ -7,9 +7,6 @@ add_library(fic STATIC
 target_include_directories(fic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fic PUBLIC engine::core PRIVATE OpenImageIO::OpenImageIO)
 
-# The test images of the fic tests and benchmark (README and licences beside them).
-set(fic_default_images "${PROJECT_SOURCE_DIR}/../shared/data/images")
-if(NOT EXISTS "${fic_default_images}" AND EXISTS "${PROJECT_SOURCE_DIR}/../../shared/data/images")
-  set(fic_default_images "${PROJECT_SOURCE_DIR}/../../shared/data/images")
-endif()
-set(FIC_TEST_IMAGES "${fic_default_images}" CACHE PATH "Folder of the fic tests' and benchmark's images (camera_512.png, ...)")
+# The test images of the fic tests and benchmark, in the repository so that a fresh clone
+# tests itself (tests/data/images: their source and licences are beside them).
+set(FIC_TEST_IMAGES "${PROJECT_SOURCE_DIR}/tests/data/images" CACHE PATH "Folder of the fic tests' and benchmark's images (camera_512.png, ...)")
