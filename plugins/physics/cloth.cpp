@@ -1,0 +1,280 @@
+#include "cloth.h"
+
+#include "invalid_setting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace physics {
+
+namespace {
+
+constexpr std::size_t kGrain = 1024;  // vertices or triangles per chunk
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+// The checks that must pass before anything is allocated for the grid.
+const ClothSettings& checkGrid(const ClothSettings& settings) {
+    const glm::ivec2 r = settings.resolution;
+    if (r.x < 2 || r.y < 2 || r.x > ClothSimulation::kMaxResolution || r.y > ClothSimulation::kMaxResolution)
+        throw InvalidSetting("resolution", "a cloth has 2 to " + std::to_string(ClothSimulation::kMaxResolution) +
+                                               " vertices per side; got " + std::to_string(r.x) + " x " + std::to_string(r.y));
+    if (!(settings.size.x > 0.0f) || !(settings.size.y > 0.0f))
+        throw InvalidSetting("size", "a cloth's sides must be longer than 0 m (its springs would have no length)");
+    for (const glm::ivec2& pin : settings.pinned)
+        if (pin.x < 0 || pin.y < 0 || pin.x >= r.x || pin.y >= r.y)
+            throw InvalidSetting("pinned", "vertex [" + std::to_string(pin.x) + ", " + std::to_string(pin.y) +
+                                               "] is off the grid of " + std::to_string(r.x) + " x " + std::to_string(r.y) +
+                                               " vertices (columns 0.." + std::to_string(r.x - 1) + ", rows 0.." +
+                                               std::to_string(r.y - 1) + ")");
+    return settings;
+}
+
+glm::vec3 restPosition(const ClothSettings& settings, int column, int row) {
+    const glm::vec2 uv(float(column) / float(settings.resolution.x - 1), float(row) / float(settings.resolution.y - 1));
+    const glm::vec2 offset = (uv - 0.5f) * settings.size;
+    return settings.center + (settings.plane == ClothSettings::Plane::XZ ? glm::vec3(offset.x, 0.0f, -offset.y)
+                                                                         : glm::vec3(offset.x, offset.y, 0.0f));
+}
+
+// The sheet's springs in the order ClothSimulation keeps them: structural, shear, bend.
+struct GridSprings {
+    std::vector<Spring> springs;
+    std::size_t structural = 0, shear = 0;
+};
+
+GridSprings gridSprings(const ClothSettings& settings) {
+    const int nu = settings.resolution.x, nv = settings.resolution.y;
+    auto index = [nu](int column, int row) { return std::uint32_t(row * nu + column); };
+    GridSprings result;
+    auto join = [&](int c0, int r0, int c1, int r1, float stiffness) {
+        const float length = glm::length(restPosition(settings, c1, r1) - restPosition(settings, c0, r0));
+        result.springs.push_back({index(c0, r0), index(c1, r1), length, stiffness});
+    };
+    for (int row = 0; row < nv; ++row)
+        for (int column = 0; column < nu; ++column) {
+            if (column + 1 < nu) join(column, row, column + 1, row, settings.stretchStiffness);
+            if (row + 1 < nv) join(column, row, column, row + 1, settings.stretchStiffness);
+        }
+    result.structural = result.springs.size();
+    for (int row = 0; row + 1 < nv; ++row)
+        for (int column = 0; column + 1 < nu; ++column) {
+            join(column, row, column + 1, row + 1, settings.shearStiffness);
+            join(column + 1, row, column, row + 1, settings.shearStiffness);
+        }
+    result.shear = result.springs.size() - result.structural;
+    for (int row = 0; row < nv; ++row)
+        for (int column = 0; column < nu; ++column) {
+            if (column + 2 < nu) join(column, row, column + 2, row, settings.bendStiffness);
+            if (row + 2 < nv) join(column, row, column, row + 2, settings.bendStiffness);
+        }
+    return result;
+}
+
+MassSpringSystem buildSystem(const ClothSettings& settings, const GridSprings& grid) {
+    const std::size_t count = std::size_t(settings.resolution.x) * std::size_t(settings.resolution.y);
+    std::vector<bool> pinned(count, false);
+    for (const glm::ivec2& pin : settings.pinned) pinned[std::size_t(pin.y * settings.resolution.x + pin.x)] = true;
+    return MassSpringSystem(std::vector<float>(count, settings.mass / float(count)), grid.springs, std::move(pinned));
+}
+
+const char* integratorName(Integrator integrator) {
+    return integrator == Integrator::SymplecticEuler ? "symplectic_euler" : "explicit_euler";
+}
+
+}  // namespace
+
+void ClothState::write(engine::StateWriter& writer) const {
+    writer.writeArray(positions);
+    writer.writeArray(velocities);
+}
+
+ClothSimulation::ClothSimulation(ClothSettings settings)
+    : settings_(std::move(settings)),
+      system_(buildSystem(checkGrid(settings_), gridSprings(settings_))),
+      topologyId_(engine::newTopologyId()) {
+    if (settings_.substeps < 1) throw InvalidSetting("substeps", "at least 1 substep per step");
+    const double h = settings_.timeStep / settings_.substeps;
+    const double bound = system_.stableStep(settings_.integrator, settings_.damping);
+    if (h > bound) {
+        const double needed = std::ceil(settings_.timeStep / bound);
+        throw InvalidSetting("substeps", "time_step / substeps = " + std::to_string(h) + " s is above the stability bound " +
+                                             std::to_string(bound) + " s of " + integratorName(settings_.integrator) +
+                                             " for these springs and masses (docs/physics.md)" +
+                                             (std::isfinite(needed) && needed < 1e9
+                                                  ? "; use at least " + std::to_string(std::int64_t(needed)) + " substeps"
+                                                  : std::string("; add damping")));
+    }
+    const float density = settings_.mass / (settings_.size.x * settings_.size.y);
+    if (float(h) * settings_.drag / density > 1.0f)
+        throw InvalidSetting("drag", "drag / (mass per area) * time_step / substeps = " +
+                                         std::to_string(float(h) * settings_.drag / density) +
+                                         " is above 1: the drag would reverse the sheet's motion within a substep; use more substeps");
+
+    const GridSprings grid = gridSprings(settings_);
+    structuralCount_ = grid.structural;
+    limitedCount_ = grid.structural + grid.shear;
+
+    const int nu = settings_.resolution.x, nv = settings_.resolution.y;
+    for (int row = 0; row < nv; ++row)
+        for (int column = 0; column < nu; ++column) {
+            restPositions_.push_back(restPosition(settings_, column, row));
+            uvs_.emplace_back(float(column) / float(nu - 1), float(row) / float(nv - 1));
+        }
+    for (int row = 0; row + 1 < nv; ++row)
+        for (int column = 0; column + 1 < nu; ++column) {
+            const auto corner = std::uint32_t(vertexIndex(column, row)), above = corner + std::uint32_t(nu);
+            indices_.insert(indices_.end(), {corner, corner + 1, above + 1, corner, above + 1, above});
+        }
+    firstTriangle_.assign(restPositions_.size() + 1, 0);
+    for (std::uint32_t v : indices_) ++firstTriangle_[v + 1];
+    for (std::size_t i = 0; i < restPositions_.size(); ++i) firstTriangle_[i + 1] += firstTriangle_[i];
+    vertexTriangles_.resize(indices_.size());
+    std::vector<std::uint32_t> filled(firstTriangle_.begin(), firstTriangle_.end() - 1);
+    for (std::size_t corner = 0; corner < indices_.size(); ++corner)
+        vertexTriangles_[filled[indices_[corner]]++] = std::uint32_t(corner / 3);
+}
+
+std::unique_ptr<engine::SimulationState> ClothSimulation::initialState() const {
+    auto state = std::make_unique<ClothState>();
+    state->positions = restPositions_;
+    state->velocities.assign(restPositions_.size(), glm::vec3(0.0f));
+    return state;
+}
+
+void ClothSimulation::step(engine::SimulationState& base, const engine::StepContext& context) const {
+    auto& state = static_cast<ClothState&>(base);
+    Scratch scratch;
+    const double h = context.timeStep / settings_.substeps;
+    for (int s = 0; s < settings_.substeps; ++s) substep(state, context.time + s * h, scratch, context);
+}
+
+void ClothSimulation::substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const {
+    const float h = float(settings_.timeStep / settings_.substeps);
+    system_.springForces(state.positions, scratch.forces, context);
+    const float gust = 1.0f + settings_.gust * std::sin(kTwoPi * float(time / settings_.gustPeriod));
+    addWindDrag(state, settings_.wind * gust, scratch, context);
+    scratch.startPositions = state.positions;
+    system_.advance(settings_.integrator, state.positions, state.velocities, scratch.forces, settings_.damping, h, context);
+    limitStrain(state, h);
+    if (settings_.colliders.empty()) return;
+    const ContactResponse response{0.0f, settings_.friction};
+    forChunks(context, state.positions.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+            if (!system_.pinned(i))
+                settings_.colliders.resolve(state.positions[i], state.velocities[i], scratch.startPositions[i],
+                                            settings_.thickness, response);
+    });
+}
+
+void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch,
+                                  const engine::StepContext& context) const {
+    // Gravity, then each triangle's drag spread over its corners: triangles first (each
+    // writes its own slot), then every vertex gathers from its triangles, so that the sums
+    // do not depend on the threads.
+    const std::size_t triangles = indices_.size() / 3;
+    scratch.triangleForces.resize(triangles);
+    const bool windy = settings_.drag > 0.0f;
+    if (windy)
+        forChunks(context, triangles, kGrain, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t t = begin; t < end; ++t) {
+                const std::uint32_t a = indices_[3 * t], b = indices_[3 * t + 1], c = indices_[3 * t + 2];
+                // Half the cross product: the triangle's area times its unit normal.
+                const glm::vec3 areaNormal = 0.5f * glm::cross(state.positions[b] - state.positions[a],
+                                                               state.positions[c] - state.positions[a]);
+                const float area = glm::length(areaNormal);
+                const glm::vec3 velocity = (state.velocities[a] + state.velocities[b] + state.velocities[c]) / 3.0f;
+                scratch.triangleForces[t] =
+                    area > 0.0f ? (settings_.drag * glm::dot(wind - velocity, areaNormal) / area / 3.0f) * areaNormal
+                                : glm::vec3(0.0f);
+            }
+        });
+    forChunks(context, state.positions.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            glm::vec3 force = scratch.forces[i] + system_.mass(i) * settings_.gravity;
+            if (windy)
+                for (std::uint32_t n = firstTriangle_[i]; n < firstTriangle_[i + 1]; ++n)
+                    force += scratch.triangleForces[vertexTriangles_[n]];
+            scratch.forces[i] = force;
+        }
+    });
+}
+
+void ClothSimulation::limitStrain(ClothState& state, float h) const {
+    // Provot's deformation constraint, as Gauss-Seidel passes in a fixed order: each
+    // over-stretched spring is shortened to its limit by moving its free ends towards each
+    // other (a pinned end stays), and the moved ends' velocities take the displacement over
+    // the substep, as if they had moved there. Sequential, so the same on any thread count.
+    if (settings_.strainIterations == 0) return;
+    const float stretch = 1.0f + settings_.strainLimit;
+    const float tolerance = 1e-5f;
+    const std::vector<Spring>& springs = system_.springs();
+    for (int pass = 0; pass < settings_.strainIterations; ++pass) {
+        bool stretched = false;
+        for (std::size_t s = 0; s < limitedCount_; ++s) {
+            const Spring& spring = springs[s];
+            const bool freeA = !system_.pinned(spring.a), freeB = !system_.pinned(spring.b);
+            if (!freeA && !freeB) continue;
+            const glm::vec3 d = state.positions[spring.b] - state.positions[spring.a];
+            const float length = glm::length(d);
+            const float longest = stretch * spring.restLength;
+            if (length <= longest) continue;
+            if (length > longest * (1.0f + tolerance)) stretched = true;
+            const glm::vec3 excess = ((length - longest) / length) * d;
+            const float shareA = freeA && freeB ? 0.5f : (freeA ? 1.0f : 0.0f);
+            const glm::vec3 moveA = shareA * excess, moveB = (shareA - 1.0f) * excess;
+            state.positions[spring.a] += moveA;
+            state.velocities[spring.a] += moveA / h;
+            state.positions[spring.b] += moveB;
+            state.velocities[spring.b] += moveB / h;
+        }
+        if (!stretched) break;
+    }
+}
+
+float ClothSimulation::maxStructuralStrain(const ClothState& state) const {
+    float largest = 0.0f;
+    for (std::size_t s = 0; s < structuralCount_; ++s) {
+        const Spring& spring = system_.springs()[s];
+        largest = std::max(largest, glm::length(state.positions[spring.b] - state.positions[spring.a]) / spring.restLength - 1.0f);
+    }
+    return largest;
+}
+
+std::unique_ptr<engine::SimulationState> ClothSimulation::readState(engine::StateReader& reader) const {
+    auto state = std::make_unique<ClothState>();
+    state->positions = reader.readArray<glm::vec3>();
+    state->velocities = reader.readArray<glm::vec3>();
+    if (state->positions.size() != restPositions_.size() || state->velocities.size() != restPositions_.size())
+        throw engine::Error("the state holds " + std::to_string(state->positions.size()) + " positions and " +
+                            std::to_string(state->velocities.size()) + " velocities; the cloth has " +
+                            std::to_string(restPositions_.size()) + " vertices");
+    return state;
+}
+
+std::shared_ptr<const engine::Shape> ClothSimulation::shape(const engine::SimulationState& base) const {
+    const auto& state = static_cast<const ClothState&>(base);
+    engine::TriangleMesh mesh;
+    mesh.positions = state.positions;
+    mesh.uvs = uvs_;
+    mesh.indices = indices_;
+    // Smooth normals: each vertex's area-weighted sum of its triangles' normals.
+    std::vector<glm::vec3> areaNormals(indices_.size() / 3);
+    for (std::size_t t = 0; t < areaNormals.size(); ++t) {
+        const glm::vec3 a = mesh.positions[indices_[3 * t]], b = mesh.positions[indices_[3 * t + 1]],
+                        c = mesh.positions[indices_[3 * t + 2]];
+        areaNormals[t] = glm::cross(b - a, c - a);
+    }
+    mesh.normals.resize(mesh.positions.size());
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        glm::vec3 sum(0.0f);
+        for (std::uint32_t n = firstTriangle_[i]; n < firstTriangle_[i + 1]; ++n) sum += areaNormals[vertexTriangles_[n]];
+        const float length = glm::length(sum);
+        // A vertex whose triangles have collapsed keeps the rest normal.
+        mesh.normals[i] = length > 0.0f ? sum / length
+                                        : (settings_.plane == ClothSettings::Plane::XZ ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
+    }
+    return std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
+}
+
+}  // namespace physics

@@ -1,0 +1,120 @@
+#pragma once
+
+// Cloth as a mass-spring sheet (Provot 1995): a grid of point masses joined by structural
+// springs (to the next vertex along each grid line), shear springs (along both diagonals of
+// each cell) and bend springs (to the vertex after next along each grid line), with pinned
+// vertices, gravity, damping and aerodynamic drag in a wind, stepped with substeps of
+// symplectic (or explicit) Euler, Provot's deformation constraint to limit stretching, and
+// collisions with planes, spheres and CSG solids. docs/physics.md has every setting.
+
+#include "colliders.h"
+#include "mass_spring.h"
+
+#include <engine/geometry.h>
+#include <engine/simulation.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace physics {
+
+// What a "cloth" geometry's keys say, in SI units; the defaults are the scene's.
+struct ClothSettings {
+    // The sheet at rest: resolution.x by resolution.y vertices spread over size (metres),
+    // centred on `center`. In the "xz" plane u runs along +x and v along -z and the sheet faces
+    // +y; in the "xy" plane u runs along +x, v along +y and it faces +z.
+    enum class Plane : std::uint8_t { XZ, XY };
+    glm::ivec2 resolution{16, 16};
+    glm::vec2 size{1.0f, 1.0f};
+    Plane plane = Plane::XZ;
+    glm::vec3 center{0.0f};
+    std::vector<glm::ivec2> pinned;  // grid coordinates (column, row) of vertices held still
+
+    float mass = 0.2f;                // kg, the whole sheet, spread evenly over its vertices
+    float stretchStiffness = 500.0f;  // N/m, each structural spring
+    float shearStiffness = 100.0f;    // N/m, each shear spring
+    float bendStiffness = 5.0f;       // N/m, each bend spring
+    float damping = 0.1f;             // 1/s, mass-proportional
+    glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s^2
+    // Wind (m/s) that gusts: wind (1 + gust sin(2 pi t / gustPeriod)).
+    glm::vec3 wind{0.0f};
+    float gust = 0.0f;
+    float gustPeriod = 2.0f;  // s
+    // Each triangle feels drag * area * ((wind - v) . n) n (N), spread over its corners: the
+    // linear drag of air blowing against the sheet (v the triangle's mean velocity, n its normal).
+    float drag = 1.0f;  // N s / m^3
+
+    double timeStep = 1.0 / 60.0;  // s, one simulation step
+    int substeps = 20;             // integrator steps per simulation step
+    Integrator integrator = Integrator::SymplecticEuler;
+    // Provot's deformation constraint: after each substep, structural and shear springs
+    // longer than (1 + strainLimit) times their rest length are shortened to it, in passes
+    // over the springs until none is or strainIterations passes are done (0: no limiting).
+    float strainLimit = 0.1f;
+    int strainIterations = 50;
+
+    Colliders colliders;
+    float thickness = 0.01f;  // m, the distance kept from obstacles
+    float friction = 0.3f;    // Coulomb coefficient against obstacles
+    double startTime = 0.0;
+};
+
+struct ClothState final : engine::SimulationState {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> velocities;
+
+    std::unique_ptr<engine::SimulationState> clone() const override { return std::make_unique<ClothState>(*this); }
+    void write(engine::StateWriter& writer) const override;
+    std::size_t byteSize() const override { return sizeof *this + 2 * positions.size() * sizeof(glm::vec3); }
+};
+
+class ClothSimulation final : public engine::Simulation {
+public:
+    static constexpr int kMaxResolution = 512;  // vertices per side
+
+    // Throws InvalidSetting naming the key of a setting that cannot be simulated: a
+    // resolution outside [2, kMaxResolution], a pinned vertex off the grid, a mass or spring
+    // the MassSpringSystem refuses, or a substep above the integrator's stability bound.
+    explicit ClothSimulation(ClothSettings settings);
+
+    std::string stateFormat() const override { return "physics.cloth/1"; }
+    double timeStep() const override { return settings_.timeStep; }
+    double startTime() const override { return settings_.startTime; }
+    std::unique_ptr<engine::SimulationState> initialState() const override;
+    void step(engine::SimulationState& state, const engine::StepContext& context) const override;
+    std::unique_ptr<engine::SimulationState> readState(engine::StateReader& reader) const override;
+    std::shared_ptr<const engine::Shape> shape(const engine::SimulationState& state) const override;
+
+    const ClothSettings& settings() const { return settings_; }
+    const MassSpringSystem& system() const { return system_; }
+    std::size_t vertexIndex(int column, int row) const { return std::size_t(row) * std::size_t(settings_.resolution.x) + std::size_t(column); }
+    // The largest stretch (length / rest length - 1) of the structural springs.
+    float maxStructuralStrain(const ClothState& state) const;
+
+private:
+    // Buffers a step reuses across its substeps (allocated per step: the simulation itself
+    // stays immutable).
+    struct Scratch {
+        std::vector<glm::vec3> forces;
+        std::vector<glm::vec3> triangleForces;
+        std::vector<glm::vec3> startPositions;
+    };
+    void substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const;
+    void addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch, const engine::StepContext& context) const;
+    void limitStrain(ClothState& state, float h) const;
+
+    ClothSettings settings_;
+    MassSpringSystem system_;
+    std::size_t structuralCount_ = 0;  // system_.springs() starts with the structural springs,
+    std::size_t limitedCount_ = 0;     // then the shear springs (limited too), then the bend springs
+    std::vector<glm::vec3> restPositions_;
+    std::vector<glm::vec2> uvs_;
+    std::vector<std::uint32_t> indices_;
+    // Each vertex's triangles in compressed rows: vertexTriangles_[firstTriangle_[i] .. firstTriangle_[i + 1]).
+    std::vector<std::uint32_t> firstTriangle_;
+    std::vector<std::uint32_t> vertexTriangles_;
+    std::uint64_t topologyId_;
+};
+
+}  // namespace physics

@@ -1,0 +1,108 @@
+// The physics plugin: simulated geometry on the engine's simulation contract
+// (docs/simulation.md). "cloth" is a mass-spring sheet; docs/physics.md has every key. This
+// file only turns scene keys into settings; the physics and its checks are in the library
+// (cloth.h, mass_spring.h, colliders.h), whose InvalidSetting errors are reported here at the
+// key they name.
+
+#include "cloth.h"
+#include "invalid_setting.h"
+
+#include <csg/parse.h>
+
+#include <engine/plugin.h>
+#include <engine/properties.h>
+
+#include <cmath>
+
+namespace {
+
+using engine::Properties;
+using engine::Range;
+
+physics::Colliders readColliders(const Properties& properties, engine::HostServices& services) {
+    physics::Colliders colliders;
+    for (const Properties& collider : properties.getObjectArray("colliders")) {
+        const std::string type = collider.getEnum("type", "plane", {"plane", "sphere", "csg"});
+        if (type == "plane") {
+            const glm::vec3 normal = collider.get<glm::vec3>("normal", glm::vec3(0.0f, 1.0f, 0.0f));
+            if (!(glm::length(normal) > 0.0f)) throw collider.error("normal", "a plane's normal must not be zero");
+            colliders.add(physics::PlaneCollider{collider.get<glm::vec3>("point", glm::vec3(0.0f)), normal});
+        } else if (type == "sphere") {
+            colliders.add(physics::SphereCollider{collider.get<glm::vec3>("center", glm::vec3(0.0f)),
+                                                  collider.get<float>("radius", 1.0f, Range::positive())});
+        } else {
+            colliders.add(csg::readSolid(collider, services).solid);
+        }
+    }
+    return colliders;
+}
+
+std::vector<glm::ivec2> readPinned(const Properties& properties) {
+    std::vector<glm::ivec2> pinned;
+    const engine::Value* value = properties.getValue("pinned");
+    if (!value) return pinned;
+    const char* expected = "a list of grid coordinates [column, row] of whole numbers";
+    if (!value->isArray()) throw properties.error("pinned", std::string("expected ") + expected);
+    for (const engine::Value& item : value->items()) {
+        const bool pair = item.isArray() && item.items().size() == 2 && item.items()[0].isNumber() && item.items()[1].isNumber();
+        if (!pair) throw properties.error("pinned", std::string("expected ") + expected);
+        const double column = item.items()[0].asNumber(), row = item.items()[1].asNumber();
+        // Beyond the grid's limit, so that the cast is defined; the range is checked with the grid.
+        const double limit = 2.0 * physics::ClothSimulation::kMaxResolution;
+        if (column != std::floor(column) || row != std::floor(row) || std::abs(column) > limit || std::abs(row) > limit)
+            throw properties.error("pinned", "[" + std::to_string(column) + ", " + std::to_string(row) +
+                                                 "] is not a vertex of the grid (" + expected + ")");
+        pinned.emplace_back(int(column), int(row));
+    }
+    return pinned;
+}
+
+physics::ClothSettings readClothSettings(const Properties& p, engine::HostServices& services) {
+    physics::ClothSettings s;
+    s.resolution = p.get<glm::ivec2>("resolution", s.resolution, Range{2, physics::ClothSimulation::kMaxResolution});
+    s.size = p.get<glm::vec2>("size", s.size, Range::positive());
+    s.plane = p.getEnum("plane", "xz", {"xz", "xy"}) == "xz" ? physics::ClothSettings::Plane::XZ : physics::ClothSettings::Plane::XY;
+    s.center = p.get<glm::vec3>("center", s.center);
+    s.pinned = readPinned(p);
+    s.mass = p.get<float>("mass", s.mass, Range::positive());
+    s.stretchStiffness = p.get<float>("stretch_stiffness", s.stretchStiffness, Range::nonNegative());
+    s.shearStiffness = p.get<float>("shear_stiffness", s.shearStiffness, Range::nonNegative());
+    s.bendStiffness = p.get<float>("bend_stiffness", s.bendStiffness, Range::nonNegative());
+    s.damping = p.get<float>("damping", s.damping, Range::nonNegative());
+    s.gravity = p.get<glm::vec3>("gravity", s.gravity);
+    s.wind = p.get<glm::vec3>("wind", s.wind);
+    s.gust = p.get<float>("gust", s.gust, Range::nonNegative());
+    s.gustPeriod = p.get<float>("gust_period", s.gustPeriod, Range::positive());
+    s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
+    s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
+    s.substeps = p.get<int>("substeps", s.substeps, Range{1, 10000});
+    s.integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler"}) == "symplectic_euler"
+                       ? physics::Integrator::SymplecticEuler
+                       : physics::Integrator::ExplicitEuler;
+    s.strainLimit = p.get<float>("strain_limit", s.strainLimit, Range::nonNegative());
+    s.strainIterations = p.get<int>("strain_iterations", s.strainIterations, Range{0, 1000});
+    s.colliders = readColliders(p, services);
+    s.thickness = p.get<float>("thickness", s.thickness, Range::nonNegative());
+    s.friction = p.get<float>("friction", s.friction, Range::nonNegative());
+    s.startTime = p.get<double>("start_time", s.startTime);
+    return s;
+}
+
+std::shared_ptr<engine::Geometry> createCloth(const Properties& properties, engine::HostServices& services) {
+    try {
+        return std::make_shared<engine::SimulatedGeometry>(
+            std::make_shared<physics::ClothSimulation>(readClothSettings(properties, services)));
+    } catch (const physics::InvalidSetting& e) {
+        throw properties.error(e.key(), e.what());
+    }
+}
+
+void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::Simulation>();
+    registrar.add<engine::Geometry>("cloth", "a simulated mass-spring sheet {resolution, size, pinned, wind, colliders, ...}",
+                                    &createCloth);
+}
+
+}  // namespace
+
+ENGINE_PLUGIN("physics", "Simulated cloth (mass-spring sheets) on the simulation contract", registerTypes)
