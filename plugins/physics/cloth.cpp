@@ -113,7 +113,7 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
 
     const GridSprings grid = gridSprings(settings_);
     structuralCount_ = grid.structural;
-    limitedCount_ = grid.structural + grid.shear;
+    orderLimitedSprings(grid.structural + grid.shear);
 
     const int nu = settings_.resolution.x, nv = settings_.resolution.y;
     for (int row = 0; row < nv; ++row)
@@ -133,6 +133,39 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
     std::vector<std::uint32_t> filled(firstTriangle_.begin(), firstTriangle_.end() - 1);
     for (std::size_t corner = 0; corner < indices_.size(); ++corner)
         vertexTriangles_[filled[indices_[corner]]++] = std::uint32_t(corner / 3);
+}
+
+void ClothSimulation::orderLimitedSprings(std::size_t count) {
+    // Breadth-first hops from the pinned vertices over the limited springs.
+    const std::vector<Spring>& springs = system_.springs();
+    const std::size_t vertices = system_.size();
+    std::vector<std::vector<std::uint32_t>> neighbours(vertices);
+    for (std::size_t s = 0; s < count; ++s) {
+        neighbours[springs[s].a].push_back(springs[s].b);
+        neighbours[springs[s].b].push_back(springs[s].a);
+    }
+    constexpr std::uint32_t kUnreached = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> hops(vertices, kUnreached), queue;
+    for (std::size_t i = 0; i < vertices; ++i)
+        if (system_.pinned(i)) {
+            hops[i] = 0;
+            queue.push_back(std::uint32_t(i));
+        }
+    for (std::size_t next = 0; next < queue.size(); ++next)
+        for (std::uint32_t n : neighbours[queue[next]])
+            if (hops[n] == kUnreached) {
+                hops[n] = hops[queue[next]] + 1;
+                queue.push_back(n);
+            }
+    for (std::size_t s = 0; s < count; ++s) {
+        const bool pinnedA = system_.pinned(springs[s].a), pinnedB = system_.pinned(springs[s].b);
+        if (pinnedA && pinnedB) continue;
+        limited_.push_back({std::uint32_t(s), pinnedA ? 0.0f : (pinnedB ? 1.0f : 0.5f)});
+    }
+    std::stable_sort(limited_.begin(), limited_.end(), [&](const LimitedSpring& x, const LimitedSpring& y) {
+        return std::min(hops[springs[x.spring].a], hops[springs[x.spring].b]) <
+               std::min(hops[springs[y.spring].a], hops[springs[y.spring].b]);
+    });
 }
 
 std::unique_ptr<engine::SimulationState> ClothSimulation::initialState() const {
@@ -201,28 +234,26 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
 }
 
 void ClothSimulation::limitStrain(ClothState& state, float h) const {
-    // Provot's deformation constraint, as Gauss-Seidel passes in a fixed order: each
-    // over-stretched spring is shortened to its limit by moving its free ends towards each
-    // other (a pinned end stays), and the moved ends' velocities take the displacement over
-    // the substep, as if they had moved there. Sequential, so the same on any thread count.
+    // Provot's deformation constraint, as Gauss-Seidel passes in a fixed order (outwards from
+    // the pins): each over-stretched spring is shortened to its limit by moving its ends
+    // towards each other by their shares, and the moved ends' velocities take the displacement
+    // over the substep, as if they had moved there. Sequential, so the same on any thread count.
     if (settings_.strainIterations == 0) return;
     const float stretch = 1.0f + settings_.strainLimit;
-    const float tolerance = 1e-5f;
+    // A pass that finds no spring longer than this (relative to its limit) is the last.
+    constexpr float kTolerance = 1e-5f;
     const std::vector<Spring>& springs = system_.springs();
     for (int pass = 0; pass < settings_.strainIterations; ++pass) {
         bool stretched = false;
-        for (std::size_t s = 0; s < limitedCount_; ++s) {
-            const Spring& spring = springs[s];
-            const bool freeA = !system_.pinned(spring.a), freeB = !system_.pinned(spring.b);
-            if (!freeA && !freeB) continue;
+        for (const LimitedSpring& entry : limited_) {
+            const Spring& spring = springs[entry.spring];
             const glm::vec3 d = state.positions[spring.b] - state.positions[spring.a];
             const float length = glm::length(d);
             const float longest = stretch * spring.restLength;
             if (length <= longest) continue;
-            if (length > longest * (1.0f + tolerance)) stretched = true;
+            if (length > longest * (1.0f + kTolerance)) stretched = true;
             const glm::vec3 excess = ((length - longest) / length) * d;
-            const float shareA = freeA && freeB ? 0.5f : (freeA ? 1.0f : 0.0f);
-            const glm::vec3 moveA = shareA * excess, moveB = (shareA - 1.0f) * excess;
+            const glm::vec3 moveA = entry.shareA * excess, moveB = (entry.shareA - 1.0f) * excess;
             state.positions[spring.a] += moveA;
             state.velocities[spring.a] += moveA / h;
             state.positions[spring.b] += moveB;

@@ -32,9 +32,9 @@ struct ClothSettings {
     std::vector<glm::ivec2> pinned;  // grid coordinates (column, row) of vertices held still
 
     float mass = 0.2f;                // kg, the whole sheet, spread evenly over its vertices
-    float stretchStiffness = 500.0f;  // N/m, each structural spring
-    float shearStiffness = 100.0f;    // N/m, each shear spring
-    float bendStiffness = 5.0f;       // N/m, each bend spring
+    float stretchStiffness = 200.0f;  // N/m, each structural spring
+    float shearStiffness = 50.0f;     // N/m, each shear spring
+    float bendStiffness = 2.0f;       // N/m, each bend spring
     float damping = 0.1f;             // 1/s, mass-proportional
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s^2
     // Wind (m/s) that gusts: wind (1 + gust sin(2 pi t / gustPeriod)).
@@ -51,6 +51,9 @@ struct ClothSettings {
     // Provot's deformation constraint: after each substep, structural and shear springs
     // longer than (1 + strainLimit) times their rest length are shortened to it, in passes
     // over the springs until none is or strainIterations passes are done (0: no limiting).
+    // The passes go outwards from the pinned vertices and move the end farther from them
+    // (both ends halfway where they are as far), so that a hanging sheet is corrected in one
+    // or two passes instead of a correction creeping one spring per pass.
     float strainLimit = 0.1f;
     int strainIterations = 50;
 
@@ -103,11 +106,19 @@ private:
     void substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const;
     void addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch, const engine::StepContext& context) const;
     void limitStrain(ClothState& state, float h) const;
+    void orderLimitedSprings(std::size_t count);
 
     ClothSettings settings_;
     MassSpringSystem system_;
     std::size_t structuralCount_ = 0;  // system_.springs() starts with the structural springs,
-    std::size_t limitedCount_ = 0;     // then the shear springs (limited too), then the bend springs
+                                       // then the shear springs, then the bend springs
+    // The structural and shear springs in the order strain limiting visits them, each with
+    // the share of a correction its end `a` takes (b takes the rest).
+    struct LimitedSpring {
+        std::uint32_t spring;
+        float shareA;
+    };
+    std::vector<LimitedSpring> limited_;
     std::vector<glm::vec3> restPositions_;
     std::vector<glm::vec2> uvs_;
     std::vector<std::uint32_t> indices_;

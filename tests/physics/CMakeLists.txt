@@ -1,0 +1,15 @@
+# Tests of the physics plugin (docs/physics.md): the integrators against closed forms and
+# energy theory, the cloth's strain limiting, collisions and determinism on the plugin's own
+# code (physics_core), its scene-file errors through build/plugins/physics.so as the
+# applications load it, and baking.
+if(TARGET physics)
+  engine_add_test(physics_tests
+    SOURCES mass_spring_test.cpp cloth_test.cpp cloth_plugin_test.cpp
+    LIBRARIES physics_core csg_core engine::core engine_test_support
+    INCLUDES ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/support
+    DEFINITIONS
+      ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
+    DEPENDS engine_plugins
+    LABELS physics)
+endif()

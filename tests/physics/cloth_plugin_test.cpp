@@ -1,0 +1,143 @@
+// The "cloth" geometry as scenes see it: build/plugins/physics.so loaded like the
+// applications load it, every bad setting an error at its key, the shipped scenes loading
+// and stepping, and a frame rendered from the baked cache bit for bit the frame rendered after
+// simulating from the start.
+
+#include "plugin_test_support.h"
+#include "render_support.h"
+
+#include <engine/image.h>
+#include <engine/simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class ClothPlugin : public plugintest::PluginTest {
+protected:
+    ClothPlugin() : PluginTest("physics") {}
+};
+
+TEST_F(ClothPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "cloth", "resolution": [6, 5], "pinned": [[0, 4], [5, 4]]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    EXPECT_EQ(simulated->simulation().stateFormat(), "physics.cloth/1");
+    EXPECT_DOUBLE_EQ(simulated->simulation().timeStep(), 1.0 / 60.0);
+    simulated->setThreads(1);
+    const auto rest = geometry->evaluate(0.0);
+    const auto later = geometry->evaluate(0.5);
+    ASSERT_TRUE(rest->triangles() && later->triangles());
+    EXPECT_EQ(rest->triangles()->positions.size(), 30u);
+    // The pinned top corners stay, the free bottom corners fall.
+    EXPECT_EQ(later->triangles()->positions[24], rest->triangles()->positions[24]);
+    EXPECT_LT(later->triangles()->positions[0].y, rest->triangles()->positions[0].y - 0.05f);
+}
+
+TEST_F(ClothPlugin, BadSettingsAreErrorsNamingTheKey) {
+    struct Case {
+        const char* json;
+        const char* key;
+        const char* message;
+    };
+    const Case cases[] = {
+        {R"({"type": "cloth", "mass": -0.2})", "geometry.mass", "> 0"},
+        {R"({"type": "cloth", "size": [1, 0]})", "geometry.size[1]", "> 0"},
+        {R"({"type": "cloth", "resolution": [4, 4], "pinned": [[0, 4]]})", "geometry.pinned", "off the grid of 4 x 4"},
+        {R"({"type": "cloth", "pinned": [[0.5, 1]]})", "geometry.pinned", "not a vertex"},
+        {R"({"type": "cloth", "pinned": [0, 1]})", "geometry.pinned", "[column, row]"},
+        {R"({"type": "cloth", "resolution": [513, 2]})", "geometry.resolution[0]", "in [2, 512]"},
+        {R"({"type": "cloth", "substeps": 1})", "geometry.substeps", "stability bound"},
+        {R"({"type": "cloth", "integrator": "explicit_euler"})", "geometry.substeps", "stability bound"},
+        {R"({"type": "cloth", "integrator": "verlet"})", "geometry.integrator", "symplectic_euler"},
+        {R"({"type": "cloth", "drag": 1000})", "geometry.drag", "more substeps"},
+        {R"({"type": "cloth", "colliders": [{"type": "box"}]})", "geometry.colliders[0].type", "plane"},
+        {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
+        {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
+        {R"({"type": "cloth", "stiffness": 3})", "geometry.stiffness", "unknown key"},
+    };
+    for (const Case& c : cases) {
+        const engine::Diagnostic d = creationError(c.json);
+        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
+        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
+        EXPECT_GT(d.loc.line, 0) << d.toString();
+    }
+}
+
+TEST_F(ClothPlugin, ACsgColliderReadsTheCsgTreeFormat) {
+    const auto geometry = createGeometry(plugintest::parseProperties(R"({"type": "cloth", "resolution": [4, 4],
+        "center": [0, 0.3, 0], "colliders": [{"type": "csg", "solid": {"type": "box", "size": [2, 0.4, 2]}}]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    simulated->setThreads(1);
+    // The box's top is at y = 0.2: the sheet comes to rest a thickness (0.01 m) above it.
+    for (const glm::vec3& p : geometry->evaluate(1.0)->triangles()->positions) EXPECT_NEAR(p.y, 0.21f, 1e-3f);
+}
+
+TEST_F(ClothPlugin, TheShippedScenesLoadAndStep) {
+    for (const char* name : {"flag.json", "cloth-drape.json"}) {
+        const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
+        const engine::Value scene = engine::parseJsonFile(file);
+        const engine::Value* geometries = scene.find("geometries");
+        ASSERT_NE(geometries, nullptr) << name;
+        int cloths = 0;
+        for (const auto& [key, value] : geometries->members()) {
+            const engine::Value* type = value.find("type");
+            if (!type || type->asString() != "cloth") continue;
+            ++cloths;
+            engine::Properties properties(value, "geometries." + key, file.parent_path());
+            const auto geometry = createGeometry(properties);
+            static_cast<engine::SimulatedGeometry&>(*geometry).setThreads(1);
+            ASSERT_TRUE(geometry->evaluate(2.0 / 24.0)->triangles()) << name;
+        }
+        EXPECT_EQ(cloths, 1) << name;
+    }
+}
+
+// ---- baking ------------------------------------------------------------------------------
+
+const std::string kSheetScene = R"({"version": 1,
+  "render": {"width": 40, "height": 30, "spp": 2, "fps": 20},
+  "geometries": {"sheet": {"type": "cloth", "resolution": [8, 8], "size": [1.2, 1.2], "plane": "xy",
+                           "pinned": [[0, 7], [7, 7]], "wind": [0, 0, 2], "time_step": 0.025, "substeps": 12,
+                           "colliders": [{"type": "sphere", "center": [0, -0.3, 0.3], "radius": 0.3}]}},
+  "cameras": [{"name": "c", "type": "perspective", "from": [2, 0, 3], "to": [0, -0.2, 0]}],
+  "environment": {"type": "constant", "radiance": 0.8},
+  "lights": [{"type": "directional", "direction": [-0.3, -1, -0.5], "irradiance": 2}],
+  "nodes": [{"name": "sheet", "geometry": "sheet"}]})";
+
+std::vector<float> renderFrame(const engine::Scene& scene, int frame) {
+    return engine_test::renderScene(scene, scene.settings, {}, false, 1, frame / scene.settings.framesPerSecond).color.pixels;
+}
+
+TEST(ClothBake, AFrameFromTheBakedCacheEqualsOneSimulatedFromTheStart) {
+    const fs::path cache = engine_test::testOutputFolder("physics-bake") / "cache";
+    const auto baking = engine_test::loadSceneText(kSheetScene, "physics-bake-sheet");
+    engine::configureSimulations(*baking, {1});
+    ASSERT_EQ(engine::bakeSimulations(*baking, {0, 8, 4}, cache).framesWritten, 3);
+
+    const auto cached = engine_test::loadSceneText(kSheetScene, "physics-bake-sheet");
+    engine::SimulationSettings fromCache{1};
+    fromCache.cacheFolder = cache;
+    engine::configureSimulations(*cached, fromCache);
+    const auto simulated = engine_test::loadSceneText(kSheetScene, "physics-bake-sheet");
+    engine::configureSimulations(*simulated, {1});
+
+    const std::vector<float> fromTheCache = renderFrame(*cached, 8);
+    const auto* geometry = engine::simulatedGeometries(*cached).front().second;
+    EXPECT_EQ(geometry->stats().steps, 0);
+    EXPECT_EQ(geometry->stats().statesRead, 1);
+    const std::vector<float> fromTheStart = renderFrame(*simulated, 8);
+    // fps 20 and a step of 1/40 s: two steps a frame.
+    EXPECT_EQ(engine::simulatedGeometries(*simulated).front().second->stats().steps, 16);
+    EXPECT_EQ(fromTheCache, fromTheStart);
+    // The sheet moves: frame 0 looks different.
+    EXPECT_NE(renderFrame(*simulated, 0), fromTheStart);
+}
+
+}  // namespace
