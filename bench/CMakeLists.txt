@@ -33,3 +33,9 @@ if(TARGET fic)
   target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
   target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()
+
+# Cloth: simulated seconds per wall second (see docs/physics.md).
+if(TARGET physics_core)
+  add_executable(cloth_bench cloth_bench.cpp)
+  target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
+endif()

@@ -113,7 +113,6 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
 
     const GridSprings grid = gridSprings(settings_);
     structuralCount_ = grid.structural;
-    orderLimitedSprings(grid.structural + grid.shear);
 
     const int nu = settings_.resolution.x, nv = settings_.resolution.y;
     for (int row = 0; row < nv; ++row)
@@ -126,6 +125,7 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
             const auto corner = std::uint32_t(vertexIndex(column, row)), above = corner + std::uint32_t(nu);
             indices_.insert(indices_.end(), {corner, corner + 1, above + 1, corner, above + 1, above});
         }
+    orderLimitedSprings(grid.structural + grid.shear);
     firstTriangle_.assign(restPositions_.size() + 1, 0);
     for (std::uint32_t v : indices_) ++firstTriangle_[v + 1];
     for (std::size_t i = 0; i < restPositions_.size(); ++i) firstTriangle_[i + 1] += firstTriangle_[i];
@@ -144,7 +144,7 @@ void ClothSimulation::orderLimitedSprings(std::size_t count) {
         neighbours[springs[s].a].push_back(springs[s].b);
         neighbours[springs[s].b].push_back(springs[s].a);
     }
-    constexpr std::uint32_t kUnreached = 0xFFFFFFFFu;
+    constexpr std::uint32_t kUnreached = 0xFFFFFFFFu;  // no pin: hops equal, ends share corrections
     std::vector<std::uint32_t> hops(vertices, kUnreached), queue;
     for (std::size_t i = 0; i < vertices; ++i)
         if (system_.pinned(i)) {
@@ -166,6 +166,22 @@ void ClothSimulation::orderLimitedSprings(std::size_t count) {
         return std::min(hops[springs[x.spring].a], hops[springs[x.spring].b]) <
                std::min(hops[springs[y.spring].a], hops[springs[y.spring].b]);
     });
+    // Each free vertex is tethered to its nearest pin. The sheet is flat at rest, so a straight
+    // line between two of its vertices lies in it: their rest distance is the shortest way
+    // along the sheet.
+    if (settings_.strainIterations == 0) return;
+    std::vector<std::uint32_t> pins;
+    for (std::size_t i = 0; i < vertices; ++i)
+        if (system_.pinned(i)) pins.push_back(std::uint32_t(i));
+    for (std::size_t i = 0; i < vertices && !pins.empty(); ++i) {
+        if (system_.pinned(i)) continue;
+        std::uint32_t nearest = pins.front();
+        for (std::uint32_t pin : pins)
+            if (glm::distance(restPositions_[i], restPositions_[pin]) < glm::distance(restPositions_[i], restPositions_[nearest]))
+                nearest = pin;
+        tethers_.push_back({std::uint32_t(i), nearest,
+                            (1.0f + settings_.strainLimit) * glm::distance(restPositions_[i], restPositions_[nearest])});
+    }
 }
 
 std::unique_ptr<engine::SimulationState> ClothSimulation::initialState() const {
@@ -239,27 +255,38 @@ void ClothSimulation::limitStrain(ClothState& state, float h) const {
     // towards each other by their shares, and the moved ends' velocities take the displacement
     // over the substep, as if they had moved there. Sequential, so the same on any thread count.
     if (settings_.strainIterations == 0) return;
-    const float stretch = 1.0f + settings_.strainLimit;
-    // A pass that finds no spring longer than this (relative to its limit) is the last.
-    constexpr float kTolerance = 1e-5f;
+    // A spring longer than its limit is shortened a little further, to 99% of the stretch the
+    // limit allows: the slack lets the passes end (no spring over its limit, exactly) after a
+    // few passes instead of creeping towards the limit.
+    const float longest = 1.0f + settings_.strainLimit;
+    const float target = 1.0f + 0.99f * settings_.strainLimit;
+    for (const Tether& tether : tethers_) {
+        const glm::vec3 d = state.positions[tether.vertex] - state.positions[tether.pin];
+        const float lengthSquared = glm::dot(d, d);
+        if (lengthSquared <= tether.longest * tether.longest) continue;
+        const glm::vec3 move = (tether.longest / std::sqrt(lengthSquared) - 1.0f) * d;
+        state.positions[tether.vertex] += move;
+        state.velocities[tether.vertex] += move / h;
+    }
     const std::vector<Spring>& springs = system_.springs();
     for (int pass = 0; pass < settings_.strainIterations; ++pass) {
-        bool stretched = false;
+        bool corrected = false;
         for (const LimitedSpring& entry : limited_) {
             const Spring& spring = springs[entry.spring];
             const glm::vec3 d = state.positions[spring.b] - state.positions[spring.a];
-            const float length = glm::length(d);
-            const float longest = stretch * spring.restLength;
-            if (length <= longest) continue;
-            if (length > longest * (1.0f + kTolerance)) stretched = true;
-            const glm::vec3 excess = ((length - longest) / length) * d;
+            const float lengthSquared = glm::dot(d, d);
+            const float limit = longest * spring.restLength;
+            if (lengthSquared <= limit * limit) continue;
+            corrected = true;
+            const float length = std::sqrt(lengthSquared);
+            const glm::vec3 excess = ((length - target * spring.restLength) / length) * d;
             const glm::vec3 moveA = entry.shareA * excess, moveB = (entry.shareA - 1.0f) * excess;
             state.positions[spring.a] += moveA;
             state.velocities[spring.a] += moveA / h;
             state.positions[spring.b] += moveB;
             state.velocities[spring.b] += moveB / h;
         }
-        if (!stretched) break;
+        if (!corrected) break;
     }
 }
 

@@ -50,10 +50,12 @@ struct ClothSettings {
     Integrator integrator = Integrator::SymplecticEuler;
     // Provot's deformation constraint: after each substep, structural and shear springs
     // longer than (1 + strainLimit) times their rest length are shortened to it, in passes
-    // over the springs until none is or strainIterations passes are done (0: no limiting).
-    // The passes go outwards from the pinned vertices and move the end farther from them
-    // (both ends halfway where they are as far), so that a hanging sheet is corrected in one
-    // or two passes instead of a correction creeping one spring per pass.
+    // (to 99% of the allowed stretch, so that the passes end), in passes over the springs
+    // until none is longer or strainIterations passes are done (0: no limiting).
+    // The passes go outwards from the pinned vertices. Before them, every free vertex is kept
+    // within (1 + strainLimit) times its rest distance of its nearest pinned vertex
+    // (long-range attachments, Kim, Chentanez and Mueller 2012): a sheet hanging from its
+    // corners would otherwise need a pass per spring between the corner and the far edge.
     float strainLimit = 0.1f;
     int strainIterations = 50;
 
@@ -119,6 +121,11 @@ private:
         float shareA;
     };
     std::vector<LimitedSpring> limited_;
+    struct Tether {
+        std::uint32_t vertex, pin;
+        float longest;  // metres
+    };
+    std::vector<Tether> tethers_;
     std::vector<glm::vec3> restPositions_;
     std::vector<glm::vec2> uvs_;
     std::vector<std::uint32_t> indices_;

@@ -64,7 +64,7 @@ TEST(Cloth, StrainLimitingHoldsStructuralSpringsAtTheLimitWherePlainSpringsStret
     const auto plainState = simulate(plain, 75);
     const float limitedStrain = limited.maxStructuralStrain(*limitedState);
     const float plainStrain = plain.maxStructuralStrain(*plainState);
-    EXPECT_LE(limitedStrain, 0.02f + 1e-4f);
+    EXPECT_LE(limitedStrain, 0.02f + 1e-6f);  // float rounding of the lengths
     EXPECT_GT(limitedStrain, 0.01f);  // it hangs taut against the limit, not slack
     EXPECT_GT(plainStrain, 5.0f * 0.02f) << "the soft springs alone should stretch far past the limit";
     // Settled: nothing moves faster than a few centimetres per second.

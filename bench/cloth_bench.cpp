@@ -1,0 +1,84 @@
+// Cloth simulation speed: simulated seconds per wall second, one thread, with Google Benchmark:
+//
+//   build/bin/cloth_bench [--benchmark_filter=Cloth/64]
+//
+// A sheet of N x N vertices (1 m x 1 m, 0.2 kg, the plugin's default springs) hangs from two
+// corners in a gusting wind, stepped at 60 steps per second with the fewest substeps its
+// stability bound allows and Provot's strain limit at 2%. Each benchmark iteration simulates
+// one second after a settling second; the counters are `realtime_factor` (simulated seconds
+// per wall second) and `max_strain` (the largest structural strain at the end, which the
+// strain limit should hold at 0.02). N is 64, 128 and 256. The last line is
+// cloth_64_realtime_factor=<x>.
+
+#include "cloth.h"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace {
+
+physics::ClothSettings benchSheet(int n) {
+    physics::ClothSettings s;
+    s.resolution = {n, n};
+    s.plane = physics::ClothSettings::Plane::XY;
+    s.pinned = {{0, n - 1}, {n - 1, n - 1}};
+    s.wind = {0.0f, 0.0f, 4.0f};
+    s.gust = 0.5f;
+    s.timeStep = 1.0 / 60.0;
+    s.strainLimit = 0.02f;
+    // The fewest substeps the symplectic Euler bound allows for these springs and masses
+    // (read from a sheet with far more, which the bound accepts).
+    s.substeps = 1000000;
+    const double bound = physics::ClothSimulation(s).system().stableStep(s.integrator, s.damping);
+    s.substeps = int(std::ceil(s.timeStep / bound));
+    return s;
+}
+
+double realtimeFactor64 = 0.0;
+
+void Cloth(benchmark::State& benchmarkState) {
+    const int n = int(benchmarkState.range(0));
+    const physics::ClothSimulation cloth(benchSheet(n));
+    std::unique_ptr<engine::SimulationState> state = cloth.initialState();
+    engine::StepContext context;
+    context.threads = 1;
+    context.timeStep = cloth.timeStep();
+    const int stepsPerSecond = int(std::lround(1.0 / cloth.timeStep()));
+    auto advance = [&](int steps) {
+        for (int i = 0; i < steps; ++i) {
+            context.time = double(context.stepIndex) * context.timeStep;
+            cloth.step(*state, context);
+            ++context.stepIndex;
+        }
+    };
+    advance(stepsPerSecond);  // settle: the first second has the largest corrections
+    double simulated = 0.0, wall = 0.0;
+    for (auto _ : benchmarkState) {
+        const auto start = std::chrono::steady_clock::now();
+        advance(stepsPerSecond);
+        wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        simulated += 1.0;
+    }
+    const double factor = simulated / wall;
+    benchmarkState.counters["realtime_factor"] = factor;
+    benchmarkState.counters["substeps"] = cloth.settings().substeps;
+    benchmarkState.counters["max_strain"] = cloth.maxStructuralStrain(static_cast<const physics::ClothState&>(*state));
+    if (n == 64) realtimeFactor64 = factor;
+}
+
+BENCHMARK(Cloth)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    std::printf("cloth_64_realtime_factor=%.3f\n", realtimeFactor64);
+    return 0;
+}
