@@ -259,7 +259,7 @@ void ClothSimulation::limitStrain(ClothState& state, float h) const {
     // limit allows: the slack lets the passes end (no spring over its limit, exactly) after a
     // few passes instead of creeping towards the limit.
     const float longest = 1.0f + settings_.strainLimit;
-    const float target = 1.0f + 0.99f * settings_.strainLimit;
+    const float target = 1.0f + 0.95f * settings_.strainLimit;
     for (const Tether& tether : tethers_) {
         const glm::vec3 d = state.positions[tether.vertex] - state.positions[tether.pin];
         const float lengthSquared = glm::dot(d, d);
