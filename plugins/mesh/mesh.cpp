@@ -14,6 +14,8 @@
 #include "point_cloud.h"
 #include "stl_reader.h"
 
+#include <spheres/sphere_set.h>
+
 #include <engine/geometry.h>
 #include <engine/plugin.h>
 #include <engine/raster.h>
@@ -53,7 +55,7 @@ std::shared_ptr<engine::Shape> pointCloudShape(PointCloud points, float radius, 
     std::vector<std::uint32_t> slots;
     std::vector<glm::vec3> palette;
     if (!points.colors.empty()) slots = colorSlots(points.colors, palette);
-    auto shape = std::make_shared<PointCloudShape>(std::move(points.positions), radius, std::move(slots));
+    auto shape = std::make_shared<spheres::SphereSetShape>(std::move(points.positions), radius, std::move(slots));
     const engine::Value* fileValue = properties.getValue("file");
     const engine::FileLoc loc = fileValue ? fileValue->loc() : properties.loc();
     for (std::size_t slot = 0; slot < palette.size(); ++slot) {

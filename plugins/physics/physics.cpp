@@ -1,16 +1,18 @@
 // The physics plugin: simulated geometry on the engine's simulation contract
-// (docs/simulation.md). "cloth" is a mass-spring sheet; docs/physics.md has every key. This
-// file only turns scene keys into settings; the physics and its checks are in the library
-// (cloth.h, mass_spring.h, colliders.h), whose InvalidSetting errors are reported here at the
-// key they name.
+// (docs/simulation.md). "cloth" is a mass-spring sheet, "particles" a particle system;
+// docs/physics.md has every key. This file only turns scene keys into settings; the physics
+// and its checks are in the library (cloth.h, particles.h, mass_spring.h, colliders.h), whose
+// InvalidSetting errors are reported here at the key they name.
 
 #include "cloth.h"
 #include "invalid_setting.h"
+#include "particles.h"
 
 #include <csg/parse.h>
 
 #include <engine/plugin.h>
 #include <engine/properties.h>
+#include <engine/raster.h>
 
 #include <cmath>
 
@@ -97,12 +99,53 @@ std::shared_ptr<engine::Geometry> createCloth(const Properties& properties, engi
     }
 }
 
+physics::ParticleSettings readParticleSettings(const Properties& p, engine::HostServices& services) {
+    physics::ParticleSettings s;
+    s.emitter = p.getEnum("emitter", "point", {"point", "disk"}) == "point" ? physics::ParticleSettings::Emitter::Point
+                                                                           : physics::ParticleSettings::Emitter::Disk;
+    s.position = p.get<glm::vec3>("position", s.position);
+    s.direction = p.get<glm::vec3>("direction", s.direction);
+    s.emitterRadius = p.get<float>("emitter_radius", s.emitterRadius, Range::nonNegative());
+    s.rate = p.get<float>("rate", s.rate, Range::nonNegative());
+    s.speed = p.get<float>("speed", s.speed, Range::nonNegative());
+    s.speedJitter = p.get<float>("speed_jitter", s.speedJitter, Range::unit());
+    s.spread = p.get<float>("spread", s.spread, Range{0.0, 180.0});
+    s.lifetime = p.get<float>("lifetime", s.lifetime, Range::positive());
+    s.lifetimeJitter = p.get<float>("lifetime_jitter", s.lifetimeJitter, Range::unit());
+    s.seed = std::uint64_t(p.get<int>("seed", int(s.seed), Range::nonNegative()));
+    s.maxParticles = p.get<int>("max_particles", s.maxParticles, Range{0, physics::ParticleSimulation::kMaxParticles});
+    s.gravity = p.get<glm::vec3>("gravity", s.gravity);
+    s.wind = p.get<glm::vec3>("wind", s.wind);
+    s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
+    s.attractor = p.get<glm::vec3>("attractor", s.attractor);
+    s.attraction = p.get<float>("attraction", s.attraction);
+    s.colliders = readColliders(p, services);
+    s.response.restitution = p.get<float>("restitution", s.response.restitution, Range::unit());
+    s.response.friction = p.get<float>("friction", s.response.friction, Range::nonNegative());
+    s.radius = p.get<float>("radius", s.radius, Range::positive());
+    s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
+    s.startTime = p.get<double>("start_time", s.startTime);
+    return s;
+}
+
+std::shared_ptr<engine::Geometry> createParticles(const Properties& properties, engine::HostServices& services) {
+    try {
+        return std::make_shared<engine::SimulatedGeometry>(
+            std::make_shared<physics::ParticleSimulation>(readParticleSettings(properties, services)));
+    } catch (const physics::InvalidSetting& e) {
+        throw properties.error(e.key(), e.what());
+    }
+}
+
 void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::Simulation>();
+    registrar.uses<engine::RasterShape>();
+    registrar.add<engine::Geometry>("particles", "a simulated particle system {emitter, rate, lifetime, speed, spread, colliders, ...}",
+                                    &createParticles);
     registrar.add<engine::Geometry>("cloth", "a simulated mass-spring sheet {resolution, size, pinned, wind, colliders, ...}",
                                     &createCloth);
 }
 
 }  // namespace
 
-ENGINE_PLUGIN("physics", "Simulated cloth (mass-spring sheets) on the simulation contract", registerTypes)
+ENGINE_PLUGIN("physics", "Simulated cloth (mass-spring sheets) and particle systems", registerTypes)

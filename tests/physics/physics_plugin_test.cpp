@@ -1,4 +1,4 @@
-// The "cloth" geometry as scenes see it: build/plugins/physics.so loaded like the
+// The "cloth" and "particles" geometries as scenes see them: build/plugins/physics.so loaded like the
 // applications load it, every bad setting an error at its key, the shipped scenes loading
 // and stepping, and a frame rendered from the baked cache bit for bit the frame rendered after
 // simulating from the start.
@@ -7,6 +7,7 @@
 #include "render_support.h"
 
 #include <engine/image.h>
+#include <engine/raster.h>
 #include <engine/simulation.h>
 
 #include <gtest/gtest.h>
@@ -69,6 +70,38 @@ TEST_F(ClothPlugin, BadSettingsAreErrorsNamingTheKey) {
     }
 }
 
+TEST_F(ClothPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "particles", "emitter": "disk", "rate": 120, "radius": 0.05, "colliders": [{"type": "plane"}]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    EXPECT_EQ(simulated->simulation().stateFormat(), "physics.particles/1");
+    simulated->setThreads(1);
+    const auto shape = geometry->evaluate(0.5);
+    EXPECT_EQ(shape->primitiveCount(), 60u);  // 2 a step for 30 steps, none expired yet
+    EXPECT_NE(engine::rasterShape(*shape), nullptr);
+    EXPECT_EQ(engine::rasterShape(*shape)->tessellate(0.01f).triangleCount(), 60u * 8u);
+
+    struct Case {
+        const char* json;
+        const char* key;
+        const char* message;
+    };
+    const Case cases[] = {
+        {R"({"type": "particles", "max_particles": 2000000})", "geometry.max_particles", "in [0, 1000000]"},
+        {R"({"type": "particles", "drag": 100})", "geometry.drag", "smaller time_step"},
+        {R"({"type": "particles", "direction": [0, 0, 0]})", "geometry.direction", "zero"},
+        {R"({"type": "particles", "restitution": 1.5})", "geometry.restitution", "in [0, 1]"},
+        {R"({"type": "particles", "emitter": "cube"})", "geometry.emitter", "disk"},
+        {R"({"type": "particles", "lifetime": 0})", "geometry.lifetime", "> 0"},
+    };
+    for (const Case& c : cases) {
+        const engine::Diagnostic d = creationError(c.json);
+        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
+        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
+    }
+}
+
 TEST_F(ClothPlugin, ACsgColliderReadsTheCsgTreeFormat) {
     const auto geometry = createGeometry(plugintest::parseProperties(R"({"type": "cloth", "resolution": [4, 4],
         "center": [0, 0.3, 0], "colliders": [{"type": "csg", "solid": {"type": "box", "size": [2, 0.4, 2]}}]})"));
@@ -80,22 +113,23 @@ TEST_F(ClothPlugin, ACsgColliderReadsTheCsgTreeFormat) {
 }
 
 TEST_F(ClothPlugin, TheShippedScenesLoadAndStep) {
-    for (const char* name : {"flag.json", "cloth-drape.json"}) {
+    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
         const engine::Value* geometries = scene.find("geometries");
         ASSERT_NE(geometries, nullptr) << name;
-        int cloths = 0;
+        int simulated = 0;
         for (const auto& [key, value] : geometries->members()) {
             const engine::Value* type = value.find("type");
-            if (!type || type->asString() != "cloth") continue;
-            ++cloths;
+            if (!type || (type->asString() != "cloth" && type->asString() != "particles")) continue;
+            ++simulated;
             engine::Properties properties(value, "geometries." + key, file.parent_path());
             const auto geometry = createGeometry(properties);
             static_cast<engine::SimulatedGeometry&>(*geometry).setThreads(1);
-            ASSERT_TRUE(geometry->evaluate(2.0 / 24.0)->triangles()) << name;
+            const auto shape = geometry->evaluate(2.0 / 24.0);
+            ASSERT_TRUE(shape->triangles() || shape->primitiveCount() > 0) << name;
         }
-        EXPECT_EQ(cloths, 1) << name;
+        EXPECT_EQ(simulated, 1) << name;
     }
 }
 

@@ -1,0 +1,85 @@
+#pragma once
+
+// A particle system: an emitter (a point or a disk) that releases particles at a steady rate
+// with seeded random directions in a cone, speeds and lifetimes; gravity, wind drag and a
+// point attractor; collisions with planes, spheres and CSG solids with restitution and
+// friction. Particles are drawn as spheres (spheres::SphereSetShape). docs/physics.md has every setting.
+
+#include "colliders.h"
+
+#include <engine/simulation.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace physics {
+
+struct ParticleSettings {
+    enum class Emitter : std::uint8_t { Point, Disk };
+    Emitter emitter = Emitter::Point;
+    glm::vec3 position{0.0f};           // m, the emitter's centre
+    glm::vec3 direction{0.0f, 1.0f, 0.0f};  // the cone's axis and the disk's normal
+    float emitterRadius = 0.5f;         // m, the disk's
+    float rate = 100.0f;                // particles per second
+    float speed = 2.0f;                 // m/s
+    float speedJitter = 0.0f;           // speeds uniform in speed (1 +- speedJitter)
+    float spread = 15.0f;               // degrees: directions uniform in the cone of this half-angle
+    float lifetime = 2.0f;              // s
+    float lifetimeJitter = 0.0f;        // lifetimes uniform in lifetime (1 +- lifetimeJitter)
+    std::uint64_t seed = 1;
+    int maxParticles = 10000;           // alive at once; emission stops while there are as many
+
+    glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s^2
+    glm::vec3 wind{0.0f};                // m/s
+    float drag = 0.0f;                   // 1/s: acceleration drag (wind - v)
+    glm::vec3 attractor{0.0f};           // m
+    float attraction = 0.0f;             // m^3/s^2: acceleration attraction / r^2 towards the attractor
+    Colliders colliders;
+    ContactResponse response{0.5f, 0.2f};
+    float radius = 0.02f;                // m: the drawn sphere, and the distance kept from colliders
+
+    double timeStep = 1.0 / 60.0;        // s
+    double startTime = 0.0;
+};
+
+struct ParticleState final : engine::SimulationState {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> velocities;
+    std::vector<float> ages;       // s since birth
+    std::vector<float> lifetimes;  // s
+
+    std::unique_ptr<engine::SimulationState> clone() const override { return std::make_unique<ParticleState>(*this); }
+    void write(engine::StateWriter& writer) const override;
+    std::size_t byteSize() const override { return sizeof *this + positions.size() * (2 * sizeof(glm::vec3) + 2 * sizeof(float)); }
+};
+
+class ParticleSimulation final : public engine::Simulation {
+public:
+    static constexpr int kMaxParticles = 1000000;
+
+    // Throws InvalidSetting naming the key of a setting it cannot simulate.
+    explicit ParticleSimulation(ParticleSettings settings);
+
+    std::string stateFormat() const override { return "physics.particles/1"; }
+    double timeStep() const override { return settings_.timeStep; }
+    double startTime() const override { return settings_.startTime; }
+    std::unique_ptr<engine::SimulationState> initialState() const override;
+    // Emits the particles born in this step (at its start), moves every particle by symplectic
+    // Euler, resolves collisions, then removes those whose age passed their lifetime.
+    void step(engine::SimulationState& state, const engine::StepContext& context) const override;
+    std::unique_ptr<engine::SimulationState> readState(engine::StateReader& reader) const override;
+    std::shared_ptr<const engine::Shape> shape(const engine::SimulationState& state) const override;
+
+    const ParticleSettings& settings() const { return settings_; }
+    // Particles born in steps [0, step): floor(rate * step * timeStep), the same whatever the
+    // step length rounds to.
+    std::uint64_t bornBefore(std::int64_t step) const;
+
+private:
+    void emit(ParticleState& state, const engine::StepContext& context) const;
+    ParticleSettings settings_;
+    glm::vec3 axis_, tangent_, bitangent_;  // the emitter's frame
+};
+
+}  // namespace physics
