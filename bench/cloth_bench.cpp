@@ -5,7 +5,7 @@
 // A sheet of N x N vertices (1 m x 1 m, 0.2 kg, the plugin's default springs) hangs from two
 // corners in a gusting wind, stepped at 60 steps per second with the fewest substeps its
 // stability bound allows and Provot's strain limit at 2%. Each benchmark iteration simulates
-// one second after a settling second; the counters are `realtime_factor` (simulated seconds
+// half a second after a settling quarter second; the counters are `realtime_factor` (simulated seconds
 // per wall second) and `max_strain` (the largest structural strain at the end, which the
 // strain limit should hold at 0.02). N is 64, 128 and 256. The last line is
 // cloth_64_realtime_factor=<x>.
@@ -55,13 +55,13 @@ void Cloth(benchmark::State& benchmarkState) {
             ++context.stepIndex;
         }
     };
-    advance(stepsPerSecond);  // settle: the first second has the largest corrections
+    advance(stepsPerSecond / 4);  // settle: the first steps have the largest corrections
     double simulated = 0.0, wall = 0.0;
     for (auto _ : benchmarkState) {
         const auto start = std::chrono::steady_clock::now();
-        advance(stepsPerSecond);
+        advance(stepsPerSecond / 2);
         wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        simulated += 1.0;
+        simulated += 0.5;
     }
     const double factor = simulated / wall;
     benchmarkState.counters["realtime_factor"] = factor;
@@ -70,7 +70,7 @@ void Cloth(benchmark::State& benchmarkState) {
     if (n == 64) realtimeFactor64 = factor;
 }
 
-BENCHMARK(Cloth)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(Cloth)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 
