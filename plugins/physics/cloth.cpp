@@ -38,44 +38,37 @@ glm::vec3 restPosition(const ClothSettings& settings, int column, int row) {
 }
 
 // The sheet's springs in the order ClothSimulation keeps them: structural, shear, bend.
-struct GridSprings {
-    std::vector<Spring> springs;
-    std::size_t structural = 0, shear = 0;
-};
-
-GridSprings gridSprings(const ClothSettings& settings) {
+std::vector<Spring> gridSprings(const ClothSettings& settings) {
     const int nu = settings.resolution.x, nv = settings.resolution.y;
     auto index = [nu](int column, int row) { return std::uint32_t(row * nu + column); };
-    GridSprings result;
+    std::vector<Spring> springs;
     auto join = [&](int c0, int r0, int c1, int r1, float stiffness) {
         const float length = glm::length(restPosition(settings, c1, r1) - restPosition(settings, c0, r0));
-        result.springs.push_back({index(c0, r0), index(c1, r1), length, stiffness});
+        springs.push_back({index(c0, r0), index(c1, r1), length, stiffness});
     };
     for (int row = 0; row < nv; ++row)
         for (int column = 0; column < nu; ++column) {
             if (column + 1 < nu) join(column, row, column + 1, row, settings.stretchStiffness);
             if (row + 1 < nv) join(column, row, column, row + 1, settings.stretchStiffness);
         }
-    result.structural = result.springs.size();
     for (int row = 0; row + 1 < nv; ++row)
         for (int column = 0; column + 1 < nu; ++column) {
             join(column, row, column + 1, row + 1, settings.shearStiffness);
             join(column + 1, row, column, row + 1, settings.shearStiffness);
         }
-    result.shear = result.springs.size() - result.structural;
     for (int row = 0; row < nv; ++row)
         for (int column = 0; column < nu; ++column) {
             if (column + 2 < nu) join(column, row, column + 2, row, settings.bendStiffness);
             if (row + 2 < nv) join(column, row, column, row + 2, settings.bendStiffness);
         }
-    return result;
+    return springs;
 }
 
-MassSpringSystem buildSystem(const ClothSettings& settings, const GridSprings& grid) {
+MassSpringSystem buildSystem(const ClothSettings& settings, std::vector<Spring> springs) {
     const std::size_t count = std::size_t(settings.resolution.x) * std::size_t(settings.resolution.y);
     std::vector<bool> pinned(count, false);
     for (const glm::ivec2& pin : settings.pinned) pinned[std::size_t(pin.y * settings.resolution.x + pin.x)] = true;
-    return MassSpringSystem(std::vector<float>(count, settings.mass / float(count)), grid.springs, std::move(pinned));
+    return MassSpringSystem(std::vector<float>(count, settings.mass / float(count)), std::move(springs), std::move(pinned));
 }
 
 const char* integratorName(Integrator integrator) {
@@ -111,8 +104,9 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
                                          std::to_string(float(h) * settings_.drag / density) +
                                          " is above 1: the drag would reverse the sheet's motion within a substep; use more substeps");
 
-    const GridSprings grid = gridSprings(settings_);
-    structuralCount_ = grid.structural;
+    const auto nuCells = std::size_t(settings_.resolution.x - 1), nvCells = std::size_t(settings_.resolution.y - 1);
+    structuralCount_ = nuCells * (nvCells + 1) + (nuCells + 1) * nvCells;  // as gridSprings() lays them out
+    const std::size_t shearCount = 2 * nuCells * nvCells;
 
     const int nu = settings_.resolution.x, nv = settings_.resolution.y;
     for (int row = 0; row < nv; ++row)
@@ -125,7 +119,7 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
             const auto corner = std::uint32_t(vertexIndex(column, row)), above = corner + std::uint32_t(nu);
             indices_.insert(indices_.end(), {corner, corner + 1, above + 1, corner, above + 1, above});
         }
-    orderLimitedSprings(grid.structural + grid.shear);
+    orderLimitedSprings(structuralCount_ + shearCount);
     firstTriangle_.assign(restPositions_.size() + 1, 0);
     for (std::uint32_t v : indices_) ++firstTriangle_[v + 1];
     for (std::size_t i = 0; i < restPositions_.size(); ++i) firstTriangle_[i + 1] += firstTriangle_[i];

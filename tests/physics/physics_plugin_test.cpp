@@ -18,12 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ClothPlugin : public plugintest::PluginTest {
+class PhysicsPlugin : public plugintest::PluginTest {
 protected:
-    ClothPlugin() : PluginTest("physics") {}
+    PhysicsPlugin() : PluginTest("physics") {}
 };
 
-TEST_F(ClothPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
+TEST_F(PhysicsPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
     const auto geometry = createGeometry(plugintest::parseProperties(
         R"({"type": "cloth", "resolution": [6, 5], "pinned": [[0, 4], [5, 4]]})"));
     auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
@@ -40,7 +40,7 @@ TEST_F(ClothPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
     EXPECT_LT(later->triangles()->positions[0].y, rest->triangles()->positions[0].y - 0.05f);
 }
 
-TEST_F(ClothPlugin, BadSettingsAreErrorsNamingTheKey) {
+TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
     struct Case {
         const char* json;
         const char* key;
@@ -70,7 +70,7 @@ TEST_F(ClothPlugin, BadSettingsAreErrorsNamingTheKey) {
     }
 }
 
-TEST_F(ClothPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
+TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
     const auto geometry = createGeometry(plugintest::parseProperties(
         R"({"type": "particles", "emitter": "disk", "rate": 120, "radius": 0.05, "colliders": [{"type": "plane"}]})"));
     auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
@@ -102,7 +102,7 @@ TEST_F(ClothPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
     }
 }
 
-TEST_F(ClothPlugin, ACsgColliderReadsTheCsgTreeFormat) {
+TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
     const auto geometry = createGeometry(plugintest::parseProperties(R"({"type": "cloth", "resolution": [4, 4],
         "center": [0, 0.3, 0], "colliders": [{"type": "csg", "solid": {"type": "box", "size": [2, 0.4, 2]}}]})"));
     auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
@@ -112,7 +112,7 @@ TEST_F(ClothPlugin, ACsgColliderReadsTheCsgTreeFormat) {
     for (const glm::vec3& p : geometry->evaluate(1.0)->triangles()->positions) EXPECT_NEAR(p.y, 0.21f, 1e-3f);
 }
 
-TEST_F(ClothPlugin, TheShippedScenesLoadAndStep) {
+TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
     for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
