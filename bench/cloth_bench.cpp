@@ -5,10 +5,10 @@
 // A sheet of N x N vertices (1 m x 1 m, 0.2 kg, the plugin's default springs) hangs from two
 // corners in a gusting wind, stepped at 60 steps per second with the fewest substeps its
 // stability bound allows and Provot's strain limit at 2%. Each benchmark iteration simulates
-// half a second after a settling quarter second; the counters are `realtime_factor` (simulated seconds
-// per wall second) and `max_strain` (the largest structural strain at the end, which the
-// strain limit should hold at 0.02). N is 64, 128 and 256. The last line is
-// cloth_64_realtime_factor=<x>.
+// half a second after a settling quarter second; the counters are `realtime_factor`
+// (simulated seconds per wall second), `realtime_factor_cpu` (per second of processor time),
+// `substeps` and `max_strain` (the largest structural strain at the end, which the strain
+// limit holds at 0.02). N is 64, 128 and 256. The last line is cloth_64_realtime_factor=<x>.
 
 #include "cloth.h"
 
@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 
 namespace {
@@ -56,15 +57,20 @@ void Cloth(benchmark::State& benchmarkState) {
         }
     };
     advance(stepsPerSecond / 4);  // settle: the first steps have the largest corrections
-    double simulated = 0.0, wall = 0.0;
+    double simulated = 0.0, wall = 0.0, cpu = 0.0;
     for (auto _ : benchmarkState) {
         const auto start = std::chrono::steady_clock::now();
+        const std::clock_t cpuStart = std::clock();
         advance(stepsPerSecond / 2);
         wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        cpu += double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
         simulated += 0.5;
     }
     const double factor = simulated / wall;
     benchmarkState.counters["realtime_factor"] = factor;
+    // Per second of this process's processor time: what a machine busy with other work
+    // disturbs less than the wall clock.
+    benchmarkState.counters["realtime_factor_cpu"] = simulated / cpu;
     benchmarkState.counters["substeps"] = cloth.settings().substeps;
     benchmarkState.counters["max_strain"] = cloth.maxStructuralStrain(static_cast<const physics::ClothState&>(*state));
     if (n == 64) realtimeFactor64 = factor;
