@@ -38,7 +38,7 @@ set(no_solid_packages "-DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON|-DCMAKE_DISABLE_FIND
 add_test(NAME configure_csg_without_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/csg-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}|-DENGINE_WITH_SOLID=OFF"
-                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: csg mesh shapes terrain; left out: solid" ${check_script})
+                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: csg mesh physics shapes terrain; left out: solid" ${check_script})
 add_test(NAME configure_solid_needs_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/solid-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}" -DEXPECT_FAILURE=ON
