@@ -47,7 +47,9 @@ std::unique_ptr<engine::SimulationState> ParticleSimulation::initialState() cons
 std::uint64_t ParticleSimulation::bornBefore(std::int64_t step) const {
     // A millionth of a particle of slack, so that a rate that is a whole number of particles
     // per step gives that number in every step despite the rounding of rate * step * timeStep.
-    return std::uint64_t(std::floor(double(settings_.rate) * double(step) * settings_.timeStep + 1e-6));
+    const double born = std::floor(double(settings_.rate) * double(step) * settings_.timeStep + 1e-6);
+    // Beyond 2^63 births (absurd rates over absurd times) the count saturates: the cast stays defined.
+    return born < 9.2e18 ? std::uint64_t(born) : std::uint64_t(9.2e18);
 }
 
 void ParticleSimulation::emit(ParticleState& state, const engine::StepContext& context) const {
