@@ -245,11 +245,11 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
 
 void ClothSimulation::limitStrain(ClothState& state, float h) const {
     // Provot's deformation constraint, as Gauss-Seidel passes in a fixed order (outwards from
-    // the pins): each over-stretched spring is shortened to its limit by moving its ends
+    // the pins): each over-stretched spring is shortened below its limit by moving its ends
     // towards each other by their shares, and the moved ends' velocities take the displacement
     // over the substep, as if they had moved there. Sequential, so the same on any thread count.
     if (settings_.strainIterations == 0) return;
-    // A spring longer than its limit is shortened a little further, to 99% of the stretch the
+    // A spring longer than its limit is shortened a little further, to 95% of the stretch the
     // limit allows: the slack lets the passes end (no spring over its limit, exactly) after a
     // few passes instead of creeping towards the limit.
     const float longest = 1.0f + settings_.strainLimit;

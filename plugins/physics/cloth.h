@@ -50,7 +50,7 @@ struct ClothSettings {
     Integrator integrator = Integrator::SymplecticEuler;
     // Provot's deformation constraint: after each substep, structural and shear springs
     // longer than (1 + strainLimit) times their rest length are shortened to it, in passes
-    // (to 99% of the allowed stretch, so that the passes end), in passes over the springs
+    // (to 95% of the allowed stretch, so that the passes end), in passes over the springs
     // until none is longer or strainIterations passes are done (0: no limiting).
     // The passes go outwards from the pinned vertices. Before them, every free vertex is kept
     // within (1 + strainLimit) times its rest distance of its nearest pinned vertex
