@@ -12,6 +12,11 @@ if(ENGINE_WERROR)
   add_compile_options(-Werror)
 endif()
 if(ENGINE_SANITIZE)
+  # -O1 with line tables only (after the build type's flags, so these win): at the usual -O2 -g
+  # the sanitizers' instrumentation made compiling three times as slow (the scene loader: 119 s
+  # of processor time against 41 s), which was most of CI's time, while the stack traces keep
+  # their files and lines.
+  add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
