@@ -1,0 +1,287 @@
+#include "animation_jobs.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace character {
+
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
+glm::quat asQuat(const glm::vec4& v) { return {v.w, v.x, v.y, v.z}; }
+
+// Shortest-arc spherical interpolation, normalised. Close to parallel quaternions fall back to
+// a normalised lerp, where sin(theta) would lose the precision of the division.
+glm::quat slerp(const glm::quat& a, glm::quat b, float s) {
+    float cosTheta = glm::dot(a, b);
+    if (cosTheta < 0.0f) {
+        b = -b;
+        cosTheta = -cosTheta;
+    }
+    if (cosTheta > 0.9995f) return glm::normalize(a * (1.0f - s) + b * s);
+    const float theta = std::acos(cosTheta);
+    const float sinTheta = std::sin(theta);
+    return glm::normalize(a * (std::sin((1.0f - s) * theta) / sinTheta) + b * (std::sin(s * theta) / sinTheta));
+}
+
+// Cubic Hermite between values p0, p1 with out-tangent m0 of the first key and in-tangent m1
+// of the second, both already scaled by the interval's length (glTF's CUBICSPLINE).
+glm::vec4 hermite(const glm::vec4& p0, const glm::vec4& m0, const glm::vec4& p1, const glm::vec4& m1, float s) {
+    const float s2 = s * s, s3 = s2 * s;
+    return (2.0f * s3 - 3.0f * s2 + 1.0f) * p0 + (s3 - 2.0f * s2 + s) * m0 + (-2.0f * s3 + 3.0f * s2) * p1 +
+           (s3 - s2) * m1;
+}
+
+// A channel's value at `time`, as a vec4 (xyz, or a quaternion's x, y, z, w).
+glm::vec4 sampleChannel(const Clip& clip, const Channel& channel, float time) {
+    const float* times = clip.times.data() + channel.firstKey;
+    const glm::vec4* values = clip.values.data() + channel.firstValue;
+    const std::uint32_t count = channel.keyCount;
+    const bool cubic = channel.interpolation == Interpolation::CubicSpline;
+    // The value of key k: for CubicSpline the middle of its (in-tangent, value, out-tangent).
+    auto value = [&](std::uint32_t k) { return cubic ? values[3 * k + 1] : values[k]; };
+    if (time <= times[0]) return value(0);
+    if (time >= times[count - 1]) return value(count - 1);
+    const std::uint32_t k = std::uint32_t(std::upper_bound(times, times + count, time) - times) - 1;
+    const float dt = times[k + 1] - times[k];
+    const float s = (time - times[k]) / dt;
+    switch (channel.interpolation) {
+    case Interpolation::Step:
+        return value(k);
+    case Interpolation::Linear:
+        if (channel.target == ChannelTarget::Rotation) {
+            const glm::quat q = slerp(asQuat(values[k]), asQuat(values[k + 1]), s);
+            return {q.x, q.y, q.z, q.w};
+        }
+        return values[k] + (values[k + 1] - values[k]) * s;
+    case Interpolation::CubicSpline: {
+        glm::vec4 v = hermite(values[3 * k + 1], dt * values[3 * k + 2], values[3 * k + 4], dt * values[3 * k + 3], s);
+        if (channel.target == ChannelTarget::Rotation) v = glm::normalize(v);
+        return v;
+    }
+    }
+    return value(k);
+}
+
+// The cofactor matrix of m's upper 3x3: det(m) times its inverse transpose.
+glm::mat3 cofactors(const glm::mat3& m) {
+    return glm::mat3(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
+}
+
+}  // namespace
+
+float clipTime(const Clip& clip, double time, const Playback& playback) {
+    const double local = time * double(playback.speed);
+    const double duration = clip.duration();
+    if (!playback.loop || duration <= 0.0) return float(std::clamp(double(clip.start) + local, double(clip.start), double(clip.end)));
+    const double wrapped = local - duration * std::floor(local / duration);
+    return float(double(clip.start) + wrapped);
+}
+
+std::pair<float, float> synchronisedClipTimes(const Clip& a, const Clip& b, float beta, double time, float speed) {
+    const double cycle = (1.0 - beta) * a.duration() + double(beta) * b.duration();
+    if (cycle <= 0.0) return {a.start, b.start};
+    const double phases = time * double(speed) / cycle;
+    const double phase = phases - std::floor(phases);
+    return {float(a.start + phase * a.duration()), float(b.start + phase * b.duration())};
+}
+
+float crossFadeWeight(double time, double start, double duration) {
+    if (duration <= 0.0) return time >= start ? 1.0f : 0.0f;
+    const double s = std::clamp((time - start) / duration, 0.0, 1.0);
+    return float(s * s * (3.0 - 2.0 * s));
+}
+
+bool SamplingJob::validate() const {
+    if (clip == nullptr || rest.size() != output.size() || !std::isfinite(time)) return false;
+    for (const Channel& channel : clip->channels) {
+        const std::size_t valuesPerKey = channel.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        if (channel.joint >= output.size() || channel.keyCount == 0 ||
+            std::size_t(channel.firstKey) + channel.keyCount > clip->times.size() ||
+            channel.firstValue + valuesPerKey * channel.keyCount > clip->values.size())
+            return false;
+    }
+    return true;
+}
+
+bool SamplingJob::run() const {
+    if (!validate()) return false;
+    std::copy(rest.begin(), rest.end(), output.begin());
+    for (const Channel& channel : clip->channels) {
+        const glm::vec4 v = sampleChannel(*clip, channel, time);
+        JointTransform& joint = output[channel.joint];
+        switch (channel.target) {
+        case ChannelTarget::Translation: joint.translation = xyz(v); break;
+        case ChannelTarget::Rotation: joint.rotation = asQuat(v); break;
+        case ChannelTarget::Scale: joint.scale = xyz(v); break;
+        }
+    }
+    return true;
+}
+
+bool BlendingJob::validate() const {
+    if (rest.size() != output.size()) return false;
+    for (const BlendLayer& layer : layers)
+        if (layer.pose.size() != output.size() || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+    return true;
+}
+
+bool BlendingJob::run() const {
+    if (!validate()) return false;
+    const BlendLayer* only = nullptr;
+    std::size_t contributing = 0;
+    float total = 0.0f;
+    for (const BlendLayer& layer : layers)
+        if (layer.weight > 0.0f) {
+            only = &layer;
+            ++contributing;
+            total += layer.weight;
+        }
+    if (contributing <= 1) {
+        const std::span<const JointTransform> source = only ? only->pose : rest;
+        std::copy(source.begin(), source.end(), output.begin());
+        return true;
+    }
+    for (std::size_t j = 0; j < output.size(); ++j) {
+        glm::vec3 translation(0.0f), scale(0.0f);
+        glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
+        const glm::quat* reference = nullptr;
+        for (const BlendLayer& layer : layers) {
+            if (layer.weight <= 0.0f) continue;
+            const JointTransform& pose = layer.pose[j];
+            const float w = layer.weight / total;
+            translation += w * pose.translation;
+            scale += w * pose.scale;
+            // q and -q are the same rotation: add each in the hemisphere of the first.
+            if (!reference) reference = &pose.rotation;
+            rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+        }
+        output[j] = {translation, glm::normalize(rotation), scale};
+    }
+    return true;
+}
+
+bool LocalToModelJob::validate() const {
+    if (skeleton == nullptr || locals.size() != skeleton->size() || models.size() != skeleton->size()) return false;
+    for (std::size_t j = 0; j < skeleton->size(); ++j)
+        if (skeleton->parents[j] >= int(j)) return false;
+    return true;
+}
+
+bool LocalToModelJob::run() const {
+    if (!validate()) return false;
+    for (std::size_t j = 0; j < locals.size(); ++j) {
+        const int parent = skeleton->parents[j];
+        models[j] = (parent < 0 ? root : models[std::size_t(parent)]) * toMatrix(locals[j]);
+    }
+    return true;
+}
+
+void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning) {
+    for (std::size_t k = 0; k < mesh.palette.size(); ++k) skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k];
+}
+
+bool SkinningJob::validate() const {
+    const std::size_t n = positions.size();
+    if (joints.size() != n || weights.size() != n || outPositions.size() != n) return false;
+    if (!normals.empty() && normals.size() != n) return false;
+    if (outNormals.size() != normals.size()) return false;
+    const std::size_t paletteSize = skinning.size();
+    return std::all_of(joints.begin(), joints.end(), [paletteSize](const glm::u16vec4& j) {
+        return j.x < paletteSize && j.y < paletteSize && j.z < paletteSize && j.w < paletteSize;
+    });
+}
+
+bool SkinningJob::run() const {
+    if (!validate()) return false;
+    const bool withNormals = !normals.empty();
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+        const glm::u16vec4 j = joints[v];
+        const glm::vec4 w = weights[v];
+        // One blended matrix per vertex, then one transform: cheaper than four transforms
+        // when normals need the matrix's cofactors too.
+        const glm::mat4 m = w.x * skinning[j.x] + w.y * skinning[j.y] + w.z * skinning[j.z] + w.w * skinning[j.w];
+        outPositions[v] = glm::vec3(m * glm::vec4(positions[v], 1.0f));
+        if (withNormals) {
+            const glm::vec3 n = cofactors(glm::mat3(m)) * normals[v];
+            const float length2 = glm::dot(n, n);
+            // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
+            outNormals[v] = length2 > 0.0f ? n * (1.0f / std::sqrt(length2)) : normals[v];
+            // Cofactors carry det(m)'s sign: a mirroring matrix would flip the normal inside out.
+            if (glm::determinant(glm::mat3(m)) < 0.0f) outNormals[v] = -outNormals[v];
+        }
+    }
+    return true;
+}
+
+bool TwoBoneIkJob::validate() const {
+    if (!rootRotation || !midRotation || !newMid || !newEnd) return false;
+    if (!finite(root) || !finite(mid) || !finite(end) || !finite(target) || !finite(pole)) return false;
+    return glm::length(mid - root) > 0.0f && glm::length(end - mid) > 0.0f;
+}
+
+namespace {
+
+// The shortest rotation taking direction `from` to direction `to` (both non-zero).
+glm::quat rotationBetween(const glm::vec3& from, const glm::vec3& to) {
+    const glm::vec3 a = glm::normalize(from), b = glm::normalize(to);
+    const float c = glm::dot(a, b);
+    if (c < -0.999999f) {
+        // Opposite: half a turn about any axis perpendicular to a.
+        glm::vec3 axis = glm::cross(glm::vec3(1.0f, 0.0f, 0.0f), a);
+        if (glm::dot(axis, axis) < 1e-6f) axis = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), a);
+        return glm::angleAxis(engine::kPi, glm::normalize(axis));
+    }
+    const glm::vec3 axis = glm::cross(a, b);
+    return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
+}
+
+// A unit vector perpendicular to unit `u`, towards `towards` where that is not parallel to u.
+glm::vec3 perpendicularTowards(const glm::vec3& u, const glm::vec3& towards, const glm::vec3& fallback) {
+    for (const glm::vec3& candidate : {towards, fallback, glm::vec3(0, 0, 1), glm::vec3(0, 1, 0)}) {
+        const glm::vec3 v = candidate - glm::dot(candidate, u) * u;
+        if (glm::dot(v, v) > 1e-10f * std::max(1.0f, glm::dot(candidate, candidate))) return glm::normalize(v);
+    }
+    return glm::vec3(1, 0, 0);  // unreachable: not all of the last three are parallel to u
+}
+
+}  // namespace
+
+bool TwoBoneIkJob::run() const {
+    if (!validate()) return false;
+    const float l1 = glm::length(mid - root), l2 = glm::length(end - mid);
+    const glm::vec3 toTarget = target - root;
+    const float wanted = glm::length(toTarget);
+    const float reach = l1 + l2, fold = std::abs(l1 - l2);
+    const float d = std::clamp(wanted, fold, reach);
+    if (reached) *reached = wanted <= reach && wanted >= fold;
+    // The chain's new direction: towards the target, or its current one if the target is the root.
+    const glm::vec3 u = glm::normalize(wanted > 0.0f ? toTarget : end - root);
+    const glm::vec3 v = perpendicularTowards(u, pole - root, mid - root);
+    // Law of cosines in the triangle root, mid, end: the root's angle between u and the first link.
+    const float cosRoot = d > 0.0f ? std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0f * l1 * d), -1.0f, 1.0f) : 1.0f;
+    const float sinRoot = std::sqrt(std::max(0.0f, 1.0f - cosRoot * cosRoot));
+    *newMid = root + l1 * (cosRoot * u + sinRoot * v);
+    *newEnd = root + d * u;
+    // Two rotations, as a skeleton applies them: the root turns the whole chain so that the
+    // first link points at newMid (about the axis that also brings the plane of the chain
+    // into the pole's plane), then the mid joint turns the second link onto newEnd.
+    const glm::vec3 oldNormal = glm::cross(mid - root, end - mid);
+    const glm::vec3 newNormal = glm::cross(*newMid - root, *newEnd - *newMid);
+    glm::quat first = rotationBetween(mid - root, *newMid - root);
+    if (glm::dot(oldNormal, oldNormal) > 0.0f && glm::dot(newNormal, newNormal) > 0.0f) {
+        // Twist about the new first link so that the old bend plane's normal lines up with the new one.
+        const glm::vec3 link = glm::normalize(*newMid - root);
+        const glm::vec3 turned = first * glm::normalize(oldNormal);
+        const glm::vec3 a = turned - glm::dot(turned, link) * link, b = newNormal - glm::dot(newNormal, link) * link;
+        if (glm::dot(a, a) > 1e-12f && glm::dot(b, b) > 1e-12f)
+            first = glm::angleAxis(std::atan2(glm::dot(glm::cross(a, b), link), glm::dot(a, b)), link) * first;
+    }
+    *rootRotation = first;
+    *midRotation = rotationBetween(first * (end - mid), *newEnd - *newMid);
+    return true;
+}
+
+}  // namespace character

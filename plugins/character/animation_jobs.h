@@ -1,0 +1,133 @@
+#pragma once
+
+// The animation runtime, in the manner of ozz-animation: each step is a job, a struct of input
+// spans, output spans and parameters, with validate() (are the inputs consistent?) and run()
+// (validate, then compute; false without touching the outputs if invalid). Jobs never allocate:
+// callers own every buffer, so a character can be evaluated every frame at a fixed cost.
+//
+//   SamplingJob       a clip at a time            -> local joint transforms
+//   BlendingJob       weighted local poses        -> one local pose
+//   LocalToModelJob   local transforms            -> model-space matrices (one forward pass)
+//   SkinningJob       skinning matrices, vertices -> posed positions and normals
+//   TwoBoneIkJob      three joint positions, target, pole -> rotations that reach the target
+
+#include "character_asset.h"
+
+#include <span>
+#include <utility>
+
+namespace character {
+
+// How a clip plays: `speed` clip seconds per scene second (negative plays backwards); looping
+// clips wrap around [start, end), others hold their first and last pose.
+struct Playback {
+    float speed = 1.0f;
+    bool loop = true;
+};
+
+// The time on the clip's time line at scene time `time` (seconds).
+float clipTime(const Clip& clip, double time, const Playback& playback);
+
+// Phase-synchronised times of two cyclic clips blended by beta in [0, 1]: the blend's cycle lasts
+// (1 - beta) a + beta b seconds (a, b: the clips' durations), and both clips are sampled at the
+// same phase of their own cycle, so that events authored at the same phase (a foot contact)
+// stay aligned however different the clips' lengths. Returns the two clip times.
+std::pair<float, float> synchronisedClipTimes(const Clip& a, const Clip& b, float beta, double time, float speed);
+
+// The weight of the incoming clip of a cross-fade that starts at `start` and lasts `duration`
+// seconds: 0 before, 1 after, smoothstep in between (so the blend has no velocity jump).
+float crossFadeWeight(double time, double start, double duration);
+
+// Samples every channel of `clip` at `time` (clamped to [start, end]). Joints that no channel
+// animates, and the properties a channel does not animate, keep their `rest` value.
+// Translation and scale interpolate linearly, rotation by shortest-arc SLERP (normalised),
+// CubicSpline by cubic Hermite between the keys' values and tangents (rotations normalised
+// afterwards), Step holds each key's value.
+struct SamplingJob {
+    const Clip* clip = nullptr;
+    float time = 0.0f;
+    std::span<const JointTransform> rest;
+    std::span<JointTransform> output;  // as many as rest
+
+    bool validate() const;  // a clip, equal sizes, every channel's joint in range, finite time
+    bool run() const;
+};
+
+// One pose of a blend and its weight (>= 0).
+struct BlendLayer {
+    std::span<const JointTransform> pose;
+    float weight = 0.0f;
+};
+
+// The weighted average of local poses: translations and scales averaged, rotations averaged as
+// quaternions turned into one hemisphere and normalised (exact for two layers at the ends,
+// close to SLERP in between). Layers of weight 0 contribute nothing, and a single contributing
+// layer is copied unchanged, so a blend at beta = 0 or 1 is exactly the clip. With no weight
+// at all the output is `rest`.
+struct BlendingJob {
+    std::span<const BlendLayer> layers;
+    std::span<const JointTransform> rest;
+    std::span<JointTransform> output;  // as many as rest
+
+    bool validate() const;  // equal sizes, finite weights >= 0
+    bool run() const;
+};
+
+// Model-space matrices: models[j] = models[parent[j]] * local[j], roots get root * local[j].
+// One forward pass, because parents come before children.
+struct LocalToModelJob {
+    const Skeleton* skeleton = nullptr;
+    std::span<const JointTransform> locals;
+    glm::mat4 root{1.0f};
+    std::span<glm::mat4> models;  // as many as joints
+
+    bool validate() const;
+    bool run() const;
+};
+
+// skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k], the matrices SkinningJob blends.
+void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning);
+
+// Linear blend skinning with 4 influences: v' = sum_i w_i M_i v, where M_i = P_i B_i^-1 are the
+// skinning matrices. Normals are transformed by the inverse transpose of the blended matrix
+// (through its cofactors, which differ from it by the determinant, removed by normalising)
+// and are unit length. Weights must sum to 1 (the importer normalises them).
+struct SkinningJob {
+    std::span<const glm::mat4> skinning;
+    std::span<const glm::u16vec4> joints;
+    std::span<const glm::vec4> weights;
+    std::span<const glm::vec3> positions;
+    std::span<const glm::vec3> normals;  // empty, or one per position
+    std::span<glm::vec3> outPositions;   // one per position
+    std::span<glm::vec3> outNormals;     // as many as normals
+
+    bool validate() const;  // sizes agree, every joint index < skinning.size()
+    bool run() const;
+};
+
+// Analytic two-link inverse kinematics in 3D. A chain root -> mid -> end (model-space joint
+// positions) of link lengths L1 = |mid - root| and L2 = |end - mid| is bent so that the end
+// reaches `target`, in the plane through root and target that contains the pole vector (the
+// side the middle joint bends towards, e.g. ahead of a knee). With d = |target - root| the
+// bend angle between the links is theta2 = acos((d^2 - L1^2 - L2^2) / (2 L1 L2)). A target
+// beyond reach (d > L1 + L2) gives the fully extended chain pointing at it; one closer than
+// |L1 - L2| gives the folded chain. Outputs are the model-space rotations to apply at the root
+// (to the whole chain) and then at the mid joint, and the new mid and end positions.
+struct TwoBoneIkJob {
+    glm::vec3 root{0.0f};
+    glm::vec3 mid{0.0f};
+    glm::vec3 end{0.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 pole{0.0f, 0.0f, 1.0f};  // a point the middle joint bends towards
+
+    glm::quat* rootRotation = nullptr;
+    glm::quat* midRotation = nullptr;
+    glm::vec3* newMid = nullptr;
+    glm::vec3* newEnd = nullptr;
+    bool* reached = nullptr;  // optional: false when the target was out of reach
+
+    bool validate() const;  // finite inputs, links of non-zero length, outputs set
+    bool run() const;
+};
+
+}  // namespace character

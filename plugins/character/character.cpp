@@ -1,0 +1,214 @@
+// The "character" plugin: a skinned, animated glTF 2.0 character as a deforming triangle mesh.
+//
+//   {"type": "character", "file": "CesiumMan.gltf", "animation": "0", "speed": 1, "loop": true}
+//   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
+//   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
+//
+// Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
+// the CPU. All shapes of one character share a topology id, so the Embree backend refits its
+// BVH from frame to frame and the viewer re-uploads only positions and normals; both backends
+// draw the triangles directly (no RasterShape extension is needed for triangle shapes).
+// Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
+
+#include "animation_jobs.h"
+#include "gltf_import.h"
+
+#include <engine/error.h>
+#include <engine/geometry.h>
+#include <engine/material.h>
+#include <engine/plugin.h>
+#include <engine/properties.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace character {
+
+namespace {
+
+// Which clips play and how they mix.
+struct Motion {
+    int clip = -1;  // -1: the rest pose
+    Playback playback;
+    int blendClip = -1;  // -1: no blend
+    float blend = 0.5f;  // weight of blendClip
+    bool synchronise = true;
+    std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
+};
+
+class CharacterGeometry final : public engine::Geometry {
+public:
+    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials)
+        : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), topologyId_(engine::newTopologyId()) {
+        const std::size_t joints = asset_.skeleton.size();
+        poseA_.resize(joints);
+        poseB_.resize(joints);
+        pose_.resize(joints);
+        models_.resize(joints);
+        std::size_t paletteSize = 0;
+        bool normals = true, uvs = true;
+        for (const SkinnedMesh& mesh : asset_.meshes) {
+            paletteSize = std::max(paletteSize, mesh.palette.size());
+            normals = normals && !mesh.normals.empty();
+            uvs = uvs && !mesh.uvs.empty();
+        }
+        skinning_.resize(paletteSize);
+        // What every frame shares: indices, uvs and face materials of all meshes in one mesh.
+        for (const SkinnedMesh& mesh : asset_.meshes) {
+            const auto base = std::uint32_t(template_.positions.size());
+            template_.positions.insert(template_.positions.end(), mesh.positions.begin(), mesh.positions.end());
+            if (normals) template_.normals.insert(template_.normals.end(), mesh.normals.begin(), mesh.normals.end());
+            if (uvs) template_.uvs.insert(template_.uvs.end(), mesh.uvs.begin(), mesh.uvs.end());
+            for (std::uint32_t index : mesh.indices) template_.indices.push_back(base + index);
+            template_.faceMaterials.insert(template_.faceMaterials.end(), mesh.indices.size() / 3, mesh.materialSlot);
+        }
+    }
+
+    bool isAnimated() const override {
+        const auto animated = [this](int clip) { return clip >= 0 && !asset_.clips[std::size_t(clip)].channels.empty(); };
+        return animated(motion_.clip) || animated(motion_.blendClip);
+    }
+
+    std::shared_ptr<const engine::Shape> evaluate(double time) const override {
+        computePose(time);
+        LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
+        engine::TriangleMesh mesh = template_;
+        const bool normals = !mesh.normals.empty();
+        std::size_t offset = 0;
+        for (const SkinnedMesh& part : asset_.meshes) {
+            const std::size_t n = part.positions.size();
+            const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
+            computeSkinningMatrices(part, models_, skinning);
+            SkinningJob job{skinning, part.joints, part.weights, part.positions,
+                            normals ? std::span<const glm::vec3>(part.normals) : std::span<const glm::vec3>(),
+                            std::span<glm::vec3>(mesh.positions).subspan(offset, n),
+                            normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>()};
+            if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
+            offset += n;
+        }
+        auto shape = std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
+        shape->materials = materials_;
+        for (const MaterialDescription& material : asset_.materials) shape->materialNames.push_back(material.name);
+        return shape;
+    }
+
+private:
+    void sample(int clip, float clipTime, std::vector<JointTransform>& out) const {
+        SamplingJob{&asset_.clips[std::size_t(clip)], clipTime, asset_.skeleton.rest, out}.run();
+    }
+
+    // The local pose at scene time `time`, in pose_.
+    void computePose(double time) const {
+        const Motion& m = motion_;
+        if (m.clip < 0) {
+            pose_ = asset_.skeleton.rest;
+            return;
+        }
+        const Clip& a = asset_.clips[std::size_t(m.clip)];
+        if (m.blendClip < 0) {
+            sample(m.clip, clipTime(a, time, m.playback), pose_);
+            return;
+        }
+        const Clip& b = asset_.clips[std::size_t(m.blendClip)];
+        const float beta = m.crossFade ? crossFadeWeight(time, m.crossFade->first, m.crossFade->second) : m.blend;
+        if (m.synchronise && !m.crossFade && m.playback.loop) {
+            const auto [ta, tb] = synchronisedClipTimes(a, b, beta, time, m.playback.speed);
+            sample(m.clip, ta, poseA_);
+            sample(m.blendClip, tb, poseB_);
+        } else {
+            sample(m.clip, clipTime(a, time, m.playback), poseA_);
+            sample(m.blendClip, clipTime(b, time, m.playback), poseB_);
+        }
+        const BlendLayer layers[] = {{poseA_, 1.0f - beta}, {poseB_, beta}};
+        BlendingJob{layers, asset_.skeleton.rest, pose_}.run();
+    }
+
+    CharacterAsset asset_;
+    Motion motion_;
+    std::vector<std::shared_ptr<const engine::Material>> materials_;
+    std::uint64_t topologyId_;
+    engine::TriangleMesh template_;
+    // Scratch buffers of evaluate(), sized once: Geometry::evaluate is called from one thread.
+    mutable std::vector<JointTransform> poseA_, poseB_, pose_;
+    mutable std::vector<glm::mat4> models_;
+    mutable std::vector<glm::mat4> skinning_;
+};
+
+std::string clipList(const CharacterAsset& asset) {
+    std::string list;
+    for (std::size_t i = 0; i < asset.clips.size(); ++i) list += (i ? ", \"" : "\"") + asset.clips[i].name + "\"";
+    return list.empty() ? "none" : list;
+}
+
+// A clip key: a clip's name, or its index as a number or a string.
+int clipIndex(const engine::Properties& properties, const std::string& key, const CharacterAsset& asset, const std::string& file) {
+    const engine::Value* value = properties.getValue(key);
+    std::string name;
+    if (value->isNumber()) name = std::to_string(static_cast<long long>(value->asNumber()));
+    else if (value->isString()) name = value->asString();
+    else throw properties.error(key, "expected a clip name or index");
+    const int clip = asset.findClip(name);
+    if (clip < 0) throw properties.error(key, "no clip \"" + name + "\" in " + file + "; its clips: " + clipList(asset));
+    return clip;
+}
+
+std::vector<std::shared_ptr<const engine::Material>> createMaterials(const CharacterAsset& asset, const engine::Properties& properties,
+                                                                     engine::HostServices& services) {
+    const engine::Value* fileValue = properties.getValue("file");
+    const engine::FileLoc loc = fileValue ? fileValue->loc() : properties.loc();
+    std::vector<std::shared_ptr<const engine::Material>> materials;
+    for (const MaterialDescription& description : asset.materials) {
+        const glm::vec3& c = description.baseColor;
+        const engine::Properties parameters =
+            engine::Properties(engine::Value::makeObject(loc), properties.keyPath("file") + "#" + description.name, properties.baseDir())
+                .with("albedo", engine::Value::makeArray({engine::Value::makeNumber(c.r, loc), engine::Value::makeNumber(c.g, loc),
+                                                          engine::Value::makeNumber(c.b, loc)},
+                                                         loc));
+        materials.push_back(services.create<engine::Material>("diffuse", parameters));
+    }
+    return materials;
+}
+
+std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& properties, engine::HostServices& services) {
+    const std::filesystem::path file = properties.getPath("file");
+    CharacterAsset asset;
+    try {
+        asset = importGltf(file);
+    } catch (const engine::SceneError&) {
+        throw;
+    } catch (const engine::Error& e) {
+        throw properties.error("file", e.what());
+    }
+    if (asset.meshes.empty()) throw properties.error("file", file.string() + " has no mesh");
+    Motion motion;
+    if (properties.has("animation")) motion.clip = clipIndex(properties, "animation", asset, file.string());
+    else if (!asset.clips.empty()) motion.clip = 0;
+    motion.playback.speed = properties.get<float>("speed", 1.0f);
+    motion.playback.loop = properties.get<bool>("loop", true);
+    if (properties.has("blend_with")) {
+        if (motion.clip < 0) throw properties.error("blend_with", "needs an animation to blend with");
+        motion.blendClip = clipIndex(properties, "blend_with", asset, file.string());
+        motion.blend = properties.get<float>("blend", 0.5f, engine::Range::unit());
+        motion.synchronise = properties.get<bool>("sync", true);
+        if (const auto fade = properties.getOptional<glm::vec2>("crossfade")) {
+            if (properties.has("blend")) throw properties.error("crossfade", "\"crossfade\" sets the blend weight over time: give it or \"blend\", not both");
+            if (!(fade->y >= 0.0f)) throw properties.error("crossfade", "the duration (second number) must be >= 0");
+            motion.crossFade = std::pair<double, double>(fade->x, fade->y);
+        }
+    }
+    auto materials = createMaterials(asset, properties, services);
+    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
+}
+
+void registerTypes(engine::Registrar& registrar) {
+    registrar.add<engine::Geometry>(
+        "character", "a skinned, animated glTF 2.0 character {file, animation, speed, loop, blend_with, blend, sync, crossfade}",
+        &createCharacter);
+}
+
+}  // namespace
+
+}  // namespace character
+
+ENGINE_PLUGIN("character", "Skinned, animated glTF 2.0 characters", character::registerTypes)

@@ -1,0 +1,101 @@
+#pragma once
+
+// The runtime data of a character, as the importers (gltf_import.h) build it and the animation
+// jobs (animation_jobs.h) read it: flat arrays indexed by joint, with every parent before its
+// children, so that one forward pass over the joints is the whole hierarchy (no recursion, no
+// pointers). Nothing here allocates once built.
+
+#include <engine/geometry.h>
+#include <engine/math.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace character {
+
+// A joint's transform relative to its parent: translation, rotation, scale, applied as
+// T * R * S (the glTF convention).
+struct JointTransform {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // unit; glm order (w, x, y, z)
+    glm::vec3 scale{1.0f};
+
+    bool operator==(const JointTransform&) const = default;
+};
+
+glm::mat4 toMatrix(const JointTransform& transform);
+
+// Every node of the file's scene is a joint (skin joints, mesh nodes and plain groups alike), so
+// that animation channels and meshes can refer to any node by one index.
+struct Skeleton {
+    std::vector<std::string> names;     // the node's name, or "node <i>" when it has none
+    std::vector<int> parents;           // parents[j] < j; -1 for a root
+    std::vector<JointTransform> rest;   // the node's own transform in the file
+
+    std::size_t size() const { return parents.size(); }
+};
+
+enum class Interpolation { Step, Linear, CubicSpline };
+enum class ChannelTarget { Translation, Rotation, Scale };
+
+// One animated property of one joint. Its keys are times[firstKey .. firstKey + keyCount) and
+// values[firstValue ..): one value per key, or three (in-tangent, value, out-tangent) for
+// CubicSpline. Vectors use xyz of the vec4; rotations store (x, y, z, w).
+struct Channel {
+    std::uint32_t joint = 0;
+    ChannelTarget target = ChannelTarget::Translation;
+    Interpolation interpolation = Interpolation::Linear;
+    std::uint32_t firstKey = 0;
+    std::uint32_t keyCount = 0;
+    std::uint32_t firstValue = 0;
+};
+
+// A named animation. Times are seconds in the file's time line; the clip plays from start to
+// end (the earliest and latest key of any channel).
+struct Clip {
+    std::string name;
+    float start = 0.0f;
+    float end = 0.0f;
+    std::vector<Channel> channels;
+    std::vector<float> times;
+    std::vector<glm::vec4> values;
+
+    float duration() const { return end - start; }
+};
+
+// One glTF mesh primitive, ready to skin. Each vertex has 4 influences: indices into the
+// palette and weights that sum to 1. palette[k] is a skeleton joint; its model transform times
+// inverseBind[k] maps the bind-pose vertex to the posed one. A mesh without a skin, and the
+// vertices of a skinned mesh whose weights are all zero, follow the mesh's own node: the
+// importer gives them a palette entry for that node (with an identity inverse bind matrix).
+struct SkinnedMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // empty or one per position
+    std::vector<glm::vec2> uvs;      // empty or one per position
+    std::vector<std::uint32_t> indices;
+    std::vector<glm::u16vec4> joints;  // into palette
+    std::vector<glm::vec4> weights;
+    std::vector<std::uint32_t> palette;  // skeleton joints
+    std::vector<glm::mat4> inverseBind;  // one per palette entry
+    std::uint32_t materialSlot = 0;
+};
+
+// A material as the file describes it, mapped onto the engine's "diffuse" material.
+struct MaterialDescription {
+    std::string name;
+    glm::vec3 baseColor{1.0f};
+};
+
+struct CharacterAsset {
+    Skeleton skeleton;
+    std::vector<SkinnedMesh> meshes;
+    std::vector<Clip> clips;
+    std::vector<MaterialDescription> materials;  // by SkinnedMesh::materialSlot
+
+    // The clip called `name`, or the clip of that index if `name` is a number; -1 if none.
+    int findClip(const std::string& name) const;
+    std::size_t vertexCount() const;
+};
+
+}  // namespace character

@@ -1,0 +1,20 @@
+#pragma once
+
+// glTF 2.0 import (.gltf with data URIs or external buffers, and .glb) through tinygltf, which
+// only gltf_import.cpp includes: it is heavy to compile.
+
+#include "character_asset.h"
+
+#include <filesystem>
+
+namespace character {
+
+// The file's default scene (or its first) as a character: every node a joint, each mesh
+// primitive a SkinnedMesh, each animation a Clip, each material its base colour factor.
+// Weights that do not sum to 1 are renormalised. A malformed file (bad JSON, a buffer shorter
+// than declared, an accessor past its buffer view, a joint index past the skin, a key time or
+// value that is not finite, times that do not increase) throws engine::Error naming the file
+// and the element ("animation 0 sampler 1: ...").
+CharacterAsset importGltf(const std::filesystem::path& file);
+
+}  // namespace character

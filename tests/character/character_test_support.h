@@ -1,0 +1,41 @@
+#pragma once
+
+// Shared by the character tests: the built-in types with the character plugin loaded from the
+// build tree (CHARACTER_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
+// geometries made from JSON text.
+
+#include <engine/error.h>
+#include <engine/geometry.h>
+#include <engine/plugin_host.h>
+#include <engine/properties.h>
+#include <engine/registry.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace character_test {
+
+inline const engine::Registry& registry() {
+    static engine::Registry registry;
+    static engine::PluginHost host(registry);
+    static const bool loaded = [] {
+        engine::registerBuiltinTypes(registry);
+        if (const engine::LoadResult result = host.load(CHARACTER_PLUGIN); !result.ok()) throw engine::Error(result.message);
+        return true;
+    }();
+    (void)loaded;
+    return registry;
+}
+
+inline std::filesystem::path dataFile(const std::string& name) { return std::filesystem::path(CHARACTER_TEST_DATA) / name; }
+
+// A geometry from an object such as {"type": "character", "file": "..."}; relative paths are
+// resolved in the test data folder.
+inline std::shared_ptr<engine::Geometry> createCharacter(const std::string& json) {
+    engine::BasicHostServices services(registry());
+    const engine::Properties properties(engine::parseJson(json, "test.json"), "geometry", CHARACTER_TEST_DATA);
+    return std::static_pointer_cast<engine::Geometry>(registry().create(engine::Category::Geometry, properties, services));
+}
+
+}  // namespace character_test
