@@ -33,3 +33,9 @@ if(TARGET fic)
   target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
   target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()
+
+# Linear blend skinning against a plain scalar loop (see docs/characters.md).
+if(TARGET character_core)
+  add_executable(skinning_bench skinning_bench.cpp)
+  target_link_libraries(skinning_bench PRIVATE character_core engine::core benchmark::benchmark)
+endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace character {
 
@@ -63,11 +64,6 @@ glm::vec4 sampleChannel(const Clip& clip, const Channel& channel, float time) {
     }
     }
     return value(k);
-}
-
-// The cofactor matrix of m's upper 3x3: det(m) times its inverse transpose.
-glm::mat3 cofactors(const glm::mat3& m) {
-    return glm::mat3(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
 }
 
 }  // namespace
@@ -194,24 +190,54 @@ bool SkinningJob::validate() const {
     });
 }
 
+namespace {
+
+// Four floats in one SIMD register through GCC's and Clang's vector extension, which lowers
+// to SSE on x86-64 and NEON on ARM: one code path, several times the speed of glm's scalar
+// mat4 arithmetic for the blend of four matrices below (bench/skinning_bench).
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 column(const glm::mat4& m, int c) {
+    Float4 v;
+    std::memcpy(&v, &m[c], sizeof v);  // glm::vec4 need not be 16-byte aligned
+    return v;
+}
+
+Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
+// cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
+Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
+
+}  // namespace
+
 bool SkinningJob::run() const {
     if (!validate()) return false;
     const bool withNormals = !normals.empty();
     for (std::size_t v = 0; v < positions.size(); ++v) {
         const glm::u16vec4 j = joints[v];
         const glm::vec4 w = weights[v];
-        // One blended matrix per vertex, then one transform: cheaper than four transforms
-        // when normals need the matrix's cofactors too.
-        const glm::mat4 m = w.x * skinning[j.x] + w.y * skinning[j.y] + w.z * skinning[j.z] + w.w * skinning[j.w];
-        outPositions[v] = glm::vec3(m * glm::vec4(positions[v], 1.0f));
-        if (withNormals) {
-            const glm::vec3 n = cofactors(glm::mat3(m)) * normals[v];
-            const float length2 = glm::dot(n, n);
-            // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
-            outNormals[v] = length2 > 0.0f ? n * (1.0f / std::sqrt(length2)) : normals[v];
-            // Cofactors carry det(m)'s sign: a mirroring matrix would flip the normal inside out.
-            if (glm::determinant(glm::mat3(m)) < 0.0f) outNormals[v] = -outNormals[v];
+        const glm::mat4 &m0 = skinning[j.x], &m1 = skinning[j.y], &m2 = skinning[j.z], &m3 = skinning[j.w];
+        // One blended matrix per vertex, then one transform: cheaper than four transforms,
+        // and normals need only the blended matrix's cofactors.
+        Float4 c[4];
+        for (int k = 0; k < 4; ++k) c[k] = w.x * column(m0, k) + w.y * column(m1, k) + w.z * column(m2, k) + w.w * column(m3, k);
+        const glm::vec3& p = positions[v];
+        const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+        outPositions[v] = {moved[0], moved[1], moved[2]};
+        if (!withNormals) continue;
+        // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
+        // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
+        const Float4 cof0 = cross(c[1], c[2]), cof1 = cross(c[2], c[0]), cof2 = cross(c[0], c[1]);
+        const glm::vec3& n = normals[v];
+        const Float4 turned = cof0 * n.x + cof1 * n.y + cof2 * n.z;
+        const float det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
+        const float length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
+        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
+        if (!(length2 > 0.0f)) {
+            outNormals[v] = n;
+            continue;
         }
+        const float scale = (det < 0.0f ? -1.0f : 1.0f) / std::sqrt(length2);
+        outNormals[v] = {turned[0] * scale, turned[1] * scale, turned[2] * scale};
     }
     return true;
 }

@@ -1,8 +1,10 @@
-// The "character" plugin: a skinned, animated glTF 2.0 character as a deforming triangle mesh.
+// The "character" plugin: a skinned, animated glTF 2.0 character, or a BVH motion capture drawn as
+// bones, as a deforming triangle mesh.
 //
 //   {"type": "character", "file": "CesiumMan.gltf", "animation": "0", "speed": 1, "loop": true}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
+//   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
 //
 // Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
 // the CPU. All shapes of one character share a topology id, so the Embree backend refits its
@@ -11,6 +13,7 @@
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
 
 #include "animation_jobs.h"
+#include "bvh_import.h"
 #include "gltf_import.h"
 
 #include <engine/error.h>
@@ -170,11 +173,52 @@ std::vector<std::shared_ptr<const engine::Material>> createMaterials(const Chara
     return materials;
 }
 
+// A mesh for a skeleton without one (a BVH file): a diamond-shaped bone from each joint to each
+// of its children, bound rigidly to the joint, of width a fifth of its length.
+void addBoneMeshes(CharacterAsset& asset) {
+    const Skeleton& skeleton = asset.skeleton;
+    std::vector<glm::mat4> rest(skeleton.size());
+    LocalToModelJob{&skeleton, skeleton.rest, glm::mat4(1.0f), rest}.run();
+    SkinnedMesh bones;
+    for (std::size_t child = 0; child < skeleton.size(); ++child) {
+        const int parent = skeleton.parents[child];
+        if (parent < 0) continue;
+        const glm::vec3 head(rest[std::size_t(parent)][3]), tail(rest[child][3]);
+        const float length = glm::length(tail - head);
+        if (!(length > 0.0f)) continue;
+        const glm::vec3 along = (tail - head) / length;
+        const glm::vec3 side = glm::normalize(glm::abs(along.y) < 0.9f ? glm::cross(along, glm::vec3(0, 1, 0)) : glm::cross(along, glm::vec3(1, 0, 0)));
+        const glm::vec3 up = glm::cross(side, along), waist = head + 0.2f * length * along;
+        const float r = 0.1f * length;
+        const auto base = std::uint32_t(bones.positions.size());
+        bones.positions.insert(bones.positions.end(), {head, waist + r * side, waist + r * up, waist - r * side, waist - r * up, tail});
+        for (std::uint32_t k = 0; k < 4; ++k) {
+            const std::uint32_t a = base + 1 + k, b = base + 1 + (k + 1) % 4;
+            bones.indices.insert(bones.indices.end(), {base, b, a, a, b, base + 5});
+        }
+        const auto slot = std::uint16_t(bones.palette.size());
+        bones.palette.push_back(std::uint32_t(parent));
+        bones.inverseBind.push_back(glm::inverse(rest[std::size_t(parent)]));
+        bones.joints.insert(bones.joints.end(), 6, glm::u16vec4(slot, 0, 0, 0));
+        bones.weights.insert(bones.weights.end(), 6, glm::vec4(1.0f, 0.0f, 0.0f, 0.0f));
+    }
+    asset.materials.push_back({"bones", glm::vec3(0.8f)});
+    asset.meshes.push_back(std::move(bones));
+}
+
+std::string lowercase(std::string text) {
+    for (char& c : text) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return text;
+}
+
 std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& properties, engine::HostServices& services) {
     const std::filesystem::path file = properties.getPath("file");
+    const bool bvh = lowercase(file.extension().string()) == ".bvh";
+    const float metresPerUnit = bvh ? properties.get<float>("bvh_unit", kCmuMetresPerUnit, engine::Range::positive()) : 1.0f;
     CharacterAsset asset;
     try {
-        asset = importGltf(file);
+        asset = bvh ? importBvh(file, metresPerUnit) : importGltf(file);
+        if (bvh) addBoneMeshes(asset);
     } catch (const engine::SceneError&) {
         throw;
     } catch (const engine::Error& e) {
@@ -203,7 +247,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character {file, animation, speed, loop, blend_with, blend, sync, crossfade}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
         &createCharacter);
 }
 
@@ -211,4 +255,4 @@ void registerTypes(engine::Registrar& registrar) {
 
 }  // namespace character
 
-ENGINE_PLUGIN("character", "Skinned, animated glTF 2.0 characters", character::registerTypes)
+ENGINE_PLUGIN("character", "Skinned, animated glTF 2.0 characters and BVH motion capture", character::registerTypes)

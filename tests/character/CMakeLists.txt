@@ -1,13 +1,16 @@
 # Tests of the character plugin (docs/characters.md): the animation jobs and the glTF import
 # against the plugin's own code (character_core), and the "character" geometry through the
-# plugin loaded from the build tree, on the small glTF files in data/ (each with its SOURCE.txt).
-if(TARGET character)
+# plugin loaded from the build tree, on the small glTF files in data/ (each with its SOURCE.txt),
+# and scenes/cesium-man.json (which also uses the shapes plugin's quad).
+if(TARGET character AND TARGET shapes)
   engine_add_test(character_tests
-    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp
+    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp
     LIBRARIES character_core engine::core engine_test_support nlohmann_json::nlohmann_json
     DEFINITIONS
       CHARACTER_PLUGIN="$<TARGET_FILE:character>"
+      SHAPES_PLUGIN="$<TARGET_FILE:shapes>"
+      ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CHARACTER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    DEPENDS character
+    DEPENDS character shapes
     LABELS character)
 endif()

@@ -5,6 +5,8 @@
 #include "character_test_support.h"
 #include "render_support.h"
 
+#include <gltf_import.h>
+
 #include <engine/render.h>
 #include <engine/scene_loader.h>
 
@@ -164,4 +166,27 @@ TEST(CharacterGeometry, RendersInEmbreeAndIsRefittedFromFrameToFrame) {
     }
     EXPECT_GT(firstCoverage, 0.05);
     EXPECT_TRUE(changed) << "the running fox's silhouette must change between frames";
+}
+
+TEST(CharacterScenes, CesiumManRendersWithMotionBlurAndRenormalisedWeights) {
+    const std::filesystem::path file = std::filesystem::path(ENGINE_SOURCE_DIR) / "scenes/cesium-man.json";
+    const auto scene = engine::loadScene(file, character_test::registry());
+    engine::RenderRequest request;
+    request.settings = scene->settings;
+    request.settings.width = 32;
+    request.settings.height = 24;
+    request.settings.samplesPerPixel = 1;
+    request.mask = true;
+    request.time = scene->frameTime(3);
+    engine::Renderer renderer(*scene, character_test::registry());
+    const engine::RenderResult result = renderer.render(request);
+    EXPECT_GT(engine_test::channelMean(result.mask, 0), 0.3) << "the floor, at least";
+    const character::CharacterAsset asset = character::importGltf(std::filesystem::path(ENGINE_SOURCE_DIR) / "scenes/characters/CesiumMan/CesiumMan.gltf");
+    ASSERT_EQ(asset.vertexCount(), 3273u);
+    std::size_t triangles = 0;
+    for (const character::SkinnedMesh& mesh : asset.meshes) triangles += mesh.indices.size() / 3;
+    EXPECT_EQ(result.accelerator.triangleCount, triangles + 2) << "the man and the floor's quad";
+    // CesiumMan has 210 vertices whose weights sum to less than 1 (down to 0.185).
+    for (const character::SkinnedMesh& mesh : asset.meshes)
+        for (const glm::vec4& w : mesh.weights) EXPECT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-6f);
 }

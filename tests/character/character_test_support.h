@@ -1,7 +1,7 @@
 #pragma once
 
-// Shared by the character tests: the built-in types with the character plugin loaded from the
-// build tree (CHARACTER_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
+// Shared by the character tests: the built-in types with the character and shapes plugins loaded
+// from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
 // geometries made from JSON text.
 
 #include <engine/error.h>
@@ -21,7 +21,8 @@ inline const engine::Registry& registry() {
     static engine::PluginHost host(registry);
     static const bool loaded = [] {
         engine::registerBuiltinTypes(registry);
-        if (const engine::LoadResult result = host.load(CHARACTER_PLUGIN); !result.ok()) throw engine::Error(result.message);
+        for (const char* library : {CHARACTER_PLUGIN, SHAPES_PLUGIN})
+            if (const engine::LoadResult result = host.load(library); !result.ok()) throw engine::Error(result.message);
         return true;
     }();
     (void)loaded;
