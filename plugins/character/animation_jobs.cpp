@@ -47,6 +47,7 @@ glm::vec4 sampleChannel(const Clip& clip, const Channel& channel, float time) {
     if (time >= times[count - 1]) return value(count - 1);
     const std::uint32_t k = std::uint32_t(std::upper_bound(times, times + count, time) - times) - 1;
     const float dt = times[k + 1] - times[k];
+    if (!(dt > 0.0f)) return value(k + 1);  // keys closer than float resolution
     const float s = (time - times[k]) / dt;
     switch (channel.interpolation) {
     case Interpolation::Step:

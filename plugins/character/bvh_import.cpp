@@ -94,7 +94,8 @@ public:
         if (tokens_.next() != "MOTION") tokens_.fail("expected \"MOTION\" after the hierarchy (one ROOT is supported)");
         tokens_.expect("Frames:");
         const float frames = tokens_.number();
-        if (!(frames >= 1.0f && frames == std::floor(frames))) tokens_.fail("the frame count must be a whole number >= 1");
+        if (!(frames >= 1.0f && frames == std::floor(frames) && frames <= float(kMaxBvhValues)))
+            tokens_.fail("the frame count must be a whole number from 1 to " + std::to_string(kMaxBvhValues));
         tokens_.expect("Frame");
         tokens_.expect("Time:");
         const float frameTime = tokens_.number();

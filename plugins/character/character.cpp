@@ -22,8 +22,10 @@
 #include <engine/plugin.h>
 #include <engine/properties.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 namespace character {
@@ -147,12 +149,16 @@ std::string clipList(const CharacterAsset& asset) {
 // A clip key: a clip's name, or its index as a number or a string.
 int clipIndex(const engine::Properties& properties, const std::string& key, const CharacterAsset& asset, const std::string& file) {
     const engine::Value* value = properties.getValue(key);
-    std::string name;
-    if (value->isNumber()) name = std::to_string(static_cast<long long>(value->asNumber()));
-    else if (value->isString()) name = value->asString();
-    else throw properties.error(key, "expected a clip name or index");
-    const int clip = asset.findClip(name);
-    if (clip < 0) throw properties.error(key, "no clip \"" + name + "\" in " + file + "; its clips: " + clipList(asset));
+    if (value->isNumber()) {
+        const double index = value->asNumber();
+        if (index >= 0.0 && index < double(asset.clips.size()) && index == std::floor(index)) return int(index);
+        std::ostringstream text;
+        text << "no clip " << index << " in " << file << "; its clips: " << clipList(asset);
+        throw properties.error(key, text.str());
+    }
+    if (!value->isString()) throw properties.error(key, "expected a clip name or index");
+    const int clip = asset.findClip(value->asString());
+    if (clip < 0) throw properties.error(key, "no clip \"" + value->asString() + "\" in " + file + "; its clips: " + clipList(asset));
     return clip;
 }
 
@@ -174,7 +180,7 @@ std::vector<std::shared_ptr<const engine::Material>> createMaterials(const Chara
 }
 
 // A mesh for a skeleton without one (a BVH file): a diamond-shaped bone from each joint to each
-// of its children, bound rigidly to the joint, of width a fifth of its length.
+// of its children, bound rigidly to the joint, of width three tenths of its length.
 void addBoneMeshes(CharacterAsset& asset) {
     const Skeleton& skeleton = asset.skeleton;
     std::vector<glm::mat4> rest(skeleton.size());
@@ -189,7 +195,7 @@ void addBoneMeshes(CharacterAsset& asset) {
         const glm::vec3 along = (tail - head) / length;
         const glm::vec3 side = glm::normalize(glm::abs(along.y) < 0.9f ? glm::cross(along, glm::vec3(0, 1, 0)) : glm::cross(along, glm::vec3(1, 0, 0)));
         const glm::vec3 up = glm::cross(side, along), waist = head + 0.2f * length * along;
-        const float r = 0.1f * length;
+        const float r = 0.15f * length;
         const auto base = std::uint32_t(bones.positions.size());
         bones.positions.insert(bones.positions.end(), {head, waist + r * side, waist + r * up, waist - r * side, waist - r * up, tail});
         for (std::uint32_t k = 0; k < 4; ++k) {

@@ -300,7 +300,7 @@ private:
                     sum += raw[i];
                     const double joint = joints[4 * v + std::size_t(i)];
                     // A joint index of zero weight is never read, but must still name a joint.
-                    if (joint >= double(skinJoints))
+                    if (!(joint >= 0.0 && joint < double(skinJoints)))
                         fail(element + " JOINTS_0", "vertex " + std::to_string(v) + " names joint " + std::to_string(std::size_t(joint)) +
                                                         ", past the skin's " + std::to_string(skinJoints) + " joints");
                     j[i] = std::uint16_t(joint);

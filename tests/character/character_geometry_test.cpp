@@ -89,7 +89,9 @@ TEST(CharacterGeometry, SceneKeyErrorsNameTheKeyAndTheChoices) {
     const std::string unknown = creationError(characterJson("Fox/Fox.glb", R"(, "animation": "Gallop")"));
     EXPECT_NE(unknown.find("geometry.animation"), std::string::npos) << unknown;
     EXPECT_NE(unknown.find("\"Survey\", \"Walk\", \"Run\""), std::string::npos) << unknown;
-    EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "animation": 3)")).find("no clip \"3\""), std::string::npos);
+    EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "animation": 3)")).find("no clip 3 in"), std::string::npos);
+    EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "animation": 1e300)")).find("geometry.animation"), std::string::npos);
+    EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "animation": "7")")).find("no clip \"7\""), std::string::npos);
     EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "blend_with": "Run", "blend": 1.5)")).find("geometry.blend"), std::string::npos);
     EXPECT_NE(creationError(characterJson("Fox/Fox.glb", R"(, "speeed": 2)")).find("speed"), std::string::npos);
 }
