@@ -29,42 +29,71 @@ glm::quat slerp(const glm::quat& a, glm::quat b, float s) {
 
 // Cubic Hermite between values p0, p1 with out-tangent m0 of the first key and in-tangent m1
 // of the second, both already scaled by the interval's length (glTF's CUBICSPLINE).
-glm::vec4 hermite(const glm::vec4& p0, const glm::vec4& m0, const glm::vec4& p1, const glm::vec4& m1, float s) {
+template <class T>
+T hermite(const T& p0, const T& m0, const T& p1, const T& m1, float s) {
     const float s2 = s * s, s3 = s2 * s;
-    return (2.0f * s3 - 3.0f * s2 + 1.0f) * p0 + (s3 - 2.0f * s2 + s) * m0 + (-2.0f * s3 + 3.0f * s2) * p1 +
-           (s3 - s2) * m1;
+    return (2.0f * s3 - 3.0f * s2 + 1.0f) * p0 + (s3 - 2.0f * s2 + s) * m0 + (-2.0f * s3 + 3.0f * s2) * p1 + (s3 - s2) * m1;
+}
+
+// Where `time` falls among `count` increasing key times: between key `key` and the next at
+// parameter s, or exactly on key `key` when between is false (before the first key, after the
+// last, or between keys closer than float resolution).
+struct KeyInterval {
+    std::uint32_t key = 0;
+    float s = 0.0f;
+    float dt = 0.0f;
+    bool between = false;
+};
+
+KeyInterval locate(const float* times, std::uint32_t count, float time) {
+    if (time <= times[0]) return {};
+    if (time >= times[count - 1]) return {count - 1};
+    const auto k = std::uint32_t(std::upper_bound(times, times + count, time) - times) - 1;
+    const float dt = times[k + 1] - times[k];
+    if (!(dt > 0.0f)) return {k + 1};
+    return {k, (time - times[k]) / dt, dt, true};
 }
 
 // A channel's value at `time`, as a vec4 (xyz, or a quaternion's x, y, z, w).
 glm::vec4 sampleChannel(const Clip& clip, const Channel& channel, float time) {
-    const float* times = clip.times.data() + channel.firstKey;
     const glm::vec4* values = clip.values.data() + channel.firstValue;
-    const std::uint32_t count = channel.keyCount;
     const bool cubic = channel.interpolation == Interpolation::CubicSpline;
     // The value of key k: for CubicSpline the middle of its (in-tangent, value, out-tangent).
     auto value = [&](std::uint32_t k) { return cubic ? values[3 * k + 1] : values[k]; };
-    if (time <= times[0]) return value(0);
-    if (time >= times[count - 1]) return value(count - 1);
-    const std::uint32_t k = std::uint32_t(std::upper_bound(times, times + count, time) - times) - 1;
-    const float dt = times[k + 1] - times[k];
-    if (!(dt > 0.0f)) return value(k + 1);  // keys closer than float resolution
-    const float s = (time - times[k]) / dt;
-    switch (channel.interpolation) {
-    case Interpolation::Step:
-        return value(k);
-    case Interpolation::Linear:
+    const KeyInterval at = locate(clip.times.data() + channel.firstKey, channel.keyCount, time);
+    const std::uint32_t k = at.key;
+    if (!at.between || channel.interpolation == Interpolation::Step) return value(k);
+    if (!cubic) {
         if (channel.target == ChannelTarget::Rotation) {
-            const glm::quat q = slerp(asQuat(values[k]), asQuat(values[k + 1]), s);
+            const glm::quat q = slerp(asQuat(values[k]), asQuat(values[k + 1]), at.s);
             return {q.x, q.y, q.z, q.w};
         }
-        return values[k] + (values[k + 1] - values[k]) * s;
-    case Interpolation::CubicSpline: {
-        glm::vec4 v = hermite(values[3 * k + 1], dt * values[3 * k + 2], values[3 * k + 4], dt * values[3 * k + 3], s);
-        if (channel.target == ChannelTarget::Rotation) v = glm::normalize(v);
-        return v;
+        return values[k] + (values[k + 1] - values[k]) * at.s;
     }
+    glm::vec4 v = hermite(values[3 * k + 1], at.dt * values[3 * k + 2], values[3 * k + 4], at.dt * values[3 * k + 3], at.s);
+    if (channel.target == ChannelTarget::Rotation) v = glm::normalize(v);
+    return v;
+}
+
+// A weight channel's `count` weights at `time`, into out.
+void sampleWeights(const Clip& clip, const WeightChannel& channel, float time, std::span<float> out) {
+    const float* values = clip.weights.data() + channel.firstValue;
+    const std::uint32_t n = channel.count;
+    const bool cubic = channel.interpolation == Interpolation::CubicSpline;
+    // Per key: n values, or n in-tangents, n values and n out-tangents.
+    const std::uint32_t stride = cubic ? 3 * n : n, valueOffset = cubic ? n : 0;
+    const KeyInterval at = locate(clip.times.data() + channel.firstKey, channel.keyCount, time);
+    const float* first = values + at.key * stride;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!at.between || channel.interpolation == Interpolation::Step) {
+            out[i] = first[valueOffset + i];
+        } else if (!cubic) {
+            out[i] = first[i] + (first[n + i] - first[i]) * at.s;
+        } else {
+            const float* next = first + stride;
+            out[i] = hermite(first[n + i], at.dt * first[2 * n + i], next[n + i], at.dt * next[i], at.s);
+        }
     }
-    return value(k);
 }
 
 }  // namespace
@@ -115,6 +144,58 @@ bool SamplingJob::run() const {
         case ChannelTarget::Scale: joint.scale = xyz(v); break;
         }
     }
+    return true;
+}
+
+const WeightChannel* MorphWeightsJob::channel() const {
+    if (clip == nullptr) return nullptr;
+    for (const WeightChannel& c : clip->weightChannels)
+        if (c.joint == joint) return &c;
+    return nullptr;
+}
+
+bool MorphWeightsJob::validate() const {
+    if (defaults.size() != output.size() || (clip && !std::isfinite(time))) return false;
+    const WeightChannel* c = channel();
+    if (c == nullptr) return true;
+    const std::size_t perKey = c->interpolation == Interpolation::CubicSpline ? 3 : 1;
+    return c->count == output.size() && c->keyCount > 0 && std::size_t(c->firstKey) + c->keyCount <= clip->times.size() &&
+           c->firstValue + perKey * c->count * c->keyCount <= clip->weights.size();
+}
+
+bool MorphWeightsJob::run() const {
+    if (!validate()) return false;
+    if (const WeightChannel* c = channel()) sampleWeights(*clip, *c, time, output);
+    else std::copy(defaults.begin(), defaults.end(), output.begin());
+    return true;
+}
+
+bool MorphJob::validate() const {
+    if (targets == nullptr || weights.size() != targets->count) return false;
+    const std::size_t n = positions.size();
+    if (outPositions.size() != n || targets->positionDeltas.size() != targets->count * n) return false;
+    if (normals.size() != outNormals.size() || (!normals.empty() && normals.size() != n)) return false;
+    return targets->normalDeltas.empty() || targets->normalDeltas.size() == targets->positionDeltas.size();
+}
+
+bool MorphJob::run() const {
+    if (!validate()) return false;
+    const std::size_t n = positions.size();
+    std::copy(positions.begin(), positions.end(), outPositions.begin());
+    std::copy(normals.begin(), normals.end(), outNormals.begin());
+    const bool withNormals = !normals.empty() && !targets->normalDeltas.empty();
+    for (std::uint32_t t = 0; t < targets->count; ++t) {
+        const float w = weights[t];
+        if (w == 0.0f) continue;
+        const glm::vec3* dp = targets->positionDeltas.data() + t * n;
+        for (std::size_t v = 0; v < n; ++v) outPositions[v] += w * dp[v];
+        if (!withNormals) continue;
+        const glm::vec3* dn = targets->normalDeltas.data() + t * n;
+        for (std::size_t v = 0; v < n; ++v) outNormals[v] += w * dn[v];
+    }
+    if (withNormals)
+        for (glm::vec3& normal : outNormals)
+            if (const float length2 = glm::dot(normal, normal); length2 > 0.0f) normal /= std::sqrt(length2);
     return true;
 }
 

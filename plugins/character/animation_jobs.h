@@ -6,6 +6,8 @@
 // callers own every buffer, so a character can be evaluated every frame at a fixed cost.
 //
 //   SamplingJob       a clip at a time            -> local joint transforms
+//   MorphWeightsJob   a clip at a time            -> one mesh's morph target weights
+//   MorphJob          morph weights, vertices     -> morphed vertices (before skinning)
 //   BlendingJob       weighted local poses        -> one local pose
 //   LocalToModelJob   local transforms            -> model-space matrices (one forward pass)
 //   SkinningJob       skinning matrices, vertices -> posed positions and normals
@@ -50,6 +52,36 @@ struct SamplingJob {
     std::span<JointTransform> output;  // as many as rest
 
     bool validate() const;  // a clip, equal sizes, every channel's joint in range, finite time
+    bool run() const;
+};
+
+// The morph target weights of the mesh on `joint` at `time`: the clip's weight channel on that
+// joint (interpolated as SamplingJob interpolates), or `defaults` when the clip (which may be
+// null) has none.
+struct MorphWeightsJob {
+    const Clip* clip = nullptr;
+    float time = 0.0f;
+    std::uint32_t joint = 0;
+    std::span<const float> defaults;
+    std::span<float> output;  // as many as defaults
+
+    bool validate() const;  // equal sizes, the channel's weights in range, finite time
+    bool run() const;
+
+private:
+    const WeightChannel* channel() const;
+};
+
+// Morph targets: out = base + sum_t weights[t] delta_t, for positions and (renormalised) normals.
+struct MorphJob {
+    const MorphTargets* targets = nullptr;
+    std::span<const float> weights;  // targets->count
+    std::span<const glm::vec3> positions;
+    std::span<const glm::vec3> normals;  // empty, or one per position
+    std::span<glm::vec3> outPositions;   // one per position
+    std::span<glm::vec3> outNormals;     // as many as normals
+
+    bool validate() const;
     bool run() const;
 };
 

@@ -42,6 +42,13 @@ struct Motion {
     std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
 };
 
+// The clips at one scene time: which clip times to sample and the weight of the second.
+struct MotionSample {
+    float timeA = 0.0f;
+    float timeB = 0.0f;
+    float beta = 0.0f;  // weight of Motion::blendClip
+};
+
 class CharacterGeometry final : public engine::Geometry {
 public:
     CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials)
@@ -51,14 +58,22 @@ public:
         poseB_.resize(joints);
         pose_.resize(joints);
         models_.resize(joints);
-        std::size_t paletteSize = 0;
+        std::size_t paletteSize = 0, morphTargets = 0, morphedVertices = 0;
         bool normals = true, uvs = true;
         for (const SkinnedMesh& mesh : asset_.meshes) {
             paletteSize = std::max(paletteSize, mesh.palette.size());
             normals = normals && !mesh.normals.empty();
             uvs = uvs && !mesh.uvs.empty();
+            if (mesh.morph.count > 0) {
+                morphTargets = std::max(morphTargets, std::size_t(mesh.morph.count));
+                morphedVertices = std::max(morphedVertices, mesh.positions.size());
+            }
         }
         skinning_.resize(paletteSize);
+        weightsA_.resize(morphTargets);
+        weightsB_.resize(morphTargets);
+        morphedPositions_.resize(morphedVertices);
+        morphedNormals_.resize(normals ? morphedVertices : 0);
         // What every frame shares: indices, uvs and face materials of all meshes in one mesh.
         for (const SkinnedMesh& mesh : asset_.meshes) {
             const auto base = std::uint32_t(template_.positions.size());
@@ -71,22 +86,33 @@ public:
     }
 
     bool isAnimated() const override {
-        const auto animated = [this](int clip) { return clip >= 0 && !asset_.clips[std::size_t(clip)].channels.empty(); };
+        const auto animated = [this](int clip) {
+            return clip >= 0 && !(asset_.clips[std::size_t(clip)].channels.empty() && asset_.clips[std::size_t(clip)].weightChannels.empty());
+        };
         return animated(motion_.clip) || animated(motion_.blendClip);
     }
 
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
-        computePose(time);
+        const MotionSample sample = motionAt(time);
+        computePose(sample);
         LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
         engine::TriangleMesh mesh = template_;
         const bool normals = !mesh.normals.empty();
         std::size_t offset = 0;
         for (const SkinnedMesh& part : asset_.meshes) {
             const std::size_t n = part.positions.size();
+            std::span<const glm::vec3> positions = part.positions, partNormals;
+            if (normals) partNormals = part.normals;
+            if (part.morph.count > 0) {
+                const std::span<glm::vec3> morphed(morphedPositions_.data(), n);
+                const std::span<glm::vec3> morphedNormals = normals ? std::span<glm::vec3>(morphedNormals_.data(), n) : std::span<glm::vec3>();
+                MorphJob{&part.morph, morphWeights(part.morph, sample), positions, partNormals, morphed, morphedNormals}.run();
+                positions = morphed;
+                partNormals = morphedNormals;
+            }
             const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
             computeSkinningMatrices(part, models_, skinning);
-            SkinningJob job{skinning, part.joints, part.weights, part.positions,
-                            normals ? std::span<const glm::vec3>(part.normals) : std::span<const glm::vec3>(),
+            SkinningJob job{skinning, part.joints, part.weights, positions, partNormals,
                             std::span<glm::vec3>(mesh.positions).subspan(offset, n),
                             normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>()};
             if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
@@ -99,34 +125,47 @@ public:
     }
 
 private:
-    void sample(int clip, float clipTime, std::vector<JointTransform>& out) const {
-        SamplingJob{&asset_.clips[std::size_t(clip)], clipTime, asset_.skeleton.rest, out}.run();
+    MotionSample motionAt(double time) const {
+        const Motion& m = motion_;
+        if (m.clip < 0) return {};
+        const Clip& a = asset_.clips[std::size_t(m.clip)];
+        if (m.blendClip < 0) return {clipTime(a, time, m.playback)};
+        const Clip& b = asset_.clips[std::size_t(m.blendClip)];
+        const float beta = m.crossFade ? crossFadeWeight(time, m.crossFade->first, m.crossFade->second) : m.blend;
+        if (m.synchronise && !m.crossFade && m.playback.loop) {
+            const auto [ta, tb] = synchronisedClipTimes(a, b, beta, time, m.playback.speed);
+            return {ta, tb, beta};
+        }
+        return {clipTime(a, time, m.playback), clipTime(b, time, m.playback), beta};
     }
 
-    // The local pose at scene time `time`, in pose_.
-    void computePose(double time) const {
+    // The local pose of the sample, in pose_.
+    void computePose(const MotionSample& sample) const {
         const Motion& m = motion_;
         if (m.clip < 0) {
             pose_ = asset_.skeleton.rest;
             return;
         }
-        const Clip& a = asset_.clips[std::size_t(m.clip)];
         if (m.blendClip < 0) {
-            sample(m.clip, clipTime(a, time, m.playback), pose_);
+            SamplingJob{&asset_.clips[std::size_t(m.clip)], sample.timeA, asset_.skeleton.rest, pose_}.run();
             return;
         }
-        const Clip& b = asset_.clips[std::size_t(m.blendClip)];
-        const float beta = m.crossFade ? crossFadeWeight(time, m.crossFade->first, m.crossFade->second) : m.blend;
-        if (m.synchronise && !m.crossFade && m.playback.loop) {
-            const auto [ta, tb] = synchronisedClipTimes(a, b, beta, time, m.playback.speed);
-            sample(m.clip, ta, poseA_);
-            sample(m.blendClip, tb, poseB_);
-        } else {
-            sample(m.clip, clipTime(a, time, m.playback), poseA_);
-            sample(m.blendClip, clipTime(b, time, m.playback), poseB_);
-        }
-        const BlendLayer layers[] = {{poseA_, 1.0f - beta}, {poseB_, beta}};
+        SamplingJob{&asset_.clips[std::size_t(m.clip)], sample.timeA, asset_.skeleton.rest, poseA_}.run();
+        SamplingJob{&asset_.clips[std::size_t(m.blendClip)], sample.timeB, asset_.skeleton.rest, poseB_}.run();
+        const BlendLayer layers[] = {{poseA_, 1.0f - sample.beta}, {poseB_, sample.beta}};
         BlendingJob{layers, asset_.skeleton.rest, pose_}.run();
+    }
+
+    // A mesh's morph weights for the sample, blended like the pose, in weightsA_.
+    std::span<const float> morphWeights(const MorphTargets& morph, const MotionSample& sample) const {
+        const std::span<float> a(weightsA_.data(), morph.count), b(weightsB_.data(), morph.count);
+        const Clip* clipA = motion_.clip >= 0 ? &asset_.clips[std::size_t(motion_.clip)] : nullptr;
+        MorphWeightsJob{clipA, sample.timeA, morph.joint, morph.defaultWeights, a}.run();
+        if (motion_.blendClip >= 0 && sample.beta > 0.0f) {
+            MorphWeightsJob{&asset_.clips[std::size_t(motion_.blendClip)], sample.timeB, morph.joint, morph.defaultWeights, b}.run();
+            for (std::uint32_t t = 0; t < morph.count; ++t) a[t] = (1.0f - sample.beta) * a[t] + sample.beta * b[t];
+        }
+        return a;
     }
 
     CharacterAsset asset_;
@@ -138,6 +177,8 @@ private:
     mutable std::vector<JointTransform> poseA_, poseB_, pose_;
     mutable std::vector<glm::mat4> models_;
     mutable std::vector<glm::mat4> skinning_;
+    mutable std::vector<float> weightsA_, weightsB_;
+    mutable std::vector<glm::vec3> morphedPositions_, morphedNormals_;
 };
 
 std::string clipList(const CharacterAsset& asset) {

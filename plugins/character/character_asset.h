@@ -51,6 +51,18 @@ struct Channel {
     std::uint32_t firstValue = 0;
 };
 
+// The morph target weights of one node's mesh: `count` weights per key (three times as many
+// for CubicSpline: all in-tangents, all values, all out-tangents), in Clip::weights from
+// firstValue on; keys in Clip::times as for Channel.
+struct WeightChannel {
+    std::uint32_t joint = 0;
+    Interpolation interpolation = Interpolation::Linear;
+    std::uint32_t firstKey = 0;
+    std::uint32_t keyCount = 0;
+    std::uint32_t firstValue = 0;
+    std::uint32_t count = 0;
+};
+
 // A named animation. Times are seconds in the file's time line; the clip plays from start to
 // end (the earliest and latest key of any channel).
 struct Clip {
@@ -60,8 +72,20 @@ struct Clip {
     std::vector<Channel> channels;
     std::vector<float> times;
     std::vector<glm::vec4> values;
+    std::vector<WeightChannel> weightChannels;
+    std::vector<float> weights;
 
     float duration() const { return end - start; }
+};
+
+// Morph targets of a mesh, applied before skinning: vertex v of target t moves by
+// positionDeltas[t * vertices + v] times the target's weight (normals likewise, renormalised).
+struct MorphTargets {
+    std::uint32_t count = 0;
+    std::vector<glm::vec3> positionDeltas;  // count * vertices, one target after the other
+    std::vector<glm::vec3> normalDeltas;    // empty, or as positionDeltas
+    std::vector<float> defaultWeights;      // count: the mesh's weights, where no clip animates them
+    std::uint32_t joint = 0;                // the mesh's node, whose weight channels animate them
 };
 
 // One glTF mesh primitive, ready to skin. Each vertex has 4 influences: indices into the
@@ -79,6 +103,7 @@ struct SkinnedMesh {
     std::vector<std::uint32_t> palette;  // skeleton joints
     std::vector<glm::mat4> inverseBind;  // one per palette entry
     std::uint32_t materialSlot = 0;
+    MorphTargets morph;
 };
 
 // A material as the file describes it, mapped onto the engine's "diffuse" material.

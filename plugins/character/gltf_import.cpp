@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -251,9 +252,44 @@ private:
             if (out.indices.size() % 3 != 0) fail(element, std::to_string(out.indices.size()) + " indices do not make whole triangles");
             importInfluences(out, skin, node.skin, nodeJoint, perVertex("JOINTS_0", {TINYGLTF_TYPE_VEC4}, false),
                              perVertex("WEIGHTS_0", {TINYGLTF_TYPE_VEC4}, true), element);
+            importMorphTargets(out, primitive, mesh, nodeJoint, element);
             out.materialSlot = materialSlot(primitive.material);
             asset_.meshes.push_back(std::move(out));
         }
+    }
+
+    void importMorphTargets(SkinnedMesh& out, const tinygltf::Primitive& primitive, const tinygltf::Mesh& mesh, std::uint32_t nodeJoint,
+                            const std::string& element) {
+        if (primitive.targets.empty()) return;
+        MorphTargets& morph = out.morph;
+        const std::size_t n = out.positions.size();
+        morph.count = std::uint32_t(primitive.targets.size());
+        morph.joint = nodeJoint;
+        bool normals = !out.normals.empty();
+        for (const auto& target : primitive.targets) normals = normals && target.count("NORMAL");
+        for (std::size_t t = 0; t < primitive.targets.size(); ++t) {
+            const std::string targetElement = element + " target " + std::to_string(t);
+            auto deltas = [&](const char* name, std::vector<glm::vec3>& into) {
+                const auto found = primitive.targets[t].find(name);
+                if (found == primitive.targets[t].end()) {
+                    into.insert(into.end(), n, glm::vec3(0.0f));
+                    return;
+                }
+                if (count(found->second) != n) fail(targetElement + " " + name, std::to_string(count(found->second)) + " elements for " + std::to_string(n) + " vertices");
+                const std::vector<double> values = read(found->second, targetElement + " " + name, {TINYGLTF_TYPE_VEC3});
+                requireFinite(values, targetElement + " " + name);
+                for (std::size_t v = 0; v < n; ++v) into.push_back({float(values[3 * v]), float(values[3 * v + 1]), float(values[3 * v + 2])});
+            };
+            deltas("POSITION", morph.positionDeltas);
+            if (normals) deltas("NORMAL", morph.normalDeltas);
+        }
+        morph.defaultWeights.assign(morph.count, 0.0f);
+        if (!mesh.weights.empty()) {
+            if (mesh.weights.size() != morph.count)
+                fail(element, std::to_string(mesh.weights.size()) + " mesh weights for " + std::to_string(morph.count) + " morph targets");
+            for (std::size_t t = 0; t < morph.count; ++t) morph.defaultWeights[t] = float(mesh.weights[t]);
+        }
+        morphTargetsOfJoint_[nodeJoint] = morph.count;
     }
 
     // The palette is the skin's joints and, last, the mesh's own node, which unskinned meshes
@@ -323,11 +359,11 @@ private:
             const tinygltf::AnimationChannel& source = animation.channels[c];
             const std::string element = "animation " + std::to_string(a) + " channel " + std::to_string(c);
             Channel channel;
+            const bool weights = source.target_path == "weights";  // morph target weights: a WeightChannel
             if (source.target_path == "translation") channel.target = ChannelTarget::Translation;
             else if (source.target_path == "rotation") channel.target = ChannelTarget::Rotation;
             else if (source.target_path == "scale") channel.target = ChannelTarget::Scale;
-            else if (source.target_path == "weights") continue;  // morph targets are not imported (docs/characters.md)
-            else fail(element, "unknown target path \"" + source.target_path + "\"");
+            else if (!weights) fail(element, "unknown target path \"" + source.target_path + "\"");
             if (source.target_node < 0 || std::size_t(source.target_node) >= jointOfNode_.size() || jointOfNode_[std::size_t(source.target_node)] < 0)
                 fail(element, "targets node " + std::to_string(source.target_node) + ", which is not in the scene");
             channel.joint = std::uint32_t(jointOfNode_[std::size_t(source.target_node)]);
@@ -346,25 +382,37 @@ private:
                 if (!std::isfinite(times[k])) fail(samplerElement + " input", "key " + std::to_string(k) + " has a time that is not finite");
                 if (k > 0 && !(times[k] > times[k - 1])) fail(samplerElement + " input", "key times do not increase at key " + std::to_string(k));
             }
-            const bool rotation = channel.target == ChannelTarget::Rotation;
-            const std::vector<double> values = read(sampler.output, samplerElement + " output", {rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3});
+            const bool rotation = !weights && channel.target == ChannelTarget::Rotation;
+            std::size_t components = rotation ? 4 : 3;
+            if (weights) {
+                const auto targets = morphTargetsOfJoint_.find(channel.joint);
+                if (targets == morphTargetsOfJoint_.end()) fail(element, "animates the weights of node " + std::to_string(source.target_node) + ", which has no morph targets");
+                components = targets->second;
+            }
+            const std::vector<double> values =
+                read(sampler.output, samplerElement + " output", {weights ? TINYGLTF_TYPE_SCALAR : rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3});
             requireFinite(values, samplerElement + " output");
-            const std::size_t components = rotation ? 4 : 3;
             const std::size_t perKey = channel.interpolation == Interpolation::CubicSpline ? 3 : 1;
             if (values.size() != times.size() * perKey * components)
                 fail(samplerElement + " output", std::to_string(values.size() / components) + " values for " + std::to_string(times.size()) + " keys (" +
                                                      std::to_string(perKey) + " per key expected)");
             channel.firstKey = std::uint32_t(clip.times.size());
             channel.keyCount = std::uint32_t(times.size());
-            channel.firstValue = std::uint32_t(clip.values.size());
             for (double t : times) clip.times.push_back(float(t));
-            for (std::size_t i = 0; i < values.size(); i += components)
-                clip.values.push_back({float(values[i]), float(values[i + 1]), float(values[i + 2]), rotation ? float(values[i + 3]) : 0.0f});
             clip.start = std::min(clip.start, float(times.front()));
             clip.end = std::max(clip.end, float(times.back()));
+            if (weights) {
+                clip.weightChannels.push_back({channel.joint, channel.interpolation, channel.firstKey, channel.keyCount,
+                                               std::uint32_t(clip.weights.size()), std::uint32_t(components)});
+                for (double w : values) clip.weights.push_back(float(w));
+                continue;
+            }
+            channel.firstValue = std::uint32_t(clip.values.size());
+            for (std::size_t i = 0; i < values.size(); i += components)
+                clip.values.push_back({float(values[i]), float(values[i + 1]), float(values[i + 2]), rotation ? float(values[i + 3]) : 0.0f});
             clip.channels.push_back(channel);
         }
-        if (clip.channels.empty()) clip.start = clip.end = 0.0f;
+        if (clip.channels.empty() && clip.weightChannels.empty()) clip.start = clip.end = 0.0f;
         asset_.clips.push_back(std::move(clip));
     }
 
@@ -374,6 +422,7 @@ private:
     std::vector<int> jointOfNode_;
     std::vector<int> nodeOfJoint_;
     std::vector<int> slotOfMaterial_;
+    std::map<std::uint32_t, std::uint32_t> morphTargetsOfJoint_;  // morph target count of each mesh node
 };
 
 }  // namespace

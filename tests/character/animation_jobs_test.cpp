@@ -280,3 +280,37 @@ TEST(TwoBoneIkJob, UnreachableTargetsGiveTheFullyExtendedChainTowardsThem) {
     EXPECT_FALSE((TwoBoneIkJob{root, root, end, target, glm::vec3(0, 0, 1), &q1, &q2, &m, &e, nullptr}.run()));  // a zero link
     EXPECT_FALSE((TwoBoneIkJob{root, mid, end, target, glm::vec3(0, 0, 1), nullptr, &q2, &m, &e, nullptr}.run()));
 }
+
+TEST(MorphJobs, WeightsFollowTheirChannelAndTargetsAddScaledDeltas) {
+    // Two targets; weights keyed linearly at t = 0 (0, 1) and t = 2 (1, 0), cubic tangents unused.
+    Clip clip;
+    clip.times = {0.0f, 2.0f};
+    clip.weights = {0.0f, 1.0f, 1.0f, 0.0f};
+    clip.weightChannels.push_back({3, Interpolation::Linear, 0, 2, 0, 2});
+    const std::vector<float> defaults{0.25f, 0.5f};
+    float weights[2];
+    ASSERT_TRUE((MorphWeightsJob{&clip, 0.5f, 3, defaults, weights}.run()));
+    EXPECT_FLOAT_EQ(weights[0], 0.25f);
+    EXPECT_FLOAT_EQ(weights[1], 0.75f);
+    ASSERT_TRUE((MorphWeightsJob{&clip, 0.5f, 4, defaults, weights}.run()));  // no channel on joint 4
+    EXPECT_EQ(weights[0], 0.25f);
+    clip.weightChannels[0].interpolation = Interpolation::Step;
+    ASSERT_TRUE((MorphWeightsJob{&clip, 1.9f, 3, defaults, weights}.run()));
+    EXPECT_EQ(weights[1], 1.0f);
+    clip.weightChannels[0].count = 3;  // more weights than the output holds
+    EXPECT_FALSE((MorphWeightsJob{&clip, 0.5f, 3, defaults, weights}.run()));
+
+    MorphTargets targets;
+    targets.count = 2;
+    targets.positionDeltas = {{1, 0, 0}, {0, 0, 0}, {0, 2, 0}, {0, 0, 4}};  // target 0 then target 1, two vertices
+    targets.normalDeltas = {{0, 1, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    const std::vector<glm::vec3> positions{{0, 0, 0}, {1, 1, 1}}, normals{{1, 0, 0}, {0, 1, 0}};
+    const float w[] = {0.5f, 0.25f};
+    std::vector<glm::vec3> outPositions(2), outNormals(2);
+    ASSERT_TRUE((MorphJob{&targets, w, positions, normals, outPositions, outNormals}.run()));
+    EXPECT_EQ(outPositions[0], glm::vec3(0.5f, 0.5f, 0.0f));
+    EXPECT_EQ(outPositions[1], glm::vec3(1.0f, 1.0f, 2.0f));
+    EXPECT_NEAR(outNormals[0].x, 1.0f / std::sqrt(1.25f), 1e-6f);
+    EXPECT_NEAR(glm::length(outNormals[0]), 1.0f, 1e-6f);
+    EXPECT_FALSE((MorphJob{&targets, std::span<const float>(w, 1), positions, normals, outPositions, outNormals}.run()));
+}

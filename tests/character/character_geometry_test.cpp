@@ -40,7 +40,7 @@ TEST(CharacterImport, ReadsEmbeddedExternalAndBinaryGltf) {
         std::size_t vertices;
         bool animated;
     };
-    for (const Case& c : {Case{"SimpleSkin/SimpleSkin.gltf", 10, true}, Case{"AnimatedMorphCube/AnimatedMorphCube.gltf", 24, false},
+    for (const Case& c : {Case{"SimpleSkin/SimpleSkin.gltf", 10, true}, Case{"AnimatedMorphCube/AnimatedMorphCube.gltf", 24, true},
                           Case{"RiggedFigure/RiggedFigure.glb", 370, true}, Case{"Fox/Fox.glb", 1728, true}}) {
         const auto geometry = character_test::createCharacter(characterJson(c.file));
         const auto shape = geometry->evaluate(0.25);

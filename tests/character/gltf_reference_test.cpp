@@ -6,6 +6,7 @@
 //   node matrix      = T * R * S (or the node's matrix), animated T/R/S sampled linearly
 //                      (rotation: SLERP), world = parent world * node matrix
 //   skinned vertex   = sum_i w_i * world(joint_i) * inverseBind_i * v   (weights normalised)
+//   morphed vertex   = world(node) * (v + sum_t w_t * delta_t)          (weights animated linearly)
 
 #include "character_test_support.h"
 
@@ -56,7 +57,12 @@ public:
         doc_ = json::parse(in);
         for (const json& buffer : doc_["buffers"]) {
             const std::string uri = buffer["uri"];
-            buffers_.push_back(decodeBase64(uri.substr(uri.find(',') + 1)));
+            if (uri.starts_with("data:")) {
+                buffers_.push_back(decodeBase64(uri.substr(uri.find(',') + 1)));
+            } else {
+                std::ifstream bin(file.parent_path() / uri, std::ios::binary);
+                buffers_.emplace_back(std::istreambuf_iterator<char>(bin), std::istreambuf_iterator<char>());
+            }
         }
     }
 
@@ -104,7 +110,7 @@ public:
         if (n.contains("rotation")) rotation = glm::dquat(n["rotation"][3], n["rotation"][0], n["rotation"][1], n["rotation"][2]);
         const json& animation = doc_["animations"][0];
         for (const json& channel : animation["channels"]) {
-            if (channel["target"]["node"] != node) continue;
+            if (channel["target"]["node"] != node || channel["target"]["path"] == "weights") continue;
             const json& sampler = animation["samplers"][std::size_t(channel["sampler"])];
             EXPECT_EQ(sampler.value("interpolation", "LINEAR"), "LINEAR");
             const std::vector<double> times = accessor(sampler["input"]), values = accessor(sampler["output"]);
@@ -178,26 +184,61 @@ public:
         return out;
     }
 
+    // The positions of node 0's mesh (unskinned, with morph targets) at clip time t.
+    std::vector<glm::dvec3> morphedPositions(double t) const {
+        const json& primitive = doc_["meshes"][std::size_t(doc_["nodes"][0]["mesh"])]["primitives"][0];
+        const std::vector<double> base = accessor(primitive["attributes"]["POSITION"]);
+        const std::size_t targets = primitive["targets"].size();
+        // The weights: the mesh's, replaced by animation 0's "weights" channel (linear).
+        std::vector<double> weights = doc_["meshes"][0].value("weights", std::vector<double>(targets, 0.0));
+        for (const json& channel : doc_["animations"][0]["channels"]) {
+            if (channel["target"]["path"] != "weights") continue;
+            const json& sampler = doc_["animations"][0]["samplers"][std::size_t(channel["sampler"])];
+            const std::vector<double> times = accessor(sampler["input"]), values = accessor(sampler["output"]);
+            std::size_t k = 0;
+            while (k + 2 < times.size() && times[k + 1] <= t) ++k;
+            const double s = std::clamp((t - times[k]) / (times[k + 1] - times[k]), 0.0, 1.0);
+            for (std::size_t i = 0; i < targets; ++i) weights[i] = values[k * targets + i] + s * (values[(k + 1) * targets + i] - values[k * targets + i]);
+        }
+        std::vector<glm::dvec3> out;
+        const glm::dmat4 world = worldMatrix(0, t);
+        for (std::size_t v = 0; v < base.size() / 3; ++v) {
+            glm::dvec3 p(base[3 * v], base[3 * v + 1], base[3 * v + 2]);
+            for (std::size_t i = 0; i < targets; ++i) {
+                const std::vector<double> delta = accessor(primitive["targets"][i]["POSITION"]);
+                p += weights[i] * glm::dvec3(delta[3 * v], delta[3 * v + 1], delta[3 * v + 2]);
+            }
+            out.push_back(glm::dvec3(world * glm::dvec4(p, 1.0)));
+        }
+        return out;
+    }
+
 private:
     json doc_;
     std::vector<std::vector<unsigned char>> buffers_;
 };
 
-void expectMatchesReference(const std::string& model, std::initializer_list<double> sceneTimes) {
+enum class Deformation { Skinned, Morphed };
+
+void expectMatchesReference(const std::string& model, std::initializer_list<double> sceneTimes, Deformation deformation = Deformation::Skinned,
+                            double tolerance = 1e-5) {
     const std::filesystem::path file = character_test::dataFile(model + "/" + model + ".gltf");
     const ReferenceGltf reference(file);
+    auto expectedAt = [&](double t) {
+        return deformation == Deformation::Skinned ? reference.skinnedPositions(t) : reference.morphedPositions(t);
+    };
     const auto geometry = character_test::createCharacter("{\"type\": \"character\", \"file\": \"" + file.string() + "\"}");
     for (double time : sceneTimes) {
         const auto shape = geometry->evaluate(time);
         const engine::TriangleMesh* mesh = shape->triangles();
         ASSERT_NE(mesh, nullptr);
-        const std::vector<glm::dvec3> expected = reference.skinnedPositions(reference.clipStart() + time);
+        const std::vector<glm::dvec3> expected = expectedAt(reference.clipStart() + time);
         ASSERT_EQ(mesh->positions.size(), expected.size());
-        const std::vector<glm::dvec3> first = reference.skinnedPositions(reference.clipStart());
+        const std::vector<glm::dvec3> first = expectedAt(reference.clipStart());
         double moved = 0.0;
         for (std::size_t v = 0; v < expected.size(); ++v) {
             for (int c = 0; c < 3; ++c)
-                EXPECT_NEAR(mesh->positions[v][c], expected[v][c], 1e-5) << model << " vertex " << v << " at t = " << time;
+                EXPECT_NEAR(mesh->positions[v][c], expected[v][c], tolerance) << model << " vertex " << v << " at t = " << time;
             moved = std::max(moved, glm::length(expected[v] - first[v]));
         }
         if (time > 0.0) {
@@ -214,4 +255,9 @@ TEST(GltfSkinning, SimpleSkinMatchesTheGltfFormulasInDoublePrecision) {
 
 TEST(GltfSkinning, RiggedSimpleMatchesTheGltfFormulasInDoublePrecision) {
     expectMatchesReference("RiggedSimple", {0.0, 0.53, 1.1, 1.9});
+}
+
+// The cube is scaled by 100 by its node: 1e-5 of its unit size is 1e-3 in the result.
+TEST(GltfMorphTargets, AnimatedMorphCubeMatchesTheGltfFormulasInDoublePrecision) {
+    expectMatchesReference("AnimatedMorphCube", {0.0, 0.7, 1.9, 3.1}, Deformation::Morphed, 1e-3);
 }
