@@ -275,7 +275,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
     Motion motion;
     if (properties.has("animation")) motion.clip = clipIndex(properties, "animation", asset, file.string());
     else if (!asset.clips.empty()) motion.clip = 0;
-    motion.playback.speed = properties.get<float>("speed", 1.0f);
+    motion.playback.speed = properties.get<float>("speed", 1.0f, engine::Range{-1000.0, 1000.0});
     motion.playback.loop = properties.get<bool>("loop", true);
     if (properties.has("blend_with")) {
         if (motion.clip < 0) throw properties.error("blend_with", "needs an animation to blend with");

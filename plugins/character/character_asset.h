@@ -5,7 +5,6 @@
 // children, so that one forward pass over the joints is the whole hierarchy (no recursion, no
 // pointers). Nothing here allocates once built.
 
-#include <engine/geometry.h>
 #include <engine/math.h>
 
 #include <cstdint>

@@ -175,7 +175,10 @@ private:
         }
     }
 
-    std::size_t count(int accessor) const { return model_.accessors[std::size_t(accessor)].count; }
+    std::size_t count(int accessor, const std::string& element) const {
+        if (accessor < 0 || std::size_t(accessor) >= model_.accessors.size()) fail(element, "accessor " + std::to_string(accessor) + " does not exist");
+        return model_.accessors[std::size_t(accessor)].count;
+    }
 
     void requireFinite(const std::vector<double>& values, const std::string& element) const {
         for (std::size_t i = 0; i < values.size(); ++i)
@@ -228,7 +231,8 @@ private:
             auto perVertex = [&](const char* name, std::initializer_list<int> types, bool normalize) -> std::vector<double> {
                 const int accessor = attribute(name);
                 if (accessor < 0) return {};
-                if (count(accessor) != n) fail(element + " " + name, std::to_string(count(accessor)) + " elements for " + std::to_string(n) + " vertices");
+                if (const std::size_t elements = count(accessor, element + " " + name); elements != n)
+                    fail(element + " " + name, std::to_string(elements) + " elements for " + std::to_string(n) + " vertices");
                 std::vector<double> values = read(accessor, element + " " + name, types, normalize);
                 requireFinite(values, element + " " + name);
                 return values;
@@ -275,7 +279,8 @@ private:
                     into.insert(into.end(), n, glm::vec3(0.0f));
                     return;
                 }
-                if (count(found->second) != n) fail(targetElement + " " + name, std::to_string(count(found->second)) + " elements for " + std::to_string(n) + " vertices");
+                if (const std::size_t elements = count(found->second, targetElement + " " + name); elements != n)
+                    fail(targetElement + " " + name, std::to_string(elements) + " elements for " + std::to_string(n) + " vertices");
                 const std::vector<double> values = read(found->second, targetElement + " " + name, {TINYGLTF_TYPE_VEC3});
                 requireFinite(values, targetElement + " " + name);
                 for (std::size_t v = 0; v < n; ++v) into.push_back({float(values[3 * v]), float(values[3 * v + 1]), float(values[3 * v + 2])});
