@@ -392,4 +392,44 @@ bool TwoBoneIkJob::run() const {
     return true;
 }
 
+bool FabrikJob::validate() const {
+    if (chain.size() < 2 || output.size() != chain.size() || !finite(target) || !(tolerance >= 0.0f) || maxIterations < 1) return false;
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+        if (!finite(chain[i])) return false;
+        if (i > 0 && !(glm::length(chain[i] - chain[i - 1]) > 0.0f)) return false;
+    }
+    return true;
+}
+
+bool FabrikJob::run() const {
+    if (!validate()) return false;
+    const std::size_t n = chain.size();
+    auto length = [this](std::size_t i) { return glm::length(chain[i + 1] - chain[i]); };
+    // Direction from `from` to `to`, or the original chain's direction of link i if they meet.
+    auto direction = [this](const glm::vec3& from, const glm::vec3& to, std::size_t i, bool forward) {
+        const glm::vec3 d = to - from;
+        const float l = glm::length(d);
+        if (l > 0.0f) return d / l;
+        return glm::normalize(forward ? chain[i + 1] - chain[i] : chain[i] - chain[i + 1]);
+    };
+    std::copy(chain.begin(), chain.end(), output.begin());
+    float total = 0.0f;
+    for (std::size_t i = 0; i + 1 < n; ++i) total += length(i);
+    int passes = 0;
+    if (glm::length(target - chain[0]) >= total) {
+        for (std::size_t i = 0; i + 1 < n; ++i) output[i + 1] = output[i] + length(i) * direction(output[i], target, i, true);
+    } else {
+        while (passes < maxIterations && glm::length(output[n - 1] - target) > tolerance) {
+            ++passes;
+            output[n - 1] = target;
+            for (std::size_t i = n - 1; i-- > 0;) output[i] = output[i + 1] + length(i) * direction(output[i + 1], output[i], i, false);
+            output[0] = chain[0];
+            for (std::size_t i = 0; i + 1 < n; ++i) output[i + 1] = output[i] + length(i) * direction(output[i], output[i + 1], i, true);
+        }
+    }
+    if (iterations) *iterations = passes;
+    if (reached) *reached = glm::length(output[n - 1] - target) <= tolerance;
+    return true;
+}
+
 }  // namespace character

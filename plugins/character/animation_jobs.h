@@ -12,6 +12,7 @@
 //   LocalToModelJob   local transforms            -> model-space matrices (one forward pass)
 //   SkinningJob       skinning matrices, vertices -> posed positions and normals
 //   TwoBoneIkJob      three joint positions, target, pole -> rotations that reach the target
+//   FabrikJob         a chain's joint positions, target  -> positions that reach the target
 
 #include "character_asset.h"
 
@@ -159,6 +160,24 @@ struct TwoBoneIkJob {
     bool* reached = nullptr;  // optional: false when the target was out of reach
 
     bool validate() const;  // finite inputs, links of non-zero length, outputs set
+    bool run() const;
+};
+
+// FABRIK (forward and backward reaching inverse kinematics) for a chain of any length: passes
+// that drag the chain from its end to the target and back from its fixed root, keeping every
+// link's length, until the end is within `tolerance` of the target or `maxIterations` passes
+// have run. A target beyond reach gives the chain stretched straight towards it. Joint limits
+// are not modelled. Positions in, positions out (the caller turns them into rotations).
+struct FabrikJob {
+    std::span<const glm::vec3> chain;  // root first; at least two joints, links of non-zero length
+    glm::vec3 target{0.0f};
+    float tolerance = 1e-5f;  // distance, same unit as the positions
+    int maxIterations = 64;
+    std::span<glm::vec3> output;  // as many as chain
+    int* iterations = nullptr;    // optional: passes run
+    bool* reached = nullptr;      // optional: end within tolerance of the target
+
+    bool validate() const;
     bool run() const;
 };
 

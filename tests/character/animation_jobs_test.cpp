@@ -314,3 +314,38 @@ TEST(MorphJobs, WeightsFollowTheirChannelAndTargetsAddScaledDeltas) {
     EXPECT_NEAR(glm::length(outNormals[0]), 1.0f, 1e-6f);
     EXPECT_FALSE((MorphJob{&targets, std::span<const float>(w, 1), positions, normals, outPositions, outNormals}.run()));
 }
+
+TEST(FabrikJob, ReachesRandomTargetsKeepingLinkLengthsAndStretchesTowardsFarOnes) {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> coordinate(-1.0f, 1.0f);
+    auto randomVector = [&] { return glm::vec3(coordinate(rng), coordinate(rng), coordinate(rng)); };
+    for (int trial = 0; trial < 50; ++trial) {
+        std::vector<glm::vec3> chain{randomVector()};
+        float total = 0.0f;
+        for (int i = 0; i < 5; ++i) {
+            glm::vec3 link = randomVector();
+            if (glm::length(link) < 0.2f) link = glm::vec3(0.3f, 0.0f, 0.0f);
+            chain.push_back(chain.back() + link);
+            total += glm::length(link);
+        }
+        const glm::vec3 direction = glm::normalize(randomVector() + glm::vec3(0.0f, 0.0f, 0.01f));
+        const float distance = 0.8f * total * std::abs(coordinate(rng));
+        const glm::vec3 target = chain[0] + distance * direction;
+        std::vector<glm::vec3> solved(chain.size());
+        bool reached = false;
+        ASSERT_TRUE((FabrikJob{chain, target, 1e-5f, 200, solved, nullptr, &reached}.run()));
+        EXPECT_TRUE(reached) << "trial " << trial;
+        EXPECT_LT(glm::length(solved.back() - target), 1e-5f) << "trial " << trial;
+        EXPECT_EQ(solved[0], chain[0]);
+        for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+            EXPECT_NEAR(glm::length(solved[i + 1] - solved[i]), glm::length(chain[i + 1] - chain[i]), 1e-5f) << "link " << i;
+    }
+    const std::vector<glm::vec3> chain{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 2}};  // total length 4
+    std::vector<glm::vec3> solved(4);
+    bool reached = true;
+    ASSERT_TRUE((FabrikJob{chain, glm::vec3(0, 10, 0), 1e-5f, 64, solved, nullptr, &reached}.run()));
+    EXPECT_FALSE(reached);
+    EXPECT_LT(glm::length(solved[1] - glm::vec3(0, 1, 0)), 1e-6f);
+    EXPECT_LT(glm::length(solved[3] - glm::vec3(0, 4, 0)), 1e-5f);
+    EXPECT_FALSE((FabrikJob{std::span<const glm::vec3>(chain).first(1), glm::vec3(0), 1e-5f, 64, std::span<glm::vec3>(solved).first(1)}.run()));
+}
