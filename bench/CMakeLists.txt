@@ -39,3 +39,9 @@ if(TARGET character_core)
   add_executable(skinning_bench skinning_bench.cpp)
   target_link_libraries(skinning_bench PRIVATE character_core engine::core benchmark::benchmark)
 endif()
+
+# Cloth: simulated seconds per wall second (see docs/physics.md).
+if(TARGET physics_core)
+  add_executable(cloth_bench cloth_bench.cpp)
+  target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
+endif()

@@ -33,12 +33,13 @@ endforeach()
 
 # No CGAL, no OpenVDB (CMAKE_DISABLE_FIND_PACKAGE_<name> makes find_package fail as on a
 # machine without them): the csg plugin builds without its B-rep; the solid plugin, which
-# cannot, stops the configure with a message that says how to leave it out.
+# cannot, stops the configure with a message that says how to leave it out. The other plugins
+# built are not listed, so that adding a plugin does not change the expectation.
 set(no_solid_packages "-DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON|-DCMAKE_DISABLE_FIND_PACKAGE_OpenVDB=ON")
 add_test(NAME configure_csg_without_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/csg-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}|-DENGINE_WITH_SOLID=OFF"
-                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: csg mesh shapes terrain; left out: solid" ${check_script})
+                 "-DEXPECT_OUTPUT=csg plugin: without B-rep support.*Plugins built: ([^;]* )?csg mesh( [^;]*)?; left out: solid" ${check_script})
 add_test(NAME configure_solid_needs_cgal_openvdb
          COMMAND ${configure_check} -DBINARY=${output_root}/solid-without-cgal-openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}" -DEXPECT_FAILURE=ON
