@@ -1,0 +1,435 @@
+#include "animation_jobs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace character {
+
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
+glm::quat asQuat(const glm::vec4& v) { return {v.w, v.x, v.y, v.z}; }
+
+// Shortest-arc spherical interpolation, normalised. Close to parallel quaternions fall back to
+// a normalised lerp, where sin(theta) would lose the precision of the division.
+glm::quat slerp(const glm::quat& a, glm::quat b, float s) {
+    float cosTheta = glm::dot(a, b);
+    if (cosTheta < 0.0f) {
+        b = -b;
+        cosTheta = -cosTheta;
+    }
+    if (cosTheta > 0.9995f) return glm::normalize(a * (1.0f - s) + b * s);
+    const float theta = std::acos(cosTheta);
+    const float sinTheta = std::sin(theta);
+    return glm::normalize(a * (std::sin((1.0f - s) * theta) / sinTheta) + b * (std::sin(s * theta) / sinTheta));
+}
+
+// Cubic Hermite between values p0, p1 with out-tangent m0 of the first key and in-tangent m1
+// of the second, both already scaled by the interval's length (glTF's CUBICSPLINE).
+template <class T>
+T hermite(const T& p0, const T& m0, const T& p1, const T& m1, float s) {
+    const float s2 = s * s, s3 = s2 * s;
+    return (2.0f * s3 - 3.0f * s2 + 1.0f) * p0 + (s3 - 2.0f * s2 + s) * m0 + (-2.0f * s3 + 3.0f * s2) * p1 + (s3 - s2) * m1;
+}
+
+// Where `time` falls among `count` increasing key times: between key `key` and the next at
+// parameter s, or exactly on key `key` when between is false (before the first key, after the
+// last, or between keys closer than float resolution).
+struct KeyInterval {
+    std::uint32_t key = 0;
+    float s = 0.0f;
+    float dt = 0.0f;
+    bool between = false;
+};
+
+KeyInterval locate(const float* times, std::uint32_t count, float time) {
+    if (time <= times[0]) return {};
+    if (time >= times[count - 1]) return {count - 1};
+    const auto k = std::uint32_t(std::upper_bound(times, times + count, time) - times) - 1;
+    const float dt = times[k + 1] - times[k];
+    if (!(dt > 0.0f)) return {k + 1};
+    return {k, (time - times[k]) / dt, dt, true};
+}
+
+// A channel's value at `time`, as a vec4 (xyz, or a quaternion's x, y, z, w).
+glm::vec4 sampleChannel(const Clip& clip, const Channel& channel, float time) {
+    const glm::vec4* values = clip.values.data() + channel.firstValue;
+    const bool cubic = channel.interpolation == Interpolation::CubicSpline;
+    // The value of key k: for CubicSpline the middle of its (in-tangent, value, out-tangent).
+    auto value = [&](std::uint32_t k) { return cubic ? values[3 * k + 1] : values[k]; };
+    const KeyInterval at = locate(clip.times.data() + channel.firstKey, channel.keyCount, time);
+    const std::uint32_t k = at.key;
+    if (!at.between || channel.interpolation == Interpolation::Step) return value(k);
+    if (!cubic) {
+        if (channel.target == ChannelTarget::Rotation) {
+            const glm::quat q = slerp(asQuat(values[k]), asQuat(values[k + 1]), at.s);
+            return {q.x, q.y, q.z, q.w};
+        }
+        return values[k] + (values[k + 1] - values[k]) * at.s;
+    }
+    glm::vec4 v = hermite(values[3 * k + 1], at.dt * values[3 * k + 2], values[3 * k + 4], at.dt * values[3 * k + 3], at.s);
+    if (channel.target == ChannelTarget::Rotation) v = glm::normalize(v);
+    return v;
+}
+
+// A weight channel's `count` weights at `time`, into out.
+void sampleWeights(const Clip& clip, const WeightChannel& channel, float time, std::span<float> out) {
+    const float* values = clip.weights.data() + channel.firstValue;
+    const std::uint32_t n = channel.count;
+    const bool cubic = channel.interpolation == Interpolation::CubicSpline;
+    // Per key: n values, or n in-tangents, n values and n out-tangents.
+    const std::uint32_t stride = cubic ? 3 * n : n, valueOffset = cubic ? n : 0;
+    const KeyInterval at = locate(clip.times.data() + channel.firstKey, channel.keyCount, time);
+    const float* first = values + at.key * stride;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!at.between || channel.interpolation == Interpolation::Step) {
+            out[i] = first[valueOffset + i];
+        } else if (!cubic) {
+            out[i] = first[i] + (first[n + i] - first[i]) * at.s;
+        } else {
+            const float* next = first + stride;
+            out[i] = hermite(first[n + i], at.dt * first[2 * n + i], next[n + i], at.dt * next[i], at.s);
+        }
+    }
+}
+
+}  // namespace
+
+float clipTime(const Clip& clip, double time, const Playback& playback) {
+    const double local = time * double(playback.speed);
+    const double duration = clip.duration();
+    if (!playback.loop || duration <= 0.0) return float(std::clamp(double(clip.start) + local, double(clip.start), double(clip.end)));
+    const double wrapped = local - duration * std::floor(local / duration);
+    return float(double(clip.start) + wrapped);
+}
+
+std::pair<float, float> synchronisedClipTimes(const Clip& a, const Clip& b, float beta, double time, float speed) {
+    const double cycle = (1.0 - beta) * a.duration() + double(beta) * b.duration();
+    if (cycle <= 0.0) return {a.start, b.start};
+    const double phases = time * double(speed) / cycle;
+    const double phase = phases - std::floor(phases);
+    return {float(a.start + phase * a.duration()), float(b.start + phase * b.duration())};
+}
+
+float crossFadeWeight(double time, double start, double duration) {
+    if (duration <= 0.0) return time >= start ? 1.0f : 0.0f;
+    const double s = std::clamp((time - start) / duration, 0.0, 1.0);
+    return float(s * s * (3.0 - 2.0 * s));
+}
+
+bool SamplingJob::validate() const {
+    if (clip == nullptr || rest.size() != output.size() || !std::isfinite(time)) return false;
+    for (const Channel& channel : clip->channels) {
+        const std::size_t valuesPerKey = channel.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        if (channel.joint >= output.size() || channel.keyCount == 0 ||
+            std::size_t(channel.firstKey) + channel.keyCount > clip->times.size() ||
+            channel.firstValue + valuesPerKey * channel.keyCount > clip->values.size())
+            return false;
+    }
+    return true;
+}
+
+bool SamplingJob::run() const {
+    if (!validate()) return false;
+    std::copy(rest.begin(), rest.end(), output.begin());
+    for (const Channel& channel : clip->channels) {
+        const glm::vec4 v = sampleChannel(*clip, channel, time);
+        JointTransform& joint = output[channel.joint];
+        switch (channel.target) {
+        case ChannelTarget::Translation: joint.translation = xyz(v); break;
+        case ChannelTarget::Rotation: joint.rotation = asQuat(v); break;
+        case ChannelTarget::Scale: joint.scale = xyz(v); break;
+        }
+    }
+    return true;
+}
+
+const WeightChannel* MorphWeightsJob::channel() const {
+    if (clip == nullptr) return nullptr;
+    for (const WeightChannel& c : clip->weightChannels)
+        if (c.joint == joint) return &c;
+    return nullptr;
+}
+
+bool MorphWeightsJob::validate() const {
+    if (defaults.size() != output.size() || (clip && !std::isfinite(time))) return false;
+    const WeightChannel* c = channel();
+    if (c == nullptr) return true;
+    const std::size_t perKey = c->interpolation == Interpolation::CubicSpline ? 3 : 1;
+    return c->count == output.size() && c->keyCount > 0 && std::size_t(c->firstKey) + c->keyCount <= clip->times.size() &&
+           c->firstValue + perKey * c->count * c->keyCount <= clip->weights.size();
+}
+
+bool MorphWeightsJob::run() const {
+    if (!validate()) return false;
+    if (const WeightChannel* c = channel()) sampleWeights(*clip, *c, time, output);
+    else std::copy(defaults.begin(), defaults.end(), output.begin());
+    return true;
+}
+
+bool MorphJob::validate() const {
+    if (targets == nullptr || weights.size() != targets->count) return false;
+    const std::size_t n = positions.size();
+    if (outPositions.size() != n || targets->positionDeltas.size() != targets->count * n) return false;
+    if (normals.size() != outNormals.size() || (!normals.empty() && normals.size() != n)) return false;
+    return targets->normalDeltas.empty() || targets->normalDeltas.size() == targets->positionDeltas.size();
+}
+
+bool MorphJob::run() const {
+    if (!validate()) return false;
+    const std::size_t n = positions.size();
+    std::copy(positions.begin(), positions.end(), outPositions.begin());
+    std::copy(normals.begin(), normals.end(), outNormals.begin());
+    const bool withNormals = !normals.empty() && !targets->normalDeltas.empty();
+    for (std::uint32_t t = 0; t < targets->count; ++t) {
+        const float w = weights[t];
+        if (w == 0.0f) continue;
+        const glm::vec3* dp = targets->positionDeltas.data() + t * n;
+        for (std::size_t v = 0; v < n; ++v) outPositions[v] += w * dp[v];
+        if (!withNormals) continue;
+        const glm::vec3* dn = targets->normalDeltas.data() + t * n;
+        for (std::size_t v = 0; v < n; ++v) outNormals[v] += w * dn[v];
+    }
+    if (withNormals)
+        for (glm::vec3& normal : outNormals)
+            if (const float length2 = glm::dot(normal, normal); length2 > 0.0f) normal /= std::sqrt(length2);
+    return true;
+}
+
+bool BlendingJob::validate() const {
+    if (rest.size() != output.size()) return false;
+    for (const BlendLayer& layer : layers)
+        if (layer.pose.size() != output.size() || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+    return true;
+}
+
+bool BlendingJob::run() const {
+    if (!validate()) return false;
+    const BlendLayer* only = nullptr;
+    std::size_t contributing = 0;
+    float total = 0.0f;
+    for (const BlendLayer& layer : layers)
+        if (layer.weight > 0.0f) {
+            only = &layer;
+            ++contributing;
+            total += layer.weight;
+        }
+    if (contributing <= 1) {
+        const std::span<const JointTransform> source = only ? only->pose : rest;
+        std::copy(source.begin(), source.end(), output.begin());
+        return true;
+    }
+    for (std::size_t j = 0; j < output.size(); ++j) {
+        glm::vec3 translation(0.0f), scale(0.0f);
+        glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
+        const glm::quat* reference = nullptr;
+        for (const BlendLayer& layer : layers) {
+            if (layer.weight <= 0.0f) continue;
+            const JointTransform& pose = layer.pose[j];
+            const float w = layer.weight / total;
+            translation += w * pose.translation;
+            scale += w * pose.scale;
+            // q and -q are the same rotation: add each in the hemisphere of the first.
+            if (!reference) reference = &pose.rotation;
+            rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+        }
+        output[j] = {translation, glm::normalize(rotation), scale};
+    }
+    return true;
+}
+
+bool LocalToModelJob::validate() const {
+    if (skeleton == nullptr || locals.size() != skeleton->size() || models.size() != skeleton->size()) return false;
+    for (std::size_t j = 0; j < skeleton->size(); ++j)
+        if (skeleton->parents[j] >= int(j)) return false;
+    return true;
+}
+
+bool LocalToModelJob::run() const {
+    if (!validate()) return false;
+    for (std::size_t j = 0; j < locals.size(); ++j) {
+        const int parent = skeleton->parents[j];
+        models[j] = (parent < 0 ? root : models[std::size_t(parent)]) * toMatrix(locals[j]);
+    }
+    return true;
+}
+
+void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning) {
+    for (std::size_t k = 0; k < mesh.palette.size(); ++k) skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k];
+}
+
+bool SkinningJob::validate() const {
+    const std::size_t n = positions.size();
+    if (joints.size() != n || weights.size() != n || outPositions.size() != n) return false;
+    if (!normals.empty() && normals.size() != n) return false;
+    if (outNormals.size() != normals.size()) return false;
+    const std::size_t paletteSize = skinning.size();
+    return std::all_of(joints.begin(), joints.end(), [paletteSize](const glm::u16vec4& j) {
+        return j.x < paletteSize && j.y < paletteSize && j.z < paletteSize && j.w < paletteSize;
+    });
+}
+
+namespace {
+
+// Four floats in one SIMD register through GCC's and Clang's vector extension, which lowers
+// to SSE on x86-64 and NEON on ARM: one code path, several times the speed of glm's scalar
+// mat4 arithmetic for the blend of four matrices below (bench/skinning_bench).
+using Float4 = float __attribute__((vector_size(16)));
+
+Float4 column(const glm::mat4& m, int c) {
+    Float4 v;
+    std::memcpy(&v, &m[c], sizeof v);  // glm::vec4 need not be 16-byte aligned
+    return v;
+}
+
+Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
+// cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
+Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
+
+}  // namespace
+
+bool SkinningJob::run() const {
+    if (!validate()) return false;
+    const bool withNormals = !normals.empty();
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+        const glm::u16vec4 j = joints[v];
+        const glm::vec4 w = weights[v];
+        const glm::mat4 &m0 = skinning[j.x], &m1 = skinning[j.y], &m2 = skinning[j.z], &m3 = skinning[j.w];
+        // One blended matrix per vertex, then one transform: cheaper than four transforms,
+        // and normals need only the blended matrix's cofactors.
+        Float4 c[4];
+        for (int k = 0; k < 4; ++k) c[k] = w.x * column(m0, k) + w.y * column(m1, k) + w.z * column(m2, k) + w.w * column(m3, k);
+        const glm::vec3& p = positions[v];
+        const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+        outPositions[v] = {moved[0], moved[1], moved[2]};
+        if (!withNormals) continue;
+        // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
+        // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
+        const Float4 cof0 = cross(c[1], c[2]), cof1 = cross(c[2], c[0]), cof2 = cross(c[0], c[1]);
+        const glm::vec3& n = normals[v];
+        const Float4 turned = cof0 * n.x + cof1 * n.y + cof2 * n.z;
+        const float det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
+        const float length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
+        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
+        if (!(length2 > 0.0f)) {
+            outNormals[v] = n;
+            continue;
+        }
+        const float scale = (det < 0.0f ? -1.0f : 1.0f) / std::sqrt(length2);
+        outNormals[v] = {turned[0] * scale, turned[1] * scale, turned[2] * scale};
+    }
+    return true;
+}
+
+bool TwoBoneIkJob::validate() const {
+    if (!rootRotation || !midRotation || !newMid || !newEnd) return false;
+    if (!finite(root) || !finite(mid) || !finite(end) || !finite(target) || !finite(pole)) return false;
+    return glm::length(mid - root) > 0.0f && glm::length(end - mid) > 0.0f;
+}
+
+namespace {
+
+// The shortest rotation taking direction `from` to direction `to` (both non-zero).
+glm::quat rotationBetween(const glm::vec3& from, const glm::vec3& to) {
+    const glm::vec3 a = glm::normalize(from), b = glm::normalize(to);
+    const float c = glm::dot(a, b);
+    if (c < -0.999999f) {
+        // Opposite: half a turn about any axis perpendicular to a.
+        glm::vec3 axis = glm::cross(glm::vec3(1.0f, 0.0f, 0.0f), a);
+        if (glm::dot(axis, axis) < 1e-6f) axis = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), a);
+        return glm::angleAxis(engine::kPi, glm::normalize(axis));
+    }
+    const glm::vec3 axis = glm::cross(a, b);
+    return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
+}
+
+// A unit vector perpendicular to unit `u`, towards `towards` where that is not parallel to u.
+glm::vec3 perpendicularTowards(const glm::vec3& u, const glm::vec3& towards, const glm::vec3& fallback) {
+    for (const glm::vec3& candidate : {towards, fallback, glm::vec3(0, 0, 1), glm::vec3(0, 1, 0)}) {
+        const glm::vec3 v = candidate - glm::dot(candidate, u) * u;
+        if (glm::dot(v, v) > 1e-10f * std::max(1.0f, glm::dot(candidate, candidate))) return glm::normalize(v);
+    }
+    return glm::vec3(1, 0, 0);  // unreachable: not all of the last three are parallel to u
+}
+
+}  // namespace
+
+bool TwoBoneIkJob::run() const {
+    if (!validate()) return false;
+    const float l1 = glm::length(mid - root), l2 = glm::length(end - mid);
+    const glm::vec3 toTarget = target - root;
+    const float wanted = glm::length(toTarget);
+    const float reach = l1 + l2, fold = std::abs(l1 - l2);
+    const float d = std::clamp(wanted, fold, reach);
+    if (reached) *reached = wanted <= reach && wanted >= fold;
+    // The chain's new direction: towards the target, or its current one if the target is the root.
+    const glm::vec3 u = glm::normalize(wanted > 0.0f ? toTarget : end - root);
+    const glm::vec3 v = perpendicularTowards(u, pole - root, mid - root);
+    // Law of cosines in the triangle root, mid, end: the root's angle between u and the first link.
+    const float cosRoot = d > 0.0f ? std::clamp((l1 * l1 + d * d - l2 * l2) / (2.0f * l1 * d), -1.0f, 1.0f) : 1.0f;
+    const float sinRoot = std::sqrt(std::max(0.0f, 1.0f - cosRoot * cosRoot));
+    *newMid = root + l1 * (cosRoot * u + sinRoot * v);
+    *newEnd = root + d * u;
+    // Two rotations, as a skeleton applies them: the root turns the whole chain so that the
+    // first link points at newMid (about the axis that also brings the plane of the chain
+    // into the pole's plane), then the mid joint turns the second link onto newEnd.
+    const glm::vec3 oldNormal = glm::cross(mid - root, end - mid);
+    const glm::vec3 newNormal = glm::cross(*newMid - root, *newEnd - *newMid);
+    glm::quat first = rotationBetween(mid - root, *newMid - root);
+    if (glm::dot(oldNormal, oldNormal) > 0.0f && glm::dot(newNormal, newNormal) > 0.0f) {
+        // Twist about the new first link so that the old bend plane's normal lines up with the new one.
+        const glm::vec3 link = glm::normalize(*newMid - root);
+        const glm::vec3 turned = first * glm::normalize(oldNormal);
+        const glm::vec3 a = turned - glm::dot(turned, link) * link, b = newNormal - glm::dot(newNormal, link) * link;
+        if (glm::dot(a, a) > 1e-12f && glm::dot(b, b) > 1e-12f)
+            first = glm::angleAxis(std::atan2(glm::dot(glm::cross(a, b), link), glm::dot(a, b)), link) * first;
+    }
+    *rootRotation = first;
+    *midRotation = rotationBetween(first * (end - mid), *newEnd - *newMid);
+    return true;
+}
+
+bool FabrikJob::validate() const {
+    if (chain.size() < 2 || output.size() != chain.size() || !finite(target) || !(tolerance >= 0.0f) || maxIterations < 1) return false;
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+        if (!finite(chain[i])) return false;
+        if (i > 0 && !(glm::length(chain[i] - chain[i - 1]) > 0.0f)) return false;
+    }
+    return true;
+}
+
+bool FabrikJob::run() const {
+    if (!validate()) return false;
+    const std::size_t n = chain.size();
+    auto length = [this](std::size_t i) { return glm::length(chain[i + 1] - chain[i]); };
+    // Direction from `from` to `to`, or the original chain's direction of link i if they meet.
+    auto direction = [this](const glm::vec3& from, const glm::vec3& to, std::size_t i, bool forward) {
+        const glm::vec3 d = to - from;
+        const float l = glm::length(d);
+        if (l > 0.0f) return d / l;
+        return glm::normalize(forward ? chain[i + 1] - chain[i] : chain[i] - chain[i + 1]);
+    };
+    std::copy(chain.begin(), chain.end(), output.begin());
+    float total = 0.0f;
+    for (std::size_t i = 0; i + 1 < n; ++i) total += length(i);
+    int passes = 0;
+    if (glm::length(target - chain[0]) >= total) {
+        for (std::size_t i = 0; i + 1 < n; ++i) output[i + 1] = output[i] + length(i) * direction(output[i], target, i, true);
+    } else {
+        while (passes < maxIterations && glm::length(output[n - 1] - target) > tolerance) {
+            ++passes;
+            output[n - 1] = target;
+            for (std::size_t i = n - 1; i-- > 0;) output[i] = output[i + 1] + length(i) * direction(output[i + 1], output[i], i, false);
+            output[0] = chain[0];
+            for (std::size_t i = 0; i + 1 < n; ++i) output[i + 1] = output[i] + length(i) * direction(output[i], output[i + 1], i, true);
+        }
+    }
+    if (iterations) *iterations = passes;
+    if (reached) *reached = glm::length(output[n - 1] - target) <= tolerance;
+    return true;
+}
+
+}  // namespace character
