@@ -34,6 +34,12 @@ if(TARGET fic)
   target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()
 
+# Linear blend skinning against a plain scalar loop (see docs/characters.md).
+if(TARGET character_core)
+  add_executable(skinning_bench skinning_bench.cpp)
+  target_link_libraries(skinning_bench PRIVATE character_core engine::core benchmark::benchmark)
+endif()
+
 # Cloth: simulated seconds per wall second (see docs/physics.md).
 if(TARGET physics_core)
   add_executable(cloth_bench cloth_bench.cpp)
