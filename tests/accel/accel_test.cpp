@@ -1,0 +1,340 @@
+// Tests of the accel plugin (docs/acceleration.md). The oracle is the Embree accelerator:
+// over the golden scenes (triangles, CSG, terrain meshes and height-field tiles, shared
+// meshes), a scene of many instances and moving and deforming geometry under an open
+// shutter, camera rays and random rays must give the same nearest hit (distance within 1e-5
+// relative, same instance and primitive) and the same occlusion answers; an image rendered
+// with the kd-tree must match Embree's golden reference. The kd-tree itself is checked
+// against brute force (every box a ray crosses is visited) and its limits against its keys.
+
+#include "kdtree.h"
+
+#include "golden_limits.h"
+#include "golden_support.h"
+
+#include <engine/accelerator.h>
+#include <engine/document.h>
+#include <engine/error.h>
+#include <engine/plugin_host.h>
+#include <engine/properties.h>
+#include <engine/scene_loader.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+// The built-in types, every plugin of the build and the deforming test grid (tests/motion).
+const engine::Registry& accelRegistry() {
+    static engine::Registry registry;
+    static engine::PluginHost host(registry);
+    static const bool loaded = [] {
+        engine::registerBuiltinTypes(registry);
+        host.loadSearchPath({ENGINE_PLUGIN_DIR});
+        if (const engine::LoadResult result = host.load(DEFORMING_PLUGIN); !result.ok()) throw engine::Error(result.message);
+        return true;
+    }();
+    (void)loaded;
+    return registry;
+}
+
+// An accelerator as "render.accelerator" would give it: `json` is the object.
+std::shared_ptr<engine::Accelerator> newAccelerator(const std::string& json) {
+    engine::BasicHostServices services(accelRegistry());
+    const engine::Properties properties(engine::parseJson(json, "accelerator.json"), "render.accelerator", {});
+    return std::static_pointer_cast<engine::Accelerator>(
+        accelRegistry().create(engine::Category::Accelerator, properties, services));
+}
+
+std::unique_ptr<engine::Scene> loadText(const std::string& text, const std::string& name) {
+    const auto file = engine_test::testOutputFolder("accel") / (name + ".json");
+    std::ofstream(file) << text;
+    return engine::loadScene(file, accelRegistry());
+}
+
+// Camera rays on a grid over the image, then random rays from points of the scene's box
+// (grown by a tenth) in uniform directions, at random shutter times if the shutter is open.
+std::vector<engine::Ray> testRays(const engine::EvaluatedScene& scene, int cameraGrid, int randomCount) {
+    std::vector<engine::Ray> rays;
+    std::mt19937 random(13);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const bool blurs = scene.shutter.blurs();
+    for (int j = 0; j < cameraGrid; ++j)
+        for (int i = 0; i < cameraGrid; ++i) {
+            const glm::vec2 film((float(i) + 0.5f) / float(cameraGrid), (float(j) + 0.5f) / float(cameraGrid));
+            engine::Ray ray = scene.camera->generateRay({film, glm::vec2(0.5f)}, 4.0f / 3.0f);
+            ray.origin = glm::vec3(scene.worldFromCamera * glm::vec4(ray.origin, 1.0f));
+            ray.direction = glm::mat3(scene.worldFromCamera) * ray.direction;
+            ray.time = blurs ? unit(random) : 0.0f;
+            rays.push_back(ray);
+        }
+    const glm::vec3 margin = 0.1f * scene.bounds.extent();
+    const glm::vec3 lower = scene.bounds.lower - margin, size = scene.bounds.extent() + 2.0f * margin;
+    for (int k = 0; k < randomCount; ++k) {
+        engine::Ray ray;
+        ray.origin = lower + size * glm::vec3(unit(random), unit(random), unit(random));
+        const float z = 2.0f * unit(random) - 1.0f, phi = 2.0f * engine::kPi * unit(random);
+        const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+        ray.direction = {r * std::cos(phi), r * std::sin(phi), z};
+        ray.time = blurs ? unit(random) : 0.0f;
+        rays.push_back(ray);
+    }
+    return rays;
+}
+
+// The tested accelerator's nearest hits and occlusion answers are Embree's on every ray.
+// Shadow rays end at a random fraction (0.5 to 1.5) of Embree's hit distance, or at the far
+// side of the scene's box when Embree misses; those ending within 1e-4 of a hit are skipped,
+// where rounding may put the hit on either side of the end.
+void expectSameAnswers(const engine::EvaluatedScene& scene, const engine::Accelerator& tested, const std::string& what,
+                       int cameraGrid = 24, int randomCount = 1500) {
+    const auto embree = newAccelerator(R"({"type": "embree"})");
+    embree->build(scene);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<float> fraction(0.5f, 1.5f);
+    const float sceneSize = glm::length(scene.bounds.extent());
+    int hits = 0, ties = 0, rayIndex = 0, occludedChecked = 0, blocked = 0;
+    for (const engine::Ray& ray : testRays(scene, cameraGrid, randomCount)) {
+        SCOPED_TRACE(what + ", ray " + std::to_string(rayIndex++));
+        engine::Hit expected, actual;
+        const bool expectHit = embree->intersect(ray, expected);
+        ASSERT_EQ(tested.intersect(ray, actual), expectHit);
+        if (expectHit) {
+            ++hits;
+            // Rounding of a ray from a point p is at least |p| float epsilons: the tolerance is
+            // relative to t or, for a hit near the origin of a ray far from the world's origin, to |p|.
+            const float scale = std::max(expected.t, glm::length(ray.origin) / glm::length(ray.direction));
+            ASSERT_NEAR(actual.t, expected.t, 1e-5f * scale);
+            // Equal distances to two primitives (a box standing on the floor: coplanar faces)
+            // are a tie either may win.
+            if (actual.instance != expected.instance || actual.primitive != expected.primitive) ++ties;
+        }
+        engine::Ray shadow = ray;
+        shadow.tMax = expectHit ? expected.t * fraction(random) : 2.0f * sceneSize / glm::length(ray.direction);
+        if (expectHit && std::abs(shadow.tMax - expected.t) < 1e-4f * expected.t) continue;
+        ++occludedChecked;
+        const bool expectBlocked = embree->occluded(shadow);
+        blocked += expectBlocked ? 1 : 0;
+        ASSERT_EQ(tested.occluded(shadow), expectBlocked);
+    }
+    // The comparison means something only if many rays hit and many shadow rays are blocked and many are not.
+    EXPECT_GT(hits, (cameraGrid * cameraGrid + randomCount) / 10) << what;
+    EXPECT_LE(ties, hits / 50) << what << ": too many hits on other primitives at the same distance";
+    std::printf("%s: %d hits, %d ties\n", what.c_str(), hits, ties);
+    EXPECT_GT(blocked, occludedChecked / 20) << what;
+    EXPECT_LT(blocked, occludedChecked - occludedChecked / 20) << what;
+}
+
+class GoldenSceneHits : public testing::TestWithParam<std::string> {};
+
+TEST_P(GoldenSceneHits, KdTreeFindsEmbreesNearestHits) {
+    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (GetParam() + ".json"), accelRegistry());
+    const engine::EvaluatedScene evaluated = scene->evaluate(scene->frameTime(scene->settings.frameStart));
+    const auto kdtree = newAccelerator(R"({"type": "kdtree"})");
+    kdtree->build(evaluated);
+    expectSameAnswers(evaluated, *kdtree, GetParam());
+}
+
+// Triangles (mesh, the Cornell boxes' quads), CSG (two trees), terrain as a mesh and as
+// height-field tiles, a planet mesh, an animated character pose.
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneHits,
+                         testing::Values("mesh-obj", "cornell-whitted", "csg-notes", "csg-machined-part", "terrain-notes",
+                                         "terrain-notes-heightfield", "terrain-planet", "animated-frame5", "materials"),
+                         engine_test::goldenTestName);
+
+// Many instances of one mesh and one sphere (shared, so instanced in both accelerators), a
+// CSG solid and an unshared mesh, in a ring.
+std::string instancesScene() {
+    std::string nodes;
+    for (int i = 0; i < 200; ++i) {
+        const float angle = 0.0314159f * float(i), radius = 4.0f + 0.01f * float(i);
+        const char* geometry = i % 3 == 0 ? "ball" : "box";
+        nodes += R"({"name": "n)" + std::to_string(i) + R"(", "geometry": ")" + geometry + R"(", "translate": [)" +
+                 std::to_string(radius * std::cos(angle)) + ", " + std::to_string(0.02f * float(i)) + ", " +
+                 std::to_string(radius * std::sin(angle)) + R"(], "rotate": [)" + std::to_string(i) + ", " +
+                 std::to_string(2 * i) + R"(, 0], "scale": 0.4},)";
+    }
+    nodes += R"({"name": "solid", "geometry": "solid"}, {"name": "floor", "geometry": "floor", "translate": [0, -1, 0]})";
+    return R"({"version": 1,
+      "render": {"width": 64, "height": 48, "spp": 1},
+      "geometries": {
+        "ball": {"type": "sphere", "radius": 1},
+        "box": {"type": "box", "size": [1.5, 1.5, 1.5]},
+        "floor": {"type": "box", "size": [20, 0.1, 20]},
+        "solid": {"type": "csg", "solid": {"op": "difference", "operands": [
+          {"type": "box", "size": 2}, {"type": "sphere", "radius": 1.3}]}}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 6, 9], "to": [0, 0, 0], "fov": 60}],
+      "nodes": [)" + nodes + "]}";
+}
+
+TEST(InstancedScene, KdTreeFindsEmbreesNearestHits) {
+    const auto scene = loadText(instancesScene(), "instances");
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    const auto kdtree = newAccelerator(R"({"type": "kdtree", "leaf_size": 1, "intersection_cost": 3})");
+    kdtree->build(evaluated);
+    expectSameAnswers(evaluated, *kdtree, "instances");
+}
+
+// A sphere moving across the view and a grid deforming under an open shutter: rays at random
+// shutter times see them where Embree does.
+TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
+    const auto scene = loadText(R"({"version": 1,
+      "render": {"width": 64, "height": 48, "spp": 1, "fps": 1, "shutter": [0, 0.5], "motion_steps": 3},
+      "geometries": {"ball": {"type": "sphere", "radius": 1},
+                     "wave": {"type": "test_deforming_grid", "size": 3, "divisions": 16, "wave": 0.4, "velocity": [1, 0, 0]},
+                     "box": {"type": "box", "size": [1, 1, 1]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 2, 8], "to": [0, 0, 0], "fov": 50}],
+      "nodes": [{"name": "ball", "geometry": "ball", "animation": {"translation": {"interpolation": "linear", "keys": [
+                  {"time": 0, "value": [-3, 0, 0]}, {"time": 1, "value": [3, 1, 0]}]}}},
+                {"name": "spinning", "geometry": "box", "translate": [0, 2, 0], "animation": {"rotation": {"interpolation": "linear", "keys": [
+                  {"time": 0, "value": [0, 0, 0]}, {"time": 1, "value": [0, 90, 0]}]}}},
+                {"name": "wave", "geometry": "wave", "rotate": [-60, 0, 0], "translate": [0, -1, 0]}]})",
+                                "motion");
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0, {}, {0.0, 0.5, 3});
+    ASSERT_TRUE(evaluated.shutter.blurs());
+    const auto kdtree = newAccelerator(R"({"type": "kdtree"})");
+    kdtree->build(evaluated);
+    EXPECT_EQ(kdtree->stats().deformingBuilt, 1u);
+    expectSameAnswers(evaluated, *kdtree, "motion");
+}
+
+// docs/acceleration.md: the kd-tree renders the golden scenes as Embree does, within their
+// golden limits (one CSG and one terrain scene; the hit tests above cover the others).
+class GoldenSceneImage : public testing::TestWithParam<std::string> {};
+
+TEST_P(GoldenSceneImage, KdTreeRendersEmbreesReference) {
+    const std::string name = GetParam();
+    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (name + ".json"), engine_test::fullRegistry());
+    scene->settings.accelerator = engine::RenderObjectChoice("kdtree");
+    engine_test::expectMatchesReference(engine_test::renderGoldenFrame(*scene),
+                                        engine_test::kGoldenSceneFolder / "references" / (name + ".png"), name + "-kdtree",
+                                        "accel", "(nothing: the kd-tree must agree with Embree)",
+                                        engine_test::limitsFor(engine_test::kGoldenLimits, name));
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneImage, testing::Values("csg-notes", "mesh-obj"), engine_test::goldenTestName);
+
+// The error a scene gets for `accelerator`, or "" if it loads.
+std::string acceleratorError(const std::string& accelerator) {
+    try {
+        newAccelerator(accelerator);
+    } catch (const std::exception& error) {
+        return error.what();
+    }
+    return {};
+}
+
+TEST(KdTreeParameters, BadValuesAreErrorsNamingTheKey) {
+    for (const char* key : {"leaf_size\": 0", "leaf_size\": 1025", "max_depth\": 0", "max_depth\": 65",
+                            "intersection_cost\": 0", "traversal_cost\": -1", "empty_bonus\": 0.95"}) {
+        const std::string message = acceleratorError(std::string(R"({"type": "kdtree", ")") + key + "}");
+        const std::string name = std::string(key).substr(0, std::string(key).find('"'));
+        EXPECT_NE(message.find("render.accelerator." + name), std::string::npos) << key << ": " << message;
+    }
+    EXPECT_NE(acceleratorError(R"({"type": "kdtree", "leafsize": 4})").find("leafsize"), std::string::npos);
+    EXPECT_EQ(acceleratorError(R"({"type": "kdtree", "leaf_size": 1, "max_depth": 64, "empty_bonus": 0})"), "");
+}
+
+// Boxes in a unit cube, some flat (lying in a plane), some long.
+std::vector<engine::Bounds3> randomBoxes(int count, std::uint32_t seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<engine::Bounds3> boxes(count);
+    for (int i = 0; i < count; ++i) {
+        const glm::vec3 p(unit(random), unit(random), unit(random));
+        glm::vec3 size = 0.05f * glm::vec3(unit(random), unit(random), unit(random));
+        if (i % 7 == 0) size[i % 3] = 0.0f;
+        if (i % 11 == 0) size[(i + 1) % 3] = 0.8f;
+        boxes[i].extend(p);
+        boxes[i].extend(p + size);
+    }
+    return boxes;
+}
+
+// Brute force: a ray that crosses a box within (tMin, tMax) must meet that box in a leaf, and
+// the leaves come front to back, so that a nearest-hit search may stop early.
+TEST(KdTree, VisitsEveryBoxARayCrossesAndFewOthers) {
+    const std::vector<engine::Bounds3> boxes = randomBoxes(3000, 5);
+    accel::KdTree tree;
+    accel::KdTreeParameters parameters;
+    parameters.leafSize = 1;
+    tree.build(boxes, parameters);
+    EXPECT_LE(tree.depth(), int(std::lround(8.0 + 1.3 * std::log2(3000.0))));
+    std::mt19937 random(9);
+    std::uniform_real_distribution<float> unit(-0.2f, 1.2f);
+    std::size_t visitedTotal = 0, crossedTotal = 0;
+    for (int k = 0; k < 400; ++k) {
+        engine::Ray ray;
+        ray.origin = {unit(random), unit(random), unit(random)};
+        ray.direction = glm::vec3(unit(random), unit(random), unit(random)) - ray.origin;
+        if (k % 5 == 0) ray.direction[k % 3] = 0.0f;  // parallel to a family of planes
+        std::vector<char> visited(boxes.size(), 0);
+        tree.traverse(ray, 0.0f, 2.0f, [&](std::span<const std::uint32_t> primitives) {
+            for (const std::uint32_t primitive : primitives) visited[primitive] = 1;
+            return 2.0f;
+        });
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            float tMin = 0.0f, tMax = 2.0f;
+            const bool crosses = accel::clipToBox(ray, boxes[i], tMin, tMax);
+            if (crosses && tMax - tMin > 1e-6f) {
+                EXPECT_TRUE(visited[i]) << "ray " << k << ", box " << i;
+            }
+            crossedTotal += crosses;
+            visitedTotal += visited[i];
+        }
+    }
+    // The SAH tree visits a small multiple of the boxes crossed, far from all of them.
+    EXPECT_LT(visitedTotal, 6 * crossedTotal);
+    EXPECT_LT(visitedTotal, 400 * boxes.size() / 10);
+}
+
+TEST(KdTree, StopsAtTheDepthLimitAndAtAHitBeforeFartherLeaves) {
+    const std::vector<engine::Bounds3> boxes = randomBoxes(2000, 6);
+    accel::KdTree tree;
+    accel::KdTreeParameters parameters;
+    parameters.maxDepth = 5;
+    tree.build(boxes, parameters);
+    EXPECT_EQ(tree.depth(), 5);
+    // Leaves arrive in increasing distance: returning a bound stops the walk before farther ones.
+    engine::Ray ray;
+    ray.origin = {-0.5f, 0.5f, 0.5f};
+    ray.direction = {1.0f, 0.0f, 0.0f};
+    int leaves = 0, leavesToEnd = 0;
+    tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leaves, 0.6f; });
+    tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leavesToEnd, 10.0f; });
+    EXPECT_LT(leaves, leavesToEnd);
+    EXPECT_GT(leaves, 0);
+}
+
+// Deterministic: two builds over the same boxes give the same leaves in the same order.
+TEST(KdTree, IsTheSameForTheSameBoxes) {
+    const std::vector<engine::Bounds3> boxes = randomBoxes(1500, 8);
+    accel::KdTree a, b;
+    a.build(boxes, {});
+    b.build(boxes, {});
+    EXPECT_EQ(a.nodeCount(), b.nodeCount());
+    EXPECT_EQ(a.depth(), b.depth());
+    auto leafSequence = [](const accel::KdTree& tree, const engine::Ray& ray) {
+        std::vector<std::uint32_t> sequence;
+        tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t> primitives) {
+            sequence.insert(sequence.end(), primitives.begin(), primitives.end());
+            return 10.0f;
+        });
+        return sequence;
+    };
+    for (int k = 0; k < 20; ++k) {
+        engine::Ray ray;
+        ray.origin = {-0.5f, 0.05f * float(k), 0.5f};
+        ray.direction = {1.0f, 0.02f, 0.01f * float(k)};
+        const std::vector<std::uint32_t> sequence = leafSequence(a, ray);
+        EXPECT_FALSE(sequence.empty());
+        EXPECT_EQ(sequence, leafSequence(b, ray)) << "ray " << k;
+    }
+}
+
+}  // namespace
