@@ -33,3 +33,12 @@ if(TARGET fic)
   target_link_libraries(fic_bench PRIVATE fic engine::core OpenImageIO::OpenImageIO)
   target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()
+
+# The accel plugin's kd-tree against Embree on the same scenes (see docs/acceleration.md).
+if(TARGET accel AND TARGET terrain AND TARGET csg AND TARGET shapes)
+  add_executable(accel_bench accel_bench.cpp)
+  target_link_libraries(accel_bench PRIVATE engine::core benchmark::benchmark)
+  target_compile_definitions(accel_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
+  add_dependencies(accel_bench engine_plugins)
+endif()

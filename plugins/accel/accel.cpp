@@ -1,7 +1,8 @@
 // The "accel" plugin: accelerators of the engine's own (docs/acceleration.md), selected with
-// "render.accelerator": {"type": "kdtree", ...}.
+// "render.accelerator": {"type": "kdtree", ...} or {"type": "octree", ...}.
 
 #include "kdtree.h"
+#include "octree.h"
 #include "two_level.h"
 
 #include <engine/plugin.h>
@@ -30,14 +31,28 @@ std::shared_ptr<engine::Accelerator> createKdTree(const engine::Properties& prop
                                                          "kd-tree (SAH from sorted events), two levels");
 }
 
+OctreeParameters readOctreeParameters(const engine::Properties& properties) {
+    OctreeParameters parameters;
+    parameters.leafSize = properties.get<int>("leaf_size", parameters.leafSize, engine::Range{1, OctreeParameters::kMaxLeafSize});
+    parameters.maxDepth = properties.get<int>("max_depth", parameters.maxDepth, engine::Range{1, OctreeParameters::kMaxDepthLimit});
+    return parameters;
+}
+
+std::shared_ptr<engine::Accelerator> createOctree(const engine::Properties& properties, engine::HostServices&) {
+    return std::make_shared<TwoLevelAccelerator<Octree>>(readOctreeParameters(properties), "octree (split at cell centres), two levels");
+}
+
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Accelerator>(
         "kdtree", "SAH kd-tree over triangles, procedural shapes and instances {traversal_cost, intersection_cost, empty_bonus, leaf_size, max_depth}",
         &createKdTree);
+    registrar.add<engine::Accelerator>(
+        "octree", "octree over triangles, procedural shapes and instances, front-to-back traversal {leaf_size, max_depth}",
+        &createOctree);
 }
 
 }  // namespace
 
 }  // namespace accel
 
-ENGINE_PLUGIN("accel", "Spatial structures for ray queries: kd-tree", accel::registerTypes)
+ENGINE_PLUGIN("accel", "Spatial structures for ray queries: kd-tree and octree", accel::registerTypes)

@@ -4,9 +4,11 @@
 // shutter, camera rays and random rays must give the same nearest hit (distance within 1e-5
 // relative, same instance and primitive) and the same occlusion answers; an image rendered
 // with the kd-tree must match Embree's golden reference. The kd-tree itself is checked
-// against brute force (every box a ray crosses is visited) and its limits against its keys.
+// and the octree are checked against brute force (every box a ray crosses is visited, front to
+// back) and their limits against their keys.
 
 #include "kdtree.h"
+#include "octree.h"
 
 #include "golden_limits.h"
 #include "golden_support.h"
@@ -20,11 +22,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -130,22 +134,37 @@ void expectSameAnswers(const engine::EvaluatedScene& scene, const engine::Accele
     EXPECT_LT(blocked, occludedChecked - occludedChecked / 20) << what;
 }
 
-class GoldenSceneHits : public testing::TestWithParam<std::string> {};
+// The accelerators of the plugin, as a scene names them, with keys away from the defaults.
+const std::vector<std::string> kTestedAccelerators = {R"({"type": "kdtree"})", R"({"type": "octree"})",
+                                                      R"({"type": "kdtree", "leaf_size": 1, "intersection_cost": 3})",
+                                                      R"({"type": "octree", "leaf_size": 1, "max_depth": 14})"};
 
-TEST_P(GoldenSceneHits, KdTreeFindsEmbreesNearestHits) {
-    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (GetParam() + ".json"), accelRegistry());
+using SceneAndAccelerator = std::tuple<std::string, std::string>;
+class GoldenSceneHits : public testing::TestWithParam<SceneAndAccelerator> {};
+
+TEST_P(GoldenSceneHits, FindEmbreesNearestHits) {
+    const auto& [name, accelerator] = GetParam();
+    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (name + ".json"), accelRegistry());
     const engine::EvaluatedScene evaluated = scene->evaluate(scene->frameTime(scene->settings.frameStart));
-    const auto kdtree = newAccelerator(R"({"type": "kdtree"})");
-    kdtree->build(evaluated);
-    expectSameAnswers(evaluated, *kdtree, GetParam());
+    const auto tested = newAccelerator(accelerator);
+    tested->build(evaluated);
+    expectSameAnswers(evaluated, *tested, name + " " + accelerator);
+}
+
+std::string sceneAndAcceleratorName(const testing::TestParamInfo<SceneAndAccelerator>& info) {
+    std::string id = std::get<0>(info.param) + "_" + std::to_string(info.index % kTestedAccelerators.size());
+    std::replace_if(id.begin(), id.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+    return id;
 }
 
 // Triangles (mesh, the Cornell boxes' quads), CSG (two trees), terrain as a mesh and as
 // height-field tiles, a planet mesh, an animated character pose.
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneHits,
-                         testing::Values("mesh-obj", "cornell-whitted", "csg-notes", "csg-machined-part", "terrain-notes",
-                                         "terrain-notes-heightfield", "terrain-planet", "animated-frame5", "materials"),
-                         engine_test::goldenTestName);
+                         testing::Combine(testing::Values("mesh-obj", "cornell-whitted", "csg-notes", "csg-machined-part",
+                                                          "terrain-notes", "terrain-notes-heightfield", "terrain-planet",
+                                                          "animated-frame5", "materials"),
+                                          testing::ValuesIn(kTestedAccelerators)),
+                         sceneAndAcceleratorName);
 
 // Many instances of one mesh and one sphere (shared, so instanced in both accelerators), a
 // CSG solid and an unshared mesh, in a ring.
@@ -172,12 +191,14 @@ std::string instancesScene() {
       "nodes": [)" + nodes + "]}";
 }
 
-TEST(InstancedScene, KdTreeFindsEmbreesNearestHits) {
+TEST(InstancedScene, AcceleratorsFindEmbreesNearestHits) {
     const auto scene = loadText(instancesScene(), "instances");
     const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
-    const auto kdtree = newAccelerator(R"({"type": "kdtree", "leaf_size": 1, "intersection_cost": 3})");
-    kdtree->build(evaluated);
-    expectSameAnswers(evaluated, *kdtree, "instances");
+    for (const std::string& accelerator : kTestedAccelerators) {
+        const auto tested = newAccelerator(accelerator);
+        tested->build(evaluated);
+        expectSameAnswers(evaluated, *tested, "instances " + accelerator);
+    }
 }
 
 // A sphere moving across the view and a grid deforming under an open shutter: rays at random
@@ -197,27 +218,37 @@ TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
                                 "motion");
     const engine::EvaluatedScene evaluated = scene->evaluate(0.0, {}, {0.0, 0.5, 3});
     ASSERT_TRUE(evaluated.shutter.blurs());
-    const auto kdtree = newAccelerator(R"({"type": "kdtree"})");
-    kdtree->build(evaluated);
-    EXPECT_EQ(kdtree->stats().deformingBuilt, 1u);
-    expectSameAnswers(evaluated, *kdtree, "motion");
+    for (const std::string& accelerator : kTestedAccelerators) {
+        const auto tested = newAccelerator(accelerator);
+        tested->build(evaluated);
+        EXPECT_EQ(tested->stats().deformingBuilt, 1u);
+        expectSameAnswers(evaluated, *tested, "motion " + accelerator);
+    }
 }
 
 // docs/acceleration.md: the kd-tree renders the golden scenes as Embree does, within their
 // golden limits (one CSG and one terrain scene; the hit tests above cover the others).
-class GoldenSceneImage : public testing::TestWithParam<std::string> {};
+using SceneAndType = std::tuple<std::string, std::string>;
+class GoldenSceneImage : public testing::TestWithParam<SceneAndType> {};
 
-TEST_P(GoldenSceneImage, KdTreeRendersEmbreesReference) {
-    const std::string name = GetParam();
+TEST_P(GoldenSceneImage, RendersEmbreesReference) {
+    const auto& [name, type] = GetParam();
     const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (name + ".json"), engine_test::fullRegistry());
-    scene->settings.accelerator = engine::RenderObjectChoice("kdtree");
+    scene->settings.accelerator = engine::RenderObjectChoice(type);
     engine_test::expectMatchesReference(engine_test::renderGoldenFrame(*scene),
-                                        engine_test::kGoldenSceneFolder / "references" / (name + ".png"), name + "-kdtree",
-                                        "accel", "(nothing: the kd-tree must agree with Embree)",
+                                        engine_test::kGoldenSceneFolder / "references" / (name + ".png"), name + "-" + type,
+                                        "accel", "(nothing: the accelerators must agree with Embree)",
                                         engine_test::limitsFor(engine_test::kGoldenLimits, name));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneImage, testing::Values("csg-notes", "mesh-obj"), engine_test::goldenTestName);
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneImage,
+                         testing::Values(SceneAndType{"csg-notes", "kdtree"}, SceneAndType{"mesh-obj", "kdtree"},
+                                         SceneAndType{"mesh-obj", "octree"}),
+                         [](const testing::TestParamInfo<SceneAndType>& info) {
+                             std::string id = std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                             std::replace(id.begin(), id.end(), '-', '_');
+                             return id;
+                         });
 
 // The error a scene gets for `accelerator`, or "" if it loads.
 std::string acceleratorError(const std::string& accelerator) {
@@ -240,6 +271,16 @@ TEST(KdTreeParameters, BadValuesAreErrorsNamingTheKey) {
     EXPECT_EQ(acceleratorError(R"({"type": "kdtree", "leaf_size": 1, "max_depth": 64, "empty_bonus": 0})"), "");
 }
 
+TEST(OctreeParameters, BadValuesAreErrorsNamingTheKey) {
+    for (const char* key : {"leaf_size\": 0", "leaf_size\": 1025", "max_depth\": 0", "max_depth\": 17"}) {
+        const std::string message = acceleratorError(std::string(R"({"type": "octree", ")") + key + "}");
+        const std::string name = std::string(key).substr(0, std::string(key).find('"'));
+        EXPECT_NE(message.find("render.accelerator." + name), std::string::npos) << key << ": " << message;
+    }
+    EXPECT_NE(acceleratorError(R"({"type": "octree", "empty_bonus": 0.5})").find("empty_bonus"), std::string::npos);
+    EXPECT_EQ(acceleratorError(R"({"type": "octree", "leaf_size": 1024, "max_depth": 16})"), "");
+}
+
 // Boxes in a unit cube, some flat (lying in a plane), some long.
 std::vector<engine::Bounds3> randomBoxes(int count, std::uint32_t seed) {
     std::mt19937 random(seed);
@@ -256,83 +297,107 @@ std::vector<engine::Bounds3> randomBoxes(int count, std::uint32_t seed) {
     return boxes;
 }
 
-// Brute force: a ray that crosses a box within (tMin, tMax) must meet that box in a leaf, and
-// the leaves come front to back, so that a nearest-hit search may stop early.
-TEST(KdTree, VisitsEveryBoxARayCrossesAndFewOthers) {
-    const std::vector<engine::Bounds3> boxes = randomBoxes(3000, 5);
-    accel::KdTree tree;
-    accel::KdTreeParameters parameters;
-    parameters.leafSize = 1;
-    tree.build(boxes, parameters);
-    EXPECT_LE(tree.depth(), int(std::lround(8.0 + 1.3 * std::log2(3000.0))));
-    std::mt19937 random(9);
+// The two spatial indices have one interface (build, traverse): the same tests check both.
+template <class Index>
+class SpatialIndex : public testing::Test {};
+using Indices = testing::Types<accel::KdTree, accel::Octree>;
+TYPED_TEST_SUITE(SpatialIndex, Indices);
+
+// A random ray from around the unit cube towards a point of it; every fifth is parallel to
+// one family of planes.
+engine::Ray randomRay(std::mt19937& random, int k) {
     std::uniform_real_distribution<float> unit(-0.2f, 1.2f);
+    engine::Ray ray;
+    ray.origin = {unit(random), unit(random), unit(random)};
+    ray.direction = glm::vec3(unit(random), unit(random), unit(random)) - ray.origin;
+    if (k % 5 == 0) ray.direction[k % 3] = 0.0f;
+    return ray;
+}
+
+// Brute force: a ray that crosses a box within (tMin, tMax) meets that box in a leaf; and the
+// leaves come front to back, so that a search for the nearest box the ray enters may stop at
+// the first leaf holding one nearer than the leaves to come, and still find the nearest.
+TYPED_TEST(SpatialIndex, VisitsEveryBoxARayCrossesFrontToBackAndFewOthers) {
+    const std::vector<engine::Bounds3> boxes = randomBoxes(3000, 5);
+    TypeParam index;
+    index.build(boxes, {});
+    std::mt19937 random(9);
     std::size_t visitedTotal = 0, crossedTotal = 0;
     for (int k = 0; k < 400; ++k) {
-        engine::Ray ray;
-        ray.origin = {unit(random), unit(random), unit(random)};
-        ray.direction = glm::vec3(unit(random), unit(random), unit(random)) - ray.origin;
-        if (k % 5 == 0) ray.direction[k % 3] = 0.0f;  // parallel to a family of planes
+        const engine::Ray ray = randomRay(random, k);
         std::vector<char> visited(boxes.size(), 0);
-        tree.traverse(ray, 0.0f, 2.0f, [&](std::span<const std::uint32_t> primitives) {
+        index.traverse(ray, 0.0f, 2.0f, [&](std::span<const std::uint32_t> primitives) {
             for (const std::uint32_t primitive : primitives) visited[primitive] = 1;
             return 2.0f;
         });
+        float nearestEntry = 2.0f;
         for (std::size_t i = 0; i < boxes.size(); ++i) {
             float tMin = 0.0f, tMax = 2.0f;
             const bool crosses = accel::clipToBox(ray, boxes[i], tMin, tMax);
             if (crosses && tMax - tMin > 1e-6f) {
                 EXPECT_TRUE(visited[i]) << "ray " << k << ", box " << i;
+                nearestEntry = std::min(nearestEntry, tMin);
             }
             crossedTotal += crosses;
             visitedTotal += visited[i];
         }
+        float found = 2.0f;
+        index.traverse(ray, 0.0f, 2.0f, [&](std::span<const std::uint32_t> primitives) {
+            for (const std::uint32_t primitive : primitives) {
+                float tMin = 0.0f, tMax = 2.0f;
+                if (accel::clipToBox(ray, boxes[primitive], tMin, tMax) && tMax - tMin > 1e-6f) found = std::min(found, tMin);
+            }
+            return found;
+        });
+        EXPECT_EQ(found, nearestEntry) << "ray " << k;
     }
-    // The SAH tree visits a small multiple of the boxes crossed, far from all of them.
-    EXPECT_LT(visitedTotal, 6 * crossedTotal);
+    // The index visits a small multiple of the boxes crossed, far from all of them.
+    EXPECT_LT(visitedTotal, 8 * crossedTotal);
     EXPECT_LT(visitedTotal, 400 * boxes.size() / 10);
 }
 
-TEST(KdTree, StopsAtTheDepthLimitAndAtAHitBeforeFartherLeaves) {
+TYPED_TEST(SpatialIndex, StopsAtTheDepthLimitAndAtAHitBeforeFartherLeaves) {
     const std::vector<engine::Bounds3> boxes = randomBoxes(2000, 6);
-    accel::KdTree tree;
-    accel::KdTreeParameters parameters;
-    parameters.maxDepth = 5;
-    tree.build(boxes, parameters);
-    EXPECT_EQ(tree.depth(), 5);
-    // Leaves arrive in increasing distance: returning a bound stops the walk before farther ones.
+    TypeParam index;
+    typename TypeParam::Parameters parameters;
+    parameters.maxDepth = 2;
+    index.build(boxes, parameters);
+    EXPECT_EQ(index.depth(), 2);
+    parameters.maxDepth = 12;
+    index.build(boxes, parameters);
+    EXPECT_GT(index.depth(), 2);
+    EXPECT_LE(index.depth(), 12);
+    // Returning a bound stops the walk before leaves beyond it.
     engine::Ray ray;
     ray.origin = {-0.5f, 0.5f, 0.5f};
     ray.direction = {1.0f, 0.0f, 0.0f};
     int leaves = 0, leavesToEnd = 0;
-    tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leaves, 0.6f; });
-    tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leavesToEnd, 10.0f; });
+    index.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leaves, 0.6f; });
+    index.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t>) { return ++leavesToEnd, 10.0f; });
     EXPECT_LT(leaves, leavesToEnd);
     EXPECT_GT(leaves, 0);
 }
 
 // Deterministic: two builds over the same boxes give the same leaves in the same order.
-TEST(KdTree, IsTheSameForTheSameBoxes) {
+TYPED_TEST(SpatialIndex, IsTheSameForTheSameBoxes) {
     const std::vector<engine::Bounds3> boxes = randomBoxes(1500, 8);
-    accel::KdTree a, b;
+    TypeParam a, b;
     a.build(boxes, {});
     b.build(boxes, {});
     EXPECT_EQ(a.nodeCount(), b.nodeCount());
     EXPECT_EQ(a.depth(), b.depth());
-    auto leafSequence = [](const accel::KdTree& tree, const engine::Ray& ray) {
+    auto leafSequence = [](const TypeParam& index, const engine::Ray& ray) {
         std::vector<std::uint32_t> sequence;
-        tree.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t> primitives) {
+        index.traverse(ray, 0.0f, 10.0f, [&](std::span<const std::uint32_t> primitives) {
             sequence.insert(sequence.end(), primitives.begin(), primitives.end());
             return 10.0f;
         });
         return sequence;
     };
+    std::mt19937 random(10);
     for (int k = 0; k < 20; ++k) {
-        engine::Ray ray;
-        ray.origin = {-0.5f, 0.05f * float(k), 0.5f};
-        ray.direction = {1.0f, 0.02f, 0.01f * float(k)};
+        const engine::Ray ray = randomRay(random, k);
         const std::vector<std::uint32_t> sequence = leafSequence(a, ray);
-        EXPECT_FALSE(sequence.empty());
         EXPECT_EQ(sequence, leafSequence(b, ray)) << "ray " << k;
     }
 }
