@@ -9,3 +9,4 @@ add_subdirectory(levelset EXCLUDE_FROM_ALL)  # target levelset: OpenVDB level se
 add_subdirectory(csg_brep EXCLUDE_FROM_ALL)  # target csg_brep: CSG trees to B-reps (the three above)
 add_subdirectory(terrain EXCLUDE_FROM_ALL)   # target terrain_generator: height fields (docs/terrain.md)
 add_subdirectory(fic EXCLUDE_FROM_ALL)       # target fic: fractal image compression (docs/fic.md)
+add_subdirectory(spatial EXCLUDE_FROM_ALL)   # target spatial: octree queries (docs/acceleration.md)

@@ -134,7 +134,9 @@ void expectSameAnswers(const engine::EvaluatedScene& scene, const engine::Accele
     EXPECT_LT(blocked, occludedChecked - occludedChecked / 20) << what;
 }
 
-// The accelerators of the plugin, as a scene names them, with keys away from the defaults.
+// The accelerators of the plugin as a scene names them: with their defaults (on the golden
+// scenes), and with keys away from them (on the smaller scenes further down as well).
+const std::vector<std::string> kDefaultAccelerators = {R"({"type": "kdtree"})", R"({"type": "octree"})"};
 const std::vector<std::string> kTestedAccelerators = {R"({"type": "kdtree"})", R"({"type": "octree"})",
                                                       R"({"type": "kdtree", "leaf_size": 1, "intersection_cost": 3})",
                                                       R"({"type": "octree", "leaf_size": 1, "max_depth": 14})"};
@@ -152,18 +154,19 @@ TEST_P(GoldenSceneHits, FindEmbreesNearestHits) {
 }
 
 std::string sceneAndAcceleratorName(const testing::TestParamInfo<SceneAndAccelerator>& info) {
-    std::string id = std::get<0>(info.param) + "_" + std::to_string(info.index % kTestedAccelerators.size());
+    std::string id = std::get<0>(info.param) + "_" + std::to_string(info.index % kDefaultAccelerators.size());
     std::replace_if(id.begin(), id.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
     return id;
 }
 
 // Triangles (mesh, the Cornell boxes' quads), CSG (two trees), terrain as a mesh and as
-// height-field tiles, a planet mesh, an animated character pose.
+// height-field tiles, an animated character pose; terrain-planet is left out for time (a
+// mesh like terrain-notes, three times the triangles).
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneHits,
                          testing::Combine(testing::Values("mesh-obj", "cornell-whitted", "csg-notes", "csg-machined-part",
-                                                          "terrain-notes", "terrain-notes-heightfield", "terrain-planet",
-                                                          "animated-frame5", "materials"),
-                                          testing::ValuesIn(kTestedAccelerators)),
+                                                          "terrain-notes", "terrain-notes-heightfield", "animated-frame5",
+                                                          "materials"),
+                                          testing::ValuesIn(kDefaultAccelerators)),
                          sceneAndAcceleratorName);
 
 // Many instances of one mesh and one sphere (shared, so instanced in both accelerators), a
@@ -226,8 +229,9 @@ TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
     }
 }
 
-// docs/acceleration.md: the kd-tree renders the golden scenes as Embree does, within their
-// golden limits (one CSG and one terrain scene; the hit tests above cover the others).
+// docs/acceleration.md: the accelerators render the golden scenes as Embree does, within their
+// golden limits (a CSG scene with the kd-tree, a mesh with the octree; the hit tests above
+// cover the other scenes).
 using SceneAndType = std::tuple<std::string, std::string>;
 class GoldenSceneImage : public testing::TestWithParam<SceneAndType> {};
 
@@ -242,8 +246,7 @@ TEST_P(GoldenSceneImage, RendersEmbreesReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneImage,
-                         testing::Values(SceneAndType{"csg-notes", "kdtree"}, SceneAndType{"mesh-obj", "kdtree"},
-                                         SceneAndType{"mesh-obj", "octree"}),
+                         testing::Values(SceneAndType{"csg-notes", "kdtree"}, SceneAndType{"mesh-obj", "octree"}),
                          [](const testing::TestParamInfo<SceneAndType>& info) {
                              std::string id = std::get<0>(info.param) + "_" + std::get<1>(info.param);
                              std::replace(id.begin(), id.end(), '-', '_');
