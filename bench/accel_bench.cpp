@@ -1,5 +1,5 @@
-// The accel plugin's kd-tree against the Embree accelerator in one run, on the same scenes
-// (docs/acceleration.md), with Google Benchmark:
+// The accel plugin's kd-tree and octree against the Embree accelerator in one run, on the same
+// scenes (docs/acceleration.md), with Google Benchmark:
 //
 //   build/bin/accel_bench [--benchmark_filter=terrain]
 //
@@ -8,13 +8,15 @@
 // Build/<scene>/<accelerator>: one build of the evaluated scene; counters: bytes per primitive
 // (the accelerator's own memory over the triangles and procedural primitives of every
 // instance, so an instanced mesh counts once per instance).
+// Trace/<scene>/<accelerator>: single-ray throughput on one thread, no shading: the scene
+// camera's 320x240 pixel-centre rays, nearest hit each (intersect()); Mrays/s.
 // Render/<scene>/<accelerator>: a 320x240 render at 4 spp with the path integrator (depth 4),
 // as `render` does it (tiles, every core, shading, shadow rays), on an accelerator built
 // before; the time is the renderer's tracing time; Mrays/s counts every intersect() and
 // occluded() call the render makes.
-// The summary gives each scene's figures side by side; the last line is
-// kdtree_vs_embree_ratio=<x>, the geometric mean over the scenes of the kd-tree's Mrays/s over
-// Embree's.
+// The summary gives each scene's figures, one row per accelerator; the last line is
+// kdtree_vs_embree_ratio=<x>, the geometric mean over the scenes of the kd-tree's single-ray
+// (Trace) Mrays/s over Embree's.
 
 #include <engine/accelerator.h>
 #include <engine/document.h>
@@ -28,6 +30,7 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -149,7 +152,8 @@ std::vector<BenchScene>& benchScenes() {
 struct Figures {
     double buildSeconds = 0.0;
     double bytesPerPrimitive = 0.0;
-    double mraysPerSecond = 0.0;
+    double traceMraysPerSecond = 0.0;
+    double renderMraysPerSecond = 0.0;
 };
 std::map<std::string, std::map<std::string, Figures>> figures;  // by scene, then accelerator
 
@@ -165,6 +169,37 @@ void buildAccelerator(benchmark::State& state, BenchScene* scene, std::string ty
     f.bytesPerPrimitive = double(stats.memoryBytes) / double(std::max<std::size_t>(1, scene->primitives));
     state.counters["bytes_per_primitive"] = f.bytesPerPrimitive;
     state.counters["primitives"] = double(scene->primitives);
+}
+
+void traceRays(benchmark::State& state, BenchScene* scene, std::string type) {
+    const auto accelerator = newAccelerator(type);
+    accelerator->build(scene->evaluated);
+    const engine::Camera& camera = *scene->evaluated.camera;
+    const glm::mat4& worldFromCamera = scene->evaluated.worldFromCamera;
+    std::vector<engine::Ray> rays;
+    for (int y = 0; y < 240; ++y)
+        for (int x = 0; x < 320; ++x) {
+            engine::Ray ray = camera.generateRay({{(float(x) + 0.5f) / 320.0f, (float(y) + 0.5f) / 240.0f}, glm::vec2(0.5f)}, 320.0f / 240.0f);
+            ray.origin = glm::vec3(worldFromCamera * glm::vec4(ray.origin, 1.0f));
+            ray.direction = glm::mat3(worldFromCamera) * ray.direction;
+            rays.push_back(ray);
+        }
+    std::size_t hits = 0;
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        for (const engine::Ray& ray : rays) {
+            engine::Hit hit;
+            hits += accelerator->intersect(ray, hit) ? 1 : 0;
+        }
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        state.SetIterationTime(elapsed);
+        seconds += elapsed;
+    }
+    benchmark::DoNotOptimize(hits);
+    const double mrays = double(state.iterations()) * double(rays.size()) / seconds * 1e-6;
+    figures[scene->name][type].traceMraysPerSecond = mrays;
+    state.counters["Mrays/s"] = mrays;
 }
 
 void renderWith(benchmark::State& state, BenchScene* scene, std::string type) {
@@ -192,7 +227,7 @@ void renderWith(benchmark::State& state, BenchScene* scene, std::string type) {
         queries += CountingAccelerator::takeQueries();
     }
     const double mrays = double(queries) / seconds * 1e-6;
-    figures[scene->name][type].mraysPerSecond = mrays;
+    figures[scene->name][type].renderMraysPerSecond = mrays;
     state.counters["Mrays/s"] = mrays;
 }
 
@@ -203,8 +238,11 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     try {
         for (BenchScene& scene : benchScenes())
-            for (const char* type : {"embree", "kdtree"}) {
+            for (const char* type : {"embree", "kdtree", "octree"}) {
                 benchmark::RegisterBenchmark(("Build/" + scene.name + "/" + type).c_str(), buildAccelerator, &scene, type)
+                    ->Unit(benchmark::kMillisecond);
+                benchmark::RegisterBenchmark(("Trace/" + scene.name + "/" + type).c_str(), traceRays, &scene, type)
+                    ->UseManualTime()
                     ->Unit(benchmark::kMillisecond);
                 benchmark::RegisterBenchmark(("Render/" + scene.name + "/" + type).c_str(), renderWith, &scene, type)
                     ->UseManualTime()
@@ -217,16 +255,18 @@ int main(int argc, char** argv) {
     }
     benchmark::Shutdown();
 
-    std::printf("\n%-10s %12s %12s %9s %12s %12s %10s %10s\n", "scene", "embree Mr/s", "kdtree Mr/s", "ratio", "embree build",
-                "kdtree build", "embree B/p", "kdtree B/p");
+    std::printf("\n%-10s %-8s %14s %10s %14s %10s %11s %11s\n", "scene", "type", "trace Mrays/s", "vs embree",
+                "render Mrays/s", "vs embree", "build", "bytes/prim");
     double logRatioSum = 0.0;
     int ratios = 0;
     for (const auto& [scene, byType] : figures) {
-        const Figures e = byType.count("embree") ? byType.at("embree") : Figures{};
-        const Figures k = byType.count("kdtree") ? byType.at("kdtree") : Figures{};
-        const double ratio = e.mraysPerSecond > 0.0 ? k.mraysPerSecond / e.mraysPerSecond : 0.0;
-        std::printf("%-10s %12.2f %12.2f %9.3f %11.3fs %11.3fs %10.1f %10.1f\n", scene.c_str(), e.mraysPerSecond, k.mraysPerSecond,
-                    ratio, e.buildSeconds, k.buildSeconds, e.bytesPerPrimitive, k.bytesPerPrimitive);
+        const Figures embree = byType.count("embree") ? byType.at("embree") : Figures{};
+        auto relative = [](double x, double reference) { return reference > 0.0 ? x / reference : 0.0; };
+        for (const auto& [type, f] : byType)
+            std::printf("%-10s %-8s %14.3f %10.3f %14.3f %10.3f %10.3fs %11.1f\n", scene.c_str(), type.c_str(), f.traceMraysPerSecond,
+                        relative(f.traceMraysPerSecond, embree.traceMraysPerSecond), f.renderMraysPerSecond,
+                        relative(f.renderMraysPerSecond, embree.renderMraysPerSecond), f.buildSeconds, f.bytesPerPrimitive);
+        const double ratio = byType.count("kdtree") ? relative(byType.at("kdtree").traceMraysPerSecond, embree.traceMraysPerSecond) : 0.0;
         if (ratio > 0.0) logRatioSum += std::log(ratio), ++ratios;
     }
     std::printf("kdtree_vs_embree_ratio=%.3f\n", ratios ? std::exp(logRatioSum / ratios) : 0.0);

@@ -18,6 +18,7 @@
 #include <engine/error.h>
 #include <engine/plugin_host.h>
 #include <engine/properties.h>
+#include <engine/render.h>
 #include <engine/scene_loader.h>
 
 #include <gtest/gtest.h>
@@ -272,6 +273,28 @@ TEST(KdTreeParameters, BadValuesAreErrorsNamingTheKey) {
     }
     EXPECT_NE(acceleratorError(R"({"type": "kdtree", "leafsize": 4})").find("leafsize"), std::string::npos);
     EXPECT_EQ(acceleratorError(R"({"type": "kdtree", "leaf_size": 1, "max_depth": 64, "empty_bonus": 0})"), "");
+}
+
+// In a scene file, the error names the file, line and column of the key (when the scene is
+// loaded or, at the latest, when the render creates the accelerator).
+TEST(KdTreeParameters, BadValueInASceneFileNamesItsPlace) {
+    const std::string text = R"({"version": 1,
+      "render": {"width": 8, "height": 8, "spp": 1,
+                 "accelerator": {"type": "kdtree", "leaf_size": 0}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0], "fov": 40}],
+      "nodes": []})";
+    std::string message;
+    try {
+        const auto scene = loadText(text, "bad_leaf_size");
+        engine::Renderer renderer(*scene, accelRegistry());
+        engine::RenderRequest request;
+        request.settings = scene->settings;
+        renderer.render(request);
+    } catch (const std::exception& error) {
+        message = error.what();
+    }
+    EXPECT_NE(message.find("bad_leaf_size.json:3:"), std::string::npos) << message;
+    EXPECT_NE(message.find("render.accelerator.leaf_size"), std::string::npos) << message;
 }
 
 TEST(OctreeParameters, BadValuesAreErrorsNamingTheKey) {
