@@ -5,6 +5,7 @@
 
 #include <engine/error.h>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,6 +125,31 @@ TEST(SpatialOctree, BoxQueriesMatchBruteForce) {
     spatial::Octree tree;
     tree.build(boxes, {.leafSize = 2, .maxDepth = 10});
     expectQueriesMatchBruteForce(tree, boxes, 4);
+}
+
+// Frustums of cameras looking into the data from around it: the tree lists exactly the items
+// the same conservative box test accepts when run on every item.
+TEST(SpatialOctree, FrustumQueriesMatchBruteForce) {
+    const std::vector<engine::Bounds3> boxes = randomBoxes(2000, 11);
+    spatial::Octree tree;
+    tree.build(boxes);
+    std::mt19937 random(12);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::size_t inside = 0;
+    for (int q = 0; q < 40; ++q) {
+        const glm::vec3 eye(-5.0f + 20.0f * unit(random), 2.0f + 6.0f * unit(random), -5.0f + 20.0f * unit(random));
+        const glm::vec3 target(10.0f * unit(random), 1.0f, 10.0f * unit(random));
+        const glm::mat4 clipFromWorld = glm::perspective(glm::radians(20.0f + 50.0f * unit(random)), 1.5f, 0.1f, 8.0f + 10.0f * unit(random)) *
+                                        glm::lookAt(eye, target, glm::vec3(0.0f, 1.0f, 0.0f));
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t i = 0; i < boxes.size(); ++i)
+            if (!engine::outsideClipVolume(boxes[i], clipFromWorld)) expected.push_back(i);
+        EXPECT_EQ(tree.inFrustum(clipFromWorld), expected) << "frustum " << q;
+        inside += expected.size();
+    }
+    // The frustums must see some of the items and miss others for the check to mean anything.
+    EXPECT_GT(inside, 40u * 20u);
+    EXPECT_LT(inside, 40u * boxes.size() / 2);
 }
 
 TEST(SpatialOctree, NearestGivesDistancesInOrderAndAllItemsWhenKIsLarge) {

@@ -121,6 +121,18 @@ std::vector<std::uint32_t> Octree::overlapping(const engine::Bounds3& box) const
 
 std::vector<std::uint32_t> Octree::containing(const glm::vec3& point) const { return overlapping({point, point}); }
 
+std::vector<std::uint32_t> Octree::inFrustum(const glm::mat4& clipFromWorld) const {
+    std::vector<std::uint32_t> found;
+    // A cell wholly outside holds nothing inside: its items lie within it.
+    walk([&](const engine::Bounds3& cell) { return !engine::outsideClipVolume(cell, clipFromWorld); },
+         [&](const Node& node) {
+             for (std::uint32_t i = node.firstItem; i < node.firstItem + node.itemCount; ++i)
+                 if (!engine::outsideClipVolume(boxes_[items_[i]], clipFromWorld)) found.push_back(items_[i]);
+         });
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
 std::vector<std::uint32_t> Octree::withinRadius(const glm::vec3& centre, float radius) const {
     std::vector<std::uint32_t> found;
     if (!(radius >= 0.0f)) return found;

@@ -1,8 +1,8 @@
 #pragma once
 
 // An octree for "what is near here" queries over points or boxes (docs/acceleration.md,
-// "Query library"): point location, radius, k-nearest and box queries, for plugins such as
-// physics (neighbour search, broad-phase collisions).
+// "Query library"): point location, radius, k-nearest, box and frustum queries, for plugins
+// such as physics (neighbour search, broad-phase collisions) and for culling.
 //
 // Not loose: each item sits in the smallest cell that holds its whole box, so an item that
 // crosses a cell's centre plane stays in that cell, and a point always reaches a leaf (or the
@@ -61,6 +61,10 @@ public:
     // The k items nearest to `point` (distance to their boxes), nearest first; fewer if the
     // tree holds fewer.
     std::vector<Neighbour> nearest(const glm::vec3& point, std::size_t k) const;
+    // Items whose box is not wholly outside the clip volume of `clipFromWorld` (a camera's
+    // projection times its view): engine::outsideClipVolume's conservative test, so an item
+    // near a corner of the frustum may be listed although it lies just outside.
+    std::vector<std::uint32_t> inFrustum(const glm::mat4& clipFromWorld) const;
 
 private:
     struct Node {
