@@ -5,6 +5,8 @@
 //
 // Scenes: a fractal terrain mesh of 2,097,152 triangles (exponent 10), the CSG machined part
 // of tests/golden, and 10,000 instances (boxes and procedural spheres) on a floor.
+// Times are CPU seconds (of the process, or of the one tracing thread), not wall-clock time: the
+// machine may be shared, and others' work must not count.
 // Build/<scene>/<accelerator>: one build of the evaluated scene; counters: bytes per primitive
 // (the accelerator's own memory over the triangles and procedural primitives of every
 // instance, so an instanced mesh counts once per instance).
@@ -12,8 +14,8 @@
 // camera's 320x240 pixel-centre rays, nearest hit each (intersect()); Mrays/s.
 // Render/<scene>/<accelerator>: a 320x240 render at 4 spp with the path integrator (depth 4),
 // as `render` does it (tiles, every core, shading, shadow rays), on an accelerator built
-// before; the time is the renderer's tracing time; Mrays/s counts every intersect() and
-// occluded() call the render makes.
+// before; Mrays/s counts every intersect() and occluded() call the render makes, per CPU
+// second of all the render's threads.
 // The summary gives each scene's figures, one row per accelerator; the last line is
 // kdtree_vs_embree_ratio=<x>, the geometric mean over the scenes of the kd-tree's single-ray
 // (Trace) Mrays/s over Embree's.
@@ -29,8 +31,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -63,6 +66,14 @@ private:
     std::shared_ptr<engine::Accelerator> inner_;
     static inline std::atomic<std::uint64_t> queries_{0};
 };
+
+// CPU seconds of this thread or of the whole process (every thread): the machine the figures
+// come from is shared, and other work there must not count as time spent here.
+double cpuSeconds(clockid_t clock) {
+    timespec now;
+    clock_gettime(clock, &now);
+    return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
+}
 
 engine::Registry& benchRegistry() {
     static engine::Registry registry;
@@ -159,13 +170,18 @@ std::map<std::string, std::map<std::string, Figures>> figures;  // by scene, the
 
 void buildAccelerator(benchmark::State& state, BenchScene* scene, std::string type) {
     std::shared_ptr<engine::Accelerator> accelerator;
+    double seconds = 0.0;
     for (auto _ : state) {
+        const double start = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
         accelerator = newAccelerator(type);  // a fresh one: nothing carried over from a build before
         accelerator->build(scene->evaluated);
+        const double elapsed = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - start;
+        state.SetIterationTime(elapsed);
+        seconds += elapsed;
     }
     const engine::AcceleratorStats stats = accelerator->stats();
     Figures& f = figures[scene->name][type];
-    f.buildSeconds = stats.buildSeconds;
+    f.buildSeconds = seconds / double(state.iterations());
     f.bytesPerPrimitive = double(stats.memoryBytes) / double(std::max<std::size_t>(1, scene->primitives));
     state.counters["bytes_per_primitive"] = f.bytesPerPrimitive;
     state.counters["primitives"] = double(scene->primitives);
@@ -187,12 +203,12 @@ void traceRays(benchmark::State& state, BenchScene* scene, std::string type) {
     std::size_t hits = 0;
     double seconds = 0.0;
     for (auto _ : state) {
-        const auto start = std::chrono::steady_clock::now();
+        const double start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
         for (const engine::Ray& ray : rays) {
             engine::Hit hit;
             hits += accelerator->intersect(ray, hit) ? 1 : 0;
         }
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double elapsed = cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - start;
         state.SetIterationTime(elapsed);
         seconds += elapsed;
     }
@@ -220,10 +236,12 @@ void renderWith(benchmark::State& state, BenchScene* scene, std::string type) {
     std::uint64_t queries = 0;
     double seconds = 0.0;
     for (auto _ : state) {
+        const double start = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
         const engine::RenderResult result = renderer.render(request);
+        const double elapsed = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - start;
         if (result.acceleratorBuilt) state.SkipWithError("the accelerator was built again");
-        state.SetIterationTime(result.seconds);
-        seconds += result.seconds;
+        state.SetIterationTime(elapsed);
+        seconds += elapsed;
         queries += CountingAccelerator::takeQueries();
     }
     const double mrays = double(queries) / seconds * 1e-6;
@@ -240,6 +258,7 @@ int main(int argc, char** argv) {
         for (BenchScene& scene : benchScenes())
             for (const char* type : {"embree", "kdtree", "octree"}) {
                 benchmark::RegisterBenchmark(("Build/" + scene.name + "/" + type).c_str(), buildAccelerator, &scene, type)
+                    ->UseManualTime()
                     ->Unit(benchmark::kMillisecond);
                 benchmark::RegisterBenchmark(("Trace/" + scene.name + "/" + type).c_str(), traceRays, &scene, type)
                     ->UseManualTime()

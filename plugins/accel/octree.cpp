@@ -8,12 +8,13 @@ namespace accel {
 
 class Octree::Builder {
 public:
-    Builder(Octree& tree, const OctreeParameters& parameters, std::size_t primitiveCount)
-        : tree_(tree), parameters_(parameters),
-          referencesLeft_(OctreeParameters::kReferenceBudget * std::max<std::size_t>(primitiveCount, 1)) {}
+    Builder(Octree& tree, const OctreeParameters& parameters) : tree_(tree), parameters_(parameters) {}
 
+    // `budget`: how many references beyond one per primitive the subtree may still add; a
+    // split spends what its copies take and shares the rest among the children by their counts,
+    // so that no part of the tree starves another.
     void buildNode(std::uint32_t index, const engine::Bounds3& cell, std::vector<std::uint32_t> primitives, int depth,
-                   std::span<const engine::Bounds3> boxes) {
+                   std::size_t budget, std::span<const engine::Bounds3> boxes) {
         tree_.depth_ = std::max(tree_.depth_, depth);
         if (primitives.size() <= std::size_t(parameters_.leafSize) || depth >= parameters_.maxDepth) {
             makeLeaf(index, primitives);
@@ -37,18 +38,21 @@ public:
             }
             references += children[child].size();
         }
-        if (float(references) > OctreeParameters::kMaxDuplication * float(primitives.size()) || references > referencesLeft_) {
+        const std::size_t copies = references - primitives.size();  // each primitive is in one child at least
+        if (float(references) > OctreeParameters::kMaxDuplication * float(primitives.size()) || copies > budget) {
             makeLeaf(index, primitives);
             return;
         }
-        referencesLeft_ -= references;
+        const std::size_t left = budget - copies;
         std::vector<std::uint32_t>().swap(primitives);
         const std::uint32_t first = std::uint32_t(tree_.nodes_.size());
         if (first > (1u << 31)) throw engine::Error("octree: more than 2^31 nodes");
         tree_.nodes_.resize(first + 8);
         tree_.nodes_[index] = {first, Node::kInner};
-        for (int child = 0; child < 8; ++child)
-            buildNode(first + std::uint32_t(child), childCells[child], std::move(children[child]), depth + 1, boxes);
+        for (int child = 0; child < 8; ++child) {
+            const std::size_t share = references > 0 ? std::size_t(double(left) * double(children[child].size()) / double(references)) : 0;
+            buildNode(first + std::uint32_t(child), childCells[child], std::move(children[child]), depth + 1, share, boxes);
+        }
     }
 
 private:
@@ -59,7 +63,6 @@ private:
 
     Octree& tree_;
     const OctreeParameters& parameters_;
-    std::size_t referencesLeft_;
 };
 
 void Octree::build(std::span<const engine::Bounds3> boxes, const OctreeParameters& parameters) {
@@ -75,15 +78,18 @@ void Octree::build(std::span<const engine::Bounds3> boxes, const OctreeParameter
         primitives.push_back(primitive);
     }
     if (primitives.empty()) return;
-    // Room around the boxes, so that rounding does not lose primitives lying in the faces of
-    // the root cell; and no cell of zero thickness, which a flat scene would give.
+    // A cube around the boxes, so that cells stay cubes however flat the scene (a flat root
+    // would split a thin layer of objects again and again across its thickness), with room so
+    // that rounding does not lose primitives lying in the root's faces.
     const glm::vec3 extent = bounds_.extent();
-    const float pad = 1e-5f * std::max({extent.x, extent.y, extent.z, 1e-3f});
-    bounds_.lower -= pad;
-    bounds_.upper += pad;
-    Builder builder(*this, parameters, primitives.size());
+    const float side = std::max({extent.x, extent.y, extent.z, 1e-3f});
+    const glm::vec3 centre = bounds_.center();
+    bounds_.lower = centre - glm::vec3(0.5f * side * (1.0f + 1e-5f));
+    bounds_.upper = centre + glm::vec3(0.5f * side * (1.0f + 1e-5f));
+    Builder builder(*this, parameters);
     nodes_.resize(1);
-    builder.buildNode(0, bounds_, std::move(primitives), 0, boxes);
+    const std::size_t budget = (OctreeParameters::kReferenceBudget - 1) * primitives.size();
+    builder.buildNode(0, bounds_, std::move(primitives), 0, budget, boxes);
     nodes_.shrink_to_fit();
     primitives_.shrink_to_fit();
 }

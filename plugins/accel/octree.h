@@ -1,7 +1,7 @@
 #pragma once
 
-// An octree over primitives known by their bounding boxes, for ray queries: each cell splits
-// at its centre into eight, and a primitive is referenced by every leaf its box overlaps (not
+// An octree over primitives known by their bounding boxes, for ray queries: the root is a cube
+// around them, and each cell splits at its centre into eight, and a primitive is referenced by every leaf its box overlaps (not
 // loose: cells never grow, so a primitive crossing a centre plane goes into several children).
 // Rays visit the children they cross front to back: the child holding the start of the ray's
 // interval first, then the next one across each centre plane in the order the ray meets the
@@ -24,7 +24,8 @@ struct OctreeParameters {
     // A cell whose primitives its eight children would reference more than this many times
     // over stays a leaf: splitting large overlapping boxes only copies them.
     static constexpr float kMaxDuplication = 4.0f;
-    // No split happens once the leaves reference this many times the primitives in all.
+    // The leaves reference at most this many times the primitives in all; the allowance is
+    // shared out down the tree in proportion to the primitives of each cell.
     static constexpr std::size_t kReferenceBudget = 32;
 
     int leafSize = 4;  // cells with at most this many primitives are leaves

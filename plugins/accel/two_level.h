@@ -64,6 +64,25 @@ inline bool intersectTriangle(const PackedTriangle& triangle, const engine::Ray&
     return true;
 }
 
+// The last few primitives a query tested (a mailbox local to one query, so thread-safe): a
+// primitive lies in every leaf its box overlaps, and testing it again for the same ray finds
+// nothing new, since the interval searched only shrinks.
+class RecentlyTested {
+public:
+    // True if `id` was among the last kSize tested; else remembers it.
+    bool check(std::uint32_t id) {
+        for (std::uint32_t i = 0; i < kSize; ++i)
+            if (ids_[i] == id) return true;
+        ids_[next_++ % kSize] = id;
+        return false;
+    }
+
+private:
+    static constexpr std::uint32_t kSize = 8;
+    std::uint32_t ids_[kSize] = {~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u, ~0u};
+    std::uint32_t next_ = 0;
+};
+
 // What one index holds: triangles or a procedural shape's primitives. Hits have local-space
 // normals; ray.tMax is the nearest hit so far.
 class IndexedGeometry {
@@ -110,12 +129,13 @@ public:
     bool intersect(const engine::Ray& ray, engine::Hit& hit) const override {
         float nearest = ray.tMax;
         bool found = false;
+        RecentlyTested tested;
         const engine::MotionSegment segment = engine::motionSegment(ray.time, steps_);
         index_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> primitives) {
             for (const std::uint32_t primitive : primitives) {
                 float t;
                 glm::vec2 uv;
-                if (!intersectTriangle(triangleAt(primitive, segment), ray, nearest, t, uv)) continue;
+                if (tested.check(primitive) || !intersectTriangle(triangleAt(primitive, segment), ray, nearest, t, uv)) continue;
                 nearest = t;
                 hit.primitive = primitive;
                 hit.barycentric = uv;
@@ -273,8 +293,10 @@ public:
     bool intersect(const engine::Ray& ray, engine::Hit& hit) const override {
         float nearest = ray.tMax;
         bool found = false;
+        RecentlyTested tested;
         top_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> candidates) {
             for (const std::uint32_t candidate : candidates) {
+                if (tested.check(candidate)) continue;
                 const Placement& placement = placements_[candidate];
                 glm::mat4 localFromWorld;
                 engine::Ray local = placement.toLocal(ray, localFromWorld);
@@ -295,8 +317,10 @@ public:
 
     bool occluded(const engine::Ray& ray) const override {
         bool blocked = false;
+        RecentlyTested tested;
         top_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> candidates) {
             for (const std::uint32_t candidate : candidates) {
+                if (tested.check(candidate)) continue;
                 const Placement& placement = placements_[candidate];
                 glm::mat4 localFromWorld;
                 if (placement.geometry->occluded(placement.toLocal(ray, localFromWorld))) {
