@@ -153,12 +153,13 @@ public:
 
     bool occluded(const engine::Ray& ray) const override {
         bool blocked = false;
+        RecentlyTested tested;
         const engine::MotionSegment segment = engine::motionSegment(ray.time, steps_);
         index_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> primitives) {
             float t;
             glm::vec2 uv;
             for (const std::uint32_t primitive : primitives)
-                if (intersectTriangle(triangleAt(primitive, segment), ray, ray.tMax, t, uv)) {
+                if (!tested.check(primitive) && intersectTriangle(triangleAt(primitive, segment), ray, ray.tMax, t, uv)) {
                     blocked = true;
                     return -engine::kInfinity;
                 }
@@ -202,10 +203,11 @@ public:
     bool intersect(const engine::Ray& ray, engine::Hit& hit) const override {
         engine::Ray query = ray;
         bool found = false;
+        RecentlyTested tested;
         index_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> primitives) {
             for (const std::uint32_t primitive : primitives) {
                 engine::ShapeHit shapeHit;
-                if (!shape_.intersect(query, primitive, shapeHit) || !(shapeHit.t > ray.tMin && shapeHit.t < query.tMax)) continue;
+                if (tested.check(primitive) || !shape_.intersect(query, primitive, shapeHit) || !(shapeHit.t > ray.tMin && shapeHit.t < query.tMax)) continue;
                 query.tMax = shapeHit.t;
                 hit.primitive = primitive;
                 hit.shapeHit = shapeHit;
@@ -223,9 +225,10 @@ public:
 
     bool occluded(const engine::Ray& ray) const override {
         bool blocked = false;
+        RecentlyTested tested;
         index_.traverse(ray, ray.tMin, ray.tMax, [&](std::span<const std::uint32_t> primitives) {
             for (const std::uint32_t primitive : primitives)
-                if (shape_.occluded(ray, primitive)) {
+                if (!tested.check(primitive) && shape_.occluded(ray, primitive)) {
                     blocked = true;
                     return -engine::kInfinity;
                 }
