@@ -275,16 +275,16 @@ int main(int argc, char** argv) {
     benchmark::Shutdown();
 
     std::printf("\n%-10s %-8s %14s %10s %14s %10s %11s %11s\n", "scene", "type", "trace Mrays/s", "vs embree",
-                "render Mrays/s", "vs embree", "build", "bytes/prim");
+                "render Mrays/s", "vs embree", "build ms", "bytes/prim");
     double logRatioSum = 0.0;
     int ratios = 0;
     for (const auto& [scene, byType] : figures) {
         const Figures embree = byType.count("embree") ? byType.at("embree") : Figures{};
         auto relative = [](double x, double reference) { return reference > 0.0 ? x / reference : 0.0; };
         for (const auto& [type, f] : byType)
-            std::printf("%-10s %-8s %14.3f %10.3f %14.3f %10.3f %10.3fs %11.1f\n", scene.c_str(), type.c_str(), f.traceMraysPerSecond,
+            std::printf("%-10s %-8s %14.3f %10.3f %14.3f %10.3f %11.3f %11.1f\n", scene.c_str(), type.c_str(), f.traceMraysPerSecond,
                         relative(f.traceMraysPerSecond, embree.traceMraysPerSecond), f.renderMraysPerSecond,
-                        relative(f.renderMraysPerSecond, embree.renderMraysPerSecond), f.buildSeconds, f.bytesPerPrimitive);
+                        relative(f.renderMraysPerSecond, embree.renderMraysPerSecond), 1e3 * f.buildSeconds, f.bytesPerPrimitive);
         const double ratio = byType.count("kdtree") ? relative(byType.at("kdtree").traceMraysPerSecond, embree.traceMraysPerSecond) : 0.0;
         if (ratio > 0.0) logRatioSum += std::log(ratio), ++ratios;
     }

@@ -19,8 +19,9 @@
 // on a segment between its positions at two steps). A kd-tree cannot be refitted, so deforming
 // meshes are indexed anew at each build (AcceleratorStats::deformingBuilt).
 //
-// Queries are const and keep no state: thread-safe. Builds are serial and sorts are total, so
-// the structure, and so the hit chosen among equal distances, is the same for any thread count.
+// Queries are const and keep no state beyond their own mailbox (RecentlyTested): thread-safe.
+// Builds are serial and sorts are total, so the structure, and so the hit chosen among equal
+// distances, is the same for any thread count.
 
 #include <engine/accelerator.h>
 #include <engine/geometry.h>
