@@ -42,3 +42,9 @@ if(TARGET accel AND TARGET terrain AND TARGET csg AND TARGET shapes)
                                                  ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
   add_dependencies(accel_bench engine_plugins)
 endif()
+
+# Cloth: simulated seconds per wall second (see docs/physics.md).
+if(TARGET physics_core)
+  add_executable(cloth_bench cloth_bench.cpp)
+  target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
+endif()
