@@ -40,6 +40,15 @@ if(TARGET character_core)
   target_link_libraries(skinning_bench PRIVATE character_core engine::core benchmark::benchmark)
 endif()
 
+# The accel plugin's kd-tree against Embree on the same scenes (see docs/acceleration.md).
+if(TARGET accel AND TARGET terrain AND TARGET csg AND TARGET shapes)
+  add_executable(accel_bench accel_bench.cpp)
+  target_link_libraries(accel_bench PRIVATE engine::core benchmark::benchmark)
+  target_compile_definitions(accel_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}")
+  add_dependencies(accel_bench engine_plugins)
+endif()
+
 # Cloth: simulated seconds per wall second (see docs/physics.md).
 if(TARGET physics_core)
   add_executable(cloth_bench cloth_bench.cpp)
