@@ -251,3 +251,27 @@ TEST(MotionBlur, ShutterIsInFramesRelativeToTheFrameTime) {
     // Partly: x = 2 is covered while c < 3, half of the shutter.
     EXPECT_NEAR(coverage.at(int((2.0 + 5.0) / kPixel), kHeight / 2)[0], 0.5, 0.1);
 }
+
+// A shape that several instances share has its own BVH, kept from build to build by the shape's
+// address. While kept, the accelerator must hold the shape: were it freed, a new shape of a
+// later frame could be given its address and be traced through the old shape's BVH.
+TEST(SharedShapeCache, HoldsTheShapeItKeepsABvhFor) {
+    const auto accelerator = newEmbree();
+    std::weak_ptr<const engine::Shape> shared;
+    {
+        const auto scene = loadMotionScene(R"({"version": 1,
+          "geometries": {"ball": {"type": "sphere", "radius": 0.5}},
+          "cameras": [{"name": "front", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0]}],
+          "nodes": [{"name": "a", "geometry": "ball", "translate": [-1, 0, 0]},
+                    {"name": "b", "geometry": "ball", "translate": [1, 0, 0]}]})",
+                                           "shared_shape");
+        const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+        ASSERT_EQ(evaluated.instances.size(), 2u);
+        ASSERT_EQ(evaluated.instances[0].shape, evaluated.instances[1].shape);
+        shared = evaluated.instances[0].shape;
+        accelerator->build(evaluated);
+    }
+    EXPECT_FALSE(shared.expired()) << "the scene is gone and the accelerator keeps a BVH for a shape it let go";
+    accelerator->build(engine::EvaluatedScene{});
+    EXPECT_TRUE(shared.expired()) << "a build without the shape still holds it";
+}

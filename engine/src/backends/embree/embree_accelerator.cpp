@@ -103,7 +103,7 @@ public:
     }
     ~EmbreeAccelerator() override {
         releaseScenes();
-        for (auto& [shape, cached] : shapeScenes_) rtcReleaseScene(cached);
+        for (auto& [shape, cached] : shapeScenes_) rtcReleaseScene(cached.scene);
         for (auto& [topology, deforming] : deformingScenes_) rtcReleaseScene(deforming.scene);
         rtcReleaseDevice(device_);
     }
@@ -120,7 +120,7 @@ public:
         instanceOfGeometry_.clear();
         triangleCount_ = 0;
         deformingRefitted_ = deformingBuilt_ = 0;
-        std::unordered_map<const Shape*, RTCScene> keptScenes;
+        std::unordered_map<const Shape*, ShapeScene> keptScenes;
         std::unordered_map<std::uint64_t, DeformingScene> keptDeforming;
         // The one shape each topology id stands for in this build. Another shape with the same
         // id (a geometry evaluated once per node) is flattened like an unshared mesh.
@@ -139,9 +139,9 @@ public:
             } else if (mesh && (uses[shape] == 1 || topology != 0)) {
                 geomID = attachWorldTriangles(shapes, transforms);
             } else {
-                RTCScene local = sceneForShape(shapes[0]);
+                const ShapeScene local = sceneForShape(shapes[0]);
                 keptScenes[shape] = local;
-                geomID = attachInstance(local, transforms);
+                geomID = attachInstance(local.scene, transforms);
             }
             if (instanceOfGeometry_.size() <= geomID) instanceOfGeometry_.resize(geomID + 1);
             instanceOfGeometry_[geomID] = index;
@@ -149,7 +149,7 @@ public:
         // Scenes of shapes and topologies no longer in use are released; the others carry over
         // to the next frame.
         for (auto& [shape, cached] : shapeScenes_)
-            if (!keptScenes.count(shape)) rtcReleaseScene(cached);
+            if (!keptScenes.count(shape)) rtcReleaseScene(cached.scene);
         shapeScenes_ = std::move(keptScenes);
         for (auto& [topology, deforming] : deformingScenes_) rtcReleaseScene(deforming.scene);
         deformingScenes_ = std::move(keptDeforming);
@@ -202,6 +202,13 @@ public:
     }
 
 private:
+    // A shared shape's own scene, kept from build to build while instances use it. The entry
+    // holds the shape: keyed by address, it must keep that address from being reused by a new
+    // shape in a later frame, which would find this scene and its stale BVH.
+    struct ShapeScene {
+        std::shared_ptr<const Shape> shape;
+        RTCScene scene = nullptr;
+    };
     // A deforming mesh's own scene and its one triangle geometry (owned by the scene).
     struct DeformingScene {
         RTCScene scene = nullptr;
@@ -265,7 +272,7 @@ private:
         return attach(top_, newTriangles(shapes, worldFromLocal, RTC_BUILD_QUALITY_HIGH));
     }
 
-    RTCScene sceneForShape(const std::shared_ptr<const Shape>& shape) {
+    ShapeScene sceneForShape(const std::shared_ptr<const Shape>& shape) {
         if (auto it = shapeScenes_.find(shape.get()); it != shapeScenes_.end()) return it->second;
         RTCScene local = rtcNewScene(device_);
         rtcSetSceneBuildQuality(local, RTC_BUILD_QUALITY_HIGH);
@@ -282,8 +289,9 @@ private:
             attach(local, geometry);
         }
         rtcCommitScene(local);
-        shapeScenes_[shape.get()] = local;  // owns the one reference; released when the shape goes
-        return local;
+        const ShapeScene entry{shape, local};  // owns the one reference; released when the shape goes
+        shapeScenes_[shape.get()] = entry;
+        return entry;
     }
 
     // The scene of the deforming mesh `topology`, in local space: last build's, with these
@@ -342,7 +350,7 @@ private:
     std::string deviceError_;
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
-    std::unordered_map<const Shape*, RTCScene> shapeScenes_;
+    std::unordered_map<const Shape*, ShapeScene> shapeScenes_;
     std::unordered_map<std::uint64_t, DeformingScene> deformingScenes_;  // by Shape::topologyId()
     std::vector<std::uint32_t> instanceOfGeometry_;
     std::atomic<std::int64_t> memoryBytes_{0};
