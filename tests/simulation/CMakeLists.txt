@@ -16,4 +16,5 @@ engine_add_test(simulation_tests
     SPRING_CHAIN_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins/spring_chain"
     SIMULATION_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/simulation"
   DEPENDS render test_plugin_spring_chain
-  LABELS simulation)
+  LABELS simulation
+  SHARDS 2)
