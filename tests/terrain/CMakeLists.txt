@@ -15,7 +15,5 @@ if(TARGET terrain)
       TERRAIN_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/terrain"
     DEPENDS engine_plugins terrain-gen
     LABELS terrain
-    SHARDS 2
-    # BadBaseMapsAreClearErrors reads a corrupt PNG, which leaks inside OpenImageIO.
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${ENGINE_TEST_LSAN_SUPPRESSIONS}:fast_unwind_on_malloc=0")
+    SHARDS 2)
 endif()

@@ -15,7 +15,34 @@
 #include <limits>
 #include <string>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace {
+
+// OpenImageIO 2.4's PNG reader leaks the error message of a corrupt PNG (PNGInput::
+// PngReadCallback hands png_chunk_error the c_str() of a temporary string, and libpng longjmps
+// past its destructor). Under LeakSanitizer, what this thread allocates while one of these
+// lives is not reported; everywhere else leaks are.
+class IgnoringLibraryLeaks {
+public:
+    explicit IgnoringLibraryLeaks(bool ignore) : ignore_(ignore) {
+#if defined(__SANITIZE_ADDRESS__)
+        if (ignore_) __lsan_disable();
+#endif
+    }
+    ~IgnoringLibraryLeaks() {
+#if defined(__SANITIZE_ADDRESS__)
+        if (ignore_) __lsan_enable();
+#endif
+    }
+    IgnoringLibraryLeaks(const IgnoringLibraryLeaks&) = delete;
+    IgnoringLibraryLeaks& operator=(const IgnoringLibraryLeaks&) = delete;
+
+private:
+    bool ignore_;
+};
 
 class TerrainPlugin : public plugintest::PluginTest {
 protected:
@@ -136,6 +163,7 @@ TEST_F(TerrainPlugin, BadBaseMapsAreClearErrors) {
     };
     for (const Case& c : {Case{"corrupt.png", "cannot read image"}, Case{"nan.exr", "pixel (4, 6) is not a finite number"},
                           Case{"infinite.exr", "pixel (4, 6) is not a finite number"}, Case{"huge.pgm", "exceeds the limit"}}) {
+        const IgnoringLibraryLeaks corruptPng(std::string(c.file) == "corrupt.png");
         const engine::Diagnostic d = creationError(
             std::string(R"({"type": "terrain.fractal", "size": 33, "base": {"file": ")") + c.file + R"("}})", folder);
         EXPECT_EQ(d.keyPath, "geometry.base.file") << d.toString();
