@@ -111,15 +111,20 @@ public:
 private:
     static constexpr int kMaxDepth = 256;
 
+    // "OFFSET x y z": a joint's position in its parent's frame, in metres.
+    glm::vec3 offset() {
+        tokens_.expect("OFFSET");
+        glm::vec3 value;
+        for (int c = 0; c < 3; ++c) value[c] = tokens_.number();
+        return value * scale_;
+    }
+
     void parseJoint(int parent, int depth) {
         if (depth > kMaxDepth) tokens_.fail("joints nested deeper than " + std::to_string(kMaxDepth));
         const std::string name(tokens_.next());
         const int index = addJoint(name, parent);
         tokens_.expect("{");
-        tokens_.expect("OFFSET");
-        glm::vec3 offset;
-        for (int c = 0; c < 3; ++c) offset[c] = tokens_.number();
-        asset_.skeleton.rest[std::size_t(index)].translation = offset * scale_;
+        asset_.skeleton.rest[std::size_t(index)].translation = offset();
         tokens_.expect("CHANNELS");
         const float count = tokens_.number();
         if (!(count >= 0.0f && count <= 6.0f && count == std::floor(count))) tokens_.fail("a joint has 0 to 6 channels");
@@ -136,10 +141,7 @@ private:
                 tokens_.expect("Site");
                 const int end = addJoint(name + " end", index);
                 tokens_.expect("{");
-                tokens_.expect("OFFSET");
-                glm::vec3 endOffset;
-                for (int c = 0; c < 3; ++c) endOffset[c] = tokens_.number();
-                asset_.skeleton.rest[std::size_t(end)].translation = endOffset * scale_;
+                asset_.skeleton.rest[std::size_t(end)].translation = offset();
                 tokens_.expect("}");
             } else {
                 tokens_.fail("expected \"JOINT\", \"End Site\" or \"}\", found \"" + std::string(token) + "\"");
