@@ -21,8 +21,8 @@
       <integer name="sample_count" value="$spp"/>
     </sampler>
     <film type="hdrfilm">
-      <integer name="width" value="64"/>
-      <integer name="height" value="64"/>
+      <integer name="width" value="32"/>
+      <integer name="height" value="32"/>
       <string name="pixel_format" value="rgb"/>
       <rfilter type="box"/>
     </film>

@@ -13,6 +13,10 @@ camera {
   angle 50
 }
 
+#if (Pass = 2)
+  light_source { <-3, 6, 4> color rgb 1 }  // the engine's point light
+#end
+
 union {
   difference {  // "block": bitten_block
     box { <-0.8, -0.6, -0.6>, <0.8, 0.6, 0.6> }

@@ -13,6 +13,10 @@ camera {
   angle 60
 }
 
+#if (Pass = 2)
+  light_source { <-0.6, 0.7, 0.4> * 1000 color rgb 1 parallel point_at <0, 0, 0> }  // the engine's directional light, mirrored
+#end
+
 // POV-Ray's height_field spans the unit square, image column i at x = i / (width - 1) and
 // image row j at z = 1 - j / (height - 1) (the top row at z = 1), with heights of 16-bit
 // values v / 65536. The engine puts column i at x = -extent/2 + i * extent / (size - 1), row j
