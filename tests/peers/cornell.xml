@@ -7,7 +7,9 @@
      filters are the box of the pixel itself. The walls are two-sided, as the engine shades
      either side of a surface. -->
 <scene version="3.0.0">
-  <default name="spp" value="8192"/>
+  <default name="spp" value="4096"/>
+  <default name="width" value="32"/>
+  <default name="height" value="32"/>
   <integrator type="path">
     <integer name="max_depth" value="6"/>
   </integrator>
@@ -21,8 +23,8 @@
       <integer name="sample_count" value="$spp"/>
     </sampler>
     <film type="hdrfilm">
-      <integer name="width" value="32"/>
-      <integer name="height" value="32"/>
+      <integer name="width" value="$width"/>
+      <integer name="height" value="$height"/>
       <string name="pixel_format" value="rgb"/>
       <rfilter type="box"/>
     </film>
