@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -105,8 +106,11 @@ Agreement agreementWithPeer(const std::string& name, const std::vector<SceneEdit
     EXPECT_EQ(peer.distance.width, peer.mask.width);
     EXPECT_EQ(peer.distance.height, peer.mask.height);
     if (engine.mask.width != peer.mask.width || engine.mask.height != peer.mask.height || peer.distance.width != peer.mask.width ||
-        peer.distance.height != peer.mask.height)
-        return {};
+        peer.distance.height != peer.mask.height) {
+        Agreement mismatch;
+        mismatch.maskPixels = peer.mask.width * peer.mask.height;  // fails within(), as the sizes already did
+        return mismatch;
+    }
     const Agreement agreement = compare(engine, peer);
     std::cout << name << (edits.empty() ? "" : " (" + variant + ")") << ": " << agreement.describe() << "\n";
     return agreement;
