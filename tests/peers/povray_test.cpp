@@ -29,14 +29,15 @@ constexpr double kDistanceRange = 64.0;
 constexpr double kDistanceLevel = kDistanceRange / 65535.0;
 
 // How far the engine may be from the peer. POV-Ray rounds the distance to the nearest level
-// (measured: the engine's distances are within 0.503 levels of it on every pixel both hit),
+// (measured: the engine's distances are within 0.504 levels of it on every pixel both hit),
 // so half a level is the quantisation; the quarter level beyond it allows for the engine's
 // single-precision hit distances (1e-7 relative, but up to 1e-5 on rays grazing a slope).
 constexpr double kDepthToleranceLevels = 0.75;
 // Pixels whose centre ray grazes a silhouette or a depth edge may hit in one renderer and
 // miss (or hit another surface) in the other, by a rounding error: a handful of them pass.
-// Measured: none in either scene. Moving an object by one pixel changes dozens of mask pixels,
-// a 2% larger radius hundreds of depths.
+// Measured: none in either scene. The regressions below move far more: the ball moved by one
+// pixel 1,175 distances, its radius 2% larger 1,207, the block's rotation mirrored 190 mask
+// pixels, the terrain 2% higher 85 mask pixels and every distance.
 constexpr int kMaskPixels = 6;
 constexpr int kDepthPixels = 6;
 
