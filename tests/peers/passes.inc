@@ -1,6 +1,8 @@
 // The data passes of the peer references (tests/peers/make-references). Each scene puts all
 // of its objects, untextured and already placed, in one union textured PeerPass(camera
-// location); no light sources, so every pixel is the pigment itself:
+// location): a texture given after the objects' transforms stays in world space, as the
+// distance function must. Passes 0 and 1 have no light sources and emit their pigment, so
+// every pixel is the pigment itself:
 //   Pass = 0: the silhouette mask, white objects on the black background;
 //   Pass = 1: the distance from the camera to the first hit, divided by DistanceRange, as a
 //             grey level (16-bit PNG: DistanceRange / 65535 metres per level);
