@@ -1,5 +1,6 @@
-# The option parser is a library of its own so that the tests can exercise every flag.
-add_library(render_options STATIC options.cpp)
+# The option parser, tiles and checkpoints are a library of their own so that the tests can
+# exercise every flag and file.
+add_library(render_options STATIC options.cpp tiles.cpp checkpoint.cpp)
 target_include_directories(render_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(render_options PUBLIC engine::core)
 

@@ -1,8 +1,11 @@
 // render: the command-line offline renderer. Library code throws; this is the one place that
 // prints errors and chooses exit codes.
 
+#include "checkpoint.h"
 #include "options.h"
+#include "tiles.h"
 
+#include <engine/hash.h>
 #include <engine/plugin_host.h>
 #include <engine/registry.h>
 #include <engine/render.h>
@@ -13,7 +16,9 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 namespace {
@@ -127,7 +132,97 @@ int bake(const engine::Scene& scene, const render_cli::Options& options, bool sh
     return 0;
 }
 
+// render --merge: the tiles assembled into one image, or every problem with them.
+int merge(const render_cli::Options& options) {
+    render_cli::MergedImage merged;
+    try {
+        merged = render_cli::mergeTiles(options.tiles);
+    } catch (const render_cli::TileMergeError& e) {
+        for (const std::string& problem : e.problems()) std::cerr << "render: merge: " << problem << "\n";
+        std::cerr << "render: " << options.output.string() << " was not written\n";
+        return render_cli::kExitError;
+    }
+    engine::writeImage(options.output, merged.image, {options.pixelFormat, true});
+    if (!options.quiet)
+        std::cerr << "merged " << options.tiles.size() << " tiles into " << options.output.string() << " ("
+                  << merged.image.width << "x" << merged.image.height << ")\n";
+    return 0;
+}
+
+// The scene file's contents as a hash: tiles and checkpoints name what they are part of by it.
+std::string sceneContentsHash(const std::filesystem::path& scene) {
+    std::ifstream in(scene, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string text = bytes.str();
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(engine::fnv1a64(text.data(), text.size())));
+    return hex;
+}
+
+// Everything a frame's pixels depend on besides the region: tiles with the same source are
+// parts of one image, and a checkpoint's samples are valid only for the same source.
+std::string frameSource(const std::string& sceneHash, int frame, const engine::RenderSettings& settings) {
+    return "scene fnv1a64:" + sceneHash + ", frame " + std::to_string(frame) + ", " + std::to_string(settings.width) + "x" +
+           std::to_string(settings.height) + ", " + std::to_string(settings.samplesPerPixel) + " spp, " + settings.integrator.type;
+}
+
+std::string checkpointSource(const std::string& source, const engine::RenderRequest& request, const engine::PixelRect& region) {
+    bool coverage = false;
+    for (engine::Aov aov : request.aovs) coverage = coverage || aov == engine::Aov::Coverage;
+    return source + ", pixels " + std::to_string(region.width) + "x" + std::to_string(region.height) + " at (" +
+           std::to_string(region.x) + ", " + std::to_string(region.y) + ")" + (coverage ? ", coverage" : "");
+}
+
+// Renders one frame in passes of one sample per pixel, saving the sums to `checkpoint` every
+// `interval` and starting from the sums found there. Returns the last pass's result (its
+// images made from all the samples), or a cancelled one.
+engine::RenderResult renderWithCheckpoints(engine::Renderer& renderer, engine::RenderRequest request,
+                                           const std::filesystem::path& checkpoint, const std::string& source,
+                                           const render_cli::CheckpointInterval& interval, ProgressBar& progress, bool quiet) {
+    const engine::PixelRect region = request.region.empty()
+                                         ? engine::PixelRect{0, 0, request.settings.width, request.settings.height}
+                                         : request.region;
+    const int samples = request.settings.samplesPerPixel;
+    engine::SampleSums sums = std::filesystem::exists(checkpoint)
+                                  ? render_cli::readCheckpoint(checkpoint, source, region.width, region.height)
+                                  : engine::SampleSums(region.width, region.height);
+    // Checkpoints are saved only before the last pass, so one always has samples left to take.
+    if (sums.samples >= samples)
+        throw engine::Error(checkpoint.string() + ": holds " + std::to_string(sums.samples) + " samples per pixel of " +
+                            std::to_string(samples) + "; remove it to render from the start");
+    if (sums.samples > 0 && !quiet)
+        std::cerr << "render: resuming from " << checkpoint.string() << " (" << sums.samples << " of " << samples
+                  << " samples per pixel done)\n";
+
+    request.sums = &sums;
+    request.settings.samplesPerPixel = 1;
+    request.progress = nullptr;
+    auto lastSave = std::chrono::steady_clock::now();
+    int passesSinceSave = 0;
+    engine::RenderResult result;
+    double seconds = 0.0;
+    while (true) {
+        request.firstSample = sums.samples;
+        result = renderer.render(request);
+        seconds += result.seconds;
+        if (result.cancelled || sums.samples == samples) break;
+        progress.update(int(sums.samples), samples);
+        ++passesSinceSave;
+        const double sinceSave = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastSave).count();
+        if (interval.passes > 0 ? passesSinceSave >= interval.passes : sinceSave >= interval.seconds) {
+            render_cli::writeCheckpoint(checkpoint, source, sums);
+            lastSave = std::chrono::steady_clock::now();
+            passesSinceSave = 0;
+        }
+    }
+    result.discardedSamples = sums.discarded;
+    result.seconds = seconds;
+    return result;
+}
+
 int run(const render_cli::Options& options) {
+    if (options.merge) return merge(options);
     engine::Registry registry;
     engine::registerBuiltinTypes(registry);
     engine::PluginHost host(registry);
@@ -156,11 +251,25 @@ int run(const render_cli::Options& options) {
         throw render_cli::UsageError("--integrator: unknown integrator '" + *options.integrator + "' (choose from " + names + ")");
     }
 
+    // A tile is the pixels of --tile or --tile-rect, written with its place in the picture.
+    engine::PixelRect region;
+    if (options.tile) region = render_cli::tileBand(*options.tile, settings.width, settings.height);
+    if (options.tileRect) region = *options.tileRect;
+    const bool tiled = !region.empty();
+    const std::string sceneHash = tiled || options.checkpoint ? sceneContentsHash(options.scene) : std::string();
+
     std::filesystem::path output = options.output;
-    if (output.empty()) output = options.scene.stem().string() + ".png";
-    const engine::WriteOptions colorOptions{options.pixelFormat, true};
-    const engine::WriteOptions maskOptions{engine::PixelFormat::UInt8, false};
-    const engine::WriteOptions aovOptions{engine::PixelFormat::Float, false};
+    if (output.empty()) output = options.scene.stem().string() + (tiled ? ".exr" : ".png");
+    engine::WriteOptions colorOptions{options.pixelFormat, true};
+    engine::WriteOptions maskOptions{engine::PixelFormat::UInt8, false};
+    engine::WriteOptions aovOptions{engine::PixelFormat::Float, false};
+    if (tiled) {
+        colorOptions.format = engine::PixelFormat::Float;  // lossless, so that merging gives the whole render's file
+        for (engine::WriteOptions* tile : {&colorOptions, &aovOptions}) {
+            tile->originX = region.x, tile->originY = region.y;
+            tile->fullWidth = settings.width, tile->fullHeight = settings.height;
+        }
+    }
     engine::checkImageOutput(output, colorOptions);
     if (options.mask) engine::checkImageOutput(*options.mask, maskOptions);
 
@@ -183,6 +292,7 @@ int run(const render_cli::Options& options) {
         request.time = scene->frameTime(frame);
         request.aovs = options.aovs;
         request.mask = options.mask.has_value();
+        request.region = region;
         request.threads = options.threads.value_or(0);
         request.cancel = &interrupted;
         const std::string label = sequence ? "frame " + std::to_string(frame) + " (" + std::to_string(index + 1) + "/" +
@@ -190,8 +300,14 @@ int run(const render_cli::Options& options) {
                                            : "rendering";
         ProgressBar progress(showProgress, label);
         request.progress = [&progress](int done, int total) { progress.update(done, total); };
+        const std::string source = tiled || options.checkpoint ? frameSource(sceneHash, frame, settings) : std::string();
+        if (tiled) colorOptions.attributes = aovOptions.attributes = {{render_cli::kTileSourceAttribute, source}};
         const engine::SimulationStats simulatedBefore = simulationTotals(*scene);
-        engine::RenderResult result = renderer.render(request);
+        engine::RenderResult result =
+            options.checkpoint
+                ? renderWithCheckpoints(renderer, request, pathFor(*options.checkpoint, frame), checkpointSource(source, request, region),
+                                        options.checkpointEvery, progress, options.quiet)
+                : renderer.render(request);
         const engine::SimulationStats simulatedAfter = simulationTotals(*scene);
         progress.finish();
         if (result.cancelled) {
@@ -204,8 +320,13 @@ int run(const render_cli::Options& options) {
         if (options.mask) engine::writeImage(pathFor(*options.mask, frame), result.mask, maskOptions);
         for (const auto& [aov, image] : result.aovs)
             engine::writeImage(pathFor(render_cli::taggedPath(output, engine::aovName(aov), ".exr"), frame), image, aovOptions);
+        // Only once the images are in place: a render killed before still has its samples.
+        if (options.checkpoint) std::filesystem::remove(pathFor(*options.checkpoint, frame));
         if (!options.quiet) {
-            std::cerr << "wrote " << colorPath.string() << " (" << settings.width << "x" << settings.height << ", "
+            std::cerr << "wrote " << colorPath.string() << " (";
+            if (tiled)
+                std::cerr << "tile " << region.width << "x" << region.height << " at (" << region.x << ", " << region.y << ") of ";
+            std::cerr << settings.width << "x" << settings.height << ", "
                       << settings.samplesPerPixel << " spp, " << settings.integrator.type << ", "
                       << formatSeconds(result.seconds) << " tracing, " << formatSeconds(result.accelerator.buildSeconds)
                       << " BVH build";

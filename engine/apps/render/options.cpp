@@ -149,8 +149,57 @@ std::filesystem::path taggedPath(const std::filesystem::path& path, const std::s
     return result;
 }
 
+CheckpointInterval parseCheckpointInterval(const std::string& text, const std::string& flag) {
+    CheckpointInterval interval;
+    if (!text.empty() && text.back() == 's') {
+        interval.seconds = parseBoundedNumber(flag, text.substr(0, text.size() - 1), 0.0, 1e9);
+    } else {
+        interval.passes = parseBoundedInt(flag, text, 1, kMaxSamplesPerPixel);
+    }
+    return interval;
+}
+
+namespace {
+
+// Refuses the flags given (the `given` of each pair) that `mode` would silently ignore.
+void refuseWith(const std::string& mode, const std::string& reason, std::initializer_list<std::pair<bool, const char*>> flags) {
+    for (const auto& [given, flag] : flags)
+        if (given) throw UsageError(mode + " " + reason + ": drop " + flag);
+}
+
+void checkCombinations(const Options& options) {
+    const bool tiled = options.tile || options.tileRect;
+    if (options.tile && options.tileRect) throw UsageError("--tile and --tile-rect both choose the pixels: give one");
+    if (options.bake) {
+        if (!options.cache) throw UsageError("--bake needs --cache DIR, the folder to write the states into");
+        refuseWith("--bake", "writes simulation states, not images (render the baked frames afterwards with --cache)",
+                   {{!options.output.empty(), "-o"}, {options.frames.has_value(), "--frames"}, {!options.aovs.empty(), "--aov"},
+                    {options.mask.has_value(), "--mask"}, {options.samplesPerPixel.has_value(), "--spp"},
+                    {options.width.has_value(), "--width"}, {options.height.has_value(), "--height"},
+                    {options.integrator.has_value(), "--integrator"},
+                    {options.pixelFormat != engine::PixelFormat::Auto, "--pixel-format"}, {tiled, "--tile"},
+                    {options.checkpoint.has_value(), "--checkpoint"}});
+    }
+    if (options.merge) {
+        if (options.output.empty()) throw UsageError("--merge needs -o OUT, the image to assemble");
+        if (options.tiles.empty()) throw UsageError("--merge needs the tile files to assemble");
+        refuseWith("--merge", "assembles rendered tiles, it renders nothing",
+                   {{options.frames.has_value(), "--frames"}, {!options.aovs.empty(), "--aov"}, {options.mask.has_value(), "--mask"},
+                    {options.samplesPerPixel.has_value(), "--spp"}, {options.width.has_value(), "--width"},
+                    {options.height.has_value(), "--height"}, {options.integrator.has_value(), "--integrator"},
+                    {tiled, "--tile"}, {options.checkpoint.has_value(), "--checkpoint"}, {options.cache.has_value(), "--cache"}});
+    }
+    if (tiled)
+        refuseWith("--tile", "writes a 32-bit float EXR tile (choose the format when merging)",
+                   {{options.mask.has_value(), "--mask (use --aov coverage)"},
+                    {options.pixelFormat != engine::PixelFormat::Auto, "--pixel-format"}});
+}
+
+}  // namespace
+
 Options parseOptions(const std::vector<std::string>& arguments) {
     Options options;
+    std::vector<std::filesystem::path> positional;
     ArgumentCursor cursor(arguments);
     while (cursor.next()) {
         const std::string& argument = cursor.argument();
@@ -183,6 +232,16 @@ Options parseOptions(const std::vector<std::string>& arguments) {
                     throw UsageError(std::string("--aov: ") + e.what());
                 }
             }
+        } else if (argument == "--tile") {
+            options.tile = parseTileIndex(value());
+        } else if (argument == "--tile-rect") {
+            options.tileRect = parseTileRect(value());
+        } else if (argument == "--merge") {
+            options.merge = true;
+        } else if (argument == "--checkpoint") {
+            options.checkpoint = value();
+        } else if (argument == "--checkpoint-every") {
+            options.checkpointEvery = parseCheckpointInterval(value());
         } else if (argument == "--mask") {
             options.mask = value();
         } else if (argument == "--plugin-path") {
@@ -195,24 +254,21 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.quiet = true;
         } else if (argument == "--list-plugins") {
             options.listPlugins = true;
+        } else if (!argument.empty() && argument[0] == '-') {
+            throw UsageError("unknown option " + argument);
         } else {
-            cursor.takeScene(options.scene);
+            positional.emplace_back(argument);  // the scene, or with --merge the tiles
         }
     }
-    if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");
-    if (options.bake) {
-        if (!options.cache) throw UsageError("--bake needs --cache DIR, the folder to write the states into");
-        // A bake writes no image: image options would be silently ignored.
-        const std::pair<bool, const char*> imageOptions[] = {
-            {!options.output.empty(), "-o"}, {options.frames.has_value(), "--frames"}, {!options.aovs.empty(), "--aov"},
-            {options.mask.has_value(), "--mask"}, {options.samplesPerPixel.has_value(), "--spp"},
-            {options.width.has_value(), "--width"}, {options.height.has_value(), "--height"},
-            {options.integrator.has_value(), "--integrator"}, {options.pixelFormat != engine::PixelFormat::Auto, "--pixel-format"}};
-        for (const auto& [given, flag] : imageOptions)
-            if (given)
-                throw UsageError(std::string("--bake writes simulation states, not images: drop ") + flag +
-                                 " (render the baked frames afterwards with --cache)");
+    if (options.merge) {
+        options.tiles = std::move(positional);
+    } else {
+        if (positional.size() > 1)
+            throw UsageError("more than one scene file given ('" + positional[0].string() + "' and '" + positional[1].string() + "')");
+        if (!positional.empty()) options.scene = positional[0];
+        if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");
     }
+    checkCombinations(options);
     return options;
 }
 
@@ -236,6 +292,16 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
                          (keeping its keys if NAME is its type, else NAME's defaults)
       --aov LIST         comma-separated extra images written as OUT.<name>.exr:
                          depth, normal, albedo, objectid, coverage
+      --tile I/N         render tile I (from 0) of N, bands of whole rows, to OUT as a 32-bit
+                         float EXR holding the tile's place in the picture (its data window);
+                         each pixel gets the samples it gets in a whole render
+      --tile-rect X,Y,W,H  the same for the W x H pixels whose top-left corner is (X, Y)
+      --merge TILE...    assemble tile files into -o OUT (any format, --pixel-format applies);
+                         missing, overlapping or inconsistent tiles are errors, all listed
+      --checkpoint FILE  render in passes of one sample per pixel and save the sums to FILE
+                         (per frame: FILE.####.ext with --frames); a render started again with
+                         the same arguments continues from it; removed once the image is written
+      --checkpoint-every N|Ts  save every N passes or every T seconds (default 60s)
       --mask MASK        8-bit mask: 255 where the pixel-centre camera ray hits geometry
       --pixel-format F   uint8 or uint16 for PNG (default uint8), half or float for EXR
                          (default half)

@@ -7,6 +7,8 @@
 #include <engine/image.h>
 #include <engine/render.h>
 
+#include "tiles.h"
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -87,6 +89,15 @@ std::filesystem::path taggedPath(const std::filesystem::path& path, const std::s
 inline constexpr int kMaxSamplesPerPixel = 1 << 16;
 inline constexpr int kMaxThreads = 1024;
 
+// --checkpoint-every: save after this many passes (of one sample per pixel), or once this
+// many seconds have passed since the last save.
+struct CheckpointInterval {
+    int passes = 0;          // 0: by time
+    double seconds = 60.0;
+};
+// "N" passes or "Ts" seconds; throws UsageError.
+CheckpointInterval parseCheckpointInterval(const std::string& text, const std::string& flag = "--checkpoint-every");
+
 struct Options {
     std::filesystem::path scene;
     std::filesystem::path output;  // empty: <scene stem>.png in the current folder
@@ -101,6 +112,15 @@ struct Options {
     std::optional<int> threads;
     std::optional<std::string> integrator;
     std::vector<engine::Aov> aovs;
+    // --tile I/N or --tile-rect: render only these pixels, to an EXR tile (docs/farm.md).
+    std::optional<TileIndex> tile;
+    std::optional<engine::PixelRect> tileRect;
+    // --merge: assemble these tile files into `output` instead of rendering.
+    bool merge = false;
+    std::vector<std::filesystem::path> tiles;
+    // Save the running sample sums here and resume from them (per frame with --frames).
+    std::optional<std::filesystem::path> checkpoint;
+    CheckpointInterval checkpointEvery;
     std::optional<std::filesystem::path> mask;
     std::vector<std::filesystem::path> pluginPaths;
     engine::PixelFormat pixelFormat = engine::PixelFormat::Auto;

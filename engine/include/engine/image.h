@@ -18,6 +18,17 @@ inline constexpr std::int64_t kMaxImagePixels = std::int64_t(8192) * 8192;
 // Throws engine::Error naming the limit if width x height is not allowed.
 ENGINE_API void checkImageSize(int width, int height);
 
+// A rectangle of pixels, (x, y) its top-left corner, y down.
+struct PixelRect {
+    int x = 0;
+    int y = 0;
+    int width = 0;
+    int height = 0;
+
+    bool empty() const { return width <= 0 || height <= 0; }
+    bool operator==(const PixelRect&) const = default;
+};
+
 // A linear-light image with `channels` floats per pixel, rows top to bottom.
 struct ENGINE_API Image {
     int width = 0;
@@ -39,6 +50,15 @@ struct WriteOptions {
     // channels only), float formats stay linear.
     PixelFormat format = PixelFormat::Auto;
     bool srgb = true;  // false: write integer formats without the sRGB curve (masks, ids)
+    // Where the image lies in a larger picture (a tile of a render farm, render --tile): the
+    // EXR data window at (originX, originY) inside a display window of fullWidth x
+    // fullHeight. Only EXR files hold it. fullWidth 0: the image is the whole picture.
+    int originX = 0;
+    int originY = 0;
+    int fullWidth = 0;
+    int fullHeight = 0;
+    // Extra string attributes stored in the file's header (EXR), e.g. what a tile was rendered from.
+    std::vector<std::pair<std::string, std::string>> attributes;
 };
 
 // Throws engine::Error if writeImage(path, ..., options) could not succeed because of the
@@ -48,6 +68,17 @@ ENGINE_API void checkImageOutput(const std::filesystem::path& path, const WriteO
 // Writes through a temporary file in the same folder and renames it into place, so a
 // crash or Ctrl-C never leaves a half-written image. Throws engine::Error on failure.
 ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options = {});
+// One tile of a larger picture as stored in an EXR file: its pixels (as floats), where they
+// lie, and the header's string attributes.
+struct ImageTile {
+    Image image;
+    PixelRect window;   // the data window, in the display window's pixels
+    int fullWidth = 0;  // the display window
+    int fullHeight = 0;
+    std::vector<std::pair<std::string, std::string>> attributes;  // those named in the read call
+};
+ENGINE_API ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std::string>& attributeNames = {});
+
 // Reads any format OIIO knows, converted to linear float (8/16-bit sRGB files are decoded).
 ENGINE_API Image readImage(const std::filesystem::path& path);
 // Reads an image that holds data rather than colour (height maps, masks): the values as

@@ -24,6 +24,23 @@ enum class Aov { Depth, Normal, Albedo, ObjectId, Coverage };
 ENGINE_API const char* aovName(Aov aov);                 // "depth", "normal", ...
 ENGINE_API Aov parseAov(const std::string& name);        // throws engine::Error listing the names
 
+// The running sums of a progressive render over `region`, kept between passes (and in
+// checkpoint files, render --checkpoint) so that passes add up to the image one pass of all
+// the samples gives, bit for bit: each pixel's samples are summed in double precision in
+// sample order, as a single pass sums them, and divided only when the image is made.
+struct ENGINE_API SampleSums {
+    int width = 0;
+    int height = 0;
+    std::int64_t samples = 0;             // samples per pixel summed so far
+    std::vector<double> radiance;         // 3 per pixel, rows top to bottom
+    std::vector<std::uint32_t> kept;      // finite samples per pixel
+    std::vector<std::uint32_t> covered;   // samples whose camera ray hit geometry (with the coverage AOV)
+    std::uint64_t discarded = 0;          // samples dropped as non-finite
+
+    SampleSums() = default;
+    SampleSums(int width, int height);    // no samples yet
+};
+
 struct RenderRequest {
     RenderSettings settings;                // size, samples, integrator, filter
     double time = 0.0;                      // seconds
@@ -32,6 +49,14 @@ struct RenderRequest {
     // Index of the first sample: passes of N samples starting at 0, N, 2N, ... average to
     // the image one pass of all the samples gives (progressive rendering).
     std::int64_t firstSample = 0;
+    // The part of the image to render (render --tile): every pixel gets exactly the samples
+    // it gets in a whole render, and the result's images are region.width x region.height.
+    // Empty (the default): the whole image.
+    PixelRect region;
+    // Adds this render's samples to these sums (of region's size, with sums->samples equal to
+    // firstSample) and makes the images from all of them. A cancelled render leaves some
+    // pixels added to and others not: the sums must then be dropped.
+    SampleSums* sums = nullptr;
     // Varies every pixel's random stream: renders with different seeds differ only by Monte
     // Carlo noise (the golden tests measure it). 0, the default, is the engine's own image.
     std::uint64_t seed = 0;

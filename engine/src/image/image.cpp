@@ -69,6 +69,8 @@ void checkImageOutput(const std::filesystem::path& path, const WriteOptions& opt
     if (!std::filesystem::is_directory(folder)) throw Error(path.string() + ": folder " + folder.string() + " does not exist");
     if (!OIIO::ImageOutput::create(path.string()))
         throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" files");
+    if (options.fullWidth > 0 && lowerExtension(path) != ".exr")
+        throw Error(path.string() + ": only EXR files hold a tile's place in the picture (its data window)");
 }
 
 void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
@@ -93,6 +95,12 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
     // as it is, and says so, so that readImage() gives back what was written.
     const bool srgb = integer && options.srgb && anyColour;
     spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+    if (options.fullWidth > 0) {
+        spec.x = options.originX, spec.y = options.originY;
+        spec.full_x = spec.full_y = 0;
+        spec.full_width = options.fullWidth, spec.full_height = options.fullHeight;
+    }
+    for (const auto& [name, value] : options.attributes) spec.attribute(name, value);
 
     // Integer files hold display values: encode colour channels with the sRGB curve ourselves,
     // so the result does not depend on OIIO's colour configuration.
@@ -165,6 +173,28 @@ Image readImage(const std::filesystem::path& path) {
 }
 
 Image readDataImage(const std::filesystem::path& path) { return std::move(readStored(path).image); }
+
+ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std::string>& attributeNames) {
+    if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    try {
+        checkImageSize(spec.width, spec.height);
+        checkImageSize(spec.full_width, spec.full_height);
+    } catch (const Error& e) {
+        throw Error(path.string() + ": " + e.what());
+    }
+    ImageTile tile;
+    tile.window = {spec.x - spec.full_x, spec.y - spec.full_y, spec.width, spec.height};
+    tile.fullWidth = spec.full_width, tile.fullHeight = spec.full_height;
+    tile.image = Image(spec.width, spec.height, spec.nchannels);
+    tile.image.channelNames = spec.channelnames;
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, tile.image.pixels.data()))
+        throw Error(path.string() + ": cannot read image: " + in->geterror());
+    for (const std::string& name : attributeNames) tile.attributes.emplace_back(name, spec.get_string_attribute(name));
+    return tile;
+}
 
 namespace {
 

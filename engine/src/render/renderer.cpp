@@ -143,7 +143,35 @@ ShutterSamples shutterSamples(double time, const RenderSettings& settings) {
             settings.motionSteps};
 }
 
+// The request's region, the whole image if it is empty; throws if it leaves the image.
+PixelRect renderRegion(const RenderRequest& request) {
+    const int width = request.settings.width, height = request.settings.height;
+    if (request.region.empty()) return {0, 0, width, height};
+    const PixelRect& r = request.region;
+    if (r.x < 0 || r.y < 0 || r.x > width - r.width || r.y > height - r.height)
+        throw Error("the region " + std::to_string(r.width) + "x" + std::to_string(r.height) + " at (" + std::to_string(r.x) +
+                    ", " + std::to_string(r.y) + ") is not inside the " + std::to_string(width) + "x" +
+                    std::to_string(height) + " image");
+    return r;
+}
+
+void checkSums(const SampleSums& sums, const PixelRect& region, std::int64_t firstSample) {
+    const std::size_t pixels = std::size_t(region.width) * std::size_t(region.height);
+    if (sums.width != region.width || sums.height != region.height || sums.radiance.size() != 3 * pixels ||
+        sums.kept.size() != pixels || sums.covered.size() != pixels)
+        throw Error("the sample sums are not of the rendered region's size");
+    if (sums.samples != firstSample)
+        throw Error("the sample sums hold " + std::to_string(sums.samples) + " samples per pixel, but the render starts at sample " +
+                    std::to_string(firstSample));
+}
+
 }  // namespace
+
+SampleSums::SampleSums(int w, int h)
+    : width(w), height(h), radiance(std::size_t(w) * std::size_t(h) * 3, 0.0), kept(std::size_t(w) * std::size_t(h), 0),
+      covered(std::size_t(w) * std::size_t(h), 0) {
+    checkImageSize(w, h);
+}
 
 struct Renderer::State {
     const Scene& scene;
@@ -179,6 +207,9 @@ RenderResult Renderer::render(const RenderRequest& request) {
     if (!(settings.filterRadius > 0.0f)) throw Error("filter radius must be > 0");
     if (settings.shutter.close < settings.shutter.open) throw Error("the shutter must close after it opens");
     if (settings.motionSteps < 2) throw Error("motion steps must be at least 2");
+    const PixelRect region = renderRegion(request);
+    SampleSums* const sums = request.sums;
+    if (sums) checkSums(*sums, region, request.firstSample);
 
     State& state = *state_;
     if (!state.integrator || !sameChoice(state.integratorChoice, settings.integrator)) {
@@ -226,10 +257,10 @@ RenderResult Renderer::render(const RenderRequest& request) {
     context.pixelSpreadAngle = camera.pixelSpreadAngle(width, height);
 
     RenderResult result;
-    result.color = Image(width, height, 3);
+    result.color = Image(region.width, region.height, 3);
     result.color.channelNames = {"R", "G", "B"};
     if (request.mask) {
-        result.mask = Image(width, height, 1);
+        result.mask = Image(region.width, region.height, 1);
         result.mask.channelNames = {"A"};
     }
     auto aovImage = [&](Aov aov) -> Image* {
@@ -238,7 +269,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
         return nullptr;
     };
     for (Aov aov : request.aovs)
-        if (!aovImage(aov)) result.aovs.emplace_back(aov, makeAovImage(aov, width, height));
+        if (!aovImage(aov)) result.aovs.emplace_back(aov, makeAovImage(aov, region.width, region.height));
     Image* depthImage = aovImage(Aov::Depth);
     Image* normalImage = aovImage(Aov::Normal);
     Image* albedoImage = aovImage(Aov::Albedo);
@@ -264,7 +295,9 @@ RenderResult Renderer::render(const RenderRequest& request) {
     };
     const bool blurs = scene.shutter.blurs();
 
-    const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
+    // Samples per pixel a pixel's mean and coverage are over: the sums' and this render's.
+    const std::int64_t totalSamples = (sums ? sums->samples : 0) + settings.samplesPerPixel;
+    const int tilesX = (region.width + kTileSize - 1) / kTileSize, tilesY = (region.height + kTileSize - 1) / kTileSize;
     const int tileCount = tilesX * tilesY;
     std::atomic<int> tilesDone{0};
     std::atomic<std::uint64_t> discarded{0};
@@ -280,16 +313,25 @@ RenderResult Renderer::render(const RenderRequest& request) {
     };
     auto renderTile = [&](int tile) {
         if (cancelRequested()) return;
-        const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
-        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        // Pixels are in whole-image coordinates, so that their seeds and camera rays are those
+        // of a whole render; the result's images are indexed from the region's corner.
+        const int x0 = region.x + (tile % tilesX) * kTileSize, y0 = region.y + (tile / tilesX) * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, region.x + region.width), y1 = std::min(y0 + kTileSize, region.y + region.height);
         std::uint64_t tileDiscarded = 0;
         for (int y = y0; y < y1; ++y) {
             if (cancelRequested()) return;
             for (int x = x0; x < x1; ++x) {
+                const int ix = x - region.x, iy = y - region.y;
+                const std::size_t index = std::size_t(iy) * std::size_t(region.width) + std::size_t(ix);
                 const std::uint64_t seed = pixelSeed(x, y, request.time, request.seed);
                 const glm::vec2 centre(x + 0.5f, y + 0.5f);
                 glm::dvec3 sum(0.0);
-                int kept = 0, covered = 0;
+                std::uint32_t kept = 0, covered = 0;
+                if (sums) {
+                    sum = glm::dvec3(sums->radiance[3 * index], sums->radiance[3 * index + 1], sums->radiance[3 * index + 2]);
+                    kept = sums->kept[index];
+                    covered = sums->covered[index];
+                }
                 for (int s = 0; s < settings.samplesPerPixel; ++s) {
                     // One stream per sample index: samples [a, b) are the same whether
                     // rendered at once or in passes (progressive rendering).
@@ -313,33 +355,38 @@ RenderResult Renderer::render(const RenderRequest& request) {
                     sum += glm::dvec3(radiance);
                     ++kept;
                 }
-                float* color = result.color.at(x, y);
+                if (sums) {
+                    sums->radiance[3 * index] = sum.x, sums->radiance[3 * index + 1] = sum.y, sums->radiance[3 * index + 2] = sum.z;
+                    sums->kept[index] = kept;
+                    sums->covered[index] = covered;
+                }
+                float* color = result.color.at(ix, iy);
                 const glm::dvec3 mean = kept > 0 ? sum * (1.0 / double(kept)) : glm::dvec3(0.0);
                 color[0] = float(mean.x), color[1] = float(mean.y), color[2] = float(mean.z);
-                if (coverageImage) coverageImage->at(x, y)[0] = float(covered) / float(settings.samplesPerPixel);
+                if (coverageImage) coverageImage->at(ix, iy)[0] = float(covered) / float(totalSamples);
 
                 if (!needCentreRay) continue;
                 // The middle of the shutter: the AOVs of one ray show where things are on average.
                 const Ray ray = cameraRay(centre, glm::vec2(0.5f), blurs ? 0.5f : 0.0f);
                 Hit hit;
                 const bool isHit = accelerator.intersect(ray, hit);
-                if (request.mask) result.mask.at(x, y)[0] = isHit ? 1.0f : 0.0f;
+                if (request.mask) result.mask.at(ix, iy)[0] = isHit ? 1.0f : 0.0f;
                 if (!isHit) {
-                    if (depthImage) depthImage->at(x, y)[0] = kInfinity;
+                    if (depthImage) depthImage->at(ix, iy)[0] = kInfinity;
                     continue;
                 }
                 const SurfaceInteraction si = context.interaction(ray, hit);
-                if (depthImage) depthImage->at(x, y)[0] = hit.t;
+                if (depthImage) depthImage->at(ix, iy)[0] = hit.t;
                 if (normalImage) {
-                    float* n = normalImage->at(x, y);
+                    float* n = normalImage->at(ix, iy);
                     n[0] = si.shadingNormal.x, n[1] = si.shadingNormal.y, n[2] = si.shadingNormal.z;
                 }
                 if (albedoImage) {
                     const glm::vec3 albedo = si.material->albedo(si);
-                    float* a = albedoImage->at(x, y);
+                    float* a = albedoImage->at(ix, iy);
                     a[0] = albedo.r, a[1] = albedo.g, a[2] = albedo.b;
                 }
-                if (idImage) idImage->at(x, y)[0] = float(si.objectId);
+                if (idImage) idImage->at(ix, iy)[0] = float(si.objectId);
             }
         }
         discarded += tileDiscarded;
@@ -366,6 +413,10 @@ RenderResult Renderer::render(const RenderRequest& request) {
     result.accelerator = state.accelerator->stats();
     result.acceleratorBuilt = rebuild;
     result.discardedSamples = discarded.load();
+    if (sums) {
+        sums->samples = totalSamples;
+        sums->discarded += result.discardedSamples;
+    }
     result.cancelled = cancelled.load();
     return result;
 }

@@ -2,6 +2,7 @@
 // the baked cache (manifest and state files).
 
 #include <engine/atomic_file.h>
+#include <engine/hash.h>
 #include <engine/integrator.h>
 #include <engine/scene.h>
 #include <engine/simulation.h>
@@ -313,12 +314,6 @@ constexpr char kStateMagic[8] = {'E', 'N', 'G', 'S', 'T', 'A', 'T', 'E'};
 constexpr std::uint32_t kStateFileVersion = 1;
 constexpr std::uint32_t kMaxFormatLength = 256;
 
-std::uint64_t fnv1a(const std::byte* data, std::size_t size) {
-    std::uint64_t hash = 0xcbf29ce484222325ULL;
-    for (std::size_t i = 0; i < size; ++i) hash = (hash ^ std::uint64_t(data[i])) * 0x100000001b3ULL;
-    return hash;
-}
-
 std::string hex(std::uint64_t value) {
     char text[17];
     std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
@@ -332,7 +327,7 @@ std::string sceneHash(const Scene& scene) {
     std::ostringstream text;
     text << in.rdbuf();
     const std::string bytes = text.str();
-    return "fnv1a64:" + hex(fnv1a(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()));
+    return "fnv1a64:" + hex(fnv1a64(bytes.data(), bytes.size()));
 }
 
 // A geometry name is part of its files' names: plain characters only, so that a cache
@@ -372,7 +367,7 @@ std::vector<std::byte> stateFileBytes(const std::string& format, std::int64_t st
     put(bytes, step);
     put(bytes, std::uint64_t(payload.size()));
     appendBytes(bytes, payload.data(), payload.size());
-    put(bytes, fnv1a(payload.data(), payload.size()));
+    put(bytes, fnv1a64(payload.data(), payload.size()));
     return bytes;
 }
 
@@ -488,7 +483,7 @@ std::unique_ptr<SimulationState> SimulationCache::readState(const std::string& g
     readRaw(payload.data(), payload.size());
     std::uint64_t checksum = 0;
     readRaw(&checksum, sizeof checksum);
-    if (checksum != fnv1a(payload.data(), payload.size())) throw fail("is corrupt (its checksum does not match)");
+    if (checksum != fnv1a64(payload.data(), payload.size())) throw fail("is corrupt (its checksum does not match)");
     try {
         StateReader reader(payload.data(), payload.size());
         std::unique_ptr<SimulationState> state = simulation.readState(reader);
