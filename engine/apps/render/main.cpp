@@ -132,6 +132,20 @@ int bake(const engine::Scene& scene, const render_cli::Options& options, bool sh
     return 0;
 }
 
+// render --info: what a tool cutting the scene into tasks (tools/farm) needs, as one JSON line.
+void printInfo(const engine::Scene& scene, const engine::RenderSettings& settings) {
+    const auto quoted = [](const std::string& text) {
+        std::string json = "\"";
+        for (char c : text) json += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+        return json + "\"";
+    };
+    std::string simulated;
+    for (const auto& [name, geometry] : engine::simulatedGeometries(scene)) simulated += (simulated.empty() ? "" : ", ") + quoted(name);
+    std::cout << "{\"width\": " << settings.width << ", \"height\": " << settings.height << ", \"spp\": " << settings.samplesPerPixel
+              << ", \"fps\": " << settings.framesPerSecond << ", \"frames\": [" << settings.frameStart << ", " << settings.frameEnd
+              << "], \"simulated_geometries\": [" << simulated << "]}\n";
+}
+
 // render --merge: the tiles assembled into one image, or every problem with them.
 int merge(const render_cli::Options& options) {
     render_cli::MergedImage merged;
@@ -179,7 +193,7 @@ std::string checkpointSource(const std::string& source, const engine::RenderRequ
 // images made from all the samples), or a cancelled one.
 engine::RenderResult renderWithCheckpoints(engine::Renderer& renderer, engine::RenderRequest request,
                                            const std::filesystem::path& checkpoint, const std::string& source,
-                                           const render_cli::CheckpointInterval& interval, ProgressBar& progress, bool quiet) {
+                                           const render_cli::CheckpointInterval& interval, ProgressBar& progress) {
     const engine::PixelRect region = request.region.empty()
                                          ? engine::PixelRect{0, 0, request.settings.width, request.settings.height}
                                          : request.region;
@@ -191,7 +205,8 @@ engine::RenderResult renderWithCheckpoints(engine::Renderer& renderer, engine::R
     if (sums.samples >= samples)
         throw engine::Error(checkpoint.string() + ": holds " + std::to_string(sums.samples) + " samples per pixel of " +
                             std::to_string(samples) + "; remove it to render from the start");
-    if (sums.samples > 0 && !quiet)
+    // Said even with --quiet: a farm task's log should show that it resumed.
+    if (sums.samples > 0)
         std::cerr << "render: resuming from " << checkpoint.string() << " (" << sums.samples << " of " << samples
                   << " samples per pixel done)\n";
 
@@ -251,6 +266,11 @@ int run(const render_cli::Options& options) {
         throw render_cli::UsageError("--integrator: unknown integrator '" + *options.integrator + "' (choose from " + names + ")");
     }
 
+    if (options.info) {
+        printInfo(*scene, settings);
+        return 0;
+    }
+
     // A tile is the pixels of --tile or --tile-rect, written with its place in the picture.
     engine::PixelRect region;
     if (options.tile) region = render_cli::tileBand(*options.tile, settings.width, settings.height);
@@ -306,7 +326,7 @@ int run(const render_cli::Options& options) {
         engine::RenderResult result =
             options.checkpoint
                 ? renderWithCheckpoints(renderer, request, pathFor(*options.checkpoint, frame), checkpointSource(source, request, region),
-                                        options.checkpointEvery, progress, options.quiet)
+                                        options.checkpointEvery, progress)
                 : renderer.render(request);
         const engine::SimulationStats simulatedAfter = simulationTotals(*scene);
         progress.finish();

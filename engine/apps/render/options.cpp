@@ -252,6 +252,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.strictImport = true;
         } else if (argument == "-q" || argument == "--quiet") {
             options.quiet = true;
+        } else if (argument == "--info") {
+            options.info = true;
         } else if (argument == "--list-plugins") {
             options.listPlugins = true;
         } else if (!argument.empty() && argument[0] == '-') {
@@ -310,6 +312,8 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
       --strict-import    recoverable problems of imported files (a mesh's unknown material,
                          a PLY header line no standard defines) are errors, not warnings
   -q, --quiet            no progress bar and no summary
+      --info             print the scene's image size, samples, frame range, frame rate and
+                         simulated geometries (after the overrides) as one JSON line; no image
       --list-plugins     list the loaded plugin libraries and the types they register
   -h, --help             show this text
 

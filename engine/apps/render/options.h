@@ -127,6 +127,7 @@ struct Options {
     bool strictImport = false;  // import warnings of meshes (and other files) are errors
     bool quiet = false;
     bool listPlugins = false;
+    bool info = false;  // print the scene's size, samples, frames and simulated geometries as JSON
     bool help = false;
 };
 
