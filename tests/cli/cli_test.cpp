@@ -353,3 +353,61 @@ TEST(RenderCli, WritesEightAndSixteenBitPngAndFloatExr) {
     EXPECT_GT(shallowError, 1e-4);
     EXPECT_LT(deepError, 1e-4);
 }
+
+TEST(RenderCli, TilesMergeIntoTheWholeRendersFileAndBadTilesAreRefused) {
+    const fs::path folder = outputFolder("tiles");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    ASSERT_EQ(render({scene, "-o", folder / "whole.png", "--quiet"}, folder).status, 0);
+    ASSERT_EQ(render({scene, "-o", folder / "top.exr", "--tile", "0/2", "--quiet"}, folder).status, 0);
+    ASSERT_EQ(render({scene, "-o", folder / "rest.exr", "--tile-rect", "0,12,32,12", "--quiet"}, folder).status, 0);
+    const Outcome merged = render({"--merge", folder / "top.exr", folder / "rest.exr", "-o", folder / "merged.png"}, folder);
+    ASSERT_EQ(merged.status, 0) << merged.output;
+    EXPECT_TRUE(contains(merged.output, "merged 2 tiles into")) << merged.output;
+    EXPECT_EQ(fileBytes(folder / "merged.png"), fileBytes(folder / "whole.png"));
+
+    const Outcome gap = render({"--merge", folder / "top.exr", folder / "lost.exr", "-o", folder / "gap.png"}, folder);
+    EXPECT_EQ(gap.status, 1) << gap.output;
+    EXPECT_TRUE(contains(gap.output, "lost.exr: missing")) << gap.output;
+    EXPECT_TRUE(contains(gap.output, "384 pixels are in no tile")) << gap.output;
+    EXPECT_FALSE(fs::exists(folder / "gap.png"));
+    const Outcome png = render({scene, "-o", folder / "tile.png", "--tile", "1/2"}, folder);
+    EXPECT_EQ(png.status, 1) << png.output;
+    EXPECT_TRUE(contains(png.output, "only EXR files hold a tile's place")) << png.output;
+    EXPECT_EQ(render({scene, "-o", folder / "t.exr", "--tile", "2/2"}, folder).status, 2);
+    const Outcome tooMany = render({scene, "-o", folder / "t.exr", "--tile", "0/25"}, folder);
+    EXPECT_EQ(tooMany.status, 1) << tooMany.output;
+    EXPECT_TRUE(contains(tooMany.output, "25 tiles of whole rows")) << tooMany.output;
+}
+
+TEST(RenderCli, AKilledCheckpointedRenderResumesToTheUninterruptedImage) {
+    const fs::path folder = outputFolder("checkpoint");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    const std::vector<std::string> image = {scene, "--spp", "600", "--pixel-format", "float", "--quiet"};
+    const auto with = [&](std::vector<std::string> more) {
+        more.insert(more.begin(), image.begin(), image.end());
+        return more;
+    };
+    ASSERT_EQ(render(with({"-o", folder / "reference.exr"}), folder).status, 0);
+
+    const fs::path checkpoint = folder / "out.ckpt";
+    const std::vector<std::string> resumable = with({"-o", folder / "out.exr", "--checkpoint", checkpoint, "--checkpoint-every", "5"});
+    const pid_t pid = start(resumable, folder / "killed.txt");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    kill(pid, SIGKILL);
+    EXPECT_EQ(finish(pid, folder / "killed.txt").status, 128 + SIGKILL);
+    ASSERT_TRUE(fs::exists(checkpoint));
+    ASSERT_FALSE(fs::exists(folder / "out.exr")) << "the render ended before it was killed";
+
+    const Outcome resumed = render(resumable, folder);
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    EXPECT_TRUE(contains(resumed.output, "resuming from")) << resumed.output;
+    EXPECT_FALSE(fs::exists(checkpoint)) << "removed once the image is written";
+    EXPECT_EQ(engine::readImage(folder / "out.exr").pixels, engine::readImage(folder / "reference.exr").pixels);
+
+    std::ofstream(checkpoint) << "ENGCKPT\n but then nothing a checkpoint holds";
+    const Outcome corrupt = render(resumable, folder);
+    EXPECT_EQ(corrupt.status, 1) << corrupt.output;
+    EXPECT_TRUE(contains(corrupt.output, "out.ckpt: is a checkpoint of version")) << corrupt.output;
+}

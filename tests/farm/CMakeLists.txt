@@ -13,4 +13,6 @@ if(TARGET shapes AND Python3_Interpreter_FOUND)
   set_tests_properties(farm_local PROPERTIES LABELS farm TIMEOUT 300)
   # One at a time: the cluster's node has every core, and its jobs would compete with other tests'.
   set_tests_properties(farm_slurm PROPERTIES LABELS "farm;slurm" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 600)
+elseif(TARGET shapes)
+  message(WARNING "Tests: no Python 3 interpreter, so the farm tests are left out (tools/install-deps installs python3)")
 endif()
