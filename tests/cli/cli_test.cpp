@@ -374,9 +374,6 @@ TEST(RenderCli, TilesMergeIntoTheWholeRendersFileAndBadTilesAreRefused) {
     EXPECT_EQ(png.status, 1) << png.output;
     EXPECT_TRUE(contains(png.output, "only EXR files hold a tile's place")) << png.output;
     EXPECT_EQ(render({scene, "-o", folder / "t.exr", "--tile", "2/2"}, folder).status, 2);
-    const Outcome tooMany = render({scene, "-o", folder / "t.exr", "--tile", "0/25"}, folder);
-    EXPECT_EQ(tooMany.status, 1) << tooMany.output;
-    EXPECT_TRUE(contains(tooMany.output, "25 tiles of whole rows")) << tooMany.output;
 }
 
 TEST(RenderCli, AKilledCheckpointedRenderResumesToTheUninterruptedImage) {

@@ -63,14 +63,14 @@ PixelFormat resolvedFormat(const std::filesystem::path& path, const WriteOptions
 
 void checkImageOutput(const std::filesystem::path& path, const WriteOptions& options) {
     if (path.filename().empty()) throw Error(path.string() + ": not a file name");
+    if (options.fullWidth > 0 && lowerExtension(path) != ".exr")
+        throw Error(path.string() + ": only EXR files hold a tile's place in the picture (its data window)");
     resolvedFormat(path, options);
     std::filesystem::path folder = path.parent_path();
     if (folder.empty()) folder = ".";
     if (!std::filesystem::is_directory(folder)) throw Error(path.string() + ": folder " + folder.string() + " does not exist");
     if (!OIIO::ImageOutput::create(path.string()))
         throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" files");
-    if (options.fullWidth > 0 && lowerExtension(path) != ".exr")
-        throw Error(path.string() + ": only EXR files hold a tile's place in the picture (its data window)");
 }
 
 void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
