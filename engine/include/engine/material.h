@@ -26,8 +26,9 @@ struct SurfaceInteraction {
     std::uint32_t objectId = 0;                    // index of the scene node that was hit
     int lightIndex = -1;                           // >= 0 when the surface is an area light
     float time = 0.0f;                             // the hitting ray's Ray::time, which rays leaving keep
+    double sceneTime = 0.0;                        // seconds: Ray::time placed in the frame's shutter
 
-    TextureCoord textureCoord() const { return {uv, position, duvdx, duvdy}; }
+    TextureCoord textureCoord() const { return {uv, position, duvdx, duvdy, sceneTime}; }
 };
 
 struct BsdfSample {

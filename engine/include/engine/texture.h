@@ -13,9 +13,13 @@ struct TextureCoord {
     glm::vec3 position{0.0f};    // world space, for solid (3D) textures
     glm::vec2 duvdx{0.0f};       // change of uv across one pixel, x and y
     glm::vec2 duvdy{0.0f};
+    // The scene time in seconds at which the surface is seen (within the shutter when it is
+    // open), for textures that change over an animation.
+    double time = 0.0;
 };
 
-// A colour that varies over a surface. Values are linear RGB.
+// A colour that varies over a surface, and may vary over time (TextureCoord::time). Values are
+// linear RGB.
 class ENGINE_API Texture : public SceneObject {
 public:
     static constexpr Category kCategory = Category::Texture;

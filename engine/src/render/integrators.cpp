@@ -64,6 +64,8 @@ SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) co
 
     SurfaceInteraction si;
     si.time = ray.time;
+    const ShutterSamples& shutter = scene->shutter;
+    si.sceneTime = shutter.blurs() ? shutter.open + (shutter.close - shutter.open) * double(ray.time) : scene->time;
     std::uint32_t slot = 0;
     glm::vec3 dpdu(0.0f), dpdv(0.0f);
     if (const TriangleMesh* mesh = shape.triangles()) {
