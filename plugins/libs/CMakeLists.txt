@@ -9,5 +9,6 @@ add_subdirectory(levelset EXCLUDE_FROM_ALL)  # target levelset: OpenVDB level se
 add_subdirectory(csg_brep EXCLUDE_FROM_ALL)  # target csg_brep: CSG trees to B-reps (the three above)
 add_subdirectory(terrain EXCLUDE_FROM_ALL)   # target terrain_generator: height fields (docs/terrain.md)
 add_subdirectory(fic EXCLUDE_FROM_ALL)       # target fic: fractal image compression (docs/fic.md)
+add_subdirectory(anim2d EXCLUDE_FROM_ALL)    # target anim2d: sprites and morphing (docs/2d-animation.md)
 add_subdirectory(spatial EXCLUDE_FROM_ALL)   # target spatial: octree queries (docs/acceleration.md)
 add_subdirectory(spheres EXCLUDE_FROM_ALL)   # target sphere_set: many spheres as one Shape (point clouds, particles)
