@@ -1,0 +1,141 @@
+// anim2d: 2D animation on the command line (docs/2d-animation.md).
+//
+//   anim2d sprites walk.json -o frames/walk_####.png
+//   anim2d morph first.png second.png --lines lines.json -o morph_##.png --frames 9
+
+#include <anim2d/frame_sequence.h>
+#include <anim2d/limits.h>
+#include <anim2d/morph.h>
+#include <anim2d/sprites.h>
+
+#include <engine/image.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
+
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage: anim2d sprites ANIMATION.json -o PATTERN [--quiet]\n"
+    "       anim2d morph FIRST SECOND --lines LINES.json -o PATTERN [--frames N | --t T] [--a A] [--b B] [--p P] [--quiet]\n"
+    "Sprite flipbooks and Beier-Neely morphs written as numbered images (docs/2d-animation.md).\n"
+    "PATTERN names the frames: its last run of '#' becomes the frame number (walk_####.png).\n"
+    "sprites: renders every frame of the animation file.\n"
+    "morph (two images of the same size; LINES.json holds the feature line pairs and weights):\n"
+    "  --frames N   N frames from the first image (t = 0) to the second (t = 1), N >= 2 (default 9)\n"
+    "  --t T        one frame at T in [0, 1] instead\n"
+    "  --a, --b, --p  the line weights, overriding the file's\n"
+    "  --quiet      print nothing on success\n";
+
+// The command line after the command name: inputs, -o, and options with values.
+struct Arguments {
+    std::vector<std::string> inputs;
+    std::string output;
+    std::map<std::string, std::string> options;
+    bool quiet = false;
+};
+
+Arguments parseArguments(int argc, char** argv, const std::vector<std::string>& valued, std::size_t inputCount) {
+    Arguments a;
+    for (int i = 2; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--quiet") {
+            a.quiet = true;
+        } else if (arg == "-o" || arg == "--output" || (arg.rfind("-", 0) == 0 && arg.size() > 1)) {
+            bool known = arg == "-o" || arg == "--output";
+            for (const std::string& v : valued) known = known || v == arg;
+            if (!known) throw UsageError("unknown option \"" + arg + "\"");
+            if (i + 1 >= argc) throw UsageError(arg + ": missing value");
+            (arg == "-o" || arg == "--output" ? a.output : a.options[arg]) = argv[++i];
+        } else {
+            a.inputs.push_back(arg);
+        }
+    }
+    if (a.inputs.size() != inputCount)
+        throw UsageError("expected " + std::to_string(inputCount) + " input file" + (inputCount > 1 ? "s" : "") + ", got " +
+                         std::to_string(a.inputs.size()));
+    if (a.output.empty()) throw UsageError("no output (-o PATTERN)");
+    return a;
+}
+
+double parseNumber(const std::string& option, const std::string& text, double lowest, double highest) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(value >= lowest && value <= highest))
+        throw UsageError(option + ": expected a number in [" + std::to_string(lowest) + ", " + std::to_string(highest) + "], got \"" + text + "\"");
+    return value;
+}
+
+int parseWhole(const std::string& option, const std::string& text, int lowest, int highest) {
+    const double value = parseNumber(option, text, lowest, highest);
+    if (value != std::floor(value)) throw UsageError(option + ": expected a whole number, got \"" + text + "\"");
+    return int(value);
+}
+
+int spritesCommand(int argc, char** argv) {
+    const Arguments a = parseArguments(argc, argv, {}, 1);
+    const anim2d::SpriteAnimation animation = anim2d::readSpriteAnimation(a.inputs[0]);
+    anim2d::writeFrameSequence(a.output, animation.frameCount, [&](int frame) { return animation.render(frame); });
+    if (!a.quiet)
+        std::cout << "wrote " << animation.frameCount << " frames of " << animation.width << "x" << animation.height << " to "
+                  << a.output << "\n";
+    return 0;
+}
+
+int morphCommand(int argc, char** argv) {
+    const Arguments a = parseArguments(argc, argv, {"--lines", "--frames", "--t", "--a", "--b", "--p"}, 2);
+    const auto option = [&](const std::string& name) -> const std::string* {
+        const auto found = a.options.find(name);
+        return found == a.options.end() ? nullptr : &found->second;
+    };
+    if (!option("--lines")) throw UsageError("no feature lines (--lines LINES.json)");
+    if (option("--frames") && option("--t")) throw UsageError("give one of --frames and --t");
+    const int frames = option("--frames") ? parseWhole("--frames", *option("--frames"), 2, anim2d::kMaxFrames) : option("--t") ? 1 : 9;
+    const double singleT = option("--t") ? parseNumber("--t", *option("--t"), 0.0, 1.0) : 0.0;
+
+    anim2d::FeatureLineSet lines = anim2d::readFeatureLines(*option("--lines"));
+    if (option("--a")) lines.weights.a = parseNumber("--a", *option("--a"), 1e-6, 1e6);
+    if (option("--b")) lines.weights.b = parseNumber("--b", *option("--b"), 0.0, 16.0);
+    if (option("--p")) lines.weights.p = parseNumber("--p", *option("--p"), 0.0, 4.0);
+    const anim2d::Morph morph(engine::readImage(a.inputs[0]), engine::readImage(a.inputs[1]), std::move(lines));
+    anim2d::writeFrameSequence(a.output, frames, [&](int frame) {
+        return morph.frame(frames == 1 ? singleT : double(frame) / double(frames - 1));
+    });
+    if (!a.quiet) std::cout << "wrote " << frames << " frames of " << morph.width() << "x" << morph.height() << " to " << a.output << "\n";
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        if (argc < 2) throw UsageError("no command (sprites or morph)");
+        const std::string command = argv[1];
+        if (command == "-h" || command == "--help") {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (command == "sprites") return spritesCommand(argc, argv);
+        if (command == "morph") return morphCommand(argc, argv);
+        throw UsageError("unknown command \"" + command + "\" (sprites or morph)");
+    } catch (const UsageError& e) {
+        std::cerr << "anim2d: " << e.what() << "\nTry 'anim2d --help'.\n";
+        return kExitUsage;
+    } catch (const std::exception& e) {
+        std::cerr << "anim2d: error: " << e.what() << "\n";
+        return kExitError;
+    }
+}
