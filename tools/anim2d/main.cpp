@@ -8,6 +8,7 @@
 #include <anim2d/morph.h>
 #include <anim2d/sprites.h>
 
+#include <engine/error.h>
 #include <engine/image.h>
 
 #include <cmath>
@@ -88,7 +89,7 @@ int parseWhole(const std::string& option, const std::string& text, int lowest, i
 int spritesCommand(int argc, char** argv) {
     const Arguments a = parseArguments(argc, argv, {}, 1);
     const anim2d::SpriteAnimation animation = anim2d::readSpriteAnimation(a.inputs[0]);
-    anim2d::writeFrameSequence(a.output, animation.frameCount, [&](int frame) { return animation.render(frame); });
+    anim2d::writeFrameSequence(a.output, animation.frameCount, {}, [&](int frame) { return animation.render(frame); });
     if (!a.quiet)
         std::cout << "wrote " << animation.frameCount << " frames of " << animation.width << "x" << animation.height << " to "
                   << a.output << "\n";
@@ -110,8 +111,11 @@ int morphCommand(int argc, char** argv) {
     if (option("--a")) lines.weights.a = parseNumber("--a", *option("--a"), 1e-6, 1e6);
     if (option("--b")) lines.weights.b = parseNumber("--b", *option("--b"), 0.0, 16.0);
     if (option("--p")) lines.weights.p = parseNumber("--p", *option("--p"), 0.0, 4.0);
-    const anim2d::Morph morph(engine::readImage(a.inputs[0]), engine::readImage(a.inputs[1]), std::move(lines));
-    anim2d::writeFrameSequence(a.output, frames, [&](int frame) {
+    // The values the files store are morphed and written back as they are (no colour
+    // conversion), so that the ends reproduce 8-bit inputs bit for bit.
+    const anim2d::Morph morph(engine::readDataImage(a.inputs[0]), engine::readDataImage(a.inputs[1]), std::move(lines));
+    const engine::WriteOptions asStored{engine::PixelFormat::Auto, false};
+    anim2d::writeFrameSequence(a.output, frames, asStored, [&](int frame) {
         return morph.frame(frames == 1 ? singleT : double(frame) / double(frames - 1));
     });
     if (!a.quiet) std::cout << "wrote " << frames << " frames of " << morph.width() << "x" << morph.height() << " to " << a.output << "\n";
@@ -134,6 +138,9 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
         std::cerr << "anim2d: " << e.what() << "\nTry 'anim2d --help'.\n";
         return kExitUsage;
+    } catch (const engine::SceneError& e) {
+        std::cerr << "anim2d: " << e.what() << "\n";  // what() begins with "error: " and the location
+        return kExitError;
     } catch (const std::exception& e) {
         std::cerr << "anim2d: error: " << e.what() << "\n";
         return kExitError;

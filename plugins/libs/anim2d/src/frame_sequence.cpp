@@ -21,13 +21,14 @@ std::filesystem::path framePath(const std::filesystem::path& pattern, int frame)
     return pattern.parent_path() / (name.substr(0, first) + number + name.substr(last + 1));
 }
 
-void writeFrameSequence(const std::filesystem::path& pattern, int count, const std::function<engine::Image(int frame)>& render) {
+void writeFrameSequence(const std::filesystem::path& pattern, int count, const engine::WriteOptions& options,
+                        const std::function<engine::Image(int frame)>& render) {
     if (count < 1 || count > kMaxFrames)
         throw engine::Error(std::to_string(count) + " frames: between 1 and " + std::to_string(kMaxFrames) + " are allowed");
     if (count > 1 && pattern.filename().string().find('#') == std::string::npos)
         throw engine::Error(pattern.string() + ": " + std::to_string(count) + " frames need a run of '#' in the name for the frame number");
-    engine::checkImageOutput(framePath(pattern, 0));
-    for (int frame = 0; frame < count; ++frame) engine::writeImage(framePath(pattern, frame), render(frame));
+    engine::checkImageOutput(framePath(pattern, 0), options);
+    for (int frame = 0; frame < count; ++frame) engine::writeImage(framePath(pattern, frame), render(frame), options);
 }
 
 }  // namespace anim2d

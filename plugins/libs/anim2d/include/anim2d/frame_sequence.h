@@ -13,10 +13,11 @@ namespace anim2d {
 // length; a pattern without '#' is returned as it is.
 std::filesystem::path framePath(const std::filesystem::path& pattern, int frame);
 
-// Writes frames [0, count) of render() to framePath(pattern, i), each atomically, through
-// OpenImageIO. Throws engine::Error before rendering anything if count is not in
+// Writes frames [0, count) of render() to framePath(pattern, i) with `options`, each
+// atomically, through OpenImageIO. Throws engine::Error before rendering anything if count is not in
 // [1, kMaxFrames], the pattern has no '#' for several frames, or no image can be written
 // there.
-void writeFrameSequence(const std::filesystem::path& pattern, int count, const std::function<engine::Image(int frame)>& render);
+void writeFrameSequence(const std::filesystem::path& pattern, int count, const engine::WriteOptions& options,
+                        const std::function<engine::Image(int frame)>& render);
 
 }  // namespace anim2d
