@@ -106,6 +106,7 @@ Placement interpolate(const Placement& from, const Placement& to, double t) {
 }
 
 Placement SpriteLayer::placementAt(double seconds) const {
+    if (keys.empty()) return {};
     if (seconds <= keys.front().time) return keys.front().placement;
     if (seconds >= keys.back().time) return keys.back().placement;
     const auto after = std::upper_bound(keys.begin(), keys.end(), seconds, [](double s, const PlacementKey& key) { return s < key.time; });
@@ -152,6 +153,7 @@ engine::Image SpriteAnimation::render(int frame) const {
         check(OIIO::ImageBufAlgo::fill(canvas, colour), "background fill", canvas);
     }
     for (const SpriteLayer& layer : layers) {
+        if (!layer.sheet) throw engine::Error("sprite compositing: a layer has no sheet");
         const SheetCell& cell = layer.sheet->cell(layer.flipbook.cellAt(seconds, layer.sheet->cellCount()));
         const glm::dvec2 size(cell.width, cell.height);
         const glm::dmat3 canvasFromCell = layer.placementAt(seconds).canvasFromCell(layer.pivot * size);

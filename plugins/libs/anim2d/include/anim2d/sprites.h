@@ -83,7 +83,7 @@ struct SpriteLayer {
     std::shared_ptr<const SpriteSheet> sheet;
     Flipbook flipbook;
     glm::dvec2 pivot{0.5};              // fraction of the cell's width and height
-    std::vector<PlacementKey> keys;     // at least one, times strictly increasing
+    std::vector<PlacementKey> keys;     // times strictly increasing; none: the identity placement
     std::string filter = "triangle";    // an OpenImageIO Filter2D name: box, triangle, lanczos3, ...
 
     // Held before the first key and after the last, linear between keys.
