@@ -4,8 +4,6 @@
 
 #include <engine/error.h>
 
-#include <OpenImageIO/parallel.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -33,10 +31,10 @@ template <class PixelFunction>
 engine::Image imageOfPixels(const engine::Image& like, const PixelFunction& pixel) {
     engine::Image result(like.width, like.height, like.channels);
     result.channelNames = like.channelNames;
-    // Each pixel depends on nothing but its position: the same result for any thread count.
-    OIIO::parallel_for(0, like.height, [&](int64_t y) {
-        for (int x = 0; x < like.width; ++x) pixel(glm::dvec2(x + 0.5, double(y) + 0.5), result.at(x, int(y)));
-    });
+    // One thread: a frame of a few hundred thousand pixels and lines takes a fraction of a
+    // second, and OpenImageIO's parallel_for header alone doubled this file's compile time.
+    for (int y = 0; y < like.height; ++y)
+        for (int x = 0; x < like.width; ++x) pixel(glm::dvec2(x + 0.5, y + 0.5), result.at(x, y));
     return result;
 }
 
