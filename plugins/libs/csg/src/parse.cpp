@@ -195,15 +195,6 @@ private:
         return result;
     }
 
-    // A balanced tree over the operands, so that bounds culling prunes whole groups.
-    std::uint32_t balanced(Operation op, const std::vector<std::uint32_t>& nodes, std::size_t begin, std::size_t end) {
-        if (end - begin == 1) return nodes[begin];
-        const std::size_t middle = begin + (end - begin) / 2;
-        const std::uint32_t left = balanced(op, nodes, begin, middle);
-        const std::uint32_t right = balanced(op, nodes, middle, end);
-        return solid_.addOperation(op, left, right);
-    }
-
     std::uint32_t operation(const Properties& p, const Affine& transform, const engine::Material* material,
                             const std::string& materialName) {
         const std::string opName = p.getEnum("op", "", {"union", "intersection", "difference"});
@@ -219,10 +210,7 @@ private:
             throw p.error("operands", "a difference needs the solid to cut and at least one cutter");
         std::vector<std::uint32_t> nodes;
         for (const Properties& operand : operands) nodes.push_back(node(operand, transform, material, materialName));
-        if (op != Operation::Difference) return balanced(op, nodes, 0, nodes.size());
-        // A - B - C - ... = A - (B u C u ...).
-        const std::uint32_t cutters = balanced(Operation::Union, nodes, 1, nodes.size());
-        return solid_.addOperation(Operation::Difference, nodes[0], cutters);
+        return solid_.addOperation(op, nodes);
     }
 
     engine::HostServices& services_;

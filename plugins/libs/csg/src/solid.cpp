@@ -1,16 +1,23 @@
 // The CSG tree: construction, bounds and culling boxes, and its evaluation along rays and at
 // points.
 //
+// N-ary operations are grouped by their operands' bounds as they are added (a median-split
+// hierarchy), so that the binary tree is a bounding volume hierarchy over the parts and does not
+// depend on the order the operands were written in.
+//
 // Ray queries run a flat program compiled from the tree at finalize(): for an operation node,
 // Begin (cull the whole subtree if the ray misses its box), the left operand's steps, Middle
 // (skip the right operand when the left result already decides the node), the right
 // operand's steps, End (combine the two span lists on top of the stack). The span lists live
 // one after another in the workspace, so a query allocates nothing and uses no recursion,
-// whatever the depth of the tree.
+// whatever the depth of the tree. The nearest hit of a solid whose root is a union is found
+// front to back instead (firstHitOfRootUnion), stopping as soon as no part further along the
+// ray can change it.
 
 #include <csg/solid.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -111,6 +118,33 @@ Box clipBoxByPlane(const Box& box, const glm::dvec3& n, double c) {
     return result;
 }
 
+// Content hashes (fingerprints): a running hash of 64-bit words, splitmix64's finaliser.
+std::uint64_t mix(std::uint64_t hash, std::uint64_t word) {
+    std::uint64_t z = hash ^ (word + 0x9E3779B97F4A7C15ull + (hash << 6) + (hash >> 2));
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+std::uint64_t mix(std::uint64_t hash, double value) {
+    return mix(hash, std::bit_cast<std::uint64_t>(value == 0.0 ? 0.0 : value));  // -0 and +0 alike
+}
+
+std::uint64_t leafFingerprint(const Primitive& p, const Affine& solidFromLocal) {
+    std::uint64_t h = mix(0, std::uint64_t(p.kind));
+    for (const double v : {p.radius, p.topRadius, p.halfHeight, p.halfSize.x, p.halfSize.y, p.halfSize.z,
+                           p.majorRadius, p.minorRadius})
+        h = mix(h, v);
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) h = mix(h, solidFromLocal.linear[c][r]);
+    for (int i = 0; i < 3; ++i) h = mix(h, solidFromLocal.translation[i]);
+    return h;
+}
+
+// Operands the spatial grouping can place: those with finite, non-empty bounds. The others
+// (half-spaces, empty intersections) are grouped among themselves.
+bool placeable(const Box& box) { return box.finite() && !box.empty(); }
+
 }  // namespace
 
 std::uint32_t Solid::addLeaf(const Primitive& primitive, const Affine& solidFromLocal, std::uint32_t materialSlot) {
@@ -118,8 +152,10 @@ std::uint32_t Solid::addLeaf(const Primitive& primitive, const Affine& solidFrom
     Node node;
     node.leaf = true;
     node.leafIndex = static_cast<std::uint32_t>(leaves_.size());
+    node.bounds = primitiveBounds(primitive, solidFromLocal);
     leaves_.push_back({primitive, solidFromLocal, materialSlot});
     nodes_.push_back(node);
+    fingerprints_.push_back(leafFingerprint(primitive, solidFromLocal));
     return static_cast<std::uint32_t>(nodes_.size() - 1);
 }
 
@@ -132,8 +168,63 @@ std::uint32_t Solid::addOperation(Operation op, std::uint32_t left, std::uint32_
     node.op = op;
     node.left = left;
     node.right = right;
+    // Bounds for grouping further operations; finalize() tightens them with half-spaces.
+    const Box& a = nodes_[left].bounds;
+    const Box& b = nodes_[right].bounds;
+    switch (op) {
+        case Operation::Union: node.bounds = a, node.bounds.extend(b); break;
+        case Operation::Intersection: node.bounds = a.overlap(b); break;
+        case Operation::Difference: node.bounds = a; break;
+    }
     nodes_.push_back(node);
+    fingerprints_.push_back(mix(mix(mix(0, std::uint64_t(op) + 1000), fingerprints_[left]), fingerprints_[right]));
     return static_cast<std::uint32_t>(nodes_.size() - 1);
+}
+
+std::uint32_t Solid::addOperation(Operation op, std::span<const std::uint32_t> operands) {
+    if (operands.empty()) throw std::invalid_argument("csg::Solid: an operation needs at least one operand");
+    for (const std::uint32_t operand : operands)
+        if (operand >= nodes_.size()) throw std::invalid_argument("csg::Solid: no such operand node");
+    if (op == Operation::Difference) {
+        if (operands.size() < 2) throw std::invalid_argument("csg::Solid: a difference needs at least one cutter");
+        return addOperation(Operation::Difference, operands[0], addOperation(Operation::Union, operands.subspan(1)));
+    }
+    std::vector<std::uint32_t> placed, unplaced;
+    for (const std::uint32_t operand : operands) (placeable(nodes_[operand].bounds) ? placed : unplaced).push_back(operand);
+    if (unplaced.empty()) return groupByBounds(op, placed);
+    if (placed.empty()) return groupByBounds(op, unplaced);
+    return addOperation(op, groupByBounds(op, placed), groupByBounds(op, unplaced));
+}
+
+std::uint32_t Solid::groupByBounds(Operation op, std::span<std::uint32_t> operands) {
+    if (operands.size() == 1) return operands[0];
+    auto centre = [&](std::uint32_t n) {
+        const Box& b = nodes_[n].bounds;
+        return placeable(b) ? 0.5 * (b.lower + b.upper) : glm::dvec3(0.0);
+    };
+    Box centres;
+    for (const std::uint32_t operand : operands) centres.extend(centre(operand));
+    const glm::dvec3 extent = centres.extent();
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    // A total order on the operands' content: by centre along the axis, then by the rest of
+    // their bounds, then by fingerprint. Operands equal in all of these are the same solid, so
+    // which of them goes left cannot change a result.
+    auto before = [&](std::uint32_t a, std::uint32_t b) {
+        const Box& ba = nodes_[a].bounds;
+        const Box& bb = nodes_[b].bounds;
+        const double ca = centre(a)[axis], cb = centre(b)[axis];
+        if (ca != cb) return ca < cb;
+        for (int i = 0; i < 3; ++i) {
+            if (ba.lower[i] != bb.lower[i]) return ba.lower[i] < bb.lower[i];
+            if (ba.upper[i] != bb.upper[i]) return ba.upper[i] < bb.upper[i];
+        }
+        return fingerprints_[a] < fingerprints_[b];
+    };
+    const std::size_t half = operands.size() / 2;
+    std::nth_element(operands.begin(), operands.begin() + std::ptrdiff_t(half), operands.end(), before);
+    const std::uint32_t left = groupByBounds(op, operands.first(half));
+    const std::uint32_t right = groupByBounds(op, operands.subspan(half));
+    return addOperation(op, left, right);
 }
 
 std::size_t Solid::computeDepth() const {
@@ -253,6 +344,17 @@ void Solid::finalize(std::uint32_t root) {
 
     leafSpanCapacity_ = capacity[root_];
     depth_ = computeDepth();
+    // The root union's frontier holds at most the root and two operands per union node below it.
+    rootUnionFrontier_ = 0;
+    std::vector<std::uint32_t> unions;
+    if (!nodes_[root_].leaf && nodes_[root_].op == Operation::Union) unions.push_back(root_), rootUnionFrontier_ = 1;
+    while (!unions.empty()) {
+        const Node& node = nodes_[unions.back()];
+        unions.pop_back();
+        rootUnionFrontier_ += 2;
+        for (const std::uint32_t operand : {node.left, node.right})
+            if (!nodes_[operand].leaf && nodes_[operand].op == Operation::Union) unions.push_back(operand);
+    }
     const double diagonal = bounds_.diagonal();
     sliverLength_ = 1e-9 * diagonal;
     selfHitDistance_ = 1e-6 * diagonal;
@@ -268,16 +370,21 @@ void Solid::emit(std::uint32_t root) {
     };
     std::vector<Frame> stack{{root, 0, 0, 0}};
     program_.clear();
+    programBegin_.assign(nodes_.size(), 0);
+    programEnd_.assign(nodes_.size(), 0);
     while (!stack.empty()) {
         Frame& frame = stack.back();
         const Node& node = nodes_[frame.node];
         if (node.leaf) {
+            programBegin_[frame.node] = static_cast<std::uint32_t>(program_.size());
             program_.push_back({Instruction::Leaf, frame.node, 0});
+            programEnd_[frame.node] = static_cast<std::uint32_t>(program_.size());
             stack.pop_back();
             continue;
         }
         if (frame.stage == 0) {
             frame.begin = program_.size();
+            programBegin_[frame.node] = static_cast<std::uint32_t>(frame.begin);
             program_.push_back({Instruction::Begin, frame.node, 0});
             frame.stage = 1;
             stack.push_back({node.left, 0, 0, 0});
@@ -291,6 +398,7 @@ void Solid::emit(std::uint32_t root) {
             const auto after = static_cast<std::uint32_t>(program_.size());
             program_[frame.begin].jump = after;
             program_[frame.middle].jump = after;
+            programEnd_[frame.node] = after;
             stack.pop_back();
         }
     }
@@ -302,6 +410,7 @@ void Workspace::reserve(const Solid& solid) {
     const std::size_t spans = 2 * solid.maxSpans() + 4;
     if (spans_.size() < spans) spans_.resize(spans);
     if (listStarts_.size() < solid.depth() + 2) listStarts_.resize(solid.depth() + 2);
+    frontier_.reserve(solid.rootUnionFrontier_);
 }
 
 // ---- ray queries -------------------------------------------------------------------------
@@ -350,15 +459,37 @@ std::size_t combine(Operation op, const Span* a, std::size_t na, const Span* b, 
     return n;
 }
 
+// Signed distance to a box (negative inside): a lower bound of the signed distance to any
+// solid inside it. -infinity for an infinite box, +infinity for the empty one.
+double signedBoxDistance(const Box& box, const glm::dvec3& p) {
+    const glm::dvec3 q = glm::max(box.lower - p, p - box.upper);
+    const double outside = glm::length(glm::max(q, glm::dvec3(0.0)));
+    return outside + std::min(std::max({q.x, q.y, q.z}), 0.0);
+}
+
+// The first surface crossing in a span list strictly between near and tMax, or null.
+const Boundary* firstSurfaceCrossing(std::span<const Span> spans, double near, double tMax) {
+    for (const Span& span : spans)
+        for (const Boundary* b : {&span.enter, &span.exit})
+            if (b->isSurface() && b->t > near && b->t < tMax) return b;
+    return nullptr;
+}
+
 }  // namespace
 
 std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax,
                                    Workspace& workspace) const {
     workspace.reserve(*this);
+    const std::uint32_t end = run(0, program_.size(), o, d, tMin, tMax, workspace, 0);
+    return {workspace.spans_.data(), end};
+}
+
+std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const glm::dvec3& o, const glm::dvec3& d,
+                         double tMin, double tMax, Workspace& workspace, std::uint32_t base) const {
     Span* arena = workspace.spans_.data();
     std::uint32_t* starts = workspace.listStarts_.data();
     std::size_t lists = 0;
-    std::uint32_t end = 0;
+    std::uint32_t end = base;
     const glm::dvec3 invD = 1.0 / d;
     const double eps = sliverLength_ / glm::length(d);
     auto hitsBox = [&](const Box& box) {
@@ -366,8 +497,8 @@ std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, dou
         return !box.empty() && box.clipRay(o, invD, t0, t1);
     };
 
-    std::size_t pc = 0;
-    while (pc < program_.size()) {
+    std::size_t pc = begin;
+    while (pc < programEnd) {
         const Step& step = program_[pc];
         const Node& node = nodes_[step.node];
         switch (step.instruction) {
@@ -412,7 +543,7 @@ std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, dou
             }
         }
     }
-    return {arena, end};
+    return end;
 }
 
 SurfaceHit Solid::surfaceAt(const Boundary& boundary, const glm::dvec3& o, const glm::dvec3& d) const {
@@ -436,15 +567,59 @@ bool Solid::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tMin, doub
     const double lengthD = glm::length(d);
     if (!(lengthD > 0.0) || !std::isfinite(lengthD)) return false;
     const double near = std::max(tMin, selfHitDistance_ / lengthD);
-    for (const Span& span : spans(o, d, tMin, tMax, workspace)) {
-        for (const Boundary* b : {&span.enter, &span.exit}) {
-            if (b->isSurface() && b->t > near && b->t < tMax) {
-                hit = surfaceAt(*b, o, d);
-                return true;
-            }
+    if (rootUnionFrontier_ > 0) return firstHitOfRootUnion(o, d, tMin, tMax, near, workspace, hit);
+    const Boundary* first = firstSurfaceCrossing(spans(o, d, tMin, tMax, workspace), near, tMax);
+    if (first) hit = surfaceAt(*first, o, d);
+    return first != nullptr;
+}
+
+bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
+                                Workspace& workspace, SurfaceHit& hit) const {
+    // The union's operands (its "parts": the first nodes below it that are not unions) are
+    // evaluated in the order the ray enters their culling boxes and merged into one span list.
+    // A part the ray enters later than the merged list's first crossing (by more than the
+    // sliver length, within which spans are joined) cannot change what lies before it, so
+    // that crossing is the solid's. A crossing of one part inside another is no crossing of
+    // the merged list, so overlapping parts show only the outer surface.
+    workspace.reserve(*this);
+    Span* arena = workspace.spans_.data();
+    std::vector<Workspace::Frontier>& frontier = workspace.frontier_;
+    frontier.clear();
+    const glm::dvec3 invD = 1.0 / d;
+    const double eps = sliverLength_ / glm::length(d);
+    auto nearestFirst = [](const Workspace::Frontier& a, const Workspace::Frontier& b) {
+        return a.t > b.t || (a.t == b.t && a.order > b.order);
+    };
+    auto visit = [&](std::uint32_t node) {
+        double t0 = tMin, t1 = tMax;
+        const Box& box = nodes_[node].cullBox;
+        if (box.empty() || !box.clipRay(o, invD, t0, t1)) return;
+        frontier.push_back({t0, programBegin_[node], node});
+        std::push_heap(frontier.begin(), frontier.end(), nearestFirst);
+    };
+    visit(root_);
+    std::uint32_t merged = 0;  // the union of the parts evaluated so far: arena[0, merged)
+    const Boundary* first = nullptr;
+    while (!frontier.empty()) {
+        std::pop_heap(frontier.begin(), frontier.end(), nearestFirst);
+        const Workspace::Frontier next = frontier.back();
+        frontier.pop_back();
+        if (first && next.t > first->t + 2.0 * eps) break;
+        const Node& node = nodes_[next.node];
+        if (!node.leaf && node.op == Operation::Union) {
+            visit(node.left);
+            visit(node.right);
+            continue;
         }
+        // The part's list goes behind the merged one, their union behind both.
+        const std::uint32_t part = run(programBegin_[next.node], programEnd_[next.node], o, d, tMin, tMax, workspace, merged);
+        const std::size_t n = combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
+        std::copy(arena + part, arena + part + n, arena);
+        merged = static_cast<std::uint32_t>(n);
+        first = firstSurfaceCrossing({arena, merged}, near, tMax);
     }
-    return false;
+    if (first) hit = surfaceAt(*first, o, d);
+    return first != nullptr;
 }
 
 // ---- point queries -----------------------------------------------------------------------
@@ -494,25 +669,64 @@ bool Solid::contains(const glm::dvec3& p) const {
 }
 
 double Solid::distanceBound(const glm::dvec3& p) const {
-    thread_local std::vector<double> stack;
-    if (stack.size() < depth_ + 2) stack.resize(depth_ + 2);
+    // Depth first with an explicit stack (a 1000-deep chain must not exhaust the C++ stack).
+    // Each node's value is raised to the signed distance to its bounds, itself a lower bound of
+    // the distance to anything inside them, so an operand's value is known to be at least the
+    // distance to its box before it is evaluated: a union's second operand (the farther one)
+    // cannot lower the minimum when its box is farther than the first operand's value, and a
+    // cutter cannot raise max(a, -b) when its box is farther than -a. Such operands are
+    // skipped without changing the result.
+    struct Frame {
+        std::uint32_t node;
+        std::uint8_t stage;  // 0: before the first operand, 1: after it, 2: after the second
+        std::uint32_t second;
+        double first;
+    };
+    thread_local std::vector<Frame> stack;
+    if (stack.size() < depth_ + 1) stack.resize(depth_ + 1);
+    auto boxDistance = [&](std::uint32_t node) { return signedBoxDistance(nodes_[node].bounds, p); };
     std::size_t top = 0;
-    for (const Step& step : program_) {
-        const Node& node = nodes_[step.node];
-        if (step.instruction == Instruction::Leaf) {
+    stack[top++] = {root_, 0, 0, 0.0};
+    double value = 0.0;  // of the node finished last
+    while (top > 0) {
+        Frame& frame = stack[top - 1];
+        const Node& node = nodes_[frame.node];
+        if (node.leaf) {
             const std::uint32_t leaf = node.leafIndex;
-            stack[top++] = distanceScale_[leaf] *
-                           primitiveDistanceBound(leaves_[leaf].primitive, localFromSolid_[leaf].point(p));
-        } else if (step.instruction == Instruction::End) {
-            const double b = stack[--top], a = stack[top - 1];
+            value = distanceScale_[leaf] * primitiveDistanceBound(leaves_[leaf].primitive, localFromSolid_[leaf].point(p));
+            value = std::max(value, boxDistance(frame.node));
+            --top;
+            continue;
+        }
+        if (frame.stage == 0) {
+            std::uint32_t first = node.left, second = node.right;
+            if (node.op == Operation::Union && boxDistance(second) < boxDistance(first)) std::swap(first, second);
+            frame.second = second;
+            frame.stage = 1;
+            stack[top++] = {first, 0, 0, 0.0};
+            continue;
+        }
+        if (frame.stage == 1) {
+            frame.first = value;
+            const double secondBox = boxDistance(frame.second);
+            const bool decided = (node.op == Operation::Union && secondBox >= value) ||
+                                 (node.op == Operation::Difference && secondBox >= -value);
+            if (!decided) {
+                frame.stage = 2;
+                stack[top++] = {frame.second, 0, 0, 0.0};
+                continue;
+            }
+        } else {
             switch (node.op) {
-                case Operation::Union: stack[top - 1] = std::min(a, b); break;
-                case Operation::Intersection: stack[top - 1] = std::max(a, b); break;
-                case Operation::Difference: stack[top - 1] = std::max(a, -b); break;
+                case Operation::Union: value = std::min(frame.first, value); break;
+                case Operation::Intersection: value = std::max(frame.first, value); break;
+                case Operation::Difference: value = std::max(frame.first, -value); break;
             }
         }
+        value = std::max(value, boxDistance(frame.node));
+        --top;
     }
-    return stack[0];
+    return value;
 }
 
 Classification Solid::classify(const glm::dvec3& p, double tolerance) const {

@@ -328,13 +328,21 @@ engine::TriangleMesh tessellate(const Solid& solid, double tolerance, std::size_
     // Leaves whose bounds meet another leaf's get trimming resolution.
     std::vector<Box> leafBounds;
     for (const auto& leaf : leaves) leafBounds.push_back(primitiveBounds(leaf.primitive, leaf.solidFromLocal));
+    // Sweep along x: a leaf is compared only with the leaves that start before it ends, so
+    // that many disjoint parts cost n log n, not n^2.
+    std::vector<std::size_t> byLowerX(leaves.size());
+    for (std::size_t i = 0; i < leaves.size(); ++i) byLowerX[i] = i;
+    std::sort(byLowerX.begin(), byLowerX.end(),
+              [&](std::size_t a, std::size_t b) { return leafBounds[a].lower.x < leafBounds[b].lower.x; });
     std::vector<bool> meets(leaves.size(), false);
-    double smallest = kInf;
-    for (std::size_t i = 0; i < leaves.size(); ++i) {
-        for (std::size_t j = 0; j < leaves.size() && !meets[i]; ++j)
-            if (i != j && !leafBounds[i].overlap(leafBounds[j]).empty()) meets[i] = true;
-        if (meets[i]) smallest = std::min(smallest, featureSize(leaves[i]));
+    for (std::size_t k = 0; k < byLowerX.size(); ++k) {
+        const Box& a = leafBounds[byLowerX[k]];
+        for (std::size_t m = k + 1; m < byLowerX.size() && leafBounds[byLowerX[m]].lower.x <= a.upper.x; ++m)
+            if (!a.overlap(leafBounds[byLowerX[m]]).empty()) meets[byLowerX[k]] = meets[byLowerX[m]] = true;
     }
+    double smallest = kInf;
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+        if (meets[i]) smallest = std::min(smallest, featureSize(leaves[i]));
     if (!std::isfinite(smallest)) smallest = diagonal;
 
     std::vector<std::vector<Patch>> patches(leaves.size());

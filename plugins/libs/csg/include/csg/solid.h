@@ -129,8 +129,14 @@ public:
 
 private:
     friend class Solid;
+    struct Frontier {
+        double t;             // where the ray enters the node's culling box
+        std::uint32_t order;  // the node's place in the program: breaks ties independently of input order
+        std::uint32_t node;
+    };
     std::vector<Span> spans_;
     std::vector<std::uint32_t> listStarts_;
+    std::vector<Frontier> frontier_;  // the root union's nodes still to visit, nearest first
 };
 
 class Solid {
@@ -144,6 +150,12 @@ public:
     // Node indices: leaves and operations share one numbering.
     std::uint32_t addLeaf(const Primitive& primitive, const Affine& solidFromLocal, std::uint32_t materialSlot = 0);
     std::uint32_t addOperation(Operation op, std::uint32_t left, std::uint32_t right);
+    // An n-ary operation: the union or the intersection of the operands, or the first operand
+    // minus all the others (A - B - C = A - (B u C)). The operands (the cutters of a
+    // difference) are grouped into a binary tree by their bounds, a median split of their
+    // centres along the widest axis, so that culling prunes whole regions and neither the
+    // tree nor any query result depends on the order of the operands. Returns its root.
+    std::uint32_t addOperation(Operation op, std::span<const std::uint32_t> operands);
     // Makes `root` the solid and prepares it for queries (bounds, culling boxes, the
     // evaluation program). Throws std::invalid_argument if the solid is unbounded. No node may
     // be added afterwards.
@@ -178,7 +190,8 @@ public:
     // A function that is negative inside, positive outside and 1-Lipschitz, so that its
     // absolute value never exceeds the distance to the boundary (it equals it near smooth parts
     // of most primitives). Unions take the minimum, intersections the maximum, differences
-    // max(a, -b).
+    // max(a, -b), and every node's value is raised to the signed distance to its bounds (also
+    // a lower bound), which lets a union skip operands farther than the nearest one found.
     double distanceBound(const glm::dvec3& p) const;
     // Inside / outside if the point is farther than `tolerance` from the boundary as
     // distanceBound() sees it, Boundary otherwise. Consistent with spans(): points strictly
@@ -197,13 +210,14 @@ public:
         Operation op = Operation::Union;
         std::uint32_t left = 0, right = 0;  // operations
         std::uint32_t leafIndex = 0;        // leaves
-        Box bounds;                         // bounds of the node's solid
+        Box bounds;                         // bounds of the node's solid (before finalize: not clipped by half-spaces)
         Box cullBox;                        // bounds within which the node can change the result
     };
     std::span<const Node> nodes() const { return nodes_; }
     std::uint32_t root() const { return root_; }
 
 private:
+    friend class Workspace;
     enum class Instruction : std::uint8_t { Leaf, Begin, Middle, End };
     struct Step {
         Instruction instruction;
@@ -212,10 +226,23 @@ private:
     };
     void emit(std::uint32_t node);
     std::size_t computeDepth() const;
+    std::uint32_t groupByBounds(Operation op, std::span<std::uint32_t> operands);
+    // Runs the program steps [begin, end) (one subtree) and leaves its span list at
+    // arena[base, returned end).
+    std::uint32_t run(std::size_t begin, std::size_t end, const glm::dvec3& o, const glm::dvec3& d, double tMin,
+                      double tMax, Workspace& workspace, std::uint32_t base) const;
+    bool firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
+                             Workspace& workspace, SurfaceHit& hit) const;
 
     std::vector<Leaf> leaves_;
     std::vector<Node> nodes_;
     std::vector<Step> program_;
+    // Per node: where its steps start in the program and the step after its last one.
+    std::vector<std::uint32_t> programBegin_, programEnd_;
+    // Per node: a hash of its content (primitives, transforms, operations, not materials) that
+    // orders operands with equal bounds independently of their input order.
+    std::vector<std::uint64_t> fingerprints_;
+    std::size_t rootUnionFrontier_ = 0;  // entries firstHitOfRootUnion's frontier can hold at most
     std::uint32_t root_ = 0;
     std::size_t depth_ = 0;
     std::size_t leafSpanCapacity_ = 0;
