@@ -678,15 +678,17 @@ double Solid::distanceBound(const glm::dvec3& p) const {
     // skipped without changing the result.
     struct Frame {
         std::uint32_t node;
+        double box;          // the signed distance to the node's bounds
         std::uint8_t stage;  // 0: before the first operand, 1: after it, 2: after the second
         std::uint32_t second;
-        double first;
+        double secondBox;
+        double first;  // the first operand's value
     };
     thread_local std::vector<Frame> stack;
     if (stack.size() < depth_ + 1) stack.resize(depth_ + 1);
     auto boxDistance = [&](std::uint32_t node) { return signedBoxDistance(nodes_[node].bounds, p); };
     std::size_t top = 0;
-    stack[top++] = {root_, 0, 0, 0.0};
+    stack[top++] = {root_, boxDistance(root_), 0, 0, 0.0, 0.0};
     double value = 0.0;  // of the node finished last
     while (top > 0) {
         Frame& frame = stack[top - 1];
@@ -694,26 +696,27 @@ double Solid::distanceBound(const glm::dvec3& p) const {
         if (node.leaf) {
             const std::uint32_t leaf = node.leafIndex;
             value = distanceScale_[leaf] * primitiveDistanceBound(leaves_[leaf].primitive, localFromSolid_[leaf].point(p));
-            value = std::max(value, boxDistance(frame.node));
+            value = std::max(value, frame.box);
             --top;
             continue;
         }
         if (frame.stage == 0) {
             std::uint32_t first = node.left, second = node.right;
-            if (node.op == Operation::Union && boxDistance(second) < boxDistance(first)) std::swap(first, second);
+            double firstBox = boxDistance(first), secondBox = boxDistance(second);
+            if (node.op == Operation::Union && secondBox < firstBox) std::swap(first, second), std::swap(firstBox, secondBox);
             frame.second = second;
+            frame.secondBox = secondBox;
             frame.stage = 1;
-            stack[top++] = {first, 0, 0, 0.0};
+            stack[top++] = {first, firstBox, 0, 0, 0.0, 0.0};
             continue;
         }
         if (frame.stage == 1) {
             frame.first = value;
-            const double secondBox = boxDistance(frame.second);
-            const bool decided = (node.op == Operation::Union && secondBox >= value) ||
-                                 (node.op == Operation::Difference && secondBox >= -value);
+            const bool decided = (node.op == Operation::Union && frame.secondBox >= value) ||
+                                 (node.op == Operation::Difference && frame.secondBox >= -value);
             if (!decided) {
                 frame.stage = 2;
-                stack[top++] = {frame.second, 0, 0, 0.0};
+                stack[top++] = {frame.second, frame.secondBox, 0, 0, 0.0, 0.0};
                 continue;
             }
         } else {
@@ -723,7 +726,7 @@ double Solid::distanceBound(const glm::dvec3& p) const {
                 case Operation::Difference: value = std::max(frame.first, -value); break;
             }
         }
-        value = std::max(value, boxDistance(frame.node));
+        value = std::max(value, frame.box);
         --top;
     }
     return value;
