@@ -1,6 +1,8 @@
-// CSG ray throughput against Embree's built-in spheres, in one process.
+// CSG ray throughput against Embree's built-in spheres, in one process, and how the cost of a
+// CSG solid grows with its number of parts and the order they are written in, against POV-Ray.
 //
-//   build/bin/csg_bench [--width W] [--height H] [--repeats N]     (default 1920 x 1080, 3)
+//   build/bin/csg_bench [--width W] [--height H] [--repeats N] [--no-povray]
+//                                                      (default 1920 x 1080, 3)
 //
 // For each solid (the notes' tree of scenes/csg-notes.json and the 50-primitive machined part of
 // scenes/csg-machined-part.json), one Embree scene holds the solid as user geometry whose
@@ -11,9 +13,18 @@
 // pixel-centre camera rays framing the solid go through both with rtcIntersect1 over 32x32
 // tiles on every core; "shadow" adds one occlusion ray per hit towards a point light. Figures
 // are the best of N repeats; each line ends with the ratio csg / spheres of rays per second.
+//
+// Then the scaling cases (docs/csg.md, "Grouping the operands"), traced at 1280 x 720 with one
+// pixel-centre ray per pixel: a union of 64 and of 4096 random parts (each a sphere minus a box
+// over one corner, at the same density, so the 4096 fill a cube four times as wide), and a plate
+// minus 1024 through-holes written row by row and shuffled. Each prints the time to build the
+// solid (grouping included) and to trace it, and, if POV-Ray is installed (/usr/bin/povray, or
+// not with --no-povray), POV-Ray 3.7's trace time for the same scene written as a .pov file.
 
 #include <csg/csg_shape.h>
 #include <csg/scene_solids.h>
+
+#include <engine/math.h>
 
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
@@ -24,7 +35,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -32,11 +48,21 @@ struct Options {
     int width = 1920;
     int height = 1080;
     int repeats = 3;
+    bool povray = true;
 };
 
 Options parseArguments(int argc, char** argv) {
     Options options;
-    for (int i = 1; i + 1 < argc; i += 2) {
+    for (int i = 1; i < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--no-povray")) {
+            options.povray = false;
+            --i;
+            continue;
+        }
+        if (i + 1 >= argc) {
+            std::fprintf(stderr, "csg_bench: %s needs a value\n", argv[i]);
+            std::exit(2);
+        }
         const int value = std::atoi(argv[i + 1]);
         if (value <= 0) {
             std::fprintf(stderr, "csg_bench: %s needs a positive integer\n", argv[i]);
@@ -177,6 +203,158 @@ RTCScene sphereScene(RTCDevice device, const csg::Solid& solid) {
     return scene;
 }
 
+// ---- scaling with the number and order of parts, against POV-Ray ------------------------
+
+// A generated solid, built through the library's n-ary operations (as the scene reader does)
+// and described as POV-Ray scene language at the same time.
+struct GeneratedSolid {
+    std::shared_ptr<csg::Solid> solid = std::make_shared<csg::Solid>();
+    std::string pov;  // the object, without camera or texture
+    double buildSeconds = 0.0;
+};
+
+std::string povVector(const glm::dvec3& v) {
+    char text[96];
+    std::snprintf(text, sizeof text, "<%.6f, %.6f, %.6f>", v.x, v.y, v.z);
+    return text;
+}
+
+csg::Affine translation(const glm::dvec3& t) {
+    csg::Affine a;
+    a.translation = t;
+    return a;
+}
+
+// `count` parts, each a ball of radius 0.5 to 1 minus the box over its upper corner, with
+// centres uniform in a cube of side 4 * cbrt(count): the density of parts stays the same.
+GeneratedSolid randomParts(int count) {
+    GeneratedSolid g;
+    std::mt19937 random(12345);
+    const double side = 4.0 * std::cbrt(double(count));
+    std::uniform_real_distribution<double> place(-0.5 * side, 0.5 * side), size(0.5, 1.0);
+    struct Ball {
+        glm::dvec3 centre;
+        double radius;
+    };
+    std::vector<Ball> balls;
+    for (int i = 0; i < count; ++i) {
+        const glm::dvec3 c(place(random), place(random), place(random));
+        balls.push_back({c, size(random)});
+    }
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::uint32_t> parts;
+    for (const auto& [c, r] : balls) {
+        const std::uint32_t ball = g.solid->addLeaf(csg::Primitive::sphere(r), translation(c));
+        const std::uint32_t corner = g.solid->addLeaf(csg::Primitive::box(glm::dvec3(r)), translation(c + 0.5 * r));
+        parts.push_back(g.solid->addOperation(csg::Operation::Difference, ball, corner));
+    }
+    g.solid->finalize(g.solid->addOperation(csg::Operation::Union, parts));
+    g.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    g.pov = "union {\n";
+    for (const auto& [c, r] : balls)
+        g.pov += "  difference { sphere { " + povVector(c) + ", " + std::to_string(r) + " } box { " + povVector(c) + ", " +
+                 povVector(c + glm::dvec3(r)) + " } }\n";
+    g.pov += "}\n";
+    return g;
+}
+
+// A 32.5 x 1 x 32.5 plate minus a 32 x 32 grid of through-holes of radius 0.3, the holes in
+// row order or shuffled.
+GeneratedSolid plateWithHoles(bool shuffled) {
+    GeneratedSolid g;
+    std::vector<glm::dvec3> holes;
+    for (int row = 0; row < 32; ++row)
+        for (int column = 0; column < 32; ++column) holes.push_back({column - 15.5, 0.0, row - 15.5});
+    if (shuffled) std::shuffle(holes.begin(), holes.end(), std::mt19937(54321));
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::uint32_t> operands{g.solid->addLeaf(csg::Primitive::box({32.5, 1.0, 32.5}), {})};
+    for (const glm::dvec3& hole : holes) operands.push_back(g.solid->addLeaf(csg::Primitive::cylinder(0.3, 2.0), translation(hole)));
+    g.solid->finalize(g.solid->addOperation(csg::Operation::Difference, operands));
+    g.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    g.pov = "difference {\n  box { <-16.25, -0.5, -16.25>, <16.25, 0.5, 16.25> }\n";
+    for (const glm::dvec3& hole : holes)
+        g.pov += "  cylinder { " + povVector(hole - glm::dvec3(0, 1, 0)) + ", " + povVector(hole + glm::dvec3(0, 1, 0)) +
+                 ", 0.3 }\n";
+    g.pov += "}\n";
+    return g;
+}
+
+// POV-Ray's trace time for the object seen by the benchmark's camera, or nothing if it could
+// not run. The camera is the same (POV-Ray's angle is horizontal; "right -x" makes its frame
+// right-handed like the engine's), and the texture is ambient only: no lights, no shading cost.
+std::optional<double> povrayTraceSeconds(const GeneratedSolid& g, const Camera& camera, int width, int height,
+                                         const std::filesystem::path& folder) {
+    const double aspect = double(width) / height;
+    const double angle = 2.0 * std::atan(camera.tanHalf * aspect) * 180.0 / 3.14159265358979323846;
+    const std::filesystem::path scene = folder / "scene.pov", log = folder / "povray.log";
+    {
+        std::ofstream out(scene);
+        out << "camera { perspective location " << povVector(glm::dvec3(camera.eye)) << " look_at "
+            << povVector(glm::dvec3(camera.eye + camera.forward)) << " right -x*" << aspect << " up y angle " << angle
+            << " }\n"
+            << "object { " << g.pov << " pigment { rgb 1 } finish { ambient 1 diffuse 0 } }\n";
+    }
+    const std::string command = "/usr/bin/povray -i" + scene.string() + " +W" + std::to_string(width) + " +H" +
+                                std::to_string(height) + " -A -D -F -V +WL0 > " + log.string() + " 2>&1";
+    if (std::system(command.c_str()) != 0) return std::nullopt;
+    std::ifstream in(log);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.find("Trace Time:") == std::string::npos) continue;
+        const std::size_t open = line.rfind('(');
+        if (open != std::string::npos) return std::atof(line.c_str() + open + 1);
+    }
+    return std::nullopt;
+}
+
+void scalingCases(RTCDevice device, const Options& options) {
+    constexpr int kWidth = 1280, kHeight = 720;
+    Options traced = options;
+    traced.width = kWidth;
+    traced.height = kHeight;
+    const bool povray = options.povray && std::filesystem::exists("/usr/bin/povray");
+    const std::filesystem::path folder = std::filesystem::temp_directory_path() / "csg_bench_povray";
+    std::filesystem::create_directories(folder);
+    std::printf("\nscaling: %dx%d, one pixel-centre ray per pixel, best of %d%s\n", kWidth, kHeight, options.repeats,
+                povray ? "; POV-Ray 3.7 trace time of the same scene" : "; POV-Ray not run");
+    struct Case {
+        const char* label;
+        GeneratedSolid (*make)();
+    };
+    const Case cases[] = {{"union of 64 random parts", [] { return randomParts(64); }},
+                          {"union of 4096 random parts", [] { return randomParts(4096); }},
+                          {"plate - 1024 holes, rows", [] { return plateWithHoles(false); }},
+                          {"plate - 1024 holes, shuffled", [] { return plateWithHoles(true); }}};
+    for (const Case& c : cases) {
+        GeneratedSolid g = c.make();
+        const csg::Solid& solid = *g.solid;
+        csg::ParsedSolid parsed;
+        parsed.solid = g.solid;
+        parsed.materials = {nullptr};
+        parsed.materialNames = {""};
+        const csg::CsgShape shape(std::move(parsed));
+        const Camera camera = framing(solid.bounds());
+        RTCScene scene = csgScene(device, shape);
+        double seconds = 1e30;
+        std::size_t hits = 0;
+        for (int r = 0; r <= options.repeats; ++r) {  // the first round warms up
+            const double t = trace(scene, camera, traced, false, {}, hits);
+            if (r > 0) seconds = std::min(seconds, t);
+        }
+        rtcReleaseScene(scene);
+        std::printf("%-30s %5zu primitives (depth %2zu): build %7.2f ms, trace %6.3f s (%4.1f%% hit)", c.label,
+                    solid.primitives().size(), solid.depth(), 1e3 * g.buildSeconds, seconds,
+                    100.0 * double(hits) / (double(kWidth) * kHeight));
+        if (povray) {
+            const std::optional<double> pov = povrayTraceSeconds(g, camera, kWidth, kHeight, folder);
+            if (pov) std::printf(", povray %6.3f s, engine_vs_povray=%.3f", *pov, seconds / *pov);
+            else std::printf(", povray failed (see %s)", (folder / "povray.log").c_str());
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,6 +404,7 @@ int main(int argc, char** argv) {
         rtcReleaseScene(csgSide);
         rtcReleaseScene(sphereSide);
     }
+    scalingCases(device, options);
     rtcReleaseDevice(device);
     return 0;
 }
