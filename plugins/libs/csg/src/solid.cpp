@@ -52,20 +52,18 @@ Box Box::overlap(const Box& b) const {
 double Box::diagonal() const { return empty() ? 0.0 : glm::length(upper - lower); }
 
 bool Box::clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const {
+    // Slabs entered at the near side first, chosen by the direction's sign, so that no swap
+    // or early exit branches in this innermost loop of every query. A ray parallel to a slab
+    // (invD infinite) gets -inf / +inf from inside it and +inf / -inf from outside; a ray on
+    // a slab's plane gets NaN, which the comparisons ignore (on the boundary is inside).
     for (int axis = 0; axis < 3; ++axis) {
-        if (std::isinf(invD[axis])) {
-            // Parallel to the slab: inside it or never.
-            if (o[axis] < lower[axis] || o[axis] > upper[axis]) return false;
-            continue;
-        }
-        double a = (lower[axis] - o[axis]) * invD[axis], b = (upper[axis] - o[axis]) * invD[axis];
-        if (a > b) std::swap(a, b);
-        // An infinite slab gives NaN only if o is infinite; treat NaN as "no constraint".
-        if (a > t0) t0 = a;
-        if (b < t1) t1 = b;
-        if (t0 > t1) return false;
+        const bool negative = std::signbit(invD[axis]);
+        const double near = ((negative ? upper[axis] : lower[axis]) - o[axis]) * invD[axis];
+        const double far = ((negative ? lower[axis] : upper[axis]) - o[axis]) * invD[axis];
+        if (near > t0) t0 = near;
+        if (far < t1) t1 = far;
     }
-    return true;
+    return t0 <= t1;
 }
 
 Affine Affine::inverse() const {
@@ -611,8 +609,11 @@ bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double
             visit(node.right);
             continue;
         }
-        // The part's list goes behind the merged one, their union behind both.
-        const std::uint32_t part = run(programBegin_[next.node], programEnd_[next.node], o, d, tMin, tMax, workspace, merged);
+        // The part's list goes behind the merged one, their union behind both. An operation's
+        // Begin would only test the box just entered again, so its steps start after it.
+        const std::uint32_t skipBegin = node.leaf ? 0 : 1;
+        const std::uint32_t part =
+            run(programBegin_[next.node] + skipBegin, programEnd_[next.node], o, d, tMin, tMax, workspace, merged);
         const std::size_t n = combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
         std::copy(arena + part, arena + part + n, arena);
         merged = static_cast<std::uint32_t>(n);
