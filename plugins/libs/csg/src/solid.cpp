@@ -170,7 +170,10 @@ std::uint32_t Solid::addOperation(Operation op, std::uint32_t left, std::uint32_
     const Box& a = nodes_[left].bounds;
     const Box& b = nodes_[right].bounds;
     switch (op) {
-        case Operation::Union: node.bounds = a, node.bounds.extend(b); break;
+        case Operation::Union:
+            node.bounds = a;
+            node.bounds.extend(b);
+            break;
         case Operation::Intersection: node.bounds = a.overlap(b); break;
         case Operation::Difference: node.bounds = a; break;
     }
