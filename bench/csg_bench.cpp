@@ -37,7 +37,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <optional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -279,10 +279,10 @@ GeneratedSolid plateWithHoles(bool shuffled) {
     return g;
 }
 
-// POV-Ray's trace time for the object seen by the benchmark's camera, or nothing if it could
-// not run. The camera is the same (POV-Ray's angle is horizontal; "right -x" makes its frame
+// POV-Ray's trace time for the object seen by the benchmark's camera, or NaN if it could not
+// run (a plain double: GCC 12 warns falsely about std::optional in the sanitizer build). The camera is the same (POV-Ray's angle is horizontal; "right -x" makes its frame
 // right-handed like the engine's), and the texture is ambient only: no lights, no shading cost.
-std::optional<double> povrayTraceSeconds(const GeneratedSolid& g, const Camera& camera, int width, int height,
+double povrayTraceSeconds(const GeneratedSolid& g, const Camera& camera, int width, int height,
                                          const std::filesystem::path& folder) {
     const double aspect = double(width) / height;
     const double angle = 2.0 * std::atan(camera.tanHalf * aspect) * 180.0 / 3.14159265358979323846;
@@ -296,7 +296,8 @@ std::optional<double> povrayTraceSeconds(const GeneratedSolid& g, const Camera& 
     }
     const std::string command = "/usr/bin/povray -i" + scene.string() + " +W" + std::to_string(width) + " +H" +
                                 std::to_string(height) + " -A -D -F -V +WL0 > " + log.string() + " 2>&1";
-    if (std::system(command.c_str()) != 0) return std::nullopt;
+    const double failed = std::numeric_limits<double>::quiet_NaN();
+    if (std::system(command.c_str()) != 0) return failed;
     std::ifstream in(log);
     std::string line;
     while (std::getline(in, line)) {
@@ -304,7 +305,7 @@ std::optional<double> povrayTraceSeconds(const GeneratedSolid& g, const Camera& 
         const std::size_t open = line.rfind('(');
         if (open != std::string::npos) return std::atof(line.c_str() + open + 1);
     }
-    return std::nullopt;
+    return failed;
 }
 
 void scalingCases(RTCDevice device, const Options& options) {
@@ -346,8 +347,8 @@ void scalingCases(RTCDevice device, const Options& options) {
                     solid.primitives().size(), solid.depth(), 1e3 * g.buildSeconds, seconds,
                     100.0 * double(hits) / (double(kWidth) * kHeight));
         if (povray) {
-            const std::optional<double> pov = povrayTraceSeconds(g, camera, kWidth, kHeight, folder);
-            if (pov) std::printf(", povray %6.3f s, engine_vs_povray=%.3f", *pov, seconds / *pov);
+            const double pov = povrayTraceSeconds(g, camera, kWidth, kHeight, folder);
+            if (pov > 0.0) std::printf(", povray %6.3f s, engine_vs_povray=%.3f", pov, seconds / pov);
             else std::printf(", povray failed (see %s)", (folder / "povray.log").c_str());
         }
         std::printf("\n");
