@@ -8,6 +8,20 @@ add_compile_options(-fno-semantic-interposition)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
+# Each target's sources compiled in batches (unity builds): most translation units here spend
+# more time parsing the same headers (the standard library, GLM, Embree, OpenImageIO) than
+# compiling their own code, and from scratch the batches build in about a third of the time
+# (the OpenGL backend: 31 s of processor time against 94 s). -DCMAKE_UNITY_BUILD=OFF compiles
+# file by file, which rebuilds less after a one-file change. Code therefore keeps its
+# file-local names distinct within a target.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+if(CMAKE_UNITY_BUILD)
+  # In a batch every source is an included file, for which GCC warns of a class with a member
+  # of a type from an anonymous namespace, as it would in a header; here it is only one file's.
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 if(ENGINE_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -15,6 +15,26 @@
 # `build/bin/NAME --gtest_filter=Suite.Case` runs one case.
 option(ENGINE_TEST_PER_CASE "Register every GoogleTest case as a CTest test of its own" OFF)
 
+# Test code is compiled to build fast: it was half of the build at -O3, most of it GoogleTest's
+# macros, while the engine and plugins under test keep the build's optimisation.
+set(ENGINE_TEST_COMPILE_OPTIONS -Og)
+
+# The headers nearly every test reads, parsed once for the whole suite instead of once per test
+# binary (each binary's own precompiled header took 11 s of processor time in Release, eighteen
+# times over). Their owner is a trivial program that needs nothing built before it, so that the
+# header is ready early; every test compiles with the same flags as it (GCC rejects a header made
+# with other code-generation options), and the tests' definitions (paths) do not appear in these
+# headers.
+set(engine_test_headers_main ${CMAKE_BINARY_DIR}/engine_test_headers.cpp)
+file(CONFIGURE OUTPUT ${engine_test_headers_main} CONTENT "int main() { return 0; }\n")
+add_executable(engine_test_headers ${engine_test_headers_main})
+target_compile_options(engine_test_headers PRIVATE ${ENGINE_TEST_COMPILE_OPTIONS})
+target_include_directories(engine_test_headers PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
+target_link_libraries(engine_test_headers PRIVATE glm::glm GTest::gtest)
+target_precompile_headers(engine_test_headers PRIVATE
+  <gtest/gtest.h> <engine/scene.h> <engine/image.h> <engine/properties.h> <engine/registry.h>
+  <algorithm> <cmath> <filesystem> <fstream> <memory> <string> <vector>)
+
 function(engine_add_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "RUN_SERIAL" "SHARDS" "SOURCES;LIBRARIES;INCLUDES;DEFINITIONS;DEPENDS;LABELS;ENVIRONMENT")
   if(arg_UNPARSED_ARGUMENTS)
@@ -24,13 +44,8 @@ function(engine_add_test name)
     set(arg_SHARDS 1)
   endif()
   add_executable(${name} ${arg_SOURCES})
-  # Compiled to build fast: test code was half of the build at -O3, most of it GoogleTest's
-  # macros, while the engine and plugins under test keep the build's optimisation.
-  target_compile_options(${name} PRIVATE -Og)
-  # The headers nearly every test reads, parsed once per binary instead of once per file.
-  target_precompile_headers(${name} PRIVATE
-    <gtest/gtest.h> <engine/scene.h> <engine/image.h> <engine/properties.h> <engine/registry.h>
-    <algorithm> <cmath> <filesystem> <fstream> <memory> <string> <vector>)
+  target_compile_options(${name} PRIVATE ${ENGINE_TEST_COMPILE_OPTIONS})
+  target_precompile_headers(${name} REUSE_FROM engine_test_headers)
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main)
   if(arg_INCLUDES)
     target_include_directories(${name} PRIVATE ${arg_INCLUDES})

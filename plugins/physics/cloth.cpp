@@ -2,6 +2,8 @@
 
 #include "invalid_setting.h"
 
+#include <engine/math.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -10,8 +12,7 @@ namespace physics {
 
 namespace {
 
-constexpr std::size_t kGrain = 1024;  // vertices or triangles per chunk
-constexpr float kTwoPi = 6.28318530717958647692f;
+constexpr std::size_t kElementsPerChunk = 1024;  // vertices or triangles
 
 // The checks that must pass before anything is allocated for the grid.
 const ClothSettings& checkGrid(const ClothSettings& settings) {
@@ -195,14 +196,14 @@ void ClothSimulation::step(engine::SimulationState& base, const engine::StepCont
 void ClothSimulation::substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const {
     const float h = float(settings_.timeStep / settings_.substeps);
     system_.springForces(state.positions, scratch.forces, context);
-    const float gust = 1.0f + settings_.gust * std::sin(kTwoPi * float(time / settings_.gustPeriod));
+    const float gust = 1.0f + settings_.gust * std::sin(engine::kTwoPi * float(time / settings_.gustPeriod));
     addWindDrag(state, settings_.wind * gust, scratch, context);
     scratch.startPositions = state.positions;
     system_.advance(settings_.integrator, state.positions, state.velocities, scratch.forces, settings_.damping, h, context);
     limitStrain(state, h);
     if (settings_.colliders.empty()) return;
     const ContactResponse response{0.0f, settings_.friction};
-    forChunks(context, state.positions.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    forChunks(context, state.positions.size(), kElementsPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i)
             if (!system_.pinned(i))
                 settings_.colliders.resolve(state.positions[i], state.velocities[i], scratch.startPositions[i],
@@ -219,7 +220,7 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
     scratch.triangleForces.resize(triangles);
     const bool windy = settings_.drag > 0.0f;
     if (windy)
-        forChunks(context, triangles, kGrain, [&](std::size_t begin, std::size_t end) {
+        forChunks(context, triangles, kElementsPerChunk, [&](std::size_t begin, std::size_t end) {
             for (std::size_t t = begin; t < end; ++t) {
                 const std::uint32_t a = indices_[3 * t], b = indices_[3 * t + 1], c = indices_[3 * t + 2];
                 // Half the cross product: the triangle's area times its unit normal.
@@ -232,7 +233,7 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
                                 : glm::vec3(0.0f);
             }
         });
-    forChunks(context, state.positions.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    forChunks(context, state.positions.size(), kElementsPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             glm::vec3 force = scratch.forces[i] + system_.mass(i) * settings_.gravity;
             if (windy)

@@ -9,7 +9,7 @@
 namespace physics {
 
 namespace {
-constexpr std::size_t kGrain = 1024;  // vertices per chunk
+constexpr std::size_t kMassesPerChunk = 1024;
 }
 
 void forChunks(const engine::StepContext& context, std::size_t count, std::size_t grain,
@@ -56,7 +56,7 @@ MassSpringSystem::MassSpringSystem(std::vector<float> masses, std::vector<Spring
 void MassSpringSystem::springForces(const std::vector<glm::vec3>& positions, std::vector<glm::vec3>& forces,
                                     const engine::StepContext& context) const {
     forces.resize(masses_.size());
-    forChunks(context, masses_.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    forChunks(context, masses_.size(), kMassesPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             glm::vec3 force(0.0f);
             const glm::vec3 p = positions[i];
@@ -76,7 +76,7 @@ void MassSpringSystem::advance(Integrator integrator, std::vector<glm::vec3>& po
                                const std::vector<glm::vec3>& forces, float damping, float h,
                                const engine::StepContext& context) const {
     const float dampingFactor = 1.0f / (1.0f + h * damping);
-    forChunks(context, masses_.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    forChunks(context, masses_.size(), kMassesPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             if (pinned_[i]) {
                 velocities[i] = glm::vec3(0.0f);

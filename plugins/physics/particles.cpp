@@ -1,6 +1,8 @@
 #include "particles.h"
 
 #include "invalid_setting.h"
+
+#include <engine/math.h>
 #include "mass_spring.h"
 
 #include <spheres/sphere_set.h>
@@ -12,8 +14,7 @@ namespace physics {
 
 namespace {
 
-constexpr std::size_t kGrain = 4096;  // particles per chunk
-constexpr float kTwoPi = 6.28318530717958647692f;
+constexpr std::size_t kParticlesPerChunk = 4096;
 constexpr std::uint64_t kDrawsPerParticle = 6;  // direction (2), speed, lifetime, disk position (2)
 
 }  // namespace
@@ -63,7 +64,7 @@ void ParticleSimulation::emit(ParticleState& state, const engine::StepContext& c
         // A direction uniform in the cone: cos(theta) uniform in [cos(spread), 1].
         const float cosTheta = 1.0f - draw(0) * (1.0f - cosSpread);
         const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
-        const float phi = kTwoPi * draw(1);
+        const float phi = engine::kTwoPi * draw(1);
         const glm::vec3 direction =
             cosTheta * axis_ + sinTheta * (std::cos(phi) * tangent_ + std::sin(phi) * bitangent_);
         const float speed = settings_.speed * (1.0f + settings_.speedJitter * (2.0f * draw(2) - 1.0f));
@@ -71,7 +72,7 @@ void ParticleSimulation::emit(ParticleState& state, const engine::StepContext& c
         glm::vec3 position = settings_.position;
         if (settings_.emitter == ParticleSettings::Emitter::Disk) {
             // Uniform over the disk: radius from the square root of a uniform number.
-            const float r = settings_.emitterRadius * std::sqrt(draw(4)), angle = kTwoPi * draw(5);
+            const float r = settings_.emitterRadius * std::sqrt(draw(4)), angle = engine::kTwoPi * draw(5);
             position += r * (std::cos(angle) * tangent_ + std::sin(angle) * bitangent_);
         }
         state.positions.push_back(position);
@@ -85,7 +86,7 @@ void ParticleSimulation::step(engine::SimulationState& base, const engine::StepC
     auto& state = static_cast<ParticleState&>(base);
     emit(state, context);
     const float h = float(context.timeStep);
-    forChunks(context, state.positions.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    forChunks(context, state.positions.size(), kParticlesPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             glm::vec3& x = state.positions[i];
             glm::vec3& v = state.velocities[i];

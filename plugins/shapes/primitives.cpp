@@ -8,8 +8,6 @@ namespace shapes {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
 std::uint32_t vertexCount(const engine::TriangleMesh& mesh) { return static_cast<std::uint32_t>(mesh.positions.size()); }
 
 void addVertex(engine::TriangleMesh& mesh, glm::vec3 position, glm::vec3 normal, glm::vec2 uv) {
@@ -38,7 +36,7 @@ void addFan(engine::TriangleMesh& mesh, glm::vec3 center, glm::vec3 normal, int 
     const std::uint32_t hub = vertexCount(mesh);
     addVertex(mesh, center, normal, uv(center));
     for (int j = 0; j < segments; ++j) {
-        const glm::vec3 p = point(kTwoPi * j / segments);
+        const glm::vec3 p = point((2.0 * std::numbers::pi) * j / segments);
         addVertex(mesh, p, normal, uv(p));
     }
     for (int j = 0; j < segments; ++j) {
@@ -87,7 +85,7 @@ engine::TriangleMesh makeCylinder(float radius, float height, int segments, bool
     const float halfHeight = 0.5f * height;
     // The side: two rows of segments + 1 vertices (the seam is duplicated so that u reaches 1).
     for (int j = 0; j <= segments; ++j) {
-        const double phi = kTwoPi * j / segments;
+        const double phi = (2.0 * std::numbers::pi) * j / segments;
         const glm::vec3 n(float(std::cos(phi)), 0.0f, float(-std::sin(phi)));
         const float u = float(j) / float(segments);
         addVertex(mesh, glm::vec3(radius * n.x, -halfHeight, radius * n.z), n, {u, 0.0f});

@@ -10,13 +10,11 @@ namespace shapes {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
 glm::vec2 sphericalUv(const glm::dvec3& unitNormal) {
     const double theta = std::acos(std::clamp(unitNormal.y, -1.0, 1.0));
     double phi = std::atan2(-unitNormal.z, unitNormal.x);
-    if (phi < 0.0) phi += kTwoPi;
-    return {static_cast<float>(phi / kTwoPi), static_cast<float>(1.0 - theta / std::numbers::pi)};
+    if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+    return {static_cast<float>(phi / (2.0 * std::numbers::pi)), static_cast<float>(1.0 - theta / std::numbers::pi)};
 }
 
 // The point of the unit sphere at polar angle theta and azimuth phi (see sphere.h).
@@ -69,7 +67,7 @@ SphereShape::Resolution SphereShape::resolutionFor(float tolerance) const {
         const double n = std::ceil(range / alpha);
         return n >= upper ? upper : std::max(lower, static_cast<int>(n));
     };
-    return {steps(std::numbers::pi, kMinRings, kMaxRings), steps(kTwoPi, kMinSegments, kMaxSegments)};
+    return {steps(std::numbers::pi, kMinRings, kMaxRings), steps(2.0 * std::numbers::pi, kMinSegments, kMaxSegments)};
 }
 
 engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
@@ -92,7 +90,7 @@ engine::TriangleMesh SphereShape::tessellate(float tolerance) const {
             if (i == 0) column = std::min(j + 0.5, double(segments));
             if (i == rings) column = std::max(j - 0.5, 0.0);
             const double u = column / segments;
-            const glm::vec3 n = pole ? glm::vec3(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f) : unitSpherePoint(theta, kTwoPi * u);
+            const glm::vec3 n = pole ? glm::vec3(0.0f, i == 0 ? 1.0f : -1.0f, 0.0f) : unitSpherePoint(theta, (2.0 * std::numbers::pi) * u);
             mesh.positions.push_back(center_ + radius_ * n);
             mesh.normals.push_back(n);
             mesh.uvs.emplace_back(static_cast<float>(u), static_cast<float>(1.0 - double(i) / rings));

@@ -35,7 +35,6 @@ using csg::Solid;
 using csg::Span;
 using glm::dvec3;
 
-constexpr double kPi = std::numbers::pi;
 
 // A solid from the JSON of a "csg" geometry, read with inline materials only.
 csg::ParsedSolid parse(std::string_view json) {
@@ -117,9 +116,9 @@ TEST(CsgPrimitives, SpansMatchAnalyticSolutions) {
 }
 
 TEST(CsgPrimitives, ExactVolumes) {
-    EXPECT_NEAR(Primitive::sphere(2).volume(), 32.0 / 3.0 * kPi, 1e-12);
-    EXPECT_NEAR(Primitive::cone(1, 0, 3).volume(), kPi, 1e-12);
-    EXPECT_NEAR(Primitive::torus(2, 0.5).volume(), 2 * kPi * kPi * 2 * 0.25, 1e-12);
+    EXPECT_NEAR(Primitive::sphere(2).volume(), 32.0 / 3.0 * std::numbers::pi, 1e-12);
+    EXPECT_NEAR(Primitive::cone(1, 0, 3).volume(), std::numbers::pi, 1e-12);
+    EXPECT_NEAR(Primitive::torus(2, 0.5).volume(), 2 * std::numbers::pi * std::numbers::pi * 2 * 0.25, 1e-12);
 }
 
 TEST(CsgPolynomial, RootsOfQuarticsIncludingCloseAndDoubleRoots) {
@@ -443,7 +442,7 @@ glm::dmat3 diagonal(double x, double y, double z) { return glm::dmat3(x, 0, 0, 0
 
 TEST(CsgMass, PrimitivesMatchExactValues) {
     {
-        const double r = 0.8, v = 4.0 / 3.0 * kPi * r * r * r, i = 0.4 * v * r * r;
+        const double r = 0.8, v = 4.0 / 3.0 * std::numbers::pi * r * r * r, i = 0.4 * v * r * r;
         expectMass(R"({"solid": {"type": "sphere", "radius": 0.8, "translate": [1, 2, 3]}})", v, {1, 2, 3},
                    diagonal(i, i, i), "sphere");
     }
@@ -453,20 +452,20 @@ TEST(CsgMass, PrimitivesMatchExactValues) {
                    diagonal(v / 12 * (9 + 16), v / 12 * (4 + 16), v / 12 * (4 + 9)), "box");
     }
     {
-        const double r = 0.5, h = 2, v = kPi * r * r * h;
+        const double r = 0.5, h = 2, v = std::numbers::pi * r * r * h;
         const double side = v * (3 * r * r + h * h) / 12;
         expectMass(R"({"solid": {"type": "cylinder", "radius": 0.5, "height": 2}})", v, {0, 0, 0},
                    diagonal(side, v * r * r / 2, side), "cylinder");
     }
     {
         // A cone of radius 1 at y = -1 to an apex at y = 1: centroid h/4 above the base.
-        const double r = 1, h = 2, v = kPi * r * r * h / 3;
+        const double r = 1, h = 2, v = std::numbers::pi * r * r * h / 3;
         const double side = v * (3.0 * r * r / 20 + 3.0 * h * h / 80);
         expectMass(R"({"solid": {"type": "cone", "radius": 1, "height": 2}})", v, {0, -1 + h / 4, 0},
                    diagonal(side, 0.3 * v * r * r, side), "cone");
     }
     {
-        const double R = 1, r = 0.3, v = 2 * kPi * kPi * R * r * r;
+        const double R = 1, r = 0.3, v = 2 * std::numbers::pi * std::numbers::pi * R * r * r;
         const double axial = v * (R * R + 0.75 * r * r), side = v * (0.5 * R * R + 0.625 * r * r);
         expectMass(R"({"solid": {"type": "torus", "major_radius": 1, "minor_radius": 0.3}})", v, {0, 0, 0},
                    diagonal(side, axial, side), "torus");
@@ -482,8 +481,8 @@ TEST(CsgMass, PrimitivesMatchExactValues) {
 TEST(CsgMass, SimpleBooleansMatchExactValues) {
     {
         // Two unit spheres 1 apart: each lens cap has height 0.5.
-        const double cap = kPi * 0.25 * (3 - 0.5) / 3;  // pi h^2 (3r - h) / 3
-        const double lens = 2 * cap, sphere = 4.0 / 3.0 * kPi;
+        const double cap = std::numbers::pi * 0.25 * (3 - 0.5) / 3;  // pi h^2 (3r - h) / 3
+        const double lens = 2 * cap, sphere = 4.0 / 3.0 * std::numbers::pi;
         const char* unionJson = R"({"solid": {"op": "union", "operands": [
             {"type": "sphere", "radius": 1, "translate": [-0.5, 0, 0]}, {"type": "sphere", "radius": 1, "translate": [0.5, 0, 0]}]}})";
         const auto parsed = parse(unionJson);
@@ -496,8 +495,8 @@ TEST(CsgMass, SimpleBooleansMatchExactValues) {
     }
     {
         // A 2 x 2 x 1 plate minus a through-hole of radius 0.5 along y.
-        const double v = 4 - kPi * 0.25;
-        const double holeMass = kPi * 0.25, boxMass = 4.0;
+        const double v = 4 - std::numbers::pi * 0.25;
+        const double holeMass = std::numbers::pi * 0.25, boxMass = 4.0;
         const double ixx = boxMass / 12 * (1 + 4) - holeMass * (3 * 0.25 + 1) / 12;
         const double iyy = boxMass / 12 * (4 + 4) - holeMass * 0.25 / 2;
         expectMass(R"({"solid": {"op": "difference", "operands": [

@@ -2,6 +2,7 @@
 // a temporary folder, the materials an MTL file asks for (made by fake material types
 // registered here), and the errors malformed files give.
 
+#include "expect_contains.h"
 #include "plugin_test_support.h"
 #include "render_support.h"
 
@@ -128,12 +129,6 @@ protected:
     int materialsCreated_ = 0;
 };
 
-// Evaluates `haystack` once: it is often a call that loads a file.
-#define EXPECT_CONTAINS(haystack, needle)                                              \
-    do {                                                                               \
-        const std::string text_ = (haystack);                                          \
-        EXPECT_NE(text_.find(needle), std::string::npos) << "in: " << text_;           \
-    } while (false)
 
 const FakeMaterial* fake(const std::shared_ptr<const engine::Material>& material) {
     return dynamic_cast<const FakeMaterial*>(material.get());

@@ -1,5 +1,7 @@
 // Properties: typed reads, ranges, located error messages and unused-key reports.
 
+#include "expect_contains.h"
+
 #include <engine/properties.h>
 
 #include <gtest/gtest.h>
@@ -31,7 +33,6 @@ std::string errorOf(F&& f) {
     return {};
 }
 
-#define EXPECT_CONTAINS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 }  // namespace
 

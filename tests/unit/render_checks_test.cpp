@@ -11,14 +11,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 using engine_test::channelMean;
 using engine_test::loadSceneText;
 using engine_test::renderScene;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double maskArea(const engine::Image& mask) {
     double covered = 0.0;
@@ -44,7 +43,7 @@ TEST(RenderChecks, OrthographicSphereMaskAreaIsPiRSquared) {
         "ortho_sphere");
     const auto result = renderScene(*scene, scene->settings, {}, true);
     const double pixelArea = (viewHeight / 200.0) * (viewHeight / 200.0);
-    const double expected = kPi * radius * radius / pixelArea;
+    const double expected = std::numbers::pi * radius * radius / pixelArea;
     EXPECT_NEAR(maskArea(result.mask), expected, 0.005 * expected);
 }
 
@@ -57,8 +56,8 @@ TEST(RenderChecks, PerspectiveSphereMaskAreaMatchesItsSilhouette) {
         "perspective_sphere");
     const auto result = renderScene(*scene, scene->settings, {}, true);
     const double planeRadius = std::tan(std::asin(radius / distance));
-    const double pixelsPerUnit = 100.0 / std::tan(fovDegrees * kPi / 360.0);
-    const double expected = kPi * std::pow(planeRadius * pixelsPerUnit, 2.0);
+    const double pixelsPerUnit = 100.0 / std::tan(fovDegrees * std::numbers::pi / 360.0);
+    const double expected = std::numbers::pi * std::pow(planeRadius * pixelsPerUnit, 2.0);
     EXPECT_NEAR(maskArea(result.mask), expected, 0.01 * expected);
 }
 

@@ -3,6 +3,7 @@
 
 #include <engine/scene_loader.h>
 
+#include "expect_contains.h"
 #include "scene_fakes.h"
 
 #include <glm/gtc/quaternion.hpp>
@@ -59,7 +60,6 @@ protected:
     fs::path dir_;
 };
 
-#define EXPECT_CONTAINS(haystack, needle) EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 const char* kFullScene = R"({
   "version": 1,

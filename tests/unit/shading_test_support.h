@@ -4,6 +4,8 @@
 // over a registry of the built-in types, and statistical checks of samplers against their
 // densities.
 
+#include "expect_contains.h"
+
 #include <engine/document.h>
 #include <engine/image.h>
 #include <engine/integrator.h>
@@ -107,9 +109,6 @@ inline Image blankImage(int width, int height, int channels) {
     image.pixels.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), 0.0f);
     return image;
 }
-
-#define EXPECT_CONTAINS(haystack, needle) \
-    EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "in: " << (haystack)
 
 inline glm::vec3 sphericalDirection(float cosTheta, float phi) {
     const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));

@@ -15,6 +15,7 @@ namespace engine {
 
 inline constexpr float kPi = 3.14159265358979323846f;
 inline constexpr float kInvPi = 1.0f / kPi;
+inline constexpr float kTwoPi = 2.0f * kPi;
 inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 inline float radians(float degrees) { return degrees * (kPi / 180.0f); }
