@@ -1,6 +1,8 @@
 // The primitive solids in their own frames: ray spans, inside tests, distance bounds, normals,
 // uvs and tight transformed bounds. See solid.h for each primitive's definition.
 
+#include "full_turn.h"
+
 #include <csg/polynomial.h>
 #include <csg/solid.h>
 
@@ -13,7 +15,6 @@ namespace csg {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 Boundary surface(double t, int face) {
     Boundary b;

@@ -1,5 +1,7 @@
 #include <csg/tessellate.h>
 
+#include "full_turn.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,7 +11,6 @@ namespace csg {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxSteps = 2048;  // per parameter direction of one patch
 
 // One parametric patch of a primitive's surface: (u, v) in [0, 1]^2 -> a local point on `face`.
