@@ -12,6 +12,8 @@
 
 #include "render_support.h"
 
+#include "violations_text.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,11 +87,7 @@ Mesh surfaceOf(const Brep& brep) {
     return mesh;
 }
 
-std::string describe(const BrepReport& report) {
-    std::string s;
-    for (const solid::Violation& v : report.violations) s += "  " + v.check + ": " + v.message + "\n";
-    return s;
-}
+using solid_test::describe;
 
 void expectCounts(const BrepReport& r, std::size_t V, std::size_t E, std::size_t F, std::size_t H, std::size_t B,
                   std::size_t P) {

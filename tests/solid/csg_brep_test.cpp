@@ -9,6 +9,8 @@
 
 #include <engine/error.h>
 
+#include "violations_text.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,11 +26,7 @@ using csg::Solid;
 
 Affine at(const glm::dvec3& t) { return Affine{glm::dmat3(1.0), t}; }
 
-std::string describe(const solid::BrepReport& report) {
-    std::string s;
-    for (const solid::Violation& v : report.violations) s += "  " + v.check + ": " + v.message + "\n";
-    return s;
-}
+using solid_test::describe;
 
 std::string errorOf(const Solid& s, solid::CsgBrepOptions options = {}) {
     try {

@@ -8,6 +8,8 @@
 
 #include <engine/error.h>
 
+#include "violations_text.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,11 +29,7 @@ double sphereDistance(const glm::dvec3& p, const glm::dvec3& c, double r) { retu
 
 Brep brepOf(const solid::Mesh& mesh) { return Brep::fromTriangles(mesh.points, mesh.indices); }
 
-std::string describe(const solid::BrepReport& report) {
-    std::string s;
-    for (const solid::Violation& v : report.violations) s += "  " + v.check + ": " + v.message + "\n";
-    return s;
-}
+using solid_test::describe;
 
 std::filesystem::path outputDir() {
     const std::filesystem::path dir = std::filesystem::path(SOLID_TEST_OUTPUT) / "level_set";

@@ -149,15 +149,15 @@ std::vector<std::size_t> identityOrder(std::size_t n) {
     return order;
 }
 
-struct Ray {
+struct ProbeRay {
     dvec3 o, d;
 };
 
 // Rays from outside the cube of the given side through it, and rays starting inside it.
-std::vector<Ray> randomRays(int count, double side, unsigned seed) {
+std::vector<ProbeRay> randomRays(int count, double side, unsigned seed) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::vector<Ray> rays;
+    std::vector<ProbeRay> rays;
     for (int i = 0; i < count; ++i) {
         const dvec3 target(0.5 * side * unit(random), 0.5 * side * unit(random), 0.5 * side * unit(random));
         dvec3 d(unit(random), unit(random), unit(random));
@@ -178,7 +178,7 @@ TEST(CsgGrouping, OperandOrderChangesNoAnswer) {
     EXPECT_EQ(written.depth(), reordered.depth());
     EXPECT_LE(written.depth(), 12u);  // ceil(log2 300) = 9 levels of grouping, then the part's own two
     csg::Workspace wa, wb;
-    for (const Ray& ray : randomRays(400, 8.0, 11)) {
+    for (const ProbeRay& ray : randomRays(400, 8.0, 11)) {
         const auto a = written.spans(ray.o, ray.d, 0.0, 100.0, wa);
         const auto b = reordered.spans(ray.o, ray.d, 0.0, 100.0, wb);
         ASSERT_EQ(a.size(), b.size());
@@ -204,7 +204,7 @@ TEST(CsgGrouping, RootUnionFrontToBackAgreesWithTheFullSpansAndHidesInnerSurface
     addParts(solid, balls, identityOrder(balls.size()), true);
     csg::Workspace workspace;
     int hits = 0;
-    for (const Ray& ray : randomRays(1000, 4.0, 13)) {
+    for (const ProbeRay& ray : randomRays(1000, 4.0, 13)) {
         const double near = solid.selfHitDistance();
         double expected = -1.0;
         for (const csg::Span& span : solid.spans(ray.o, ray.d, 0.0, 100.0, workspace)) {
@@ -238,7 +238,7 @@ TEST(CsgGrouping, DistanceBoundOfAUnionOfBallsIsTheNearestBall) {
     const std::vector<Ball> balls = randomBalls(500, 10.0, 0.6, 9);
     Solid solid;
     addParts(solid, balls, identityOrder(balls.size()), false);
-    for (const Ray& ray : randomRays(500, 12.0, 17)) {
+    for (const ProbeRay& ray : randomRays(500, 12.0, 17)) {
         double nearest = csg::kInf;
         for (const Ball& ball : balls) nearest = std::min(nearest, glm::length(ray.o - ball.centre) - ball.radius);
         EXPECT_NEAR(solid.distanceBound(ray.o), nearest, 1e-12);

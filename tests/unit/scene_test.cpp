@@ -11,7 +11,7 @@ using namespace engine;
 
 namespace {
 
-struct FakeMaterial : Material {
+struct StubMaterial : Material {
     glm::vec3 eval(const SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return {}; }
     float pdf(const SurfaceInteraction&, const glm::vec3&, const glm::vec3&) const override { return 0; }
     std::optional<BsdfSample> sample(const SurfaceInteraction&, const glm::vec3&, glm::vec2, float) const override {
@@ -20,7 +20,7 @@ struct FakeMaterial : Material {
     glm::vec3 albedo(const SurfaceInteraction&) const override { return {}; }
 };
 
-struct FakeCamera : Camera {
+struct StubCamera : Camera {
     Ray generateRay(const CameraSample&, float) const override { return {}; }
     float pixelSpreadAngle(int, int) const override { return 0; }
 };
@@ -35,7 +35,7 @@ struct FakeAreaLight : Light {
     Bounds3 prepared;
 };
 
-struct FakeEnvironment : Environment {
+struct StubEnvironment : Environment {
     std::optional<LightSample> sample(const glm::vec3&, glm::vec2) const override { return std::nullopt; }
     float pdf(const glm::vec3&, const glm::vec3&, const glm::vec3&) const override { return 0; }
 };
@@ -53,13 +53,13 @@ std::shared_ptr<const Shape> twoTriangles(std::vector<std::shared_ptr<const Mate
 
 struct SceneFixture : ::testing::Test {
     Scene scene;
-    std::shared_ptr<FakeMaterial> fallback = std::make_shared<FakeMaterial>();
-    std::shared_ptr<FakeMaterial> red = std::make_shared<FakeMaterial>();
-    std::shared_ptr<FakeMaterial> blue = std::make_shared<FakeMaterial>();
+    std::shared_ptr<StubMaterial> fallback = std::make_shared<StubMaterial>();
+    std::shared_ptr<StubMaterial> red = std::make_shared<StubMaterial>();
+    std::shared_ptr<StubMaterial> blue = std::make_shared<StubMaterial>();
 
     void SetUp() override {
         scene.defaultMaterial = fallback;
-        scene.cameras.push_back({"main", std::make_shared<FakeCamera>(), -1});
+        scene.cameras.push_back({"main", std::make_shared<StubCamera>(), -1});
         scene.geometries.push_back(std::make_shared<StaticGeometry>(twoTriangles({nullptr, blue})));
         scene.geometryNames.push_back("tris");
     }
@@ -131,7 +131,7 @@ TEST_F(SceneFixture, LightsComeBeforeEnvironmentAndGetSurfaces) {
     auto light = std::make_shared<FakeAreaLight>();
     light->surface = std::make_shared<MeshShape>(TriangleMesh{{{0, 5, 0}, {1, 5, 0}, {0, 5, 1}}, {}, {}, {0, 1, 2}, {}});
     scene.lights.push_back(light);
-    scene.environment = std::make_shared<FakeEnvironment>();
+    scene.environment = std::make_shared<StubEnvironment>();
     const EvaluatedScene evaluated = scene.evaluate(0.0);
     ASSERT_EQ(evaluated.lights.size(), 2u);
     EXPECT_EQ(evaluated.lights[0], light.get());
@@ -149,7 +149,7 @@ TEST_F(SceneFixture, LightsComeBeforeEnvironmentAndGetSurfaces) {
 
 TEST_F(SceneFixture, CameraSelection) {
     const int rig = addNode("rig", -1, {0, 0, 7});
-    scene.cameras.push_back({"side", std::make_shared<FakeCamera>(), rig});
+    scene.cameras.push_back({"side", std::make_shared<StubCamera>(), rig});
     EXPECT_EQ(scene.evaluate(0.0).camera, scene.cameras[0].camera.get());
     scene.settings.camera = "side";
     EvaluatedScene evaluated = scene.evaluate(0.0);
