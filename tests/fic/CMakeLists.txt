@@ -15,3 +15,16 @@ engine_add_test(fic_tests
   DEPENDS fic-tool
   LABELS fic
   SHARDS 2)
+
+# The OpenImageIO plugin fic.imageio.so: reading .fic files through OIIO, decode size hints,
+# broken files, and a .fic image texture in a rendered scene.
+engine_add_test(fic_imageio_tests
+  SOURCES imageio_test.cpp
+  LIBRARIES fic engine::core engine_test_support OpenImageIO::OpenImageIO
+  DEFINITIONS
+    FIC_TEST_IMAGES="${FIC_TEST_IMAGES}"
+    FIC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/fic"
+    FIC_IMAGEIO_DIR="${FIC_IMAGEIO_OUTPUT_DIRECTORY}"
+    ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
+  DEPENDS fic_imageio shapes
+  LABELS fic)

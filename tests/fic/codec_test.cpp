@@ -151,15 +151,7 @@ TEST(FicDecoder, TwiceSizeDecodeAgainstBilinearMagnification) {
 }
 
 TEST(FicColour, CodesYCbCrWithSubsampledChroma) {
-    const engine::Image grey = fic_test::loadImage("astronaut_256.png");
-    engine::Image colour(grey.width, grey.height, 3);
-    for (int y = 0; y < grey.height; ++y)
-        for (int x = 0; x < grey.width; ++x) {
-            const float v = grey.at(x, y)[0];
-            colour.at(x, y)[0] = v;
-            colour.at(x, y)[1] = 0.6f * v + 0.2f * float(x) / float(grey.width);
-            colour.at(x, y)[2] = 1.0f - v;
-        }
+    const engine::Image colour = fic_test::colourImage("astronaut_256.png");
     const fic::EncodeResult encoded = fic_test::encodeWithTolerance(colour, 6.0);
     ASSERT_EQ(encoded.encoded.colour, fic::ColourModel::YCbCr420);
     ASSERT_EQ(encoded.encoded.planes.size(), 3u);

@@ -1,3 +1,4 @@
+#include <engine/image.h>
 #include <engine/plugin_abi.h>
 #include <engine/plugin_host.h>
 
@@ -219,6 +220,8 @@ std::vector<LoadResult> PluginHost::loadDirectory(const fs::path& folder) {
 }
 
 void PluginHost::loadSearchPath(const std::vector<fs::path>& folders) {
+    // The image format plugins built beside the engine's (a .fic image texture) come with them.
+    addImageFormatPluginFolders(folders);
     std::string failures;
     for (const fs::path& folder : folders) {
         for (const LoadResult& result : loadDirectory(folder)) {
