@@ -85,11 +85,6 @@ ENGINE_API Image readImage(const std::filesystem::path& path);
 // stored, integer formats scaled to [0, 1], whatever colour space the file claims.
 ENGINE_API Image readDataImage(const std::filesystem::path& path);
 
-// Image format plugins of OpenImageIO (fic.imageio.so, docs/fic.md) live in the "imageio"
-// folder of an engine plugin folder. Appends <folder>/imageio of each given folder to OIIO's
-// plugin_searchpath attribute, once each; PluginHost::loadSearchPath calls it for its folders.
-ENGINE_API void addImageFormatPluginFolders(const std::vector<std::filesystem::path>& pluginFolders);
-
 // The result of comparing two images pixel by pixel, as `idiff -fail T -failpercent P` does.
 struct ImageComparison {
     std::size_t failingPixels = 0;  // pixels where some channel differs by more than the threshold

@@ -51,7 +51,8 @@ public:
     // Loads every "*.so" in a folder, in name order.
     std::vector<LoadResult> loadDirectory(const std::filesystem::path& folder);
     // Loads every folder of the search path; throws engine::Error listing every failure.
-    // Also gives OIIO the image format plugins of those folders (addImageFormatPluginFolders).
+    // Also appends the "imageio" subfolder of each, which holds OpenImageIO format plugins
+    // (fic.imageio.so), to OIIO's plugin_searchpath.
     void loadSearchPath(const std::vector<std::filesystem::path>& folders);
 
     const std::vector<LoadedLibrary>& libraries() const { return libraries_; }

@@ -174,23 +174,6 @@ Image readImage(const std::filesystem::path& path) {
 
 Image readDataImage(const std::filesystem::path& path) { return std::move(readStored(path).image); }
 
-void addImageFormatPluginFolders(const std::vector<std::filesystem::path>& pluginFolders) {
-    // OIIO looks the search path up again whenever a file's extension has no plugin yet, so
-    // folders added after the first image was read still count.
-    std::string searchPath(OIIO::get_string_attribute("plugin_searchpath"));
-    const auto contains = [&](const std::string& folder) {
-        return (":" + searchPath + ":").find(":" + folder + ":") != std::string::npos;
-    };
-    bool changed = false;
-    for (const std::filesystem::path& pluginFolder : pluginFolders) {
-        const std::string folder = (pluginFolder / "imageio").string();
-        if (contains(folder)) continue;
-        searchPath += (searchPath.empty() ? "" : ":") + folder;
-        changed = true;
-    }
-    if (changed) OIIO::attribute("plugin_searchpath", searchPath);
-}
-
 ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std::string>& attributeNames) {
     if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
     auto in = OIIO::ImageInput::open(path.string());

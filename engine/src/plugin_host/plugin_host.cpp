@@ -1,6 +1,7 @@
-#include <engine/image.h>
 #include <engine/plugin_abi.h>
 #include <engine/plugin_host.h>
+
+#include <OpenImageIO/imageio.h>
 
 #include <dlfcn.h>
 
@@ -219,8 +220,29 @@ std::vector<LoadResult> PluginHost::loadDirectory(const fs::path& folder) {
     return results;
 }
 
+namespace {
+
+// OpenImageIO format plugins (fic.imageio.so, docs/fic.md) live in the "imageio" subfolder of
+// an engine plugin folder, out of the way of loadDirectory, which takes every *.so for an
+// engine plugin. Appends that subfolder of each folder to OIIO's plugin_searchpath, once each.
+// OIIO searches the path again whenever a file's extension has no plugin yet, so folders added
+// after the first image was read still count.
+void addImageFormatPluginFolders(const std::vector<fs::path>& pluginFolders) {
+    std::string searchPath(OIIO::get_string_attribute("plugin_searchpath"));
+    bool changed = false;
+    for (const fs::path& pluginFolder : pluginFolders) {
+        const std::string folder = (pluginFolder / "imageio").string();
+        if ((":" + searchPath + ":").find(":" + folder + ":") != std::string::npos) continue;
+        searchPath += (searchPath.empty() ? "" : ":") + folder;
+        changed = true;
+    }
+    if (changed) OIIO::attribute("plugin_searchpath", searchPath);
+}
+
+}  // namespace
+
 void PluginHost::loadSearchPath(const std::vector<fs::path>& folders) {
-    // The image format plugins built beside the engine's (a .fic image texture) come with them.
+    // Image textures may then be in the formats of the OIIO plugins beside the engine's.
     addImageFormatPluginFolders(folders);
     std::string failures;
     for (const fs::path& folder : folders) {
