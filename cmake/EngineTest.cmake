@@ -47,6 +47,8 @@ function(engine_add_test name)
   target_compile_options(${name} PRIVATE ${ENGINE_TEST_COMPILE_OPTIONS})
   target_precompile_headers(${name} REUSE_FROM engine_test_headers)
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main)
+  # The helpers every kind of test may use (tests/support: processes, goldens, expectations).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   if(arg_INCLUDES)
     target_include_directories(${name} PRIVATE ${arg_INCLUDES})
   endif()

@@ -3,38 +3,18 @@
 
 #include "anim2d_test_support.h"
 
+#include "process_support.h"
+
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <string>
 #include <vector>
 
 namespace {
 
-struct RunResult {
-    int exitCode = -1;
-    std::string output;  // stdout and stderr
-};
+using RunResult = engine_test::Outcome;
 
-// Runs anim2d once per argument string, all at the same time (most of a run is starting and
-// ending the engine's libraries).
-std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) {
-    std::vector<FILE*> pipes;
-    for (const std::string& arguments : argumentLists)
-        pipes.push_back(popen((std::string(ANIM2D_BINARY) + " " + arguments + " 2>&1").c_str(), "r"));
-    std::vector<RunResult> results(pipes.size());
-    for (std::size_t i = 0; i < pipes.size(); ++i) {
-        if (!pipes[i]) continue;
-        std::array<char, 512> buffer{};
-        while (fgets(buffer.data(), int(buffer.size()), pipes[i])) results[i].output += buffer.data();
-        const int status = pclose(pipes[i]);
-        results[i].exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    return results;
-}
+std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) { return engine_test::runTogether(ANIM2D_BINARY, argumentLists); }
 
 TEST(Anim2dCommand, WritesMorphAndSpriteFramesAndRefusesBadInput) {
     const auto folder = anim2dtest::testFolder();
@@ -54,7 +34,7 @@ TEST(Anim2dCommand, WritesMorphAndSpriteFramesAndRefusesBadInput) {
         "morph " + images + "/camera_256.png " + images + "/coffee_256.png --lines " + f + "identity.json -o " + f + "many.png --frames 4",
     });
     ASSERT_EQ(runs.size(), 5u);
-    EXPECT_EQ(runs[0].exitCode, 0) << runs[0].output;
+    EXPECT_EQ(runs[0].status, 0) << runs[0].output;
     EXPECT_EQ(runs[0].output, "");
     // Along unmoved lines the ends are the two inputs: the command morphs the values the
     // files store, so 8-bit files come back bit for bit.
@@ -64,19 +44,19 @@ TEST(Anim2dCommand, WritesMorphAndSpriteFramesAndRefusesBadInput) {
     EXPECT_EQ(engine::readDataImage(folder / "morph_02.png").pixels, astronaut.pixels);
     EXPECT_TRUE(std::filesystem::exists(folder / "morph_01.png"));
 
-    EXPECT_EQ(runs[1].exitCode, 0) << runs[1].output;
+    EXPECT_EQ(runs[1].status, 0) << runs[1].output;
     EXPECT_NE(runs[1].output.find("wrote 3 frames of 8x8"), std::string::npos) << runs[1].output;
     const engine::Image last = engine::readImage(folder / "dots_002.png");
     EXPECT_NEAR(last.at(6, 6)[0], 1.0f, 1e-6f);  // the dot has moved to the far corner
     EXPECT_NEAR(last.at(0, 0)[0], 0.0f, 1e-6f);
 
-    EXPECT_EQ(runs[2].exitCode, 1) << runs[2].output;
+    EXPECT_EQ(runs[2].status, 1) << runs[2].output;
     EXPECT_NE(runs[2].output.find("bad_lines.json:2:2: weigths: unknown key"), std::string::npos) << runs[2].output;
     EXPECT_EQ(runs[2].output.find("error: error:"), std::string::npos) << runs[2].output;
     EXPECT_FALSE(std::filesystem::exists(folder / "bad.png"));
-    EXPECT_EQ(runs[3].exitCode, 2) << runs[3].output;
+    EXPECT_EQ(runs[3].status, 2) << runs[3].output;
     EXPECT_NE(runs[3].output.find("expected 2 input files, got 1"), std::string::npos) << runs[3].output;
-    EXPECT_EQ(runs[4].exitCode, 1) << runs[4].output;
+    EXPECT_EQ(runs[4].status, 1) << runs[4].output;
     EXPECT_NE(runs[4].output.find("need a run of '#'"), std::string::npos) << runs[4].output;
 }
 

@@ -1,15 +1,12 @@
 // The fic command end to end: encode, decode and info, their messages and exit codes.
 
 #include "fic_test_support.h"
+#include "process_support.h"
 
 #include <fic/colour.h>
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -17,29 +14,11 @@
 
 namespace {
 
-struct RunResult {
-    int exitCode = -1;
-    std::string output;  // stdout and stderr
-};
+using RunResult = engine_test::Outcome;
 
-// Runs fic once per argument string, all at the same time (most of a run is starting and
-// ending the engine's libraries).
-std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) {
-    std::vector<FILE*> pipes;
-    for (const std::string& arguments : argumentLists)
-        pipes.push_back(popen((std::string(FIC_BINARY) + " " + arguments + " 2>&1").c_str(), "r"));
-    std::vector<RunResult> results(pipes.size());
-    for (std::size_t i = 0; i < pipes.size(); ++i) {
-        if (!pipes[i]) continue;
-        std::array<char, 512> buffer{};
-        while (fgets(buffer.data(), int(buffer.size()), pipes[i])) results[i].output += buffer.data();
-        const int status = pclose(pipes[i]);
-        results[i].exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    return results;
-}
+std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) { return engine_test::runTogether(FIC_BINARY, argumentLists); }
 
-RunResult run(const std::string& arguments) { return runAll({arguments}).front(); }
+RunResult run(const std::string& arguments) { return engine_test::runOnce(FIC_BINARY, arguments); }
 
 std::string path(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
@@ -58,13 +37,13 @@ TEST(FicCli, EncodesDecodesAndDescribesAFile) {
     const std::filesystem::path fic = fic_test::outputFolder() / "cli-camera.fic";
     const std::filesystem::path png = fic_test::outputFolder() / "cli-camera.png";
     const RunResult encode = run("encode " + path(fic_test::imagePath("camera_256.png")) + " -o " + path(fic) + " --ratio 10");
-    ASSERT_EQ(encode.exitCode, 0) << encode.output;
+    ASSERT_EQ(encode.status, 0) << encode.output;
     EXPECT_LE(std::filesystem::file_size(fic), std::uintmax_t(256 * 256 / 10));
     const std::optional<double> reported = numberBetween(encode.output, "PSNR ", " dB");
     ASSERT_TRUE(reported) << encode.output;
 
     const RunResult decode = run("decode " + path(fic) + " -o " + path(png));
-    ASSERT_EQ(decode.exitCode, 0) << decode.output;
+    ASSERT_EQ(decode.status, 0) << decode.output;
     EXPECT_TRUE(numberBetween(decode.output, "256x256, ", " iterations")) << decode.output;
     const engine::Image decoded = engine::readDataImage(png);
     ASSERT_EQ(decoded.channels, 1);
@@ -72,7 +51,7 @@ TEST(FicCli, EncodesDecodesAndDescribesAFile) {
     EXPECT_NEAR(measured, *reported, 0.1);  // the PNG holds the decoded 8-bit levels
 
     const RunResult info = run("info " + path(fic));
-    ASSERT_EQ(info.exitCode, 0) << info.output;
+    ASSERT_EQ(info.status, 0) << info.output;
     EXPECT_NE(info.output.find("256x256"), std::string::npos) << info.output;
     EXPECT_NE(info.output.find("grey"), std::string::npos) << info.output;
     EXPECT_NE(info.output.find("ranges"), std::string::npos) << info.output;
@@ -80,13 +59,13 @@ TEST(FicCli, EncodesDecodesAndDescribesAFile) {
 
 TEST(FicCli, DecodesAtAScaleOrAWidth) {
     const std::filesystem::path fic = fic_test::outputFolder() / "cli-coffee.fic";
-    ASSERT_EQ(run("encode " + path(fic_test::imagePath("coffee_256.png")) + " -o " + path(fic) + " --tolerance 10 --quiet").exitCode, 0);
+    ASSERT_EQ(run("encode " + path(fic_test::imagePath("coffee_256.png")) + " -o " + path(fic) + " --tolerance 10 --quiet").status, 0);
     const std::filesystem::path twice = fic_test::outputFolder() / "cli-coffee-2x.png";
     const RunResult scaled = run("decode " + path(fic) + " -o " + path(twice) + " --scale 2 --iterations 8");
-    ASSERT_EQ(scaled.exitCode, 0) << scaled.output;
+    ASSERT_EQ(scaled.status, 0) << scaled.output;
     EXPECT_EQ(engine::readDataImage(twice).width, 512);
     const std::filesystem::path wide = fic_test::outputFolder() / "cli-coffee-w300.png";
-    ASSERT_EQ(run("decode " + path(fic) + " -o " + path(wide) + " --width 300 --quiet").exitCode, 0);
+    ASSERT_EQ(run("decode " + path(fic) + " -o " + path(wide) + " --width 300 --quiet").status, 0);
     const engine::Image w300 = engine::readDataImage(wide);
     EXPECT_EQ(w300.width, 300);
     EXPECT_EQ(w300.height, 300);
@@ -113,7 +92,7 @@ TEST(FicCli, WrongCommandLinesExitWithTwo) {
     for (const auto& c : cases) arguments.push_back(c.first);
     const std::vector<RunResult> results = runAll(arguments);
     for (std::size_t i = 0; i < results.size(); ++i) {
-        EXPECT_EQ(results[i].exitCode, 2) << arguments[i] << "\n" << results[i].output;
+        EXPECT_EQ(results[i].status, 2) << arguments[i] << "\n" << results[i].output;
         EXPECT_NE(results[i].output.find(cases[i].second), std::string::npos) << arguments[i] << "\n" << results[i].output;
     }
 }
@@ -122,16 +101,16 @@ TEST(FicCli, BadFilesExitWithOneAndSayWhy) {
     const std::filesystem::path notFic = fic_test::outputFolder() / "cli-not-a.fic";
     std::ofstream(notFic) << "hello, I am text";
     const RunResult info = run("info " + path(notFic));
-    EXPECT_EQ(info.exitCode, 1) << info.output;
+    EXPECT_EQ(info.status, 1) << info.output;
     EXPECT_NE(info.output.find("not a .fic file"), std::string::npos) << info.output;
     const RunResult decode = run("decode " + path(notFic) + " -o " + path(fic_test::outputFolder() / "never.png"));
-    EXPECT_EQ(decode.exitCode, 1) << decode.output;
+    EXPECT_EQ(decode.status, 1) << decode.output;
     EXPECT_FALSE(std::filesystem::exists(fic_test::outputFolder() / "never.png"));
     const RunResult missing = run("encode " + path(fic_test::outputFolder() / "missing.png") + " -o " + path(notFic));
-    EXPECT_EQ(missing.exitCode, 1) << missing.output;
+    EXPECT_EQ(missing.status, 1) << missing.output;
     EXPECT_NE(missing.output.find("file not found"), std::string::npos) << missing.output;
     const RunResult badOutput = run("decode x.fic -o " + path(fic_test::outputFolder() / "no-such-folder" / "out.png"));
-    EXPECT_EQ(badOutput.exitCode, 1) << badOutput.output;
+    EXPECT_EQ(badOutput.status, 1) << badOutput.output;
     EXPECT_NE(badOutput.output.find("does not exist"), std::string::npos) << badOutput.output;
 }
 

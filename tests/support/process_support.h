@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
@@ -86,5 +88,25 @@ inline Outcome runProgram(const std::string& program, const std::vector<std::str
     const std::filesystem::path log = folder / "log.txt";
     return finishProgram(startProgram(program, arguments, log, unset), log);
 }
+
+// Runs `program` once per line of arguments (a shell command line's words after the program),
+// all at the same time: a run of one of the engine's commands spends most of its time starting
+// and ending the engine's libraries. Returns each run's status and output, in order.
+inline std::vector<Outcome> runTogether(const std::string& program, const std::vector<std::string>& argumentLines) {
+    std::vector<FILE*> pipes;
+    for (const std::string& arguments : argumentLines) pipes.push_back(popen((program + " " + arguments + " 2>&1").c_str(), "r"));
+    std::vector<Outcome> outcomes(pipes.size());
+    for (std::size_t i = 0; i < pipes.size(); ++i) {
+        if (!pipes[i]) continue;
+        std::array<char, 512> buffer{};
+        while (fgets(buffer.data(), int(buffer.size()), pipes[i])) outcomes[i].output += buffer.data();
+        const int status = pclose(pipes[i]);
+        outcomes[i].status = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+    }
+    return outcomes;
+}
+
+// One run of `program`, as runTogether.
+inline Outcome runOnce(const std::string& program, const std::string& arguments) { return runTogether(program, {arguments}).front(); }
 
 }  // namespace engine_test

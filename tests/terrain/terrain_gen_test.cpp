@@ -5,43 +5,21 @@
 
 #include <engine/image.h>
 
+#include "process_support.h"
+
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace {
 
-struct RunResult {
-    int exitCode = -1;
-    std::string output;  // stdout and stderr
-};
+using RunResult = engine_test::Outcome;
 
-// Runs terrain-gen once per argument string, all at the same time (each process spends most
-// of its second starting and ending the engine's libraries, not computing).
-std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) {
-    std::vector<FILE*> pipes;
-    for (const std::string& arguments : argumentLists) {
-        const std::string command = std::string(TERRAIN_GEN_BINARY) + " " + arguments + " 2>&1";
-        pipes.push_back(popen(command.c_str(), "r"));
-    }
-    std::vector<RunResult> results(pipes.size());
-    for (std::size_t i = 0; i < pipes.size(); ++i) {
-        if (!pipes[i]) continue;
-        std::array<char, 512> buffer{};
-        while (fgets(buffer.data(), int(buffer.size()), pipes[i])) results[i].output += buffer.data();
-        const int status = pclose(pipes[i]);
-        results[i].exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    return results;
-}
+std::vector<RunResult> runAll(const std::vector<std::string>& argumentLists) { return engine_test::runTogether(TERRAIN_GEN_BINARY, argumentLists); }
 
-RunResult run(const std::string& arguments) { return runAll({arguments}).front(); }
+RunResult run(const std::string& arguments) { return engine_test::runOnce(TERRAIN_GEN_BINARY, arguments); }
 
 std::filesystem::path outputFolder() {
     const std::filesystem::path folder = std::filesystem::path(TERRAIN_TEST_OUTPUT);
@@ -52,7 +30,7 @@ std::filesystem::path outputFolder() {
 TEST(TerrainGen, WritesTheGeneratorsHeightsAsFloatExr) {
     const std::filesystem::path file = outputFolder() / "heights.exr";
     const RunResult r = run("--size 129 --H 0.9 --d 12 --seed 5 --boundary wrap -o " + file.string());
-    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ASSERT_EQ(r.status, 0) << r.output;
     const engine::Image image = engine::readImage(file);
     ASSERT_EQ(image.width, 129);
     ASSERT_EQ(image.height, 129);
@@ -70,7 +48,7 @@ TEST(TerrainGen, WritesTheGeneratorsHeightsAsFloatExr) {
 TEST(TerrainGen, Writes16BitPngSpanningTheHeights) {
     const std::filesystem::path file = outputFolder() / "heights.png";
     const RunResult r = run("--size 65 --seed 2 -o " + file.string());
-    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("heights"), std::string::npos);
     const engine::Image image = engine::readImage(file);
     ASSERT_EQ(image.width, 65);
@@ -100,10 +78,10 @@ TEST(TerrainGen, BadOptionsNameTheOption) {
     argumentLists.push_back("--size 65 -o " + (outputFolder() / "missing-folder" / "x.exr").string());
     const std::vector<RunResult> results = runAll(argumentLists);
     for (std::size_t i = 0; i < std::size(cases); ++i) {
-        EXPECT_EQ(results[i].exitCode, 2) << cases[i].arguments << "\n" << results[i].output;
+        EXPECT_EQ(results[i].status, 2) << cases[i].arguments << "\n" << results[i].output;
         EXPECT_NE(results[i].output.find(cases[i].message), std::string::npos) << cases[i].arguments << "\n" << results[i].output;
     }
-    EXPECT_EQ(results.back().exitCode, 1) << results.back().output;
+    EXPECT_EQ(results.back().status, 1) << results.back().output;
     EXPECT_FALSE(std::filesystem::exists(outputFolder() / "never.exr"));
 }
 
