@@ -54,3 +54,28 @@ if(TARGET physics_core)
   add_executable(cloth_bench cloth_bench.cpp)
   target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
 endif()
+
+# Each benchmark run once at a tiny size by the test suite (label bench), so that none stops
+# building or running unnoticed; the figures of such a run mean nothing and nothing asserts
+# them (docs/benchmarks.md has the real runs).
+if(ENGINE_BUILD_TESTS)
+  set(bench_smoke_runs
+    "ray_bench --grid 16 --width 32 --height 24 --repeats 1"
+    "deform_bench --grid 16 --frames 2 --rays 1000"
+    "shading_bench --benchmark_min_time=0.01"
+    "viewer_bench --width 32 --height 24 --frames 2 --grid 16 --samples 1"
+    "terrain_bench --repeats 1"
+    "csg_bench --width 32 --height 24 --repeats 1 --no-povray"
+    "fic_bench --ratios 16 --repeats 1"
+    "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
+    "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
+    "cloth_bench --benchmark_filter=Cloth/64")
+  foreach(run ${bench_smoke_runs})
+    separate_arguments(arguments UNIX_COMMAND "${run}")
+    list(POP_FRONT arguments bench)
+    if(TARGET ${bench})
+      add_test(NAME bench/${bench} COMMAND ${bench} ${arguments})
+      set_tests_properties(bench/${bench} PROPERTIES LABELS bench)
+    endif()
+  endforeach()
+endif()
