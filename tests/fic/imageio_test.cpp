@@ -129,7 +129,10 @@ TEST(FicImageIO, CorruptFileIsAnError) {
 }
 
 TEST(FicImageIO, SceneImageTextureMayBeAFicFile) {
-    const fs::path fic = ficFile(true);
+    // A fresh copy: the engine's texture cache keys its converted copies by path, size and
+    // modification time, and a cache hit would not read the .fic file at all.
+    const fs::path fic = fic_test::outputFolder() / "imageio_texture.fic";
+    fs::copy_file(ficFile(true), fic, fs::copy_options::overwrite_existing);
     // The same pixels as a PNG: the two renders must agree exactly.
     engine::Image decoded = fic::decode(fic::readFile(fic)).image;
     const fs::path png = fic_test::outputFolder() / "imageio_colour.png";
