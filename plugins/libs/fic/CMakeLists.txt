@@ -18,7 +18,10 @@ set(FIC_TEST_IMAGES "${PROJECT_SOURCE_DIR}/tests/data/images" CACHE PATH "Folder
 set(FIC_IMAGEIO_OUTPUT_DIRECTORY ${ENGINE_PLUGIN_OUTPUT_DIRECTORY}/imageio CACHE INTERNAL "")
 add_library(fic_imageio MODULE imageio/fic_imageio.cpp)
 target_link_libraries(fic_imageio PRIVATE fic OpenImageIO::OpenImageIO)
+# Built by default although its folder is not (plugins/libs/CMakeLists.txt): scenes may use .fic
+# image textures without naming anything that would build it.
 set_target_properties(fic_imageio PROPERTIES
+  EXCLUDE_FROM_ALL FALSE
   PREFIX ""
   OUTPUT_NAME fic.imageio
   LIBRARY_OUTPUT_DIRECTORY ${FIC_IMAGEIO_OUTPUT_DIRECTORY})
