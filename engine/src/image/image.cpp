@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <system_error>
 
 namespace engine {
@@ -133,23 +134,37 @@ struct StoredImage {
     int alphaChannel = -1;
 };
 
-StoredImage readStored(const std::filesystem::path& path) {
+// Opens an image file whose header sizes (its pixels' and, for a tile, the whole picture's)
+// are within the limits, checked before anything is allocated; errors name the file.
+std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
-    // The header's size, checked before the pixels are allocated; the error names the file.
     try {
         checkImageSize(spec.width, spec.height);
+        checkImageSize(spec.full_width, spec.full_height);
     } catch (const Error& e) {
         throw Error(path.string() + ": " + e.what());
     }
+    return in;
+}
+
+// Every channel of an opened image as floats (integer formats scaled to [0, 1]).
+Image readPixels(OIIO::ImageInput& in, const std::filesystem::path& path) {
+    const OIIO::ImageSpec& spec = in.spec();
+    Image image(spec.width, spec.height, spec.nchannels);
+    image.channelNames = spec.channelnames;
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+        throw Error(path.string() + ": cannot read image: " + in.geterror());
+    return image;
+}
+
+StoredImage readStored(const std::filesystem::path& path) {
+    const std::unique_ptr<OIIO::ImageInput> in = openImage(path);
+    const OIIO::ImageSpec& spec = in->spec();
     StoredImage stored;
-    stored.image = Image(spec.width, spec.height, spec.nchannels);
-    stored.image.channelNames = spec.channelnames;
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, stored.image.pixels.data())) {
-        throw Error(path.string() + ": cannot read image: " + in->geterror());
-    }
+    stored.image = readPixels(*in, path);
     stored.integer = !spec.format.is_floating_point();
     stored.colorSpace = spec.get_string_attribute("oiio:ColorSpace", stored.integer ? "sRGB" : "Linear");
     stored.alphaChannel = spec.alpha_channel;
@@ -175,23 +190,12 @@ Image readImage(const std::filesystem::path& path) {
 Image readDataImage(const std::filesystem::path& path) { return std::move(readStored(path).image); }
 
 ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std::string>& attributeNames) {
-    if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
+    const std::unique_ptr<OIIO::ImageInput> in = openImage(path);
     const OIIO::ImageSpec& spec = in->spec();
-    try {
-        checkImageSize(spec.width, spec.height);
-        checkImageSize(spec.full_width, spec.full_height);
-    } catch (const Error& e) {
-        throw Error(path.string() + ": " + e.what());
-    }
     ImageTile tile;
     tile.window = {spec.x - spec.full_x, spec.y - spec.full_y, spec.width, spec.height};
     tile.fullWidth = spec.full_width, tile.fullHeight = spec.full_height;
-    tile.image = Image(spec.width, spec.height, spec.nchannels);
-    tile.image.channelNames = spec.channelnames;
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, tile.image.pixels.data()))
-        throw Error(path.string() + ": cannot read image: " + in->geterror());
+    tile.image = readPixels(*in, path);
     for (const std::string& name : attributeNames) tile.attributes.emplace_back(name, spec.get_string_attribute(name));
     return tile;
 }
