@@ -9,6 +9,7 @@ target_link_libraries(deform_bench PRIVATE engine::core TBB::tbb)
 if(TARGET terrain)
   add_executable(terrain_bench terrain_bench.cpp)
   target_link_libraries(terrain_bench PRIVATE terrain_generator engine::core)
+  target_compile_definitions(terrain_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(terrain_bench engine_plugins)
 endif()
 
@@ -64,7 +65,7 @@ if(ENGINE_BUILD_TESTS)
     "deform_bench --grid 16 --frames 2 --rays 1000"
     "shading_bench --benchmark_min_time=0.01"
     "viewer_bench --width 32 --height 24 --frames 2 --grid 16 --samples 1"
-    "terrain_bench --repeats 1"
+    "terrain_bench --repeats 1 --no-numpy"
     "csg_bench --width 32 --height 24 --repeats 1 --no-povray"
     "fic_bench --ratios 16 --repeats 1"
     "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"

@@ -201,6 +201,123 @@ TEST(TerrainDeterminism, SameHeightsForEveryThreadCountAndRun) {
     }
 }
 
+// The method as docs/terrain.md states it, written plainly and apart from the generator: a
+// standard normal by the ziggurat with every wedge decided by deterministicExp and the tail by
+// Marsaglia's method, each point's r from its own stream, every stage's square step and then
+// its diamond step over the whole grid, one point at a time. The generator (row batches,
+// vector loops, the multi-stage sweep, threads, the library's exp deciding wedges) must give
+// these heights bit for bit.
+double plainStandardNormal(terrain::SplitMix64& stream) {
+    const terrain::ZigguratTables& z = terrain::kZiggurat;
+    std::uint64_t bits = stream.next();
+    for (;;) {
+        const int layer = int(bits & 127u);
+        const double u = 2.0 * terrain::uniformOpen(bits) - 1.0;
+        if (std::fabs(u) < z.ratio[layer]) return u * z.x[layer];
+        if (layer == 0) {
+            const double R = terrain::ZigguratTables::kTailStart;
+            double x = 0.0, y = 0.0;
+            do {
+                x = terrain::deterministicLog(terrain::uniformOpen(stream.next())) / R;
+                y = terrain::deterministicLog(terrain::uniformOpen(stream.next()));
+            } while (-2.0 * y < x * x);
+            return u < 0.0 ? x - R : R - x;
+        }
+        const double x = u * z.x[layer];
+        const double f0 = terrain::deterministicExp(-0.5 * (z.x[layer] * z.x[layer] - x * x));
+        const double f1 = terrain::deterministicExp(-0.5 * (z.x[layer + 1] * z.x[layer + 1] - x * x));
+        if (f1 + terrain::uniformOpen(stream.next()) * (f0 - f1) < 1.0) return x;
+        bits = stream.next();
+    }
+}
+
+HeightGrid plainDiamondSquare(const FractalParams& p) {
+    HeightGrid grid(p.exponent);
+    const int n = grid.size - 1;
+    const bool wrap = p.boundary == Boundary::Wrap;
+    const std::uint64_t base = terrain::streamBase(p.seed);
+    const auto r = [&](int x, int y, int stage) {
+        terrain::SplitMix64 stream = terrain::pointStreamFromBase(base, std::uint64_t(y) * std::uint64_t(grid.size) + std::uint64_t(x));
+        return float(terrain::stageDeviation(p, stage) * plainStandardNormal(stream));
+    };
+    if (wrap) {
+        grid.at(0, 0) = grid.at(n, 0) = grid.at(0, n) = grid.at(n, n) = r(0, 0, 0);
+    } else {
+        for (const int y : {0, n})
+            for (const int x : {0, n}) grid.at(x, y) = r(x, y, 0);
+    }
+    for (int stage = 1; stage <= p.exponent; ++stage) {
+        const int half = n >> stage, step = 2 * half;
+        for (int y = half; y < n; y += step)
+            for (int x = half; x < n; x += step)
+                grid.at(x, y) = (grid.at(x - half, y - half) + grid.at(x + half, y - half) + grid.at(x - half, y + half) +
+                                 grid.at(x + half, y + half)) * 0.25f + r(x, y, stage);
+        for (int y = 0; y <= (wrap ? n - half : n); y += half) {
+            for (int x = (y / half) % 2 == 0 ? half : 0; x <= (wrap ? n - half : n); x += step) {
+                // Left, right, up, down: 4 inside, 3 on an edge, or wrapped around.
+                float sum = 0.0f;
+                int count = 0;
+                const int neighbours[4][2] = {{x - half, y}, {x + half, y}, {x, y - half}, {x, y + half}};
+                const bool inside = x > 0 && x < n && y > 0 && y < n;
+                for (const auto& [px, py] : neighbours) {
+                    if (inside || wrap) {
+                        const float value = inside ? grid.at(px, py) : grid.at((px + n) % n, (py + n) % n);
+                        sum = count == 0 ? value : sum + value;
+                        ++count;
+                    } else if (px >= 0 && px <= n && py >= 0 && py <= n) {
+                        sum += grid.at(px, py), ++count;
+                    }
+                }
+                grid.at(x, y) = (count == 4 ? sum * 0.25f : sum / float(count)) + r(x, y, stage);
+            }
+        }
+        if (wrap) {
+            for (int i = 0; i <= n; i += half) grid.at(n, i) = grid.at(0, i), grid.at(i, n) = grid.at(i, 0);
+        }
+    }
+    return grid;
+}
+
+TEST(TerrainDeterminism, SameHeightsAsAPlainImplementation) {
+    // Sizes from 3^2 to 2049^2 (the sweep's bands, and rows longer than a batch of normals),
+    // both boundaries, one thread and several, rough and smooth.
+    for (const Boundary boundary : {Boundary::Edge, Boundary::Wrap}) {
+        for (int exponent = 1; exponent <= 11; ++exponent) {
+            const FractalParams p = params(exponent, exponent % 2 ? 0.7 : 1.6, 12.0, std::uint64_t(100 + exponent), boundary);
+            const HeightGrid expected = plainDiamondSquare(p);
+            for (const int threads : {1, 2}) {
+                if (exponent == 11 && threads == 2) continue;  // the same code as for smaller grids
+                FractalParams q = p;
+                q.threads = threads;
+                const HeightGrid grid = terrain::generate(q);
+                ASSERT_EQ(grid.heights.size(), expected.heights.size());
+                std::size_t differing = 0;
+                for (std::size_t i = 0; i < grid.heights.size(); ++i)
+                    differing += std::memcmp(&grid.heights[i], &expected.heights[i], sizeof(float)) != 0;
+                EXPECT_EQ(differing, 0u) << "exponent " << exponent << (boundary == Boundary::Wrap ? " wrap" : " edge")
+                                         << ", " << threads << " threads";
+            }
+        }
+    }
+}
+
+TEST(TerrainDeterminism, BatchedNormalsEqualOneByOne) {
+    // Enough points for about 2,400 wedge cases and 115 tail ones.
+    constexpr int kCount = 200'000;
+    const std::uint64_t base = terrain::streamBase(9), first = 12'345, step = 3;
+    std::vector<float> batch(kCount);
+    terrain::pointNormals(base, first, step, kCount, 2.5, batch.data());
+    int differing = 0, tail = 0;
+    for (int i = 0; i < kCount; ++i) {
+        terrain::SplitMix64 stream = terrain::pointStreamFromBase(base, first + std::uint64_t(i) * step);
+        const float expected = float(2.5 * plainStandardNormal(stream));
+        differing += std::memcmp(&expected, &batch[std::size_t(i)], sizeof(float)) != 0;
+        tail += std::fabs(expected) > 2.5 * terrain::ZigguratTables::kTailStart;
+    }
+    EXPECT_EQ(differing, 0);
+    EXPECT_GT(tail, 50);
+}
+
 // FNV-1a over the heights' bytes.
 std::uint64_t checksum(const HeightGrid& grid) {
     std::uint64_t hash = 0xCBF29CE484222325ull;

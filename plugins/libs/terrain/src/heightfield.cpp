@@ -8,8 +8,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace terrain {
@@ -28,7 +31,19 @@ HeightGrid::HeightGrid(int exponent) {
         throw engine::Error("grid exponent " + std::to_string(exponent) + " is outside [" +
                             std::to_string(kMinExponent) + ", " + std::to_string(kMaxExponent) + "]");
     size = sizeForExponent(exponent);
-    heights.assign(std::size_t(size) * std::size_t(size), 0.0f);
+    const std::size_t count = std::size_t(size) * std::size_t(size);
+    heights.reserve(count);
+#ifdef MADV_HUGEPAGE
+    // Large grids in 2 MB pages where the kernel allows it (transparent huge pages, "madvise"
+    // mode): touching 64 MB of fresh 4 KB pages costs 16,000 page faults, which took longer
+    // than generating the 4097^2 terrain. Only the advice; the pages are as before otherwise.
+    constexpr std::uintptr_t kHugePage = std::uintptr_t(2) << 20;
+    const auto begin = reinterpret_cast<std::uintptr_t>(heights.data());
+    const std::uintptr_t alignedBegin = (begin + kHugePage - 1) & ~(kHugePage - 1);
+    const std::uintptr_t alignedEnd = (begin + count * sizeof(float)) & ~(kHugePage - 1);
+    if (alignedEnd > alignedBegin) madvise(reinterpret_cast<void*>(alignedBegin), alignedEnd - alignedBegin, MADV_HUGEPAGE);
+#endif
+    heights.assign(count, 0.0f);
 }
 
 int HeightGrid::exponent() const { return exponentForSize(size); }
@@ -80,6 +95,166 @@ float displacement(std::uint64_t base, std::size_t index, double deviation) {
     return float(deviation * standardNormal(stream));
 }
 
+// The mean-plus-displacement loops over a row's points, also compiled for x86-64-v4 (see
+// pointNormals in random.cpp: the same bits either way). The points written are never the
+// ones read (they are a stage's new points, the neighbours older ones or the other kind), so
+// the pointers may be restrict even where two of them are the same row.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define TERRAIN_ROW_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define TERRAIN_ROW_CLONES
+#endif
+
+// Square step of `count` centres x = half, half + 2 half, ...: the mean of the 4 corners (rows
+// above and below, half to either side) plus r[k]. kHalf > 0 fixes the spacing at compile
+// time, so that the strided loads become vector shuffles for the finest stages, which hold
+// most of the points; kHalf = 0 takes it from `half`.
+template <int kHalf>
+TERRAIN_ROW_CLONES void addSquareMeans(const float* __restrict above, const float* __restrict below,
+                                       float* __restrict centre, int half, int count, const float* __restrict r) {
+    if constexpr (kHalf > 0) half = kHalf;
+    const int step = 2 * half;
+    for (int k = 0; k < count; ++k) {
+        const int x = half + k * step;
+        const float mean = (above[x - half] + above[x + half] + below[x - half] + below[x + half]) * 0.25f;
+        centre[x] = mean + r[k];
+    }
+}
+
+// Diamond step of `count` points x = first, first + 2 half, ... that have all 4 neighbours:
+// left and right on their own row, up and down on the rows half above and below.
+template <int kHalf>
+TERRAIN_ROW_CLONES void addDiamondMeans(const float* __restrict row, const float* __restrict up,
+                                        const float* __restrict down, float* __restrict out, int first, int half,
+                                        int count, const float* __restrict r) {
+    if constexpr (kHalf > 0) half = kHalf;
+    const int step = 2 * half;
+    for (int k = 0; k < count; ++k) {
+        const int x = first + k * step;
+        const float mean = (((row[x - half] + row[x + half]) + up[x]) + down[x]) * 0.25f;
+        out[x] = mean + r[k];
+    }
+}
+
+void squareMeans(const float* above, const float* below, float* centre, int half, int count, const float* r) {
+    switch (half) {
+        case 1: return addSquareMeans<1>(above, below, centre, half, count, r);
+        case 2: return addSquareMeans<2>(above, below, centre, half, count, r);
+        default: return addSquareMeans<0>(above, below, centre, half, count, r);
+    }
+}
+
+void diamondMeans(const float* row, const float* up, const float* down, float* out, int first, int half, int count,
+                  const float* r) {
+    switch (half) {
+        case 1: return addDiamondMeans<1>(row, up, down, out, first, half, count, r);
+        case 2: return addDiamondMeans<2>(row, up, down, out, first, half, count, r);
+        default: return addDiamondMeans<0>(row, up, down, out, first, half, count, r);
+    }
+}
+
+// One stage of diamond-square on a grid: which points it sets and how. Every point draws r
+// from its own stream (keyed by its index), so rows may be done in any order that has their
+// neighbours ready, and each row's points are done together.
+struct DiamondSquareStage {
+    float* h;
+    int n;  // size - 1
+    std::size_t size;
+    int half;  // n >> stage
+    int step;  // 2 * half
+    double deviation;
+    std::uint64_t base;  // streamBase(seed)
+    bool wrap;
+
+    std::size_t index(int x, int y) const { return std::size_t(y) * size + std::size_t(x); }
+    float* row(int y) const { return h + index(0, y); }
+    int squareRows() const { return n / step; }                     // y = half + i * step
+    int diamondRows() const { return wrap ? n / half : n / half + 1; }  // y = i * half
+
+    // `scratch` holds n / 2 + 1 floats.
+    void squareRow(int y, float* scratch) const {
+        const int count = n / step;
+        pointNormals(base, index(half, y), std::uint64_t(step), count, deviation, scratch);
+        squareMeans(row(y - half), row(y + half), row(y), half, count, scratch);
+    }
+
+    // Rows that are multiples of step have points at x = half, half + step, ...; the others at
+    // x = 0, step, ... With wrapping, column n is left to copy column 0.
+    void diamondRow(int y, float* scratch) const {
+        const int first = (y / half) % 2 == 0 ? half : 0;
+        const int count = ((wrap ? n - 1 : n) - first) / step + 1;
+        pointNormals(base, index(first, y), std::uint64_t(step), count, deviation, scratch);
+        // Points with 4 neighbours inside the grid: all of them, but those on the border.
+        int inside = 0, insideEnd = 0;
+        if (y > 0 && y < n) {
+            inside = first == 0 ? 1 : 0;
+            insideEnd = first + (count - 1) * step == n ? count - 1 : count;
+        }
+        if (insideEnd > inside) {
+            diamondMeans(row(y), row(y - half), row(y + half), row(y), first + inside * step, half, insideEnd - inside,
+                         scratch + inside);
+        }
+        for (int k = 0; k < count; ++k) {
+            if (k >= inside && k < insideEnd) continue;
+            const int x = first + k * step;
+            h[index(x, y)] = borderMean(x, y) + scratch[k];
+        }
+    }
+
+    // The mean of a border point's neighbours: 3 of them, or 4 wrapped around.
+    float borderMean(int x, int y) const {
+        float sum = 0.0f;
+        int count = 0;
+        if (wrap) {
+            // The same order as inside the grid.
+            sum = ((h[index((x - half + n) % n, y)] + h[index((x + half) % n, y)]) + h[index(x, (y - half + n) % n)]) +
+                  h[index(x, (y + half) % n)];
+            count = 4;
+        } else {
+            // Left, right, up, down in that order so that the float sum is the same for every
+            // point with the same neighbours.
+            if (x >= half) sum += h[index(x - half, y)], ++count;
+            if (x + half <= n) sum += h[index(x + half, y)], ++count;
+            if (y >= half) sum += h[index(x, y - half)], ++count;
+            if (y + half <= n) sum += h[index(x, y + half)], ++count;
+        }
+        return count == 4 ? sum * 0.25f : sum / float(count);
+    }
+};
+
+// A stage done down the grid a few rows at a time: diamond rows in order, each after the
+// square rows it needs (those up to half below it).
+class StageSweep {
+public:
+    explicit StageSweep(const DiamondSquareStage& stage) : stage_(stage) {}
+    const DiamondSquareStage& stage() const { return stage_; }
+
+    // Sets every diamond row y <= limit and the square rows up to limit + half. Needs the
+    // earlier stages' points on the rows up to limit + step.
+    void advance(int limit, float* scratch) {
+        while (nextDiamond_ < stage_.diamondRows() && nextDiamond_ * stage_.half <= limit) {
+            const int y = nextDiamond_ * stage_.half;
+            while (nextSquare_ < stage_.squareRows() && stage_.half + nextSquare_ * stage_.step <= y + stage_.half) {
+                stage_.squareRow(stage_.half + nextSquare_ * stage_.step, scratch);
+                ++nextSquare_;
+            }
+            stage_.diamondRow(y, scratch);
+            ++nextDiamond_;
+        }
+    }
+
+private:
+    DiamondSquareStage stage_;
+    int nextSquare_ = 0;
+    int nextDiamond_ = 0;
+};
+
+// Stages whose half-spacing is at most this go down the grid together in one sweep (below),
+// so that each row is fetched from memory about once for all of them, not once per stage.
+constexpr int kSweptHalf = 8;
+// Rows each sweep step moves the first swept stage on by.
+constexpr int kSweepRows = 16;
+
 void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_arena& arena) {
     const int size = grid.size;
     const int n = size - 1;
@@ -99,62 +274,53 @@ void diamondSquare(HeightGrid& grid, const FractalParams& params, tbb::task_aren
             for (const int x : {0, n}) h[index(x, y)] = displacement(base, index(x, y), d0);
     }
 
+    const std::size_t scratchFloats = std::size_t(n / 2 + 1);
+    std::vector<DiamondSquareStage> stages;
     for (int stage = 1; stage <= exponent; ++stage) {
-        const int half = n >> stage;
-        const int step = 2 * half;
-        const double deviation = stageDeviation(params, stage);
+        stages.push_back({h, n, std::size_t(size), n >> stage, 2 * (n >> stage), stageDeviation(params, stage), base, wrap});
+    }
 
-        // Square step: the centre of each square gets the mean of its 4 corners plus r.
-        const int squareRows = n / step;
-        forRows(arena, squareRows, [&](int begin, int end) {
-            for (int row = begin; row < end; ++row) {
-                const int y = half + row * step;
-                const float* above = h + index(0, y - half);
-                const float* below = h + index(0, y + half);
-                float* centre = h + index(0, y);
-                for (int x = half; x < n; x += step) {
-                    const float mean = (above[x - half] + above[x + half] + below[x - half] + below[x + half]) * 0.25f;
-                    centre[x] = mean + displacement(base, index(x, y), deviation);
-                }
+    // One thread without wrapping: the coarse stages one after the other, then the fine ones
+    // (most of the points) in one sweep, each stage following the one before it a few rows
+    // behind: stage s sets the rows up to Y once stage s - 1 has those up to Y + its half.
+    // (Wrapped diamonds of row 0 need the last square row, so wrapping goes stage by stage.)
+    if (!wrap && arena.max_concurrency() == 1) {
+        std::vector<float> scratch(scratchFloats);
+        std::vector<StageSweep> swept;
+        for (const DiamondSquareStage& stage : stages) {
+            if (stage.half > kSweptHalf) {
+                StageSweep(stage).advance(n, scratch.data());
+            } else {
+                swept.emplace_back(stage);
             }
+        }
+        for (int end = kSweepRows;; end += kSweepRows) {
+            const bool last = end >= n;
+            int limit = std::min(end, n);
+            for (StageSweep& sweep : swept) {
+                sweep.advance(last ? n : limit, scratch.data());
+                limit -= sweep.stage().half;
+            }
+            if (last) break;
+        }
+        return;
+    }
+
+    // Otherwise stage by stage, the rows of each step split between the threads: every square
+    // row, then every diamond row. With wrapping, row n and column n then copy row 0 and
+    // column 0.
+    for (const DiamondSquareStage& stage : stages) {
+        forRows(arena, stage.squareRows(), [&](int begin, int end) {
+            std::vector<float> scratch(scratchFloats);
+            for (int row = begin; row < end; ++row) stage.squareRow(stage.half + row * stage.step, scratch.data());
         });
-
-        // Diamond step: each edge midpoint gets the mean of its 4 neighbours (3 on the border,
-        // or the wrapped-around one) plus r. Rows alternate between starting at x = half and
-        // x = 0. With wrapping, row n and column n copy row 0 and column 0.
-        const int diamondRows = wrap ? n / half : n / half + 1;
-        forRows(arena, diamondRows, [&](int begin, int end) {
-            for (int row = begin; row < end; ++row) {
-                const int y = row * half;
-                const bool onSquareRow = (row % 2) == 0;  // y is a multiple of step
-                const int xEnd = wrap ? n - 1 : n;
-                for (int x = onSquareRow ? half : 0; x <= xEnd; x += step) {
-                    float sum = 0.0f;
-                    int count = 0;
-                    if (x > 0 && x < n && y > 0 && y < n) {
-                        // Inside: the same sum, in the same order, as the border code below.
-                        sum = ((h[index(x - half, y)] + h[index(x + half, y)]) + h[index(x, y - half)]) + h[index(x, y + half)];
-                        count = 4;
-                    } else if (wrap) {
-                        sum = ((h[index((x - half + n) % n, y)] + h[index((x + half) % n, y)]) +
-                               h[index(x, (y - half + n) % n)]) + h[index(x, (y + half) % n)];
-                        count = 4;
-                    } else {
-                        // Left, right, up, down in that order so that the float sum is the
-                        // same for every point with the same neighbours.
-                        if (x >= half) sum += h[index(x - half, y)], ++count;
-                        if (x + half <= n) sum += h[index(x + half, y)], ++count;
-                        if (y >= half) sum += h[index(x, y - half)], ++count;
-                        if (y + half <= n) sum += h[index(x, y + half)], ++count;
-                    }
-                    const float mean = count == 4 ? sum * 0.25f : sum / float(count);
-                    h[index(x, y)] = mean + displacement(base, index(x, y), deviation);
-                }
-            }
+        forRows(arena, stage.diamondRows(), [&](int begin, int end) {
+            std::vector<float> scratch(scratchFloats);
+            for (int row = begin; row < end; ++row) stage.diamondRow(row * stage.half, scratch.data());
         });
         if (wrap) {
-            for (int y = 0; y < n; y += half) h[index(n, y)] = h[index(0, y)];
-            for (int x = 0; x <= n; x += half) h[index(x, n)] = h[index(x, 0)];
+            for (int y = 0; y < n; y += stage.half) h[index(n, y)] = h[index(0, y)];
+            for (int x = 0; x <= n; x += stage.half) h[index(x, n)] = h[index(x, 0)];
         }
     }
 }

@@ -1,6 +1,8 @@
 #include <terrain/random.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace terrain {
 
@@ -76,6 +78,21 @@ double normalTail(SplitMix64& stream, bool negative) {
     return negative ? x - kR : kR - x;
 }
 
+// Whether a point at x of the layer between edges x0 > |x| >= x1 lies under the density:
+// f1 + uniform (f0 - f1) < 1 with f0 = exp(-(x0^2 - x^2) / 2), f1 = exp(-(x1^2 - x^2) / 2),
+// both exps deterministicExp's. The library's exp decides it first: both exps differ from the
+// exact values by an ulp or two and f1 is below 2.2 for every layer, so the sum moves by less
+// than 1e-14, and wherever it lies over 1e-9 from 1 the answer is the one deterministicExp
+// gives. Only the other cases (about one in 10^9) pay for deterministicExp's series.
+bool insideWedge(double x, double x0, double x1, double uniform) {
+    const double a0 = -0.5 * (x0 * x0 - x * x), a1 = -0.5 * (x1 * x1 - x * x);
+    const double quick1 = std::exp(a1);
+    const double quick = quick1 + uniform * (std::exp(a0) - quick1);
+    if (std::fabs(quick - 1.0) > 1e-9) return quick < 1.0;
+    const double f1 = deterministicExp(a1);
+    return f1 + uniform * (deterministicExp(a0) - f1) < 1.0;
+}
+
 }  // namespace
 
 const ZigguratTables kZiggurat = buildZiggurat();
@@ -88,11 +105,66 @@ double standardNormalSlow(SplitMix64& stream, std::uint64_t bits) {
         if (layer == 0) return normalTail(stream, u < 0.0);
         // The wedge between this layer's rectangle and the density curve.
         const double x = u * kZiggurat.x[layer];
-        const double x0 = kZiggurat.x[layer], x1 = kZiggurat.x[layer + 1];
-        const double f0 = deterministicExp(-0.5 * (x0 * x0 - x * x));
-        const double f1 = deterministicExp(-0.5 * (x1 * x1 - x * x));
-        if (f1 + uniformOpen(stream.next()) * (f0 - f1) < 1.0) return x;
+        if (insideWedge(x, kZiggurat.x[layer], kZiggurat.x[layer + 1], uniformOpen(stream.next()))) return x;
         bits = stream.next();
+    }
+}
+
+namespace {
+
+// The batch loop below is also compiled for x86-64-v4 (AVX-512: 64-bit multiplies, conversions
+// and gathers in vector registers) and the loader picks the version the processor runs. Both
+// compute the same bits: the loop has only integer operations and exactly rounded IEEE ones, in
+// the same order, and -ffp-contract=off keeps the compiler from fusing any of them.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define TERRAIN_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define TERRAIN_BATCH_CLONES
+#endif
+
+// The ziggurat's fast path for the points whose first stream states are state0 + i * stateStep:
+// out[i] as standardNormal() returns it when slow[i] is 0; slow[i] = 1 marks the points that
+// need the wedge or the tail.
+TERRAIN_BATCH_CLONES
+void fastNormals(std::uint64_t state0, std::uint64_t stateStep, int count, double deviation, float* __restrict out,
+                 unsigned char* __restrict slow) {
+    const double* __restrict edges = kZiggurat.x;
+    const double* __restrict ratios = kZiggurat.ratio;
+    for (int i = 0; i < count; ++i) {
+        const std::uint64_t bits = SplitMix64::mix(state0 + std::uint64_t(i) * stateStep);
+        const std::int64_t layer = std::int64_t(bits & 127u);
+        const double u = 2.0 * uniformOpen(bits) - 1.0;
+        out[i] = float(deviation * (u * edges[layer]));
+        // Bitwise, not &&: no branch in the loop.
+        slow[i] = static_cast<unsigned char>(!(u < ratios[layer]) | !(u > -ratios[layer]));
+    }
+}
+
+}  // namespace
+
+void pointNormals(std::uint64_t base, std::uint64_t firstKey, std::uint64_t keyStep, int count, double deviation,
+                  float* out) {
+    constexpr int kBatch = 256;  // a multiple of 8: the flags are scanned a word at a time
+    alignas(8) unsigned char slow[kBatch];
+    const std::uint64_t stateStep = keyStep * kPointKeyMultiplier;
+    for (int begin = 0; begin < count; begin += kBatch) {
+        const int batch = std::min(kBatch, count - begin);
+        // The state of point i's stream after its first next().
+        const std::uint64_t state0 =
+            base + (firstKey + std::uint64_t(begin) * keyStep) * kPointKeyMultiplier + SplitMix64::kIncrement;
+        fastNormals(state0, stateStep, batch, deviation, out + begin, slow);
+        std::fill(slow + batch, slow + kBatch, static_cast<unsigned char>(0));
+        for (int word = 0; word < batch; word += 8) {
+            std::uint64_t flags = 0;
+            std::memcpy(&flags, slow + word, sizeof flags);
+            if (flags == 0) continue;
+            for (int i = word; i < word + 8; ++i) {
+                if (!slow[i]) continue;
+                const std::uint64_t state = state0 + std::uint64_t(i) * stateStep;
+                SplitMix64 stream(state);  // continues after the word the fast path used
+                out[begin + i] = float(deviation * standardNormalSlow(stream, SplitMix64::mix(state)));
+            }
+        }
     }
 }
 

@@ -20,9 +20,11 @@ namespace terrain {
 // OOPSLA 2014): a 64-bit counter passed through a strong bit mixer.
 class SplitMix64 {
 public:
+    static constexpr std::uint64_t kIncrement = 0x9E3779B97F4A7C15ull;  // the golden ratio, 2^64 / phi
+
     explicit SplitMix64(std::uint64_t state) : state_(state) {}
     std::uint64_t next() {
-        state_ += 0x9E3779B97F4A7C15ull;
+        state_ += kIncrement;
         return mix(state_);
     }
     static std::uint64_t mix(std::uint64_t z) {
@@ -37,9 +39,10 @@ private:
 
 // The stream of one grid point: distinct (seed, key) pairs give unrelated streams. The
 // seed's part can be computed once per grid with streamBase().
+inline constexpr std::uint64_t kPointKeyMultiplier = 0xD1B54A32D192ED03ull;
 inline std::uint64_t streamBase(std::uint64_t seed) { return SplitMix64::mix(seed ^ 0x5851F42D4C957F2Dull); }
 inline SplitMix64 pointStreamFromBase(std::uint64_t base, std::uint64_t key) {
-    return SplitMix64(base + key * 0xD1B54A32D192ED03ull);
+    return SplitMix64(base + key * kPointKeyMultiplier);
 }
 inline SplitMix64 pointStream(std::uint64_t seed, std::uint64_t key) { return pointStreamFromBase(streamBase(seed), key); }
 
@@ -77,5 +80,14 @@ inline double standardNormal(SplitMix64& stream) {
     if (u < kZiggurat.ratio[layer] && u > -kZiggurat.ratio[layer]) return u * kZiggurat.x[layer];
     return standardNormalSlow(stream, bits);
 }
+
+// The displacements of `count` grid points at once: out[i] = float(deviation * standardNormal(
+// pointStreamFromBase(base, firstKey + i * keyStep))), bit for bit, for a row of points
+// keyStep apart. The fast path of the ziggurat runs over the whole batch in a loop without
+// branches, which compilers vectorise (on x86-64 it is also compiled for AVX-512 and chosen at
+// run time; integer and IEEE arithmetic give the same bits either way); the few points that
+// need the wedge or the tail are redone one by one. `out` holds at least count floats.
+void pointNormals(std::uint64_t base, std::uint64_t firstKey, std::uint64_t keyStep, int count, double deviation,
+                  float* out);
 
 }  // namespace terrain
