@@ -6,6 +6,7 @@ if(TARGET shapes AND TARGET mesh)
     DEFINITIONS
       RENDER_BINARY="$<TARGET_FILE:render>"
       ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ENGINE_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
       CLI_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/cli"
     DEPENDS render
     LABELS cli

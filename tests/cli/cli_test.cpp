@@ -107,6 +107,33 @@ TEST(RenderCli, HelpPrintsUsage) {
     EXPECT_TRUE(contains(run.output, "usage: render SCENE")) << run.output;
 }
 
+TEST(RenderCli, VersionPrintsTheEngineVersion) {
+    const Outcome run = render({"--version"}, outputFolder("version"));
+    EXPECT_EQ(run.status, 0);
+    EXPECT_TRUE(contains(run.output, "render (fractal-engine) ")) << run.output;
+}
+
+TEST(RenderCli, HelpVersionAndWrongCommandLinesLoadNoPlugin) {
+    // A plugin folder whose one library is not a library: a run that loads plugins fails
+    // naming it, as --list-plugins shows. --help, --version and a wrong command line must not
+    // get that far (they cost only the process start-up, see docs/benchmarks.md).
+    const std::string broken = std::string(ENGINE_TEST_PLUGIN_DIR) + "/not_a_library";
+    const fs::path folder = outputFolder("no_plugins");
+    const fs::path scene = writeScene(folder, "s.json", kSmallScene);
+    const Outcome listed = render({"--list-plugins", "--plugin-path", broken}, folder);
+    EXPECT_EQ(listed.status, 1) << listed.output;
+    EXPECT_TRUE(contains(listed.output, "bad.so")) << listed.output;
+    const std::vector<std::pair<std::vector<std::string>, int>> runs = {
+        {{"--help"}, 0}, {{"--version"}, 0}, {{"--bogus"}, 2}, {{scene.string(), "--spp", "0"}, 2}, {{}, 2}};
+    for (const auto& [arguments, status] : runs) {
+        std::vector<std::string> withPath = arguments;
+        withPath.insert(withPath.end(), {"--plugin-path", broken});
+        const Outcome run = render(withPath, folder);
+        EXPECT_EQ(run.status, status) << run.output;
+        EXPECT_FALSE(contains(run.output, "bad.so")) << run.output;
+    }
+}
+
 TEST(RenderCli, WrongCommandLinesExitWithStatusTwo) {
     const fs::path folder = outputFolder("usage");
     const fs::path scene = writeScene(folder, "s.json", kSmallScene);

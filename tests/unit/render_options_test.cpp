@@ -64,6 +64,7 @@ TEST(RenderOptions, ReadsBakeAndCache) {
 
 TEST(RenderOptions, HelpAndListPluginsNeedNoScene) {
     EXPECT_TRUE(parse({"--help"}).help);
+    EXPECT_TRUE(parse({"--version"}).version);
     EXPECT_TRUE(parse({"--list-plugins"}).listPlugins);
 }
 

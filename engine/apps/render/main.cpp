@@ -372,8 +372,14 @@ int main(int argc, char** argv) {
     render_cli::Options options;
     return render_cli::runCommand("render", options.scene, [&] {
         options = render_cli::parseOptions(std::vector<std::string>(argv, argv + argc));
+        // Answered before any plugin is loaded (and so are wrong command lines, which
+        // parseOptions throws): they cost the process start-up only.
         if (options.help) {
             std::cout << render_cli::usage();
+            return 0;
+        }
+        if (options.version) {
+            std::cout << render_cli::versionText();
             return 0;
         }
         return run(options);

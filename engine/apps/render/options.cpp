@@ -206,6 +206,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
         const auto value = [&]() -> const std::string& { return cursor.value(); };
         if (argument == "-h" || argument == "--help") {
             options.help = true;
+        } else if (argument == "--version") {
+            options.version = true;
         } else if (argument == "-o" || argument == "--output") {
             options.output = value();
         } else if (argument == "--spp") {
@@ -268,11 +270,14 @@ Options parseOptions(const std::vector<std::string>& arguments) {
         if (positional.size() > 1)
             throw UsageError("more than one scene file given ('" + positional[0].string() + "' and '" + positional[1].string() + "')");
         if (!positional.empty()) options.scene = positional[0];
-        if (options.scene.empty() && !options.help && !options.listPlugins) throw UsageError("no scene file given");
+        if (options.scene.empty() && !options.help && !options.version && !options.listPlugins)
+            throw UsageError("no scene file given");
     }
     checkCombinations(options);
     return options;
 }
+
+std::string versionText() { return "render (fractal-engine) " ENGINE_VERSION "\n"; }
 
 std::string usage() {
     return R"(usage: render SCENE [-o OUT] [options]
@@ -315,6 +320,7 @@ Renders a scene file with Embree and writes the image through OpenImageIO.
       --info             print the scene's image size, samples, frame range, frame rate and
                          simulated geometries (after the overrides) as one JSON line; no image
       --list-plugins     list the loaded plugin libraries and the types they register
+      --version          print the engine's version
   -h, --help             show this text
 
 Exit status: 0 on success, 1 on an error in the scene or while rendering, 2 on a wrong

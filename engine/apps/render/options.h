@@ -129,12 +129,15 @@ struct Options {
     bool listPlugins = false;
     bool info = false;  // print the scene's size, samples, frames and simulated geometries as JSON
     bool help = false;
+    bool version = false;
 };
 
 // argv[0] is skipped. Throws UsageError for unknown flags, missing or malformed values,
-// non-positive sizes or sample counts and a missing scene (unless --help or --list-plugins).
+// non-positive sizes or sample counts and a missing scene (unless --help, --version or
+// --list-plugins).
 Options parseOptions(const std::vector<std::string>& arguments);
 
 std::string usage();
+std::string versionText();  // "render (fractal-engine) 0.1.0"
 
 }  // namespace render_cli
