@@ -81,9 +81,9 @@ double normalTail(SplitMix64& stream, bool negative) {
 // Whether a point at x of the layer between edges x0 > |x| >= x1 lies under the density:
 // f1 + uniform (f0 - f1) < 1 with f0 = exp(-(x0^2 - x^2) / 2), f1 = exp(-(x1^2 - x^2) / 2),
 // both exps deterministicExp's. The library's exp decides it first: both exps differ from the
-// exact values by an ulp or two and f1 is below 2.2 for every layer, so the sum moves by less
+// exact values by an ulp or two and f1 is below 2.1 for every layer, so the sum moves by less
 // than 1e-14, and wherever it lies over 1e-9 from 1 the answer is the one deterministicExp
-// gives. Only the other cases (about one in 10^9) pay for deterministicExp's series.
+// gives. Only the other cases (fewer than one in 10^7) pay for deterministicExp's series.
 bool insideWedge(double x, double x0, double x1, double uniform) {
     const double a0 = -0.5 * (x0 * x0 - x * x), a1 = -0.5 * (x1 * x1 - x * x);
     const double quick1 = std::exp(a1);

@@ -71,7 +71,7 @@ double standardNormalSlow(SplitMix64& stream, std::uint64_t bits);
 
 // A standard normal variate (mean 0, standard deviation 1) by the ziggurat method
 // (Marsaglia and Tsang 2000, in Doornik's 2005 formulation with 128 layers and a uniform that
-// carries its own sign). About 98.8% of calls use one 64-bit word, one table lookup and one
+// carries its own sign). About 97.2% of calls use one 64-bit word, one table lookup and one
 // multiplication; the rest fall back to the exact wedge and tail tests.
 inline double standardNormal(SplitMix64& stream) {
     const std::uint64_t bits = stream.next();
