@@ -108,10 +108,12 @@ float displacement(std::uint64_t base, std::size_t index, double deviation) {
 // Square step of `count` centres x = half, half + 2 half, ...: the mean of the 4 corners (rows
 // above and below, half to either side) plus r[k]. kHalf > 0 fixes the spacing at compile
 // time, so that the strided loads become vector shuffles for the finest stages, which hold
-// most of the points; kHalf = 0 takes it from `half`.
+// most of the points; kHalf = 0 takes it from `half`. Inlined into squareMeans, and so compiled
+// for each of its versions.
 template <int kHalf>
-TERRAIN_ROW_CLONES void addSquareMeans(const float* __restrict above, const float* __restrict below,
-                                       float* __restrict centre, int half, int count, const float* __restrict r) {
+[[gnu::always_inline]] inline void squareMeansLoop(const float* __restrict above, const float* __restrict below,
+                                                   float* __restrict centre, int half, int count,
+                                                   const float* __restrict r) {
     if constexpr (kHalf > 0) half = kHalf;
     const int step = 2 * half;
     for (int k = 0; k < count; ++k) {
@@ -124,9 +126,9 @@ TERRAIN_ROW_CLONES void addSquareMeans(const float* __restrict above, const floa
 // Diamond step of `count` points x = first, first + 2 half, ... that have all 4 neighbours:
 // left and right on their own row, up and down on the rows half above and below.
 template <int kHalf>
-TERRAIN_ROW_CLONES void addDiamondMeans(const float* __restrict row, const float* __restrict up,
-                                        const float* __restrict down, float* __restrict out, int first, int half,
-                                        int count, const float* __restrict r) {
+[[gnu::always_inline]] inline void diamondMeansLoop(const float* __restrict row, const float* __restrict up,
+                                                    const float* __restrict down, float* __restrict out, int first,
+                                                    int half, int count, const float* __restrict r) {
     if constexpr (kHalf > 0) half = kHalf;
     const int step = 2 * half;
     for (int k = 0; k < count; ++k) {
@@ -136,20 +138,22 @@ TERRAIN_ROW_CLONES void addDiamondMeans(const float* __restrict row, const float
     }
 }
 
+TERRAIN_ROW_CLONES
 void squareMeans(const float* above, const float* below, float* centre, int half, int count, const float* r) {
     switch (half) {
-        case 1: return addSquareMeans<1>(above, below, centre, half, count, r);
-        case 2: return addSquareMeans<2>(above, below, centre, half, count, r);
-        default: return addSquareMeans<0>(above, below, centre, half, count, r);
+        case 1: return squareMeansLoop<1>(above, below, centre, half, count, r);
+        case 2: return squareMeansLoop<2>(above, below, centre, half, count, r);
+        default: return squareMeansLoop<0>(above, below, centre, half, count, r);
     }
 }
 
+TERRAIN_ROW_CLONES
 void diamondMeans(const float* row, const float* up, const float* down, float* out, int first, int half, int count,
                   const float* r) {
     switch (half) {
-        case 1: return addDiamondMeans<1>(row, up, down, out, first, half, count, r);
-        case 2: return addDiamondMeans<2>(row, up, down, out, first, half, count, r);
-        default: return addDiamondMeans<0>(row, up, down, out, first, half, count, r);
+        case 1: return diamondMeansLoop<1>(row, up, down, out, first, half, count, r);
+        case 2: return diamondMeansLoop<2>(row, up, down, out, first, half, count, r);
+        default: return diamondMeansLoop<0>(row, up, down, out, first, half, count, r);
     }
 }
 
