@@ -1,6 +1,7 @@
 // The OpenImageIO plugin fic.imageio.so (docs/fic.md, "OpenImageIO plugin"): .fic files read
 // through OIIO as the fic decoder decodes them, at a requested size, broken files as OIIO
-// errors, and .fic image textures in scenes.
+// errors, the OIIO tools reading them, and .fic image textures in scenes, decoded at the
+// resolution the render needs.
 //
 // The OIIO-level tests name the plugin's folder in ImageInput::create's own search path and
 // leave OIIO's global plugin_searchpath alone: that one is the engine's to set
@@ -11,13 +12,16 @@
 #include <fic/decoder.h>
 #include <fic/file_format.h>
 
+#include <process_support.h>
 #include <render_support.h>
 
 #include <OpenImageIO/imageio.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -162,4 +166,107 @@ TEST(FicImageIO, SceneImageTextureMayBeAFicFile) {
     const engine::Image fromPng = render(png, "png_texture");
     EXPECT_GT(engine_test::channelMean(fromFic, 0), 0.05);
     EXPECT_EQ(fromFic.pixels, fromPng.pixels);
+}
+
+namespace {
+
+// A scene showing `texture` (an image texture object's JSON) emissive on a 2x2 quad that
+// fills a square image of `side` pixels (a 30-degree camera at 1 / tan(15 degrees)), 16 box
+// samples per pixel.
+std::string quadScene(const std::string& texture, int side) {
+    return R"({"version": 1,
+      "render": {"width": )" + std::to_string(side) + R"(, "height": )" + std::to_string(side) +
+           R"(, "spp": 16, "integrator": "whitted", "filter": "box", "filter_radius": 0.5},
+      "textures": {"photo": )" + texture + R"(},
+      "materials": {"photo": {"type": "emissive", "radiance": "photo"}},
+      "geometries": {"card": {"type": "quad", "size": [2, 2]}},
+      "cameras": [{"name": "main", "type": "perspective", "from": [0, 0, 3.7320508], "to": [0, 0, 0], "fov": 30}],
+      "nodes": [{"name": "card", "geometry": "card", "material": "photo"}]})";
+}
+
+// PSNR of a render (linear) against an 8-bit grey original, in 8-bit display levels.
+double renderPsnr(const engine::Image& render, const engine::Image& original) {
+    double squared = 0.0;
+    for (int y = 0; y < original.height; ++y)
+        for (int x = 0; x < original.width; ++x) {
+            const float linear = std::clamp(render.at(x, y)[0], 0.0f, 1.0f);
+            const double display = linear <= 0.0031308f ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+            const double d = 255.0 * (display - original.at(x, y)[0]);
+            squared += d * d;
+        }
+    return 10.0 * std::log10(255.0 * 255.0 / (squared / double(original.width * original.height)));
+}
+
+std::string sceneError(const std::string& text, const std::string& name) {
+    try {
+        engine_test::loadSceneText(text, name);
+    } catch (const engine::SceneError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << name << " loaded";
+    return {};
+}
+
+}  // namespace
+
+// camera_256 coded as .fic, on a quad that fills 512x512 pixels: the texture's footprint asks
+// for twice the coded size, which the automatic decode gives (the same image as decode_scale 2),
+// and that is closer to the real camera_512 than the coded size magnified by the texture
+// lookups (decode_scale 1), as the fractal zoom is (FicDecoder.TwiceSizeDecodeAgainstBilinearMagnification).
+TEST(FicTexture, DecodesAtTheResolutionTheRenderNeeds) {
+    const fs::path fic = fic_test::outputFolder() / "texture_zoom.fic";
+    fic::writeFile(fic, fic_test::encodeWithTolerance(fic_test::loadImage("camera_256.png"), 4.0).bytes);
+    // A fresh modification time: the texture cache must decode this file, not find an old copy.
+    fs::last_write_time(fic, fs::file_time_type::clock::now());
+    const std::string file = "\"file\": \"" + fic.string() + "\"";
+    const auto render = [&](const std::string& keys, const std::string& name) {
+        const auto scene = engine_test::loadSceneText(quadScene("{\"type\": \"image\", " + file + keys + "}", 512), name);
+        return engine_test::renderScene(*scene, scene->settings, {}, false, 0).color;
+    };
+    const engine::Image automatic = render("", "fic_zoom_auto");
+    const engine::Image twice = render(", \"decode_scale\": 2", "fic_zoom_2");
+    const engine::Image coded = render(", \"decode_scale\": 1", "fic_zoom_1");
+    EXPECT_EQ(automatic.pixels, twice.pixels);
+    const engine::Image original = fic_test::loadImage("camera_512.png");
+    const double zoomed = renderPsnr(automatic, original), magnified = renderPsnr(coded, original);
+    std::cout << "camera_256.fic on 512x512 pixels against camera_512: decoded at 2x " << zoomed << " dB, at the coded size "
+              << magnified << " dB\n";
+    EXPECT_GT(zoomed, magnified + 0.2);
+}
+
+TEST(FicTexture, DecodeScaleErrorsNameTheFileLineAndKey) {
+    const fs::path fic = ficFile(false);
+    const std::string png = (fs::path(FIC_TEST_IMAGES) / "camera_256.png").string();
+    const auto texture = [](const std::string& path, const std::string& scale) {
+        return "{\"type\": \"image\", \"file\": \"" + path + "\",\n \"decode_scale\": " + scale + "}";
+    };
+    const std::string tooLarge = sceneError(quadScene(texture(fic.string(), "100"), 8), "fic_scale_too_large");
+    EXPECT_NE(tooLarge.find("fic_scale_too_large.json:4:"), std::string::npos) << tooLarge;
+    EXPECT_NE(tooLarge.find("textures.photo.decode_scale: "), std::string::npos) << tooLarge;
+    EXPECT_NE(tooLarge.find("25600x25600, beyond the limit of 16384 pixels per side"), std::string::npos) << tooLarge;
+    const std::string notFic = sceneError(quadScene(texture(png, "2"), 8), "fic_scale_png");
+    EXPECT_NE(notFic.find("fic_scale_png.json:4:"), std::string::npos) << notFic;
+    EXPECT_NE(notFic.find("textures.photo.decode_scale: "), std::string::npos) << notFic;
+    EXPECT_NE(notFic.find("only files that decode at any size (.fic)"), std::string::npos) << notFic;
+    const std::string negative = sceneError(quadScene(texture(fic.string(), "-2"), 8), "fic_scale_negative");
+    EXPECT_NE(negative.find("textures.photo.decode_scale: "), std::string::npos) << negative;
+}
+
+// OpenImageIO's own tools read .fic files through the plugin, at the coded size or the size
+// -iconfig asks for.
+TEST(FicImageIO, OiioToolsReadFicFiles) {
+    const fs::path fic = ficFile(true);
+    const fs::path png = fic_test::outputFolder() / "oiiotool_512.png";
+    fs::remove(png);
+    const std::string env = "OIIO_LIBRARY_PATH=" + std::string(FIC_IMAGEIO_DIR) + " ";
+    const auto runs = engine_test::runTogether("env", {env + "iinfo -v " + fic.string(),
+                                                      env + "oiiotool -iconfig fic:width 512 " + fic.string() + " -o " + png.string()});
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[0].status, 0) << runs[0].output;
+    EXPECT_NE(runs[0].output.find("256 x  256, 3 channel, uint8 fic"), std::string::npos) << runs[0].output;
+    EXPECT_NE(runs[0].output.find("fic:iterations"), std::string::npos) << runs[0].output;
+    EXPECT_EQ(runs[1].status, 0) << runs[1].output;
+    const engine::Image read = engine::readDataImage(png);
+    EXPECT_EQ(read.width, 512);
+    EXPECT_EQ(read.height, 512);
 }

@@ -2,12 +2,15 @@
 #include <engine/error.h>
 #include <engine/image.h>
 
+#include "image/image_read.h"
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <system_error>
 
@@ -136,9 +139,10 @@ struct StoredImage {
 
 // Opens an image file whose header sizes (its pixels' and, for a tile, the whole picture's)
 // are within the limits, checked before anything is allocated; errors name the file.
-std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path) {
+// `config` goes to the reader's open (OIIO's open-time configuration hints).
+std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
     if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
-    auto in = OIIO::ImageInput::open(path.string());
+    auto in = OIIO::ImageInput::open(path.string(), config);
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     try {
@@ -160,8 +164,8 @@ Image readPixels(OIIO::ImageInput& in, const std::filesystem::path& path) {
     return image;
 }
 
-StoredImage readStored(const std::filesystem::path& path) {
-    const std::unique_ptr<OIIO::ImageInput> in = openImage(path);
+StoredImage readStored(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
+    const std::unique_ptr<OIIO::ImageInput> in = openImage(path, config);
     const OIIO::ImageSpec& spec = in->spec();
     StoredImage stored;
     stored.image = readPixels(*in, path);
@@ -173,8 +177,10 @@ StoredImage readStored(const std::filesystem::path& path) {
 
 }  // namespace
 
-Image readImage(const std::filesystem::path& path) {
-    StoredImage stored = readStored(path);
+Image readImage(const std::filesystem::path& path) { return readImage(path, OIIO::ImageSpec()); }
+
+Image readImage(const std::filesystem::path& path, const OIIO::ImageSpec& config) {
+    StoredImage stored = readStored(path, &config);
     Image& image = stored.image;
     if (stored.integer && stored.colorSpace != "Linear") {
         for (std::size_t i = 0; i < image.pixels.size(); ++i) {

@@ -3,6 +3,7 @@
 // An RGB image in memory with bilinear lookups, shared by the "image" texture and the
 // "image" environment. Internal to the engine library.
 
+#include <engine/image.h>
 #include <engine/math.h>
 
 #include <filesystem>
@@ -18,6 +19,8 @@ public:
     // images become grey RGB, alpha is ignored, negative values are clamped to 0. Throws
     // engine::Error for unreadable files and for NaN or infinite pixels.
     static ImageMap load(const std::filesystem::path& path);
+    // The same from an image already read (linear light); `path` names it in errors.
+    static ImageMap fromImage(const Image& image, const std::filesystem::path& path);
 
     // pixels: width * height values, rows top to bottom.
     ImageMap(int width, int height, std::vector<glm::vec3> pixels);

@@ -1,6 +1,7 @@
 // Built-in textures: "constant", "checker" and "image".
 
 #include "builtins.h"
+#include "image/image_read.h"
 #include "render/image_map.h"
 
 #include <engine/atomic_file.h>
@@ -16,6 +17,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,8 +30,9 @@ namespace engine {
 // ---------------------------------------------------------------------------------------------
 // ImageMap
 
-ImageMap ImageMap::load(const std::filesystem::path& path) {
-    const Image image = readImage(path);
+ImageMap ImageMap::load(const std::filesystem::path& path) { return fromImage(readImage(path), path); }
+
+ImageMap ImageMap::fromImage(const Image& image, const std::filesystem::path& path) {
     if (image.channels < 1) throw Error(path.string() + ": image has no channels");
     std::vector<glm::vec3> pixels(std::size_t(image.width) * std::size_t(image.height));
     for (int y = 0; y < image.height; ++y) {
@@ -197,12 +202,15 @@ void pruneTextureCache(const std::filesystem::path& folder, const std::filesyste
 } catch (const std::filesystem::filesystem_error&) {
 }
 
-std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
+// The MIP-mapped copy of `source` decoded at `decodeScale` times its coded size (files that
+// decode at any size: .fic files, docs/fic.md), or as stored if decodeScale is 0.
+std::filesystem::path mipmappedCopy(const std::filesystem::path& source, double decodeScale) {
     std::error_code error;
     const auto absolute = std::filesystem::absolute(source, error);
     const auto size = std::filesystem::file_size(source, error);
     const auto modified = std::filesystem::last_write_time(source, error).time_since_epoch().count();
-    const std::size_t key = std::hash<std::string>()(absolute.string() + "|" + std::to_string(size) + "|" + std::to_string(modified));
+    const std::size_t key = std::hash<std::string>()(absolute.string() + "|" + std::to_string(size) + "|" + std::to_string(modified) +
+                                                     (decodeScale > 0.0 ? "|" + std::to_string(decodeScale) : ""));
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016zx", key);
     const std::filesystem::path folder = textureCacheFolder();
@@ -212,7 +220,9 @@ std::filesystem::path mipmappedCopy(const std::filesystem::path& source) {
         return cached;
     }
 
-    const ImageMap image = ImageMap::load(source);  // linear RGB, finite, non-negative
+    OIIO::ImageSpec hints;
+    if (decodeScale > 0.0) hints.attribute("fic:scale", float(decodeScale));
+    const ImageMap image = ImageMap::fromImage(readImage(source, hints), source);  // linear RGB, finite, non-negative
     OIIO::ImageBuf linear(OIIO::ImageSpec(image.width(), image.height(), 3, OIIO::TypeDesc::FLOAT));
     linear.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, &image.texel(0, 0));
 
@@ -242,45 +252,160 @@ OIIO::TextureSystem& textureSystem() {
     return *system;
 }
 
+// Files whose reader decodes them at any size asked for (fic.imageio.so reads the fic:scale
+// hint: docs/fic.md). Asks OIIO for the file's reader without opening (decoding) it.
+bool decodesAtAnySize(const std::filesystem::path& file) {
+    const std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(file.string());
+    if (!in) {
+        OIIO::geterror();  // no reader: readImage says so with the file's name
+        return false;
+    }
+    return std::string_view(in->format_name()) == "fic";
+}
+
+// The decoded size of a width x height file at `scale`, as the fic decoder rounds it.
+glm::ivec2 decodedSize(glm::ivec2 coded, double scale) {
+    const auto side = [](double v) { return int(std::max(1.0, std::min(std::round(v), 1e9))); };
+    return {side(coded.x * scale), side(coded.y * scale)};
+}
+
+bool withinImageLimits(glm::ivec2 size) {
+    return size.x <= kMaxImageSide && size.y <= kMaxImageSide && std::int64_t(size.x) * size.y <= kMaxImagePixels;
+}
+
+// A decode_scale that would decode the file beyond the engine's image limits.
+struct DecodeScaleError : Error {
+    using Error::Error;
+};
+
+// The automatic decode scales of a file that decodes at any size: 1, 2, 4 and 8 times the
+// coded size, as far as the engine's image limits allow.
+constexpr int kAutoDecodeLevels = 4;
+
 // uv (0, 0) is the bottom-left corner of the image; the TextureSystem's t runs downwards.
+//
+// A file that decodes at any size (.fic) with no decode_scale has one MIP-mapped copy per
+// automatic decode scale, each made the first time a lookup needs it: a lookup uses the
+// smallest scale at which its pixel footprint spans at least about one texel (a footprint of
+// 0, unknown, uses the coded size). Which copy a lookup reads depends on its footprint alone,
+// and a copy is made once whichever thread asks first, so renders stay the same for any
+// number of threads.
 class ImageTexture final : public Texture {
 public:
-    ImageTexture(const std::filesystem::path& file, OIIO::TextureOpt::Wrap wrap) : wrap_(wrap) {
-        const std::filesystem::path cached = mipmappedCopy(file);
-        handle_ = textureSystem().get_texture_handle(OIIO::ustring(cached.string()));
-        if (!handle_) throw Error(file.string() + ": the texture system cannot open " + cached.string());
+    // decodeScale: the one scale a file that decodes at any size is decoded at, 0 for the
+    // automatic scales (or for any other file, as stored).
+    ImageTexture(const std::filesystem::path& file, OIIO::TextureOpt::Wrap wrap, double decodeScale, bool anySize)
+        : file_(file), wrap_(wrap) {
+        Level& coded = addLevel(0.0);
+        openLevel(coded);
+        resolution_ = fullResolution(coded);
+        if (decodeScale > 0.0 && decodeScale != 1.0) {
+            const glm::ivec2 decoded = decodedSize(resolution_, decodeScale);
+            if (!withinImageLimits(decoded))
+                throw DecodeScaleError(file.string() + ": decoding at " + formatScale(decodeScale) + " times its " +
+                            std::to_string(resolution_.x) + "x" + std::to_string(resolution_.y) + " pixels gives " +
+                            std::to_string(decoded.x) + "x" + std::to_string(decoded.y) + ", beyond the limit of " +
+                            std::to_string(kMaxImageSide) + " pixels per side and " + std::to_string(kMaxImagePixels) +
+                            " pixels in all");
+            levels_.clear();
+            openLevel(addLevel(decodeScale));
+            resolution_ = fullResolution(*levels_.front());
+        } else if (anySize && decodeScale == 0.0) {
+            for (int level = 1; level < kAutoDecodeLevels && withinImageLimits(decodedSize(resolution_, double(1 << level)));
+                 ++level)
+                addLevel(double(1 << level));
+        }
         // The mean is the top MIP level: a 1x1 lookup with a footprint covering the image.
         float mean[3] = {0.0f, 0.0f, 0.0f};
-        lookup(0.5f, 0.5f, 1.0f, 0.0f, 0.0f, 1.0f, mean);
+        lookup(levels_.front()->handle, 0.5f, 0.5f, 1.0f, 0.0f, 0.0f, 1.0f, mean);
         average_ = {mean[0], mean[1], mean[2]};
-        // The size of the full-resolution MIP level: the source image's size.
-        int size[2] = {0, 0};
-        if (textureSystem().get_texture_info(handle_, nullptr, 0, OIIO::ustring("resolution"),
-                                             OIIO::TypeDesc(OIIO::TypeDesc::INT, 2), size))
-            resolution_ = {size[0], size[1]};
     }
 
     glm::vec3 eval(const TextureCoord& coord) const override {
         float rgb[3] = {0.0f, 0.0f, 0.0f};
-        lookup(coord.uv.x, 1.0f - coord.uv.y, coord.duvdx.x, -coord.duvdx.y, coord.duvdy.x, -coord.duvdy.y, rgb);
+        lookup(handleFor(coord), coord.uv.x, 1.0f - coord.uv.y, coord.duvdx.x, -coord.duvdx.y, coord.duvdy.x,
+               -coord.duvdy.y, rgb);
         return {rgb[0], rgb[1], rgb[2]};
     }
     glm::vec3 average() const override { return average_; }
     glm::ivec2 resolution() const override { return resolution_; }
 
 private:
-    void lookup(float s, float t, float dsdx, float dtdx, float dsdy, float dtdy, float* rgb) const {
+    // One MIP-mapped copy of the file; handle is set once (std::call_once) and then only read.
+    struct Level {
+        double scale = 0.0;  // decode scale, 0: as stored
+        std::once_flag made;
+        OIIO::TextureSystem::TextureHandle* handle = nullptr;
+    };
+
+    static std::string formatScale(double scale) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", scale);
+        return text;
+    }
+
+    // The size of a level's full-resolution MIP level: the decoded image's.
+    static glm::ivec2 fullResolution(const Level& level) {
+        int size[2] = {0, 0};
+        textureSystem().get_texture_info(level.handle, nullptr, 0, OIIO::ustring("resolution"),
+                                         OIIO::TypeDesc(OIIO::TypeDesc::INT, 2), size);
+        return {size[0], size[1]};
+    }
+
+    Level& addLevel(double scale) {
+        levels_.push_back(std::make_unique<Level>());
+        levels_.back()->scale = scale;
+        return *levels_.back();
+    }
+
+    // Throws engine::Error if the copy cannot be made or opened.
+    void openLevel(Level& level) const {
+        std::call_once(level.made, [&] {
+            const std::filesystem::path cached = mipmappedCopy(file_, level.scale);
+            level.handle = textureSystem().get_texture_handle(OIIO::ustring(cached.string()));
+            if (!level.handle) throw Error(file_.string() + ": the texture system cannot open " + cached.string());
+        });
+    }
+
+    // The level a lookup reads (see the class comment). A level that cannot be made during a
+    // render (a full disk) falls back to the coded size, with a warning.
+    OIIO::TextureSystem::TextureHandle* handleFor(const TextureCoord& coord) const {
+        const Level& coded = *levels_.front();
+        if (levels_.size() == 1) return coded.handle;
+        // Texels of the coded image across the footprint, along its narrower side.
+        const float across = std::abs(coord.duvdx.x) + std::abs(coord.duvdy.x);
+        const float down = std::abs(coord.duvdx.y) + std::abs(coord.duvdy.y);
+        float texels = std::numeric_limits<float>::infinity();
+        if (across > 0.0f) texels = across * float(resolution_.x);
+        if (down > 0.0f) texels = std::min(texels, down * float(resolution_.y));
+        if (!(texels < 1.0f) || !(texels > 0.0f)) return coded.handle;
+        // A twentieth of an octave of slack: 256 texels over 512 pixels need scale 2, not 4.
+        const int wanted = int(std::ceil(std::log2(1.0f / texels) - 0.05f));
+        Level& level = *levels_[std::size_t(std::clamp(wanted, 0, int(levels_.size()) - 1))];
+        try {
+            openLevel(level);
+            return level.handle;
+        } catch (const Error& e) {
+            static std::once_flag warned;
+            std::call_once(warned, [&] { std::fprintf(stderr, "warning: %s; using its coded size\n", e.what()); });
+            return coded.handle;
+        }
+    }
+
+    void lookup(OIIO::TextureSystem::TextureHandle* handle, float s, float t, float dsdx, float dtdx, float dsdy,
+                float dtdy, float* rgb) const {
         OIIO::TextureSystem& ts = textureSystem();
         OIIO::TextureOpt options;
         options.swrap = options.twrap = wrap_;
         // Bilinear within a MIP level (bicubic B-splines would blur texel values even for
         // a point lookup); the MIP levels and anisotropic probes come from the footprint.
         options.interpmode = OIIO::TextureOpt::InterpBilinear;
-        ts.texture(handle_, ts.get_perthread_info(), options, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb);
+        ts.texture(handle, ts.get_perthread_info(), options, s, t, dsdx, dtdx, dsdy, dtdy, 3, rgb);
     }
 
-    OIIO::TextureSystem::TextureHandle* handle_ = nullptr;
+    std::filesystem::path file_;
     OIIO::TextureOpt::Wrap wrap_;
+    std::vector<std::unique_ptr<Level>> levels_;  // [0] made on construction
     glm::vec3 average_{0.0f};
     glm::ivec2 resolution_{0, 0};
 };
@@ -304,10 +429,17 @@ void registerBuiltinTextures(Registrar& registrar) {
         const std::filesystem::path file = p.getPath("file");
         const auto wrap = p.getEnum("wrap", "repeat", {"repeat", "clamp"}) == "clamp" ? OIIO::TextureOpt::WrapClamp
                                                                                     : OIIO::TextureOpt::WrapPeriodic;
+        const bool anySize = decodesAtAnySize(file);
+        const double decodeScale = p.getOptional<double>("decode_scale", Range::positive()).value_or(0.0);
+        if (decodeScale > 0.0 && !anySize)
+            throw p.error("decode_scale", file.string() + " is read at its stored size: only files that decode at any "
+                                          "size (.fic) take a decode scale");
         try {
-            return std::make_shared<ImageTexture>(file, wrap);
+            return std::make_shared<ImageTexture>(file, wrap, decodeScale, anySize);
         } catch (const SceneError&) {
             throw;
+        } catch (const DecodeScaleError& e) {
+            throw p.error("decode_scale", e.what());
         } catch (const Error& e) {
             throw p.error("file", e.what());
         }
