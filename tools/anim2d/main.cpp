@@ -2,6 +2,7 @@
 //
 //   anim2d sprites walk.json -o frames/walk_####.png
 //   anim2d morph first.png second.png --lines lines.json -o morph_##.png --frames 9
+//   anim2d morph first.png second.png --lines lines.json -o morph.gif --frames 25 --fps 12
 
 #include <anim2d/frame_sequence.h>
 #include <anim2d/limits.h>
@@ -30,14 +31,16 @@ public:
 };
 
 const char* kUsage =
-    "usage: anim2d sprites ANIMATION.json -o PATTERN [--quiet]\n"
-    "       anim2d morph FIRST SECOND --lines LINES.json -o PATTERN [--frames N | --t T] [--a A] [--b B] [--p P] [--quiet]\n"
-    "Sprite flipbooks and Beier-Neely morphs written as numbered images (docs/2d-animation.md).\n"
+    "usage: anim2d sprites ANIMATION.json -o PATTERN|OUT.gif [--quiet]\n"
+    "       anim2d morph FIRST SECOND --lines LINES.json -o PATTERN|OUT.gif [--frames N | --t T] [--fps F] [--a A] [--b B] [--p P] [--quiet]\n"
+    "Sprite flipbooks and Beier-Neely morphs written as numbered images or one animated GIF (docs/2d-animation.md).\n"
     "PATTERN names the frames: its last run of '#' becomes the frame number (walk_####.png).\n"
-    "sprites: renders every frame of the animation file.\n"
+    "OUT.gif: every frame in one animated GIF, written atomically.\n"
+    "sprites: renders every frame of the animation file (a GIF plays at the file's fps).\n"
     "morph (two images of the same size; LINES.json holds the feature line pairs and weights):\n"
     "  --frames N   N frames from the first image (t = 0) to the second (t = 1), N >= 2 (default 9)\n"
     "  --t T        one frame at T in [0, 1] instead\n"
+    "  --fps F      OUT.gif: frames per second, in (0, 100] (default 12)\n"
     "  --a, --b, --p  the line weights, overriding the file's\n"
     "  --quiet      print nothing on success\n";
 
@@ -89,7 +92,8 @@ int parseWhole(const std::string& option, const std::string& text, int lowest, i
 int spritesCommand(int argc, char** argv) {
     const Arguments a = parseArguments(argc, argv, {}, 1);
     const anim2d::SpriteAnimation animation = anim2d::readSpriteAnimation(a.inputs[0]);
-    anim2d::writeFrameSequence(a.output, animation.frameCount, {}, [&](int frame) { return animation.render(frame); });
+    anim2d::writeFrames(a.output, animation.frameCount, animation.framesPerSecond, {},
+                        [&](int frame) { return animation.render(frame); });
     if (!a.quiet)
         std::cout << "wrote " << animation.frameCount << " frames of " << animation.width << "x" << animation.height << " to "
                   << a.output << "\n";
@@ -97,7 +101,7 @@ int spritesCommand(int argc, char** argv) {
 }
 
 int morphCommand(int argc, char** argv) {
-    const Arguments a = parseArguments(argc, argv, {"--lines", "--frames", "--t", "--a", "--b", "--p"}, 2);
+    const Arguments a = parseArguments(argc, argv, {"--lines", "--frames", "--t", "--fps", "--a", "--b", "--p"}, 2);
     const auto option = [&](const std::string& name) -> const std::string* {
         const auto found = a.options.find(name);
         return found == a.options.end() ? nullptr : &found->second;
@@ -106,6 +110,9 @@ int morphCommand(int argc, char** argv) {
     if (option("--frames") && option("--t")) throw UsageError("give one of --frames and --t");
     const int frames = option("--frames") ? parseWhole("--frames", *option("--frames"), 2, anim2d::kMaxFrames) : option("--t") ? 1 : 9;
     const double singleT = option("--t") ? parseNumber("--t", *option("--t"), 0.0, 1.0) : 0.0;
+    if (option("--fps") && !anim2d::isAnimationFile(a.output))
+        throw UsageError("--fps: only an animated output (-o OUT.gif) has a frame rate");
+    const double fps = option("--fps") ? parseNumber("--fps", *option("--fps"), 1e-3, engine::kMaxAnimationFps) : 12.0;
 
     anim2d::FeatureLineSet lines = anim2d::readFeatureLines(*option("--lines"));
     if (option("--a")) lines.weights.a = parseNumber("--a", *option("--a"), 1e-6, 1e6);
@@ -115,7 +122,7 @@ int morphCommand(int argc, char** argv) {
     // conversion), so that the ends reproduce 8-bit inputs bit for bit.
     const anim2d::Morph morph(engine::readDataImage(a.inputs[0]), engine::readDataImage(a.inputs[1]), std::move(lines));
     const engine::WriteOptions asStored{engine::PixelFormat::Auto, false};
-    anim2d::writeFrameSequence(a.output, frames, asStored, [&](int frame) {
+    anim2d::writeFrames(a.output, frames, fps, asStored, [&](int frame) {
         return morph.frame(frames == 1 ? singleT : double(frame) / double(frames - 1));
     });
     if (!a.quiet) std::cout << "wrote " << frames << " frames of " << morph.width() << "x" << morph.height() << " to " << a.output << "\n";

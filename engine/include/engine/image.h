@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,21 @@ ENGINE_API void checkImageOutput(const std::filesystem::path& path, const WriteO
 // Writes through a temporary file in the same folder and renames it into place, so a
 // crash or Ctrl-C never leaves a half-written image. Throws engine::Error on failure.
 ENGINE_API void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options = {});
+// Animations: the frames of an animated image file, each shown 1 / fps seconds.
+// A GIF stores a frame's time in whole hundredths of a second, int(100 / fps): at most
+// 100 frames per second, and 24 plays at 25.
+inline constexpr double kMaxAnimationFps = 100.0;
+// Throws engine::Error if writeAnimation(path, ..., fps, ..., options) could not succeed
+// because of the path or the frame rate: not a .gif name, fps not in (0, kMaxAnimationFps],
+// or any reason of checkImageOutput.
+ENGINE_API void checkAnimationOutput(const std::filesystem::path& path, double framesPerSecond, const WriteOptions& options = {});
+// Writes render(0) ... render(frames - 1), all of one size, as the subimages of one animated
+// GIF, 8-bit and encoded as writeImage encodes them (GIF quantises each frame to a palette
+// of 256 colours, with dithering). Atomically, as writeImage: the file appears complete or
+// not at all, also if render throws. Throws engine::Error.
+ENGINE_API void writeAnimation(const std::filesystem::path& path, int frames, double framesPerSecond,
+                               const std::function<Image(int frame)>& render, const WriteOptions& options = {});
+
 // One tile of a larger picture as stored in an EXR file: its pixels (as floats), where they
 // lie, and the header's string attributes.
 struct ImageTile {

@@ -77,9 +77,17 @@ void checkImageOutput(const std::filesystem::path& path, const WriteOptions& opt
         throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" files");
 }
 
-void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
-    checkImageOutput(path, options);
-    const std::string ext = lowerExtension(path);
+namespace {
+
+// An image as a file of `path`'s type stores it: its header, and its pixels as floats for
+// OIIO to convert (integer formats sRGB-encoded here, clamped to [0, 1]).
+struct EncodedImage {
+    OIIO::ImageSpec spec;
+    std::vector<float> encoded;  // empty: the image's own pixels are written
+    const float* data = nullptr;
+};
+
+EncodedImage encodeForFile(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
     const PixelFormat format = resolvedFormat(path, options);
     const bool integer = format == PixelFormat::UInt8 || format == PixelFormat::UInt16;
 
@@ -87,7 +95,9 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
                           : format == PixelFormat::UInt16 ? OIIO::TypeDesc::UINT16
                           : format == PixelFormat::Half   ? OIIO::TypeDesc::HALF
                                                           : OIIO::TypeDesc::FLOAT;
-    OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+    EncodedImage result;
+    OIIO::ImageSpec& spec = result.spec;
+    spec = OIIO::ImageSpec(image.width, image.height, image.channels, type);
     if (!image.channelNames.empty()) spec.channelnames = image.channelNames;
     if (image.channels == 4) spec.alpha_channel = 3;
     const auto colour = [&](int c) {
@@ -108,22 +118,84 @@ void writeImage(const std::filesystem::path& path, const Image& image, const Wri
 
     // Integer files hold display values: encode colour channels with the sRGB curve ourselves,
     // so the result does not depend on OIIO's colour configuration.
-    std::vector<float> encoded;
-    const float* data = image.pixels.data();
+    result.data = image.pixels.data();
     if (integer) {
-        encoded = image.pixels;
-        for (std::size_t i = 0; i < encoded.size(); ++i) {
+        result.encoded = image.pixels;
+        for (std::size_t i = 0; i < result.encoded.size(); ++i) {
             const int c = int(i % std::size_t(image.channels));
-            encoded[i] = srgb && colour(c) ? linearToSrgb(encoded[i]) : std::clamp(encoded[i], 0.0f, 1.0f);
+            float& v = result.encoded[i];
+            v = srgb && colour(c) ? linearToSrgb(v) : std::clamp(v, 0.0f, 1.0f);
         }
-        data = encoded.data();
+        result.data = result.encoded.data();
     }
+    return result;
+}
 
+}  // namespace
+
+void writeImage(const std::filesystem::path& path, const Image& image, const WriteOptions& options) {
+    checkImageOutput(path, options);
+    const EncodedImage encoded = encodeForFile(path, image, options);
     writeAtomically(path, [&](const std::filesystem::path& temporary) {
         auto out = OIIO::ImageOutput::create(temporary.string());
-        if (!out) throw Error(path.string() + ": no image writer for \"" + ext + "\" (" + OIIO::geterror() + ")");
-        if (!(out->open(temporary.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data) && out->close()))
+        if (!out) throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" (" + OIIO::geterror() + ")");
+        if (!(out->open(temporary.string(), encoded.spec) && out->write_image(OIIO::TypeDesc::FLOAT, encoded.data) &&
+              out->close()))
             throw Error(path.string() + ": cannot write image: " + out->geterror());
+    });
+}
+
+namespace {
+
+// Grey (and alpha) spread over R, G and B, for writers that take colour only (GIF).
+Image asColour(Image image) {
+    if (image.channels > 2) return image;
+    Image colour(image.width, image.height, image.channels + 2);
+    colour.channelNames = image.channels == 2 ? std::vector<std::string>{"R", "G", "B", "A"} : std::vector<std::string>{"R", "G", "B"};
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const float* from = image.at(x, y);
+            float* to = colour.at(x, y);
+            to[0] = to[1] = to[2] = from[0];
+            if (image.channels == 2) to[3] = from[1];
+        }
+    return colour;
+}
+
+}  // namespace
+
+void checkAnimationOutput(const std::filesystem::path& path, double framesPerSecond, const WriteOptions& options) {
+    checkImageOutput(path, options);
+    if (lowerExtension(path) != ".gif")
+        throw Error(path.string() + ": animations are written as GIF files (.gif), not \"" + path.extension().string() + "\"");
+    if (!(framesPerSecond > 0.0 && framesPerSecond <= kMaxAnimationFps))
+        throw Error(path.string() + ": " + std::to_string(framesPerSecond) + " frames per second: a GIF holds between 0 and " +
+                    std::to_string(int(kMaxAnimationFps)) + " (a frame lasts a whole number of hundredths of a second)");
+}
+
+void writeAnimation(const std::filesystem::path& path, int frames, double framesPerSecond,
+                    const std::function<Image(int frame)>& render, const WriteOptions& options) {
+    checkAnimationOutput(path, framesPerSecond, options);
+    if (frames < 1) throw Error(path.string() + ": an animation needs at least one frame, not " + std::to_string(frames));
+    writeAtomically(path, [&](const std::filesystem::path& temporary) {
+        auto out = OIIO::ImageOutput::create(temporary.string());
+        if (!out) throw Error(path.string() + ": no image writer for \"" + path.extension().string() + "\" (" + OIIO::geterror() + ")");
+        int width = 0, height = 0;
+        for (int frame = 0; frame < frames; ++frame) {
+            const Image image = asColour(render(frame));
+            if (frame == 0) width = image.width, height = image.height;
+            if (image.width != width || image.height != height)
+                throw Error(path.string() + ": frame " + std::to_string(frame) + " is " + std::to_string(image.width) + "x" +
+                            std::to_string(image.height) + ", the first " + std::to_string(width) + "x" + std::to_string(height));
+            EncodedImage encoded = encodeForFile(path, image, options);
+            // OIIO's GIF writer gives every frame int(100 / fps) hundredths of a second.
+            encoded.spec.attribute("FramesPerSecond", float(framesPerSecond));
+            const bool opened = frame == 0 ? out->open(temporary.string(), encoded.spec)
+                                           : out->open(temporary.string(), encoded.spec, OIIO::ImageOutput::AppendSubimage);
+            if (!(opened && out->write_image(OIIO::TypeDesc::FLOAT, encoded.data)))
+                throw Error(path.string() + ": cannot write frame " + std::to_string(frame) + ": " + out->geterror());
+        }
+        if (!out->close()) throw Error(path.string() + ": cannot write image: " + out->geterror());
     });
 }
 
