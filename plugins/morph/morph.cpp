@@ -35,6 +35,7 @@ public:
     }
     glm::vec3 average() const override { return average_; }
     glm::ivec2 resolution() const override { return {morph_.width(), morph_.height()}; }
+    bool changesOverTime() const override { return true; }
 
 private:
     // Grey (and alpha) spreads over R, G and B; alpha is not a colour and is left out.

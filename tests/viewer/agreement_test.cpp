@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 namespace {
@@ -83,15 +84,12 @@ struct ColourDifference {
     float median = 0.0f;  // of each pixel's largest channel difference
 };
 
-// The scene drawn by both backends, compared over the pixels both masks cover with all their
-// neighbours, in sRGB-encoded values.
-ColourDifference compareColours(const fs::path& file, const engine::gl::DrawOptions& options) {
-    const auto scene = engine::loadScene(file, engine_test::fullRegistry());
-    const engine::RenderResult embree = engine_test::renderScene(*scene, scene->settings, {}, true);
-    const gl_test::GlFrame gl = gl_test::drawScene(*scene, 0.0, options);
-
-    const engine::Image where = gl_test::interior(gl.mask, embree.mask);
-    const engine::Image a = gl_test::encodeSrgb(gl.color), b = gl_test::encodeSrgb(embree.color);
+// Two images of one view, compared over the pixels both masks cover with all their neighbours,
+// in sRGB-encoded values.
+ColourDifference compareImages(const engine::Image& glColor, const engine::Image& glMask, const engine::Image& embreeColor,
+                               const engine::Image& embreeMask, const std::string& label) {
+    const engine::Image where = gl_test::interior(glMask, embreeMask);
+    const engine::Image a = gl_test::encodeSrgb(glColor), b = gl_test::encodeSrgb(embreeColor);
     ColourDifference result;
     double sum = 0.0;
     std::vector<float> pixelDifferences;
@@ -115,15 +113,20 @@ ColourDifference compareColours(const fs::path& file, const engine::gl::DrawOpti
                          pixelDifferences.end());
         result.median = pixelDifferences[pixelDifferences.size() / 2];
     }
-    std::cout << file.filename().string() << ": colour agreement: mean " << result.mean << ", " << result.failing << " of "
-              << result.pixels << " pixels over " << kColourPixelThreshold << ", median " << result.median << ", worst " << result.worst << "\n";
+    std::cout << label << ": colour agreement: mean " << result.mean << ", " << result.failing << " of " << result.pixels
+              << " pixels over " << kColourPixelThreshold << ", median " << result.median << ", worst " << result.worst << "\n";
     return result;
 }
 
-// Compares `scene` (a file in tests/viewer/data) drawn by both backends against `limits`.
-void expectColoursAgree(const std::string& scene, const engine::gl::DrawOptions& options, const ColourLimits& limits,
-                        std::size_t minimumPixels) {
-    const ColourDifference d = compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data" / scene, options);
+// The scene drawn by both backends at time 0, compared as compareImages does.
+ColourDifference compareColours(const fs::path& file, const engine::gl::DrawOptions& options) {
+    const auto scene = engine::loadScene(file, engine_test::fullRegistry());
+    const engine::RenderResult embree = engine_test::renderScene(*scene, scene->settings, {}, true);
+    const gl_test::GlFrame gl = gl_test::drawScene(*scene, 0.0, options);
+    return compareImages(gl.color, gl.mask, embree.color, embree.mask, file.filename().string());
+}
+
+void expectWithin(const ColourDifference& d, const std::string& scene, const ColourLimits& limits, std::size_t minimumPixels) {
     ASSERT_GT(d.pixels, minimumPixels) << scene << ": too few interior pixels to compare";
     testing::Test::RecordProperty("mean_difference", std::to_string(d.mean));
     EXPECT_LE(d.median, limits.median) << scene << ": over " << d.pixels << " interior pixels";
@@ -131,6 +134,13 @@ void expectColoursAgree(const std::string& scene, const engine::gl::DrawOptions&
     EXPECT_LE(double(d.failing) / double(d.pixels), limits.failingFraction)
         << scene << ": " << d.failing << " of " << d.pixels << " interior pixels differ by more than " << kColourPixelThreshold
         << " (worst " << d.worst << ")";
+}
+
+// Compares `scene` (a file in tests/viewer/data) drawn by both backends against `limits`.
+void expectColoursAgree(const std::string& scene, const engine::gl::DrawOptions& options, const ColourLimits& limits,
+                        std::size_t minimumPixels) {
+    expectWithin(compareColours(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data" / scene, options), scene, limits,
+                 minimumPixels);
 }
 
 // Diffuse materials, a directional and a point light, no shadows, no environment: the mean
@@ -186,6 +196,63 @@ TEST(ColourAgreement, EnvironmentLitSceneMatchesTheRenderer) {
 // twice that, the median within one level.
 TEST(ColourAgreement, GlossySceneMatchesTheRenderer) {
     expectColoursAgree("glossy-direct.json", {}, {0.004f, 0.003, 0.032}, 2000);
+}
+
+// A morph texture over time: one SceneRenderer draws the scene at t = 0 and then at t = 0.5, and
+// the second frame must agree with the renderer at t = 0.5, so the viewer baked the morph again
+// for the new time, while the static checker beside it was baked once. Smooth gradient images
+// (64x64, linear EXR) warped by a line moving 24 pixels across, shown emissive on a quad; the
+// checker's two colours are close, so that its squares' edges (where the backends filter
+// differently) stay under five levels. Limits as for diffuse-direct, the backends sampling the
+// smooth texture differently (measured: median 0.0003, mean 0.0002, no pixel over five levels,
+// the worst 0.010).
+TEST(ColourAgreement, MorphTextureFollowsTheViewersTime) {
+    const fs::path folder = engine_test::testOutputFolder("scenes/viewer_morph");
+    const auto gradient = [](auto value) {
+        engine::Image image(64, 64, 3);
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const glm::vec3 v = value(float(x) / 63.0f, float(y) / 63.0f);
+                image.at(x, y)[0] = v.r, image.at(x, y)[1] = v.g, image.at(x, y)[2] = v.b;
+            }
+        return image;
+    };
+    const engine::WriteOptions exact{engine::PixelFormat::Float, true};
+    engine::writeImage(folder / "first.exr", gradient([](float x, float y) { return glm::vec3(0.1f + 0.8f * x, 0.3f, 0.2f + 0.5f * y); }), exact);
+    engine::writeImage(folder / "second.exr", gradient([](float x, float y) { return glm::vec3(0.6f, 0.1f + 0.7f * y, 0.8f - 0.6f * x); }), exact);
+    std::ofstream(folder / "lines.json") << R"({"lines": [{"source": [16, 8, 16, 56], "target": [40, 8, 40, 56]}]})";
+    const auto scene = engine_test::loadSceneText(R"({"version": 1,
+      "render": {"width": 160, "height": 120, "spp": 16, "integrator": "whitted", "filter": "box", "filter_radius": 0.5},
+      "textures": {"fade": {"type": "morph", "first": "first.exr", "second": "second.exr", "lines": "lines.json", "duration": 1}},
+      "materials": {"screen": {"type": "emissive", "radiance": "fade"},
+                    "board": {"type": "emissive", "radiance": {"type": "checker", "scale": 2, "color0": 0.48, "color1": 0.52}}},
+      "geometries": {"panel": {"type": "quad", "size": [2, 2]}, "small": {"type": "quad", "size": [0.8, 0.8]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 4], "to": [0, 0, 0], "fov": 40}],
+      "nodes": [{"name": "panel", "geometry": "panel", "material": "screen", "translate": [-0.7, 0, 0]},
+                {"name": "board", "geometry": "small", "material": "board", "translate": [1.3, 0, 0]}]})",
+                                                  "viewer_morph/scene");
+    gl_test::ensureContext();
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const auto draw = [&](double time) {
+        const engine::EvaluatedScene evaluated = scene->evaluate(time);
+        const engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, scene->settings.width, scene->settings.height};
+        renderer.draw(evaluated, view);
+        gl_test::GlFrame frame{renderer.readColor(), renderer.drawMask(evaluated, view)};
+        return frame;
+    };
+    const gl_test::GlFrame atStart = draw(0.0);
+    EXPECT_EQ(renderer.stats().textureBakes, 2u);  // the morph and the checker
+    const gl_test::GlFrame atHalf = draw(0.5);
+    EXPECT_EQ(renderer.stats().textureBakes, 3u);  // the morph again, not the checker
+    draw(0.5);
+    EXPECT_EQ(renderer.stats().textureBakes, 3u);  // the same time: nothing baked
+
+    const engine::RenderResult embree = engine_test::renderScene(*scene, scene->settings, {}, true, 0, 0.5);
+    expectWithin(compareImages(atHalf.color, atHalf.mask, embree.color, embree.mask, "morph at t = 0.5"), "morph at t = 0.5",
+                 {0.004f, 0.004, 0.02}, 5000);
+    // The frame at t = 0 is another picture: what a viewer baking once would show.
+    const ColourDifference stale = compareImages(atStart.color, atStart.mask, embree.color, embree.mask, "morph at t = 0");
+    EXPECT_GT(stale.mean, 0.05);
 }
 
 }  // namespace

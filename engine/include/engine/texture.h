@@ -31,6 +31,9 @@ public:
     // for a constant, {0, 0} (the default) for procedural textures, which the backend bakes
     // at a resolution of its choice.
     virtual glm::ivec2 resolution() const { return {0, 0}; }
+    // True if eval() depends on TextureCoord::time: a rasterizing backend then bakes the
+    // texture again whenever the time it draws changes, and only then (the OpenGL viewer).
+    virtual bool changesOverTime() const { return false; }
 };
 
 class ENGINE_API ConstantTexture : public Texture {

@@ -128,6 +128,7 @@ public:
     }
 
     glm::vec3 average() const override { return 0.5f * (even_->average() + odd_->average()); }
+    bool changesOverTime() const override { return even_->changesOverTime() || odd_->changesOverTime(); }
 
 private:
     static bool isOdd(float integer) { return std::fmod(integer, 2.0f) != 0.0f; }

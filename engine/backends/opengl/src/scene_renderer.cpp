@@ -73,7 +73,7 @@ struct SceneRenderer::State {
 
     void draw(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
         FrameStats& stats = resources.stats;
-        resources.beginFrame(options);
+        resources.beginFrame(options, scene.time);
         resources.meshes.setShadowMapSize(options.shadowMapSize);
         stats.instances = scene.instances.size();
         stats.triangles = 0;
@@ -90,7 +90,7 @@ struct SceneRenderer::State {
     }
 
     Image drawMask(const EvaluatedScene& scene, const View& view, const DrawOptions& options) {
-        resources.beginFrame(options);
+        resources.beginFrame(options, scene.time);
         const FrameCamera camera = frameCamera(scene, view);
         resources.meshes.updateViewMeshes(scene, camera, view.height, options);
         return mask.draw(scene, view, camera, resources);

@@ -22,11 +22,12 @@ struct SceneResources {
     SceneResources& operator=(const SceneResources&) = delete;
 
     // Starts a frame of draw() or drawMask(): what the caches keep is what it uses.
-    void beginFrame(const DrawOptions& options) {
+    // time: the scene's, which animated textures are baked at.
+    void beginFrame(const DrawOptions& options, double time) {
         ++frame;
         raycast.beginFrame(frame, options.raycast);
         meshes.beginFrame(frame);
-        textures.beginFrame(frame);
+        textures.beginFrame(frame, time);
     }
 
     // Releases what the frame did not use and counts what stays. Only draw() ends its
@@ -38,6 +39,7 @@ struct SceneResources {
         stats.residentMeshes = meshes.residentMeshes();
         stats.residentPieces = meshes.residentPieces();
         stats.residentTextures = textures.size();
+        stats.textureBakes = textures.bakes();
         stats.raycastShapes = raycast.size();
     }
 

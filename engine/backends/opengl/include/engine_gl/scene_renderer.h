@@ -65,6 +65,9 @@ struct FrameStats {
     std::size_t viewPiecesCulled = 0; // this frame: view pieces outside it, not drawn
     std::size_t residentPieces = 0;   // view pieces with buffers on the GPU now
     std::size_t residentTextures = 0; // material textures on the GPU now
+    // Material textures baked since the renderer was made: each once, and one that changes
+    // over time (Texture::changesOverTime()) again in every frame whose scene time differs.
+    std::size_t textureBakes = 0;
     bool shadowsRedrawn = false;      // this frame redrew the shadow maps (the lit scene changed)
     std::size_t shadowTriangles = 0;  // triangles in each shadow-map layer, as last redrawn
     std::size_t lightsLeftOut = 0;    // this frame: lights beyond kMaxDrawnLights, not drawn
