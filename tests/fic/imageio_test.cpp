@@ -213,16 +213,18 @@ std::string sceneError(const std::string& text, const std::string& name) {
 // for twice the coded size, which the automatic decode gives (the same image as decode_scale 2),
 // and that is closer to the real camera_512 than the coded size magnified by the texture
 // lookups (decode_scale 1), as the fractal zoom is (FicDecoder.TwiceSizeDecodeAgainstBilinearMagnification).
+// Seen smaller, the coded size is read; and the render is the same for any number of threads.
 TEST(FicTexture, DecodesAtTheResolutionTheRenderNeeds) {
     const fs::path fic = fic_test::outputFolder() / "texture_zoom.fic";
     fic::writeFile(fic, fic_test::encodeWithTolerance(fic_test::loadImage("camera_256.png"), 4.0).bytes);
     // A fresh modification time: the texture cache must decode this file, not find an old copy.
     fs::last_write_time(fic, fs::file_time_type::clock::now());
-    const std::string file = "\"file\": \"" + fic.string() + "\"";
-    const auto render = [&](const std::string& keys, const std::string& name) {
-        const auto scene = engine_test::loadSceneText(quadScene("{\"type\": \"image\", " + file + keys + "}", 512), name);
-        return engine_test::renderScene(*scene, scene->settings, {}, false, 0).color;
+    const auto renderFile = [&](const fs::path& texture, const std::string& keys, const std::string& name, int side, int threads) {
+        const std::string object = "{\"type\": \"image\", \"file\": \"" + texture.string() + "\"" + keys + "}";
+        const auto scene = engine_test::loadSceneText(quadScene(object, side), name);
+        return engine_test::renderScene(*scene, scene->settings, {}, false, threads).color;
     };
+    const auto render = [&](const std::string& keys, const std::string& name) { return renderFile(fic, keys, name, 512, 0); };
     const engine::Image automatic = render("", "fic_zoom_auto");
     const engine::Image twice = render(", \"decode_scale\": 2", "fic_zoom_2");
     const engine::Image coded = render(", \"decode_scale\": 1", "fic_zoom_1");
@@ -232,6 +234,13 @@ TEST(FicTexture, DecodesAtTheResolutionTheRenderNeeds) {
     std::cout << "camera_256.fic on 512x512 pixels against camera_512: decoded at 2x " << zoomed << " dB, at the coded size "
               << magnified << " dB\n";
     EXPECT_GT(zoomed, magnified + 0.2);
+    // Seen at 256 pixels the coded size is enough, and the automatic texture reads it.
+    EXPECT_EQ(renderFile(fic, "", "fic_small_auto", 256, 0).pixels, renderFile(fic, ", \"decode_scale\": 1", "fic_small_1", 256, 0).pixels);
+    // A fresh file, its 2x copy made during a render on one thread: the same image as on all.
+    const fs::path fresh = fic_test::outputFolder() / "texture_zoom_one_thread.fic";
+    fs::copy_file(fic, fresh, fs::copy_options::overwrite_existing);
+    fs::last_write_time(fresh, fs::file_time_type::clock::now());
+    EXPECT_EQ(renderFile(fresh, "", "fic_zoom_one_thread", 512, 1).pixels, automatic.pixels);
 }
 
 TEST(FicTexture, DecodeScaleErrorsNameTheFileLineAndKey) {
