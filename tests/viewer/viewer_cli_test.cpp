@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 
@@ -70,6 +71,39 @@ TEST(ViewerCli, HeadlessFrameSequencesAreNumbered) {
     ASSERT_EQ(outcome.status, 0) << outcome.output;
     for (const char* name : {"anim.0000.png", "anim.0001.png", "anim.0002.png"}) EXPECT_TRUE(fs::exists(folder / name)) << name;
     EXPECT_FALSE(fs::exists(folder / "anim.0003.png"));
+}
+
+// A morph texture plays in a headless sequence: one viewer draws frames 0 and 1 (t = 0 and 0.5
+// at 2 frames per second), and its frame 1 is the image of a viewer drawing frame 1 alone, the
+// dissolve half-way, not frame 0 again (the texture is baked again for the new time).
+TEST(ViewerCli, HeadlessSequencesFollowAnimatedTextures) {
+    const fs::path folder = outputFolder("morph");
+    const auto grey = [](float value) {
+        engine::Image image(4, 4, 3);
+        std::fill(image.pixels.begin(), image.pixels.end(), value);
+        return image;
+    };
+    const engine::WriteOptions exact{engine::PixelFormat::Float, true};
+    engine::writeImage(folder / "dark.exr", grey(0.1f), exact);
+    engine::writeImage(folder / "light.exr", grey(0.9f), exact);
+    std::ofstream(folder / "lines.json") << R"({"lines": [{"source": [0, 0, 4, 0], "target": [0, 0, 4, 4]}]})";
+    std::ofstream(folder / "scene.json") << R"({"version": 1,
+      "render": {"width": 32, "height": 24, "fps": 2},
+      "textures": {"fade": {"type": "morph", "first": "dark.exr", "second": "light.exr", "lines": "lines.json", "duration": 1}},
+      "materials": {"screen": {"type": "emissive", "radiance": "fade"}},
+      "geometries": {"panel": {"type": "quad", "size": [4, 4]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 3], "to": [0, 0, 0], "fov": 40}],
+      "nodes": [{"name": "panel", "geometry": "panel", "material": "screen"}]})";
+    const std::string scene = (folder / "scene.json").string();
+    const Outcome sequence = viewer({scene, "--headless", "-o", (folder / "seq.png").string(), "--frames", "0-1", "-q"}, folder);
+    ASSERT_EQ(sequence.status, 0) << sequence.output;
+    const Outcome alone = viewer({scene, "--headless", "-o", (folder / "alone.png").string(), "--frames", "1-1", "-q"}, folder);
+    ASSERT_EQ(alone.status, 0) << alone.output;
+    const engine::Image first = engine::readImage(folder / "seq.0000.png"), second = engine::readImage(folder / "seq.0001.png");
+    const engine::Image reference = engine::readImage(folder / "alone.0001.png");
+    EXPECT_NEAR(first.at(16, 12)[0], 0.1f, 0.01f);
+    EXPECT_NEAR(second.at(16, 12)[0], 0.5f, 0.01f);
+    EXPECT_EQ(engine::compareImages(second, reference, 1e-4f).failingPixels, 0u);
 }
 
 TEST(ViewerCli, NoDisplayWithoutHeadlessIsAClearError) {
