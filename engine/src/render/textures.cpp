@@ -298,7 +298,7 @@ public:
     ImageTexture(const std::filesystem::path& file, OIIO::TextureOpt::Wrap wrap, double decodeScale, bool anySize)
         : file_(file), wrap_(wrap) {
         Level& coded = addLevel(0.0);
-        openLevel(coded);
+        openLevelOrThrow(coded);
         resolution_ = fullResolution(coded);
         if (decodeScale > 0.0 && decodeScale != 1.0) {
             const glm::ivec2 decoded = decodedSize(resolution_, decodeScale);
@@ -309,7 +309,7 @@ public:
                             std::to_string(kMaxImageSide) + " pixels per side and " + std::to_string(kMaxImagePixels) +
                             " pixels in all");
             levels_.clear();
-            openLevel(addLevel(decodeScale));
+            openLevelOrThrow(addLevel(decodeScale));
             resolution_ = fullResolution(*levels_.front());
         } else if (anySize && decodeScale == 0.0) {
             for (int level = 1; level < kAutoDecodeLevels && withinImageLimits(decodedSize(resolution_, double(1 << level)));
@@ -332,11 +332,13 @@ public:
     glm::ivec2 resolution() const override { return resolution_; }
 
 private:
-    // One MIP-mapped copy of the file; handle is set once (std::call_once) and then only read.
+    // One MIP-mapped copy of the file; handle and error are set once (std::call_once) and
+    // then only read.
     struct Level {
         double scale = 0.0;  // decode scale, 0: as stored
         std::once_flag made;
         OIIO::TextureSystem::TextureHandle* handle = nullptr;
+        std::string error;   // why handle is null
     };
 
     static std::string formatScale(double scale) {
@@ -359,13 +361,25 @@ private:
         return *levels_.back();
     }
 
-    // Throws engine::Error if the copy cannot be made or opened.
-    void openLevel(Level& level) const {
+    // Makes the level's copy, once; false (and level.error) if it cannot be made or opened.
+    // Nothing is thrown out of call_once: with libstdc++'s pthread_once, an exception leaves
+    // the flag in progress, and the next call would wait for ever.
+    static bool openLevel(Level& level, const std::filesystem::path& file) {
         std::call_once(level.made, [&] {
-            const std::filesystem::path cached = mipmappedCopy(file_, level.scale);
-            level.handle = textureSystem().get_texture_handle(OIIO::ustring(cached.string()));
-            if (!level.handle) throw Error(file_.string() + ": the texture system cannot open " + cached.string());
+            try {
+                const std::filesystem::path cached = mipmappedCopy(file, level.scale);
+                level.handle = textureSystem().get_texture_handle(OIIO::ustring(cached.string()));
+                if (!level.handle) level.error = file.string() + ": the texture system cannot open " + cached.string();
+            } catch (const std::exception& e) {
+                level.error = e.what();
+            }
         });
+        return level.handle != nullptr;
+    }
+
+    // openLevel, or throws engine::Error: while the texture is made.
+    void openLevelOrThrow(Level& level) const {
+        if (!openLevel(level, file_)) throw Error(level.error);
     }
 
     // The level a lookup reads (see the class comment). A level that cannot be made during a
@@ -383,14 +397,10 @@ private:
         // A twentieth of an octave of slack: 256 texels over 512 pixels need scale 2, not 4.
         const int wanted = int(std::ceil(std::log2(1.0f / texels) - 0.05f));
         Level& level = *levels_[std::size_t(std::clamp(wanted, 0, int(levels_.size()) - 1))];
-        try {
-            openLevel(level);
-            return level.handle;
-        } catch (const Error& e) {
-            static std::once_flag warned;
-            std::call_once(warned, [&] { std::fprintf(stderr, "warning: %s; using its coded size\n", e.what()); });
-            return coded.handle;
-        }
+        if (openLevel(level, file_)) return level.handle;
+        static std::once_flag warned;
+        std::call_once(warned, [&] { std::fprintf(stderr, "warning: %s; using its coded size\n", level.error.c_str()); });
+        return coded.handle;
     }
 
     void lookup(OIIO::TextureSystem::TextureHandle* handle, float s, float t, float dsdx, float dtdx, float dsdy,
