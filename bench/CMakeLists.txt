@@ -55,6 +55,14 @@ if(TARGET physics_core)
   target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
 endif()
 
+# Inside/outside a closed mesh: the spatial library's octree against ray parity (docs/acceleration.md).
+if(TARGET spatial)
+  add_executable(spatial_bench spatial_bench.cpp)
+  target_link_libraries(spatial_bench PRIVATE spatial engine::core)
+  # The test meshes (tests/spatial/closed_meshes.h): a torus and its exact shape.
+  target_include_directories(spatial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/spatial)
+endif()
+
 # Each benchmark run once at a tiny size by the test suite (label bench), so that none stops
 # building or running unnoticed; the figures of such a run mean nothing and nothing asserts
 # them (docs/benchmarks.md has the real runs).
@@ -69,7 +77,8 @@ if(ENGINE_BUILD_TESTS)
     "fic_bench --ratios 16 --repeats 1"
     "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
-    "cloth_bench --benchmark_filter=Cloth/64")
+    "cloth_bench --benchmark_filter=Cloth/64"
+    "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")
     list(POP_FRONT arguments bench)
