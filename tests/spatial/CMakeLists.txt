@@ -2,6 +2,7 @@
 if(TARGET spatial)
   engine_add_test(spatial_tests
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/spatial_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/closed_mesh_octree_test.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/polygon_bsp_test.cpp
     LIBRARIES spatial engine::core
     LABELS spatial)
 endif()
