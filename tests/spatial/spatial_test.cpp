@@ -1,7 +1,8 @@
-// The spatial library's octree (plugins/libs/spatial) against brute force on random points and
-// boxes: every query gives exactly the items a scan of all of them gives, in the same order.
+// The spatial library's octree and quadtree (plugins/libs/spatial) against brute force on random
+// points and boxes: every query gives exactly the items a scan of all of them gives, in the same
+// order.
 
-#include <spatial/octree.h>
+#include <spatial/region_tree.h>
 
 #include <engine/error.h>
 
@@ -56,14 +57,16 @@ glm::vec3 randomQueryPoint(std::mt19937& random) {
     return {coordinate(random), coordinate(random) * 0.3f, coordinate(random)};
 }
 
-std::vector<std::uint32_t> bruteWithinRadius(const std::vector<engine::Bounds3>& boxes, const glm::vec3& c, float r) {
+template <class Box, class Vector>
+std::vector<std::uint32_t> bruteWithinRadius(const std::vector<Box>& boxes, const Vector& c, float r) {
     std::vector<std::uint32_t> found;
     for (std::uint32_t i = 0; i < boxes.size(); ++i)
         if (spatial::squaredDistance(c, boxes[i]) <= r * r) found.push_back(i);
     return found;
 }
 
-std::vector<std::uint32_t> bruteOverlapping(const std::vector<engine::Bounds3>& boxes, const engine::Bounds3& box) {
+template <class Box>
+std::vector<std::uint32_t> bruteOverlapping(const std::vector<Box>& boxes, const Box& box) {
     std::vector<std::uint32_t> found;
     for (std::uint32_t i = 0; i < boxes.size(); ++i)
         if (spatial::overlaps(boxes[i], box)) found.push_back(i);
@@ -71,7 +74,8 @@ std::vector<std::uint32_t> bruteOverlapping(const std::vector<engine::Bounds3>& 
 }
 
 // The k nearest by (distance, index), as a full sort of every item gives them.
-std::vector<std::uint32_t> bruteNearest(const std::vector<engine::Bounds3>& boxes, const glm::vec3& p, std::size_t k) {
+template <class Box, class Vector>
+std::vector<std::uint32_t> bruteNearest(const std::vector<Box>& boxes, const Vector& p, std::size_t k) {
     std::vector<std::uint32_t> order(boxes.size());
     for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -88,13 +92,36 @@ std::vector<std::uint32_t> indices(const std::vector<spatial::Neighbour>& neighb
     return result;
 }
 
+// The quadtree's data: the 3D sets seen along z (the boxes' flat ones stay flat).
+glm::vec2 alongZ(const glm::vec3& p) { return {p.x, p.y}; }
+std::vector<glm::vec2> alongZ(const std::vector<glm::vec3>& points) {
+    std::vector<glm::vec2> result;
+    for (const glm::vec3& p : points) result.push_back(alongZ(p));
+    return result;
+}
+std::vector<spatial::Bounds2> alongZ(const std::vector<engine::Bounds3>& boxes) {
+    std::vector<spatial::Bounds2> result;
+    for (const engine::Bounds3& b : boxes) result.push_back({alongZ(b.lower), alongZ(b.upper)});
+    return result;
+}
+
+template <int D>
+typename spatial::RegionTree<D>::Vector queryPoint(std::mt19937& random) {
+    if constexpr (D == 3) return randomQueryPoint(random);
+    else return alongZ(randomQueryPoint(random));
+}
+
 // Every query over one item set, against brute force.
-void expectQueriesMatchBruteForce(const spatial::Octree& tree, const std::vector<engine::Bounds3>& boxes, std::uint32_t seed) {
+template <int D>
+void expectQueriesMatchBruteForce(const spatial::RegionTree<D>& tree, const std::vector<typename spatial::RegionTree<D>::Box>& boxes,
+                                  std::uint32_t seed) {
+    using Vector = typename spatial::RegionTree<D>::Vector;
+    using Box = typename spatial::RegionTree<D>::Box;
     std::mt19937 random(seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     std::size_t found = 0;
     for (int q = 0; q < 80; ++q) {
-        const glm::vec3 p = q % 4 == 0 ? boxes[std::size_t(q) % boxes.size()].lower : randomQueryPoint(random);
+        const Vector p = q % 4 == 0 ? boxes[std::size_t(q) % boxes.size()].lower : queryPoint<D>(random);
         const float radius = 0.05f + 1.5f * unit(random);
         const std::vector<std::uint32_t> expected = bruteWithinRadius(boxes, p, radius);
         EXPECT_EQ(tree.withinRadius(p, radius), expected) << "radius query " << q;
@@ -103,9 +130,11 @@ void expectQueriesMatchBruteForce(const spatial::Octree& tree, const std::vector
         for (const std::size_t k : {std::size_t(1), std::size_t(7), std::size_t(40)})
             EXPECT_EQ(indices(tree.nearest(p, k)), std::vector<std::uint32_t>(nearest.begin(), nearest.begin() + k))
                 << "k = " << k << ", query " << q;
-        const engine::Bounds3 box{p, p + glm::vec3(unit(random), unit(random), unit(random)) * 1.2f};
+        Vector size;
+        for (int axis = 0; axis < D; ++axis) size[axis] = 1.2f * unit(random);
+        const Box box{p, p + size};
         EXPECT_EQ(tree.overlapping(box), bruteOverlapping(boxes, box)) << "box query " << q;
-        EXPECT_EQ(tree.containing(p), bruteOverlapping(boxes, {p, p})) << "point query " << q;
+        EXPECT_EQ(tree.containing(p), bruteOverlapping(boxes, Box{p, p})) << "point query " << q;
     }
     EXPECT_GT(found, 80u) << "the radius queries should find something";
 }
@@ -116,7 +145,7 @@ TEST(SpatialOctree, PointQueriesMatchBruteForce) {
     tree.build(points);
     EXPECT_EQ(tree.size(), points.size());
     EXPECT_GT(tree.depth(), 3);
-    EXPECT_LE(tree.depth(), spatial::OctreeParameters{}.maxDepth);
+    EXPECT_LE(tree.depth(), spatial::RegionTreeParameters{}.maxDepth);
     expectQueriesMatchBruteForce(tree, pointBoxes(points), 2);
 }
 
@@ -169,6 +198,21 @@ TEST(SpatialOctree, MemoryIsLinearInTheItems) {
     spatial::Octree tree;
     tree.build(points);
     EXPECT_LT(tree.memoryBytes(), points.size() * 64);
+}
+
+TEST(SpatialQuadtree, PointQueriesMatchBruteForce) {
+    const std::vector<glm::vec2> points = alongZ(randomPoints(3000, 21));
+    spatial::Quadtree tree;
+    tree.build(points);
+    EXPECT_GT(tree.depth(), 3);
+    expectQueriesMatchBruteForce(tree, alongZ(pointBoxes(randomPoints(3000, 21))), 22);
+}
+
+TEST(SpatialQuadtree, BoxQueriesMatchBruteForce) {
+    const std::vector<spatial::Bounds2> boxes = alongZ(randomBoxes(2000, 23));
+    spatial::Quadtree tree;
+    tree.build(boxes, {.leafSize = 2, .maxDepth = 10});
+    expectQueriesMatchBruteForce(tree, boxes, 24);
 }
 
 TEST(SpatialOctree, BadParametersAndEmptyBoxesAreErrors) {

@@ -1,4 +1,4 @@
-#include <spatial/octree.h>
+#include <spatial/region_tree.h>
 
 #include <engine/error.h>
 
@@ -10,21 +10,23 @@ namespace spatial {
 
 namespace {
 
-// The octant of `cell` (bit a set: the upper half on axis a) that holds the whole box, or -1
+// The child of `cell` (bit a set: the upper half on axis a) that holds the whole box, or -1
 // if the box crosses a centre plane. A box touching the plane from above goes up.
-int octantHolding(const engine::Bounds3& box, const glm::vec3& centre) {
+template <class Box, class Vector>
+int childHolding(const Box& box, const Vector& centre) {
     int octant = 0;
-    for (int axis = 0; axis < 3; ++axis) {
+    for (int axis = 0; axis < Vector::length(); ++axis) {
         if (box.lower[axis] >= centre[axis]) octant |= 1 << axis;
         else if (box.upper[axis] > centre[axis]) return -1;
     }
     return octant;
 }
 
-engine::Bounds3 octantCell(const engine::Bounds3& cell, int octant) {
-    const glm::vec3 centre = cell.center();
-    engine::Bounds3 child;
-    for (int axis = 0; axis < 3; ++axis) {
+template <class Box>
+Box childCell(const Box& cell, int octant) {
+    const auto centre = cell.center();
+    Box child;
+    for (int axis = 0; axis < decltype(centre)::length(); ++axis) {
         const bool upper = (octant >> axis) & 1;
         child.lower[axis] = upper ? centre[axis] : cell.lower[axis];
         child.upper[axis] = upper ? cell.upper[axis] : centre[axis];
@@ -34,45 +36,49 @@ engine::Bounds3 octantCell(const engine::Bounds3& cell, int octant) {
 
 }  // namespace
 
-void Octree::build(std::span<const glm::vec3> points, const OctreeParameters& parameters) {
-    std::vector<engine::Bounds3> boxes(points.size());
+template <int D>
+void RegionTree<D>::build(std::span<const Vector> points, const RegionTreeParameters& parameters) {
+    std::vector<Box> boxes(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) boxes[i] = {points[i], points[i]};
     build(boxes, parameters);
 }
 
-void Octree::build(std::span<const engine::Bounds3> boxes, const OctreeParameters& parameters) {
-    if (parameters.leafSize < 1) throw engine::Error("spatial::Octree: leafSize must be at least 1");
-    if (parameters.maxDepth < 0 || parameters.maxDepth > OctreeParameters::kMaxDepthLimit)
-        throw engine::Error("spatial::Octree: maxDepth must be in [0, " + std::to_string(OctreeParameters::kMaxDepthLimit) + "]");
-    if (boxes.size() >= (std::size_t(1) << 32)) throw engine::Error("spatial::Octree: more than 2^32 - 1 items");
+template <int D>
+void RegionTree<D>::build(std::span<const Box> boxes, const RegionTreeParameters& parameters) {
+    if (parameters.leafSize < 1) throw engine::Error("spatial::RegionTree: leafSize must be at least 1");
+    if (parameters.maxDepth < 0 || parameters.maxDepth > RegionTreeParameters::kMaxDepthLimit)
+        throw engine::Error("spatial::RegionTree: maxDepth must be in [0, " + std::to_string(RegionTreeParameters::kMaxDepthLimit) + "]");
+    if (boxes.size() >= (std::size_t(1) << 32)) throw engine::Error("spatial::RegionTree: more than 2^32 - 1 items");
     boxes_.assign(boxes.begin(), boxes.end());
     nodes_.clear();
     items_.clear();
     depth_ = 0;
-    engine::Bounds3 root;
+    Box root;
     for (std::size_t i = 0; i < boxes_.size(); ++i) {
-        if (boxes_[i].empty()) throw engine::Error("spatial::Octree: item " + std::to_string(i) + " has an empty box");
+        if (boxes_[i].empty()) throw engine::Error("spatial::RegionTree: item " + std::to_string(i) + " has an empty box");
         root.extend(boxes_[i]);
     }
-    if (boxes_.empty()) root = {glm::vec3(0.0f), glm::vec3(0.0f)};
-    // A cube, so that cells stay cubes however flat the items lie.
-    const glm::vec3 extent = root.extent();
-    const float side = std::max({extent.x, extent.y, extent.z, 1e-6f});
-    root.upper = root.lower + glm::vec3(side);
+    if (boxes_.empty()) root = {Vector(0.0f), Vector(0.0f)};
+    // A cube (a square), so that cells stay cubes however flat the items lie.
+    const Vector extent = root.extent();
+    float side = 1e-6f;
+    for (int axis = 0; axis < D; ++axis) side = std::max(side, extent[axis]);
+    root.upper = root.lower + Vector(side);
     nodes_.push_back({root});
     std::vector<std::uint32_t> all(boxes_.size());
     for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
     buildNode(0, std::move(all), 0, parameters);
 }
 
-void Octree::buildNode(std::uint32_t node, std::vector<std::uint32_t> items, int depth, const OctreeParameters& parameters) {
+template <int D>
+void RegionTree<D>::buildNode(std::uint32_t node, std::vector<std::uint32_t> items, int depth, const RegionTreeParameters& parameters) {
     depth_ = std::max(depth_, depth);
     const std::size_t count = items.size();
-    std::vector<std::uint32_t> here, below[8];
+    std::vector<std::uint32_t> here, below[kChildren];
     if (items.size() > std::size_t(parameters.leafSize) && depth < parameters.maxDepth) {
-        const glm::vec3 centre = nodes_[node].cell.center();
+        const Vector centre = nodes_[node].cell.center();
         for (const std::uint32_t item : items) {
-            const int octant = octantHolding(boxes_[item], centre);
+            const int octant = childHolding(boxes_[item], centre);
             (octant < 0 ? here : below[octant]).push_back(item);
         }
     } else {
@@ -84,17 +90,19 @@ void Octree::buildNode(std::uint32_t node, std::vector<std::uint32_t> items, int
     if (here.size() == count) return;  // nothing went down: a leaf
     const std::uint32_t first = std::uint32_t(nodes_.size());
     nodes_[node].firstChild = first;
-    const engine::Bounds3 cell = nodes_[node].cell;
-    for (int octant = 0; octant < 8; ++octant) nodes_.push_back({octantCell(cell, octant)});
-    for (int octant = 0; octant < 8; ++octant) buildNode(first + std::uint32_t(octant), std::move(below[octant]), depth + 1, parameters);
+    const Box cell = nodes_[node].cell;
+    for (int octant = 0; octant < kChildren; ++octant) nodes_.push_back({childCell(cell, octant)});
+    for (int octant = 0; octant < kChildren; ++octant) buildNode(first + std::uint32_t(octant), std::move(below[octant]), depth + 1, parameters);
 }
 
-std::size_t Octree::memoryBytes() const {
-    return boxes_.capacity() * sizeof(engine::Bounds3) + nodes_.capacity() * sizeof(Node) + items_.capacity() * sizeof(std::uint32_t);
+template <int D>
+std::size_t RegionTree<D>::memoryBytes() const {
+    return boxes_.capacity() * sizeof(Box) + nodes_.capacity() * sizeof(Node) + items_.capacity() * sizeof(std::uint32_t);
 }
 
+template <int D>
 template <class Keep, class Visit>
-void Octree::walk(Keep&& keep, Visit&& visit) const {
+void RegionTree<D>::walk(Keep&& keep, Visit&& visit) const {
     if (nodes_.empty()) return;
     std::vector<std::uint32_t> stack{0};
     while (!stack.empty()) {
@@ -104,13 +112,14 @@ void Octree::walk(Keep&& keep, Visit&& visit) const {
         if (!keep(node.cell)) continue;
         visit(node);
         if (node.firstChild != 0)
-            for (std::uint32_t child = 0; child < 8; ++child) stack.push_back(node.firstChild + child);
+            for (std::uint32_t child = 0; child < kChildren; ++child) stack.push_back(node.firstChild + child);
     }
 }
 
-std::vector<std::uint32_t> Octree::overlapping(const engine::Bounds3& box) const {
+template <int D>
+std::vector<std::uint32_t> RegionTree<D>::overlapping(const Box& box) const {
     std::vector<std::uint32_t> found;
-    walk([&](const engine::Bounds3& cell) { return overlaps(cell, box); },
+    walk([&](const Box& cell) { return overlaps(cell, box); },
          [&](const Node& node) {
              for (std::uint32_t i = node.firstItem; i < node.firstItem + node.itemCount; ++i)
                  if (overlaps(boxes_[items_[i]], box)) found.push_back(items_[i]);
@@ -119,9 +128,13 @@ std::vector<std::uint32_t> Octree::overlapping(const engine::Bounds3& box) const
     return found;
 }
 
-std::vector<std::uint32_t> Octree::containing(const glm::vec3& point) const { return overlapping({point, point}); }
+template <int D>
+std::vector<std::uint32_t> RegionTree<D>::containing(const Vector& point) const { return overlapping({point, point}); }
 
-std::vector<std::uint32_t> Octree::inFrustum(const glm::mat4& clipFromWorld) const {
+template <int D>
+std::vector<std::uint32_t> RegionTree<D>::inFrustum(const glm::mat4& clipFromWorld) const
+    requires(D == 3)
+{
     std::vector<std::uint32_t> found;
     // A cell wholly outside holds nothing inside: its items lie within it.
     walk([&](const engine::Bounds3& cell) { return !engine::outsideClipVolume(cell, clipFromWorld); },
@@ -133,11 +146,12 @@ std::vector<std::uint32_t> Octree::inFrustum(const glm::mat4& clipFromWorld) con
     return found;
 }
 
-std::vector<std::uint32_t> Octree::withinRadius(const glm::vec3& centre, float radius) const {
+template <int D>
+std::vector<std::uint32_t> RegionTree<D>::withinRadius(const Vector& centre, float radius) const {
     std::vector<std::uint32_t> found;
     if (!(radius >= 0.0f)) return found;
     const float radiusSquared = radius * radius;
-    walk([&](const engine::Bounds3& cell) { return squaredDistance(centre, cell) <= radiusSquared; },
+    walk([&](const Box& cell) { return squaredDistance(centre, cell) <= radiusSquared; },
          [&](const Node& node) {
              for (std::uint32_t i = node.firstItem; i < node.firstItem + node.itemCount; ++i)
                  if (squaredDistance(centre, boxes_[items_[i]]) <= radiusSquared) found.push_back(items_[i]);
@@ -148,7 +162,8 @@ std::vector<std::uint32_t> Octree::withinRadius(const glm::vec3& centre, float r
 
 // Best first (Hjaltason and Samet 1999): cells come off a queue nearest first, and the search
 // ends when the nearest cell left is farther than the k-th best item so far.
-std::vector<Neighbour> Octree::nearest(const glm::vec3& point, std::size_t k) const {
+template <int D>
+std::vector<Neighbour> RegionTree<D>::nearest(const Vector& point, std::size_t k) const {
     std::vector<Neighbour> best;  // a max-heap by (distance, index): the worst of the k on top
     if (k == 0 || nodes_.empty()) return best;
     const auto worse = [](const Neighbour& a, const Neighbour& b) {
@@ -180,11 +195,14 @@ std::vector<Neighbour> Octree::nearest(const glm::vec3& point, std::size_t k) co
             }
         }
         if (node.firstChild != 0)
-            for (std::uint32_t child = 0; child < 8; ++child)
+            for (std::uint32_t child = 0; child < kChildren; ++child)
                 cells.push({squaredDistance(point, nodes_[node.firstChild + child].cell), node.firstChild + child});
     }
     std::sort_heap(best.begin(), best.end(), worse);
     return best;
 }
+
+template class RegionTree<2>;
+template class RegionTree<3>;
 
 }  // namespace spatial
