@@ -53,6 +53,9 @@ endif()
 if(TARGET physics_core)
   add_executable(cloth_bench cloth_bench.cpp)
   target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
+  # Boids: one step's time per boid (see docs/physics.md).
+  add_executable(flock_bench flock_bench.cpp)
+  target_link_libraries(flock_bench PRIVATE physics_core engine::core benchmark::benchmark)
 endif()
 
 # Inside/outside a closed mesh: the spatial library's octree against ray parity (docs/acceleration.md).
@@ -78,6 +81,7 @@ if(ENGINE_BUILD_TESTS)
     "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
+    "flock_bench --benchmark_filter=Flock/1000$"
     "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")

@@ -1,10 +1,12 @@
 // The physics plugin: simulated geometry on the engine's simulation contract
-// (docs/simulation.md). "cloth" is a mass-spring sheet, "particles" a particle system;
-// docs/physics.md has every key. This file only turns scene keys into settings; the physics
-// and its checks are in the library (cloth.h, particles.h, mass_spring.h, colliders.h), whose
+// (docs/simulation.md). "cloth" is a mass-spring sheet, "particles" a particle system, "flock"
+// a flock of boids; docs/physics.md has every key. This file only turns scene keys into
+// settings; the physics and its checks are in the library (cloth.h, particles.h, flock.h,
+// mass_spring.h, colliders.h), whose
 // InvalidSetting errors are reported here at the key they name.
 
 #include "cloth.h"
+#include "flock.h"
 #include "invalid_setting.h"
 #include "particles.h"
 
@@ -137,6 +139,64 @@ std::shared_ptr<engine::Geometry> createParticles(const Properties& properties, 
     }
 }
 
+// "path": a list of points [x, y, z]; "goal": one point, a path of one waypoint.
+std::vector<glm::vec3> readPath(const Properties& properties) {
+    if (properties.has("goal") && properties.has("path")) throw properties.error("goal", "give one of goal and path");
+    if (properties.has("goal")) return {properties.getRequired<glm::vec3>("goal")};
+    std::vector<glm::vec3> path;
+    const engine::Value* value = properties.getValue("path");
+    if (!value) return path;
+    const char* expected = "a non-empty list of points [x, y, z]";
+    if (!value->isArray() || value->items().empty()) throw properties.error("path", std::string("expected ") + expected);
+    for (const engine::Value& item : value->items()) {
+        const bool point = item.isArray() && item.items().size() == 3 && item.items()[0].isNumber() && item.items()[1].isNumber() &&
+                           item.items()[2].isNumber();
+        if (!point) throw properties.error("path", std::string("expected ") + expected);
+        const glm::dvec3 p(item.items()[0].asNumber(), item.items()[1].asNumber(), item.items()[2].asNumber());
+        if (!glm::all(glm::lessThan(glm::abs(p), glm::dvec3(1e30))))
+            throw properties.error("path", "a waypoint's coordinates must be finite numbers");
+        path.emplace_back(p);
+    }
+    return path;
+}
+
+physics::FlockSettings readFlockSettings(const Properties& p, engine::HostServices& services) {
+    physics::FlockSettings s;
+    s.count = p.get<int>("count", s.count, Range{1, physics::FlockSimulation::kMaxBoids});
+    s.center = p.get<glm::vec3>("center", s.center);
+    s.extent = p.get<glm::vec3>("extent", s.extent, Range::nonNegative());
+    s.seed = std::uint64_t(p.get<int>("seed", int(s.seed), Range::nonNegative()));
+    s.speed = p.get<float>("speed", s.speed, Range::nonNegative());
+    s.minSpeed = p.get<float>("min_speed", s.minSpeed, Range::nonNegative());
+    s.maxSpeed = p.get<float>("max_speed", s.maxSpeed, Range::positive());
+    s.maxAcceleration = p.get<float>("max_acceleration", s.maxAcceleration, Range::nonNegative());
+    s.neighbourRadius = p.get<float>("neighbour_radius", s.neighbourRadius, Range::positive());
+    s.separationRadius = p.get<float>("separation_radius", s.separationRadius, Range::nonNegative());
+    s.separation = p.get<float>("separation", s.separation, Range::nonNegative());
+    s.alignment = p.get<float>("alignment", s.alignment, Range::nonNegative());
+    s.cohesion = p.get<float>("cohesion", s.cohesion, Range::nonNegative());
+    s.path = readPath(p);
+    s.pathRadius = p.get<float>("path_radius", s.pathRadius, Range::positive());
+    s.loopPath = p.get<bool>("loop_path", s.loopPath);
+    s.goal = p.get<float>("goal_weight", s.goal, Range::nonNegative());
+    s.colliders = readColliders(p, services);
+    s.lookAhead = p.get<float>("look_ahead", s.lookAhead, Range::nonNegative());
+    s.avoidance = p.get<float>("avoidance", s.avoidance, Range::nonNegative());
+    s.size = p.get<float>("size", s.size, Range::positive());
+    s.bankLimit = p.get<float>("bank_limit", s.bankLimit, Range{0.0, 89.0});
+    s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
+    s.startTime = p.get<double>("start_time", s.startTime);
+    return s;
+}
+
+std::shared_ptr<engine::Geometry> createFlock(const Properties& properties, engine::HostServices& services) {
+    try {
+        return std::make_shared<engine::SimulatedGeometry>(std::make_shared<physics::FlockSimulation>(readFlockSettings(properties, services)));
+    } catch (const physics::InvalidSetting& e) {
+        throw properties.error(e.key(), e.what());
+    }
+}
+
 void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::Simulation>();
     registrar.uses<engine::RasterShape>();
@@ -144,8 +204,10 @@ void registerTypes(engine::Registrar& registrar) {
                                     &createParticles);
     registrar.add<engine::Geometry>("cloth", "a simulated mass-spring sheet {resolution, size, pinned, wind, colliders, ...}",
                                     &createCloth);
+    registrar.add<engine::Geometry>("flock", "a simulated flock of boids {count, separation, alignment, cohesion, path, colliders, ...}",
+                                    &createFlock);
 }
 
 }  // namespace
 
-ENGINE_PLUGIN("physics", "Simulated cloth (mass-spring sheets) and particle systems", registerTypes)
+ENGINE_PLUGIN("physics", "Simulated cloth (mass-spring sheets), particle systems and flocks", registerTypes)

@@ -4,6 +4,7 @@
 // the shape keeps one topology with smooth normals and uvs.
 
 #include "cloth.h"
+#include "stepping.h"
 #include "invalid_setting.h"
 
 #include <csg/solid.h>
@@ -16,6 +17,9 @@
 #include <cstdio>
 
 namespace {
+
+using physics_test::contextFor;
+using physics_test::simulate;
 
 using physics::ClothSettings;
 using physics::ClothSimulation;
@@ -39,29 +43,14 @@ ClothSettings hangingSheet() {
     return s;
 }
 
-engine::StepContext contextFor(const ClothSimulation& cloth, std::int64_t step, int threads = 1) {
-    engine::StepContext context;
-    context.stepIndex = step;
-    context.timeStep = cloth.timeStep();
-    context.time = cloth.startTime() + double(step) * cloth.timeStep();
-    context.threads = threads;
-    return context;
-}
-
-std::unique_ptr<ClothState> simulate(const ClothSimulation& cloth, int steps, int threads = 1) {
-    std::unique_ptr<engine::SimulationState> state = cloth.initialState();
-    for (int i = 0; i < steps; ++i) cloth.step(*state, contextFor(cloth, i, threads));
-    return std::unique_ptr<ClothState>(static_cast<ClothState*>(state.release()));
-}
-
 TEST(Cloth, StrainLimitingHoldsStructuralSpringsAtTheLimitWherePlainSpringsStretchFar) {
     const ClothSimulation limited(hangingSheet());
     ClothSettings plainSettings = hangingSheet();
     plainSettings.strainIterations = 0;
     const ClothSimulation plain(plainSettings);
     // 1.25 seconds: the sheet stretches, swings and settles (damping 2/s).
-    const auto limitedState = simulate(limited, 75);
-    const auto plainState = simulate(plain, 75);
+    const auto limitedState = simulate<ClothState>(limited, 75);
+    const auto plainState = simulate<ClothState>(plain, 75);
     const float limitedStrain = limited.maxStructuralStrain(*limitedState);
     const float plainStrain = plain.maxStructuralStrain(*plainState);
     EXPECT_LE(limitedStrain, 0.02f + 1e-6f);  // float rounding of the lengths
@@ -129,7 +118,7 @@ TEST(Cloth, APlaneStopsTheSheetAtItsThickness) {
     s.thickness = 0.02f;
     s.colliders.add(physics::PlaneCollider{glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f)});
     const ClothSimulation cloth(s);
-    const auto state = simulate(cloth, 60);
+    const auto state = simulate<ClothState>(cloth, 60);
     for (const glm::vec3& p : state->positions) EXPECT_NEAR(p.y, 0.02f, 1e-4f);
 }
 
@@ -148,8 +137,8 @@ ClothSettings windySheet() {
 
 TEST(Cloth, StatesAreTheSameBitsOnOneAndTwoThreads) {
     const ClothSimulation cloth(windySheet());
-    const auto one = simulate(cloth, 3, 1);
-    const auto two = simulate(cloth, 3, 2);
+    const auto one = simulate<ClothState>(cloth, 3, 1);
+    const auto two = simulate<ClothState>(cloth, 3, 2);
     engine::StateWriter a, b;
     one->write(a);
     two->write(b);
@@ -160,7 +149,7 @@ TEST(Cloth, StatesAreTheSameBitsOnOneAndTwoThreads) {
 
 TEST(Cloth, StatesRoundTripThroughTheirBytesAndWrongSizesAreRefused) {
     const ClothSimulation cloth(hangingSheet());
-    const auto state = simulate(cloth, 3);
+    const auto state = simulate<ClothState>(cloth, 3);
     engine::StateWriter writer;
     state->write(writer);
     engine::StateReader reader(writer.bytes().data(), writer.bytes().size());

@@ -4,6 +4,7 @@
 // their lifetime, and states are the same bits on one and two threads.
 
 #include "particles.h"
+#include "stepping.h"
 
 #include <engine/simulation.h>
 
@@ -16,19 +17,7 @@ namespace {
 using physics::ParticleSettings;
 using physics::ParticleSimulation;
 using physics::ParticleState;
-
-std::unique_ptr<ParticleState> simulate(const ParticleSimulation& particles, int steps, int threads = 1) {
-    std::unique_ptr<engine::SimulationState> state = particles.initialState();
-    engine::StepContext context;
-    context.timeStep = particles.timeStep();
-    context.threads = threads;
-    for (int i = 0; i < steps; ++i) {
-        context.stepIndex = i;
-        context.time = i * context.timeStep;
-        particles.step(*state, context);
-    }
-    return std::unique_ptr<ParticleState>(static_cast<ParticleState*>(state.release()));
-}
+using physics_test::simulate;
 
 TEST(Particles, AParticleUnderGravityAloneFollowsTheParabolaWithinSymplecticEulersError) {
     ParticleSettings s;
@@ -41,7 +30,7 @@ TEST(Particles, AParticleUnderGravityAloneFollowsTheParabolaWithinSymplecticEule
     s.lifetime = 100.0f;
     const ParticleSimulation particles(s);
     const int n = 90;
-    const auto state = simulate(particles, n);
+    const auto state = simulate<ParticleState>(particles, n);
     ASSERT_EQ(state->positions.size(), 1u);
     // Born at the start of the first step: n steps old.
     const float h = float(s.timeStep), t = h * float(n);
@@ -117,7 +106,7 @@ TEST(Particles, EmissionFollowsItsRateConeAndDiskAndParticlesDieAtTheirLifetime)
     s.gravity = glm::vec3(0.0f);
     const ParticleSimulation particles(s);
     const int n = 60;  // one second
-    const auto state = simulate(particles, n);
+    const auto state = simulate<ParticleState>(particles, n);
     // Alive: those born in the last 30 steps (younger than 0.51 s), 2.5 per step.
     EXPECT_EQ(state->positions.size(), particles.bornBefore(n) - particles.bornBefore(n - 30));
     EXPECT_EQ(particles.bornBefore(n), 150u);
@@ -148,8 +137,8 @@ TEST(Particles, StatesAreTheSameBitsOnOneAndTwoThreadsAndRoundTrip) {
     s.colliders.add(physics::SphereCollider{{0.3f, 0.8f, 0.0f}, 0.25f});
     s.colliders.add(physics::PlaneCollider{glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f)});
     const ParticleSimulation particles(s);
-    const auto one = simulate(particles, 8, 1);
-    const auto two = simulate(particles, 8, 2);
+    const auto one = simulate<ParticleState>(particles, 8, 1);
+    const auto two = simulate<ParticleState>(particles, 8, 2);
     ASSERT_EQ(one->positions.size(), 8000u);
     engine::StateWriter a, b;
     one->write(a);

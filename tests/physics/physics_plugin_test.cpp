@@ -102,6 +102,38 @@ TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
     }
 }
 
+TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "flock", "count": 30, "path": [[4, 0, 0], [0, 0, 4]], "colliders": [{"type": "sphere", "radius": 1}]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    EXPECT_EQ(simulated->simulation().stateFormat(), "physics.flock/1");
+    simulated->setThreads(1);
+    const auto shape = geometry->evaluate(0.5);
+    ASSERT_NE(shape->triangles(), nullptr);
+    EXPECT_EQ(shape->triangles()->triangleCount(), 30u * 4u);
+
+    struct Case {
+        const char* json;
+        const char* key;
+        const char* message;
+    };
+    const Case cases[] = {
+        {R"({"type": "flock", "count": 0})", "geometry.count", "in [1, 100000]"},
+        {R"({"type": "flock", "min_speed": 9})", "geometry.min_speed", "max_speed"},
+        {R"({"type": "flock", "path": []})", "geometry.path", "non-empty list of points"},
+        {R"({"type": "flock", "path": [[1, 2]]})", "geometry.path", "points [x, y, z]"},
+        {R"({"type": "flock", "goal": [1, 2, 3], "path": [[1, 2, 3]]})", "geometry.goal", "one of goal and path"},
+        {R"({"type": "flock", "bank_limit": 95})", "geometry.bank_limit", "in [0, 89]"},
+        {R"({"type": "flock", "colliders": [{"type": "sphere", "radius": -1}]})", "geometry.colliders[0].radius", "> 0"},
+    };
+    for (const Case& c : cases) {
+        const engine::Diagnostic d = creationError(c.json);
+        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
+        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
+    }
+}
+
 TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
     const auto geometry = createGeometry(plugintest::parseProperties(R"({"type": "cloth", "resolution": [4, 4],
         "center": [0, 0.3, 0], "colliders": [{"type": "csg", "solid": {"type": "box", "size": [2, 0.4, 2]}}]})"));
@@ -113,7 +145,7 @@ TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
 }
 
 TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
-    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json"}) {
+    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json", "flock.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
         const engine::Value* geometries = scene.find("geometries");
@@ -121,7 +153,7 @@ TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
         int simulated = 0;
         for (const auto& [key, value] : geometries->members()) {
             const engine::Value* type = value.find("type");
-            if (!type || (type->asString() != "cloth" && type->asString() != "particles")) continue;
+            if (!type || (type->asString() != "cloth" && type->asString() != "particles" && type->asString() != "flock")) continue;
             ++simulated;
             engine::Properties properties(value, "geometries." + key, file.parent_path());
             const auto geometry = createGeometry(properties);
