@@ -54,6 +54,17 @@ endif()
 if(TARGET physics_core)
   add_executable(cloth_bench cloth_bench.cpp)
   target_link_libraries(cloth_bench PRIVATE physics_core engine::core benchmark::benchmark)
+  # Boids: one step's time per boid (see docs/physics.md).
+  add_executable(flock_bench flock_bench.cpp)
+  target_link_libraries(flock_bench PRIVATE physics_core engine::core benchmark::benchmark)
+endif()
+
+# Inside/outside a closed mesh: the spatial library's octree against ray parity (docs/acceleration.md).
+if(TARGET spatial)
+  add_executable(spatial_bench spatial_bench.cpp)
+  target_link_libraries(spatial_bench PRIVATE spatial engine::core)
+  # The test meshes (tests/spatial/closed_meshes.h): a torus and its exact shape.
+  target_include_directories(spatial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/spatial)
 endif()
 
 # Each benchmark run once at a tiny size by the test suite (label bench), so that none stops
@@ -70,7 +81,9 @@ if(ENGINE_BUILD_TESTS)
     "fic_bench --ratios 16 --repeats 1"
     "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
-    "cloth_bench --benchmark_filter=Cloth/64")
+    "cloth_bench --benchmark_filter=Cloth/64"
+    "flock_bench --benchmark_filter=Flock/1000$"
+    "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")
     list(POP_FRONT arguments bench)
