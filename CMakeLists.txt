@@ -77,6 +77,7 @@ endif()
 if(TARGET anim2d)
   list(APPEND engine_tool_dirs tools/anim2d)
 endif()
+add_subdirectory(tools/command_line)  # what the tools share: target tool_command_line
 foreach(dir ${engine_tool_dirs})
   add_subdirectory(${dir})
 endforeach()

@@ -67,7 +67,7 @@ TEST(TerrainGen, BadOptionsNameTheOption) {
     const Case cases[] = {
         {"--size 100" + out, "--size: must be 2^n + 1"},
         {"--exponent 14" + out, "--exponent: a grid of exponent 14 would exceed the memory limit"},
-        {"--H nan" + out, "--H: must be > 0"},
+        {"--H nan" + out, "--H: expected a number"},
         {"--d -3" + out, "--d: must be >= 0"},
         {"--frobnicate 3" + out, "unknown option \"--frobnicate\""},
         {"--size 65 -o", "-o: missing value"},

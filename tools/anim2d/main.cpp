@@ -12,6 +12,8 @@
 #include <engine/error.h>
 #include <engine/image.h>
 
+#include <command_line.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -22,13 +24,9 @@
 
 namespace {
 
-constexpr int kExitError = 1;
-constexpr int kExitUsage = 2;
-
-class UsageError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using tools::parseNumber;
+using tools::parseWhole;
+using tools::UsageError;
 
 const char* kUsage =
     "usage: anim2d sprites ANIMATION.json -o PATTERN|OUT.gif [--quiet]\n"
@@ -75,20 +73,6 @@ Arguments parseArguments(int argc, char** argv, const std::vector<std::string>& 
     return a;
 }
 
-double parseNumber(const std::string& option, const std::string& text, double lowest, double highest) {
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !(value >= lowest && value <= highest))
-        throw UsageError(option + ": expected a number in [" + std::to_string(lowest) + ", " + std::to_string(highest) + "], got \"" + text + "\"");
-    return value;
-}
-
-int parseWhole(const std::string& option, const std::string& text, int lowest, int highest) {
-    const double value = parseNumber(option, text, lowest, highest);
-    if (value != std::floor(value)) throw UsageError(option + ": expected a whole number, got \"" + text + "\"");
-    return int(value);
-}
-
 int spritesCommand(int argc, char** argv) {
     const Arguments a = parseArguments(argc, argv, {}, 1);
     const anim2d::SpriteAnimation animation = anim2d::readSpriteAnimation(a.inputs[0]);
@@ -132,7 +116,7 @@ int morphCommand(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return tools::runCommand("anim2d", [&] {
         if (argc < 2) throw UsageError("no command (sprites or morph)");
         const std::string command = argv[1];
         if (command == "-h" || command == "--help") {
@@ -142,14 +126,5 @@ int main(int argc, char** argv) {
         if (command == "sprites") return spritesCommand(argc, argv);
         if (command == "morph") return morphCommand(argc, argv);
         throw UsageError("unknown command \"" + command + "\" (sprites or morph)");
-    } catch (const UsageError& e) {
-        std::cerr << "anim2d: " << e.what() << "\nTry 'anim2d --help'.\n";
-        return kExitUsage;
-    } catch (const engine::SceneError& e) {
-        std::cerr << "anim2d: " << e.what() << "\n";  // what() begins with "error: " and the location
-        return kExitError;
-    } catch (const std::exception& e) {
-        std::cerr << "anim2d: error: " << e.what() << "\n";
-        return kExitError;
-    }
+    });
 }

@@ -11,6 +11,8 @@
 
 #include <engine/image.h>
 
+#include <command_line.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -23,13 +25,9 @@
 
 namespace {
 
-constexpr int kExitError = 1;
-constexpr int kExitUsage = 2;
-
-class UsageError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using tools::parseNumber;
+using tools::parseWhole;
+using tools::UsageError;
 
 const char* kUsage =
     "usage: fic encode IMAGE -o FILE.fic [--ratio R | --psnr P | --tolerance T] [options]\n"
@@ -49,21 +47,6 @@ const char* kUsage =
     "  --threshold T      stop when an iteration changes the image by less than T grey levels RMS (default 0.05)\n"
     "  --no-filter        leave the range edges unsmoothed\n"
     "  --quiet            print nothing on success (encode, decode)\n";
-
-double parseNumber(const std::string& option, const std::string& text) {
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(value)) throw UsageError(option + ": expected a number, got \"" + text + "\"");
-    return value;
-}
-
-int parseWhole(const std::string& option, const std::string& text, int lowest, int highest) {
-    const double value = parseNumber(option, text);
-    if (value != std::floor(value) || value < lowest || value > highest)
-        throw UsageError(option + ": expected a whole number in " + std::to_string(lowest) + ".." + std::to_string(highest) + ", got \"" +
-                         text + "\"");
-    return int(value);
-}
 
 int log2OfSide(const std::string& option, const std::string& text) {
     const int side = parseWhole(option, text, 1 << fic::kMinRangeLog2, 1 << fic::kMaxRangeLog2);
@@ -214,7 +197,7 @@ int infoCommand(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return tools::runCommand("fic", [&] {
         if (argc < 2) throw UsageError("no command (encode, decode or info)");
         const std::string command = argv[1];
         if (command == "-h" || command == "--help") {
@@ -225,11 +208,5 @@ int main(int argc, char** argv) {
         if (command == "decode") return decodeCommand(argc, argv);
         if (command == "info") return infoCommand(argc, argv);
         throw UsageError("unknown command \"" + command + "\" (encode, decode or info)");
-    } catch (const UsageError& e) {
-        std::cerr << "fic: " << e.what() << "\nTry 'fic --help'.\n";
-        return kExitUsage;
-    } catch (const std::exception& e) {
-        std::cerr << "fic: error: " << e.what() << "\n";
-        return kExitError;
-    }
+    });
 }

@@ -9,6 +9,8 @@
 #include <engine/document.h>
 #include <engine/image.h>
 
+#include <command_line.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -19,13 +21,8 @@
 
 namespace {
 
-constexpr int kExitError = 1;
-constexpr int kExitUsage = 2;
-
-class UsageError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+using tools::parseNumber;
+using tools::UsageError;
 
 const char* kUsage =
     "usage: terrain-gen [options] -o FILE\n"
@@ -66,17 +63,10 @@ std::string optionForKey(const std::string& keyPath) {
     return keyPath;
 }
 
-double parseNumber(const std::string& option, const std::string& text) {
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0') throw UsageError(option + ": expected a number, got \"" + text + "\"");
-    return value;  // NaN and infinities are refused by the key checks, with the option named
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-    try {
+    return tools::runCommand("terrain-gen", [&] {
         const engine::FileLoc where{"command line", 0, 0};
         engine::Value object = engine::Value::makeObject(where);
         engine::Value base = engine::Value::makeObject(where);
@@ -134,7 +124,7 @@ int main(int argc, char** argv) {
             // Scene-file diagnostics name keys; here the user typed options.
             for (const engine::Diagnostic& d : e.diagnostics())
                 std::cerr << "terrain-gen: " << optionForKey(d.keyPath) << ": " << d.message << "\n";
-            return kExitUsage;
+            return tools::kExitUsage;
         }
 
         const auto [lowest, highest] = std::minmax_element(grid.heights.begin(), grid.heights.end());
@@ -150,11 +140,5 @@ int main(int argc, char** argv) {
                       << " m, generated in " << seconds << " s)\n";
         }
         return 0;
-    } catch (const UsageError& e) {
-        std::cerr << "terrain-gen: " << e.what() << "\nTry 'terrain-gen --help'.\n";
-        return kExitUsage;
-    } catch (const std::exception& e) {
-        std::cerr << "terrain-gen: error: " << e.what() << "\n";
-        return kExitError;
-    }
+    });
 }
