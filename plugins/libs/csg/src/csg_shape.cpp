@@ -49,9 +49,14 @@ bool CsgShape::intersect(const engine::Ray& ray, std::uint32_t, engine::ShapeHit
     return true;
 }
 
-bool CsgShape::occluded(const engine::Ray& ray, std::uint32_t primitive) const {
-    engine::ShapeHit unused;
-    return intersect(ray, primitive, unused);
+bool CsgShape::occluded(const engine::Ray& ray, std::uint32_t) const {
+    // What intersect() would accept, without the normal and uv.
+    Boundary crossing;
+    if (!solid_->firstCrossing(glm::dvec3(ray.origin), glm::dvec3(ray.direction), ray.tMin, ray.tMax,
+                               threadWorkspace(*solid_), crossing))
+        return false;
+    const float t = static_cast<float>(crossing.t);
+    return t > ray.tMin && t < ray.tMax;
 }
 
 engine::TriangleMesh CsgShape::tessellate(float tolerance) const { return csg::tessellate(*solid_, tolerance); }

@@ -11,7 +11,7 @@
 // operand's steps, End (combine the two span lists on top of the stack). The span lists live
 // one after another in the workspace, so a query allocates nothing and uses no recursion,
 // whatever the depth of the tree. The nearest hit of a solid whose root is a union is found
-// front to back instead (firstHitOfRootUnion), stopping as soon as no part further along the
+// front to back instead (firstCrossingOfRootUnion), stopping as soon as no part further along the
 // ray can change it.
 
 #include <csg/solid.h>
@@ -50,21 +50,6 @@ Box Box::overlap(const Box& b) const {
 }
 
 double Box::diagonal() const { return empty() ? 0.0 : glm::length(upper - lower); }
-
-bool Box::clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const {
-    // Slabs entered at the near side first, chosen by the direction's sign, so that no swap
-    // or early exit branches in this innermost loop of every query. A ray parallel to a slab
-    // (invD infinite) gets -inf / +inf from inside it and +inf / -inf from outside; a ray on
-    // a slab's plane gets NaN, which the comparisons ignore (on the boundary is inside).
-    for (int axis = 0; axis < 3; ++axis) {
-        const bool negative = std::signbit(invD[axis]);
-        const double near = ((negative ? upper[axis] : lower[axis]) - o[axis]) * invD[axis];
-        const double far = ((negative ? lower[axis] : upper[axis]) - o[axis]) * invD[axis];
-        if (near > t0) t0 = near;
-        if (far < t1) t1 = far;
-    }
-    return t0 <= t1;
-}
 
 Affine Affine::inverse() const {
     const glm::dmat3 inv = glm::inverse(linear);
@@ -345,21 +330,43 @@ void Solid::finalize(std::uint32_t root) {
 
     leafSpanCapacity_ = capacity[root_];
     depth_ = computeDepth();
-    // The root union's frontier holds at most the root and two operands per union node below it.
-    rootUnionFrontier_ = 0;
-    std::vector<std::uint32_t> unions;
-    if (!nodes_[root_].leaf && nodes_[root_].op == Operation::Union) unions.push_back(root_), rootUnionFrontier_ = 1;
-    while (!unions.empty()) {
-        const Node& node = nodes_[unions.back()];
-        unions.pop_back();
-        rootUnionFrontier_ += 2;
-        for (const std::uint32_t operand : {node.left, node.right})
-            if (!nodes_[operand].leaf && nodes_[operand].op == Operation::Union) unions.push_back(operand);
-    }
     const double diagonal = bounds_.diagonal();
     sliverLength_ = 1e-9 * diagonal;
     selfHitDistance_ = 1e-6 * diagonal;
     emit(root_);
+    buildRootUnion();
+}
+
+void Solid::buildRootUnion() {
+    unions_.clear();
+    rootUnionFrontier_ = 0;
+    auto isUnion = [&](std::uint32_t node) { return !nodes_[node].leaf && nodes_[node].op == Operation::Union; };
+    if (!isUnion(root_)) return;
+    // Breadth first from the root; a union operand's item is the index its own entry gets.
+    std::vector<std::uint32_t> pending{root_};
+    for (std::size_t next = 0; next < pending.size(); ++next) {
+        const Node& node = nodes_[pending[next]];
+        UnionNode entry;
+        const std::uint32_t operands[2] = {node.left, node.right};
+        for (int k = 0; k < 2; ++k) {
+            const std::uint32_t operand = operands[k];
+            const Box& box = nodes_[operand].cullBox;
+            for (int axis = 0; axis < 3; ++axis) {
+                entry.bounds[0][axis][k] = box.empty() ? kInf : box.lower[axis];
+                entry.bounds[1][axis][k] = box.empty() ? -kInf : box.upper[axis];
+            }
+            entry.order[k] = programBegin_[operand];
+            if (isUnion(operand)) {
+                entry.item[k] = Workspace::kUnionItem | static_cast<std::uint32_t>(pending.size());
+                pending.push_back(operand);
+            } else {
+                entry.item[k] = operand;
+            }
+        }
+        unions_.push_back(entry);
+    }
+    // The frontier holds at most the root and two operands per union node.
+    rootUnionFrontier_ = 1 + 2 * unions_.size();
 }
 
 void Solid::emit(std::uint32_t root) {
@@ -405,7 +412,7 @@ void Solid::emit(std::uint32_t root) {
     }
 }
 
-void Workspace::reserve(const Solid& solid) {
+void Workspace::grow(const Solid& solid) {
     // The pending lists on the stack belong to disjoint subtrees (at most maxSpans() in all),
     // and a combination writes at most as many again behind them.
     const std::size_t spans = 2 * solid.maxSpans() + 4;
@@ -565,17 +572,25 @@ SurfaceHit Solid::surfaceAt(const Boundary& boundary, const glm::dvec3& o, const
 
 bool Solid::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
                      SurfaceHit& hit) const {
+    Boundary crossing;
+    if (!firstCrossing(o, d, tMin, tMax, workspace, crossing)) return false;
+    hit = surfaceAt(crossing, o, d);
+    return true;
+}
+
+bool Solid::firstCrossing(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
+                          Boundary& crossing) const {
     const double lengthD = glm::length(d);
     if (!(lengthD > 0.0) || !std::isfinite(lengthD)) return false;
     const double near = std::max(tMin, selfHitDistance_ / lengthD);
-    if (rootUnionFrontier_ > 0) return firstHitOfRootUnion(o, d, tMin, tMax, near, workspace, hit);
+    if (!unions_.empty()) return firstCrossingOfRootUnion(o, d, tMin, tMax, near, workspace, crossing);
     const Boundary* first = firstSurfaceCrossing(spans(o, d, tMin, tMax, workspace), near, tMax);
-    if (first) hit = surfaceAt(*first, o, d);
+    if (first) crossing = *first;
     return first != nullptr;
 }
 
-bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
-                                Workspace& workspace, SurfaceHit& hit) const {
+bool Solid::firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
+                                     Workspace& workspace, Boundary& crossing) const {
     // The union's operands (its "parts": the first nodes below it that are not unions) are
     // evaluated in the order the ray enters their culling boxes and merged into one span list.
     // A part the ray enters later than the merged list's first crossing (by more than the
@@ -591,38 +606,75 @@ bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double
     auto nearestFirst = [](const Workspace::Frontier& a, const Workspace::Frontier& b) {
         return a.t > b.t || (a.t == b.t && a.order > b.order);
     };
-    auto visit = [&](std::uint32_t node) {
-        double t0 = tMin, t1 = tMax;
-        const Box& box = nodes_[node].cullBox;
-        if (box.empty() || !box.clipRay(o, invD, t0, t1)) return;
-        frontier.push_back({t0, programBegin_[node], node});
+    auto push = [&](const Workspace::Frontier& entry) {
+        frontier.push_back(entry);
         std::push_heap(frontier.begin(), frontier.end(), nearestFirst);
     };
-    visit(root_);
+    Workspace::Frontier next;
+    {
+        double t0 = tMin, t1 = tMax;
+        const Box& box = nodes_[root_].cullBox;
+        if (box.empty() || !box.clipRay(o, invD, t0, t1)) return false;
+        next = {t0, programBegin_[root_], Workspace::kUnionItem};
+    }
+    // The near and far side of each slab, by the direction's sign.
+    int nearSide[3];
+    Pair origin[3], inverse[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        nearSide[axis] = std::signbit(invD[axis]) ? 1 : 0;
+        origin[axis] = Pair{o[axis], o[axis]};
+        inverse[axis] = Pair{invD[axis], invD[axis]};
+    }
     std::uint32_t merged = 0;  // the union of the parts evaluated so far: arena[0, merged)
     const Boundary* first = nullptr;
-    while (!frontier.empty()) {
-        std::pop_heap(frontier.begin(), frontier.end(), nearestFirst);
-        const Workspace::Frontier next = frontier.back();
-        frontier.pop_back();
+    for (;;) {
         if (first && next.t > first->t + 2.0 * eps) break;
-        const Node& node = nodes_[next.node];
-        if (!node.leaf && node.op == Operation::Union) {
-            visit(node.left);
-            visit(node.right);
-            continue;
+        if (next.item & Workspace::kUnionItem) {
+            // Both operands' boxes at once, with clipRay's arithmetic (the same entry distances).
+            const UnionNode& u = unions_[next.item & ~Workspace::kUnionItem];
+            Pair t0 = {tMin, tMin}, t1 = {tMax, tMax};
+            for (int axis = 0; axis < 3; ++axis) {
+                const Pair tNear = (u.bounds[nearSide[axis]][axis] - origin[axis]) * inverse[axis];
+                const Pair tFar = (u.bounds[1 - nearSide[axis]][axis] - origin[axis]) * inverse[axis];
+                t0 = tNear > t0 ? tNear : t0;
+                t1 = tFar < t1 ? tFar : t1;
+            }
+            const bool hit0 = t0[0] <= t1[0], hit1 = t0[1] <= t1[1];
+            const Workspace::Frontier a{t0[0], u.order[0], u.item[0]}, b{t0[1], u.order[1], u.item[1]};
+            // The nearer operand goes on unless the frontier holds a nearer node: it would be
+            // the next one taken from the frontier anyway.
+            const Workspace::Frontier* nearer = nullptr;
+            if (hit0 && hit1) {
+                const bool bFirst = nearestFirst(a, b);
+                push(bFirst ? a : b);
+                nearer = bFirst ? &b : &a;
+            } else if (hit0 || hit1) {
+                nearer = hit0 ? &a : &b;
+            }
+            if (nearer && (frontier.empty() || nearestFirst(frontier.front(), *nearer))) {
+                next = *nearer;
+                continue;
+            }
+            if (nearer) push(*nearer);
+        } else {
+            // The part's list goes behind the merged one, their union behind both. An
+            // operation's Begin would only test the box just entered again, so its steps start
+            // after it.
+            const std::uint32_t skipBegin = nodes_[next.item].leaf ? 0 : 1;
+            const std::uint32_t part =
+                run(next.order + skipBegin, programEnd_[next.item], o, d, tMin, tMax, workspace, merged);
+            const std::size_t n =
+                combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
+            std::copy(arena + part, arena + part + n, arena);
+            merged = static_cast<std::uint32_t>(n);
+            first = firstSurfaceCrossing({arena, merged}, near, tMax);
         }
-        // The part's list goes behind the merged one, their union behind both. An operation's
-        // Begin would only test the box just entered again, so its steps start after it.
-        const std::uint32_t skipBegin = node.leaf ? 0 : 1;
-        const std::uint32_t part =
-            run(programBegin_[next.node] + skipBegin, programEnd_[next.node], o, d, tMin, tMax, workspace, merged);
-        const std::size_t n = combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
-        std::copy(arena + part, arena + part + n, arena);
-        merged = static_cast<std::uint32_t>(n);
-        first = firstSurfaceCrossing({arena, merged}, near, tMax);
+        if (frontier.empty()) break;
+        std::pop_heap(frontier.begin(), frontier.end(), nearestFirst);
+        next = frontier.back();
+        frontier.pop_back();
     }
-    if (first) hit = surfaceAt(*first, o, d);
+    if (first) crossing = *first;
     return first != nullptr;
 }
 

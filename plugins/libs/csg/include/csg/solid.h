@@ -15,6 +15,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -38,8 +39,22 @@ struct Box {
     glm::dvec3 extent() const { return upper - lower; }
     double diagonal() const;  // 0 for an empty box
     // The parameter range [t0, t1] in which the ray o + t d is inside the box, clipped to
-    // [tMin, tMax]; false if there is none.
-    bool clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const;
+    // the range [t0, t1] passed in; false if there is none.
+    bool clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const {
+        // Slabs entered at the near side first, chosen by the direction's sign, so that no swap
+        // or early exit branches in this innermost loop of every query. A ray parallel to a
+        // slab (invD infinite) gets -inf / +inf from inside it and +inf / -inf from outside; a
+        // ray on a slab's plane gets NaN, which the comparisons ignore (on the boundary is
+        // inside).
+        for (int axis = 0; axis < 3; ++axis) {
+            const bool negative = std::signbit(invD[axis]);
+            const double near = ((negative ? upper[axis] : lower[axis]) - o[axis]) * invD[axis];
+            const double far = ((negative ? lower[axis] : upper[axis]) - o[axis]) * invD[axis];
+            if (near > t0) t0 = near;
+            if (far < t1) t1 = far;
+        }
+        return t0 <= t1;
+    }
 };
 
 // x -> linear * x + translation.
@@ -129,11 +144,13 @@ public:
 
 private:
     friend class Solid;
+    void grow(const Solid& solid);
     struct Frontier {
         double t;             // where the ray enters the node's culling box
         std::uint32_t order;  // the node's place in the program: breaks ties independently of input order
-        std::uint32_t node;
+        std::uint32_t item;   // a part's node, or kUnionItem | the index of a union's entry in Solid::unions_
     };
+    static constexpr std::uint32_t kUnionItem = 0x80000000u;
     std::vector<Span> spans_;
     std::vector<std::uint32_t> listStarts_;
     std::vector<Frontier> frontier_;  // the root union's nodes still to visit, nearest first
@@ -182,6 +199,9 @@ public:
     // than selfHitDistance() (so that a ray leaving a surface does not hit it again).
     bool firstHit(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
                   SurfaceHit& hit) const;
+    // The same crossing as firstHit, without its normal and uv (what an occlusion test needs).
+    bool firstCrossing(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
+                       Boundary& crossing) const;
     // The outward unit normal and uv at a boundary of a span of the ray.
     SurfaceHit surfaceAt(const Boundary& boundary, const glm::dvec3& o, const glm::dvec3& d) const;
 
@@ -231,8 +251,21 @@ private:
     // arena[base, returned end).
     std::uint32_t run(std::size_t begin, std::size_t end, const glm::dvec3& o, const glm::dvec3& d, double tMin,
                       double tMax, Workspace& workspace, std::uint32_t base) const;
-    bool firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
-                             Workspace& workspace, SurfaceHit& hit) const;
+    bool firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
+                                  Workspace& workspace, Boundary& crossing) const;
+    void buildRootUnion();
+
+    // The union nodes of the root union's hierarchy (the root first), each with the culling
+    // boxes of its two operands side by side, so that the front-to-back search tests both
+    // operands of a node at once from one small record (docs/csg.md, "Grouping the operands").
+    // Two doubles, one per operand (GCC and Clang vector extensions: SSE2 on x86-64).
+    typedef double Pair __attribute__((vector_size(16)));
+    struct UnionNode {
+        Pair bounds[2][3];  // [lower, upper][axis]; an empty box is (+inf, -inf), which every ray misses
+        std::uint32_t order[2];           // the operands' places in the program
+        std::uint32_t item[2];            // as Workspace::Frontier::item
+    };
+    std::vector<UnionNode> unions_;
 
     std::vector<Leaf> leaves_;
     std::vector<Node> nodes_;
@@ -242,7 +275,7 @@ private:
     // Per node: a hash of its content (primitives, transforms, operations, not materials) that
     // orders operands with equal bounds independently of their input order.
     std::vector<std::uint64_t> fingerprints_;
-    std::size_t rootUnionFrontier_ = 0;  // entries firstHitOfRootUnion's frontier can hold at most
+    std::size_t rootUnionFrontier_ = 0;  // entries firstCrossingOfRootUnion's frontier can hold at most
     std::uint32_t root_ = 0;
     std::size_t depth_ = 0;
     std::size_t leafSpanCapacity_ = 0;
@@ -255,6 +288,13 @@ private:
     std::vector<glm::dmat3> normalMatrix_;
     std::vector<double> distanceScale_;
 };
+
+inline void Workspace::reserve(const Solid& solid) {
+    // Checked on every ray: the common case (already large enough) stays inline.
+    if (spans_.size() < 2 * solid.maxSpans() + 4 || listStarts_.size() < solid.depth() + 2 ||
+        frontier_.capacity() < solid.rootUnionFrontier_)
+        grow(solid);
+}
 
 // ---- per-primitive functions (local frame) -------------------------------------------
 // Spans of the whole line o + t d inside the primitive (at most 2; infinite ends for the
