@@ -1,28 +1,35 @@
-// CSG ray throughput against Embree's built-in spheres, in one process, and how the cost of a
-// CSG solid grows with its number of parts and the order they are written in, against POV-Ray.
+// CSG ray throughput against Embree tracing the same shapes natively, in one process, and how
+// the cost of a CSG solid grows with its number of parts and the order they are written in,
+// against POV-Ray.
 //
 //   build/bin/csg_bench [--width W] [--height H] [--repeats N] [--no-povray]
 //                                                      (default 1920 x 1080, 3)
 //
-// For each solid (the notes' tree of scenes/csg-notes.json and the 50-primitive machined part of
-// scenes/csg-machined-part.json), one Embree scene holds the solid as user geometry whose
-// callbacks are the csg plugin's CsgShape::intersect / occluded, exactly as the engine's
-// accelerator attaches procedural shapes; a second Embree scene holds as many built-in spheres
-// (RTC_GEOMETRY_TYPE_SPHERE_POINT) as the solid has primitives, one at the centre of each
-// primitive's bounds, so that both scenes cover a similar part of the image. The same
-// pixel-centre camera rays framing the solid go through both with rtcIntersect1 over 32x32
-// tiles on every core; "shadow" adds one occlusion ray per hit towards a point light. Figures
-// are the best of N repeats; each line ends with the ratio csg / spheres of rays per second.
+// Like with like: each CSG solid is traced as Embree user geometry whose callbacks are the csg
+// plugin's CsgShape::intersect / occluded, exactly as the engine's accelerator attaches
+// procedural shapes, and the same shape natively in a second Embree scene: a ball (a CSG tree
+// of one sphere) against Embree's built-in sphere of the same radius (the same silhouette
+// exactly), and the notes' tree of scenes/csg-notes.json and the 50-primitive machined part of
+// scenes/csg-machined-part.json against their tessellation (csg::tessellate, the viewer's mesh,
+// chord error 1e-4 of the diagonal) as an Embree triangle mesh (the same silhouette within
+// that). The same pixel-centre camera rays framing the solid go through both with rtcIntersect1
+// over 32x32 tiles on every core; "shadow" adds one occlusion ray per hit towards a point
+// light, counted as a ray. Each line prints both sides' rays per second (the best of N repeats),
+// the pixels each side hits, the pixels only one of them hits, and the ratio csg / native of
+// rays per second: what tracing the exact tree costs against Embree's own primitive or a
+// triangle mesh of the same picture.
 //
-// Then the scaling cases (docs/csg.md, "Grouping the operands"), traced at 1280 x 720 with one
-// pixel-centre ray per pixel: a union of 64 and of 4096 random parts (each a sphere minus a box
-// over one corner, at the same density, so the 4096 fill a cube four times as wide), and a plate
-// minus 1024 through-holes written row by row and shuffled. Each prints the time to build the
-// solid (grouping included) and to trace it, and, if POV-Ray is installed (/usr/bin/povray, or
-// not with --no-povray), POV-Ray 3.7's trace time for the same scene written as a .pov file.
+// Then the scaling cases (docs/csg.md, "Grouping the operands"), traced at two thirds of the
+// image size (1280 x 720 by default) with one pixel-centre ray per pixel: a union of 64 and of
+// 4096 random parts (each a sphere minus a box over one corner, at the same density, so the
+// 4096 fill a cube four times as wide), and a plate minus 1024 through-holes written row by row
+// and shuffled. Each prints the time to build the solid (grouping included) and to trace it,
+// and, if POV-Ray is installed (/usr/bin/povray, or not with --no-povray), POV-Ray 3.7's trace
+// time for the same scene written as a .pov file.
 
 #include <csg/csg_shape.h>
 #include <csg/scene_solids.h>
+#include <csg/tessellate.h>
 
 #include <engine/math.h>
 
@@ -34,6 +41,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -127,11 +135,13 @@ Camera framing(const csg::Box& box) {
     return c;
 }
 
-// Seconds to trace every pixel-centre ray (and a shadow ray per hit); `hits` counts hits.
+// Seconds to trace every pixel-centre ray (and a shadow ray per hit); `hits` counts hits and
+// `mask` (one entry per pixel) says which pixels hit.
 double trace(RTCScene scene, const Camera& camera, const Options& options, bool shadows, const glm::vec3& light,
-             std::size_t& hits) {
+             std::size_t& hits, std::vector<std::uint8_t>& mask) {
     const int w = options.width, h = options.height, tilesX = (w + 31) / 32, tiles = tilesX * ((h + 31) / 32);
     const float aspect = float(w) / float(h);
+    mask.assign(std::size_t(w) * h, 0);
     std::atomic<std::size_t> count{0};
     const auto start = std::chrono::steady_clock::now();
     tbb::parallel_for(0, tiles, [&](int tile) {
@@ -150,6 +160,7 @@ double trace(RTCScene scene, const Camera& camera, const Options& options, bool 
                 rtcIntersect1(scene, &context, &rh);
                 if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
                 ++local;
+                mask[std::size_t(y) * w + x] = 1;
                 if (!shadows) continue;
                 const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
                 const glm::vec3 p = camera.eye + rh.ray.tfar * d + 1e-4f * n * (glm::dot(n, d) < 0.0f ? 1.0f : -1.0f);
@@ -180,27 +191,38 @@ RTCScene csgScene(RTCDevice device, const engine::Shape& shape) {
     return scene;
 }
 
-RTCScene sphereScene(RTCDevice device, const csg::Solid& solid) {
+RTCScene commitWith(RTCDevice device, RTCGeometry geometry) {
     RTCScene scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    const auto leaves = solid.primitives();
-    auto* points = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                               4 * sizeof(float), leaves.size()));
-    for (std::size_t i = 0; i < leaves.size(); ++i) {
-        // Within the solid's bounds (a half-space's own bounds are infinite).
-        const csg::Box b = csg::primitiveBounds(leaves[i].primitive, leaves[i].solidFromLocal).overlap(solid.bounds());
-        const glm::dvec3 centre = 0.5 * (b.lower + b.upper), extent = b.extent();
-        points[4 * i + 0] = float(centre.x);
-        points[4 * i + 1] = float(centre.y);
-        points[4 * i + 2] = float(centre.z);
-        points[4 * i + 3] = float(0.5 * std::min({extent.x, extent.y, extent.z}));
-    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(scene, geometry);
     rtcReleaseGeometry(geometry);
     rtcCommitScene(scene);
     return scene;
+}
+
+// Embree's built-in sphere.
+RTCScene sphereScene(RTCDevice device, const glm::dvec3& centre, double radius) {
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* point = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+    point[0] = float(centre.x);
+    point[1] = float(centre.y);
+    point[2] = float(centre.z);
+    point[3] = float(radius);
+    return commitWith(device, geometry);
+}
+
+// An Embree triangle mesh.
+RTCScene meshScene(RTCDevice device, const engine::TriangleMesh& mesh) {
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), mesh.positions.size()));
+    std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+    auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), mesh.triangleCount()));
+    std::memcpy(indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+    return commitWith(device, geometry);
 }
 
 // ---- scaling with the number and order of parts, against POV-Ray ------------------------
@@ -309,7 +331,7 @@ double povrayTraceSeconds(const GeneratedSolid& g, const Camera& camera, int wid
 }
 
 void scalingCases(RTCDevice device, const Options& options) {
-    constexpr int kWidth = 1280, kHeight = 720;
+    const int kWidth = std::max(1, options.width * 2 / 3), kHeight = std::max(1, options.height * 2 / 3);
     Options traced = options;
     traced.width = kWidth;
     traced.height = kHeight;
@@ -338,8 +360,9 @@ void scalingCases(RTCDevice device, const Options& options) {
         RTCScene scene = csgScene(device, shape);
         double seconds = 1e30;
         std::size_t hits = 0;
+        std::vector<std::uint8_t> mask;
         for (int r = 0; r <= options.repeats; ++r) {  // the first round warms up
-            const double t = trace(scene, camera, traced, false, {}, hits);
+            const double t = trace(scene, camera, traced, false, {}, hits, mask);
             if (r > 0) seconds = std::min(seconds, t);
         }
         rtcReleaseScene(scene);
@@ -361,49 +384,76 @@ void scalingCases(RTCDevice device, const Options& options) {
 int main(int argc, char** argv) {
     const Options options = parseArguments(argc, argv);
     const std::string root = ENGINE_SOURCE_DIR;
-    struct Case {
-        const char* label;
-        std::string scene;
-        std::string geometry;
-    };
-    const Case cases[] = {{"notes tree", root + "/scenes/csg-notes.json", "notes_tree"},
-                          {"machined part", root + "/scenes/csg-machined-part.json", "part"}};
     RTCDevice device = rtcNewDevice("threads=0");
     std::printf("image %dx%d, pixel-centre rays, best of %d\n", options.width, options.height, options.repeats);
-    for (const Case& c : cases) {
+    struct Case {
+        std::string label;
         std::shared_ptr<const csg::CsgShape> shape;
-        for (csg::NamedSolid& named : csg::loadSceneSolids(c.scene))
-            if (named.name == c.geometry) shape = std::make_shared<csg::CsgShape>(std::move(named.parsed));
+        bool sphere;  // the native side: Embree's sphere (a one-ball solid), else the tessellation
+    };
+    std::vector<Case> cases;
+    {
+        auto ball = std::make_shared<csg::Solid>();
+        ball->finalize(ball->addLeaf(csg::Primitive::sphere(1.0), translation({0.25, -0.5, 0.75})));
+        csg::ParsedSolid parsed;
+        parsed.solid = ball;
+        parsed.materials = {nullptr};
+        parsed.materialNames = {""};
+        cases.push_back({"ball", std::make_shared<csg::CsgShape>(std::move(parsed)), true});
+    }
+    const std::pair<const char*, std::string> scenes[] = {{"notes_tree", root + "/scenes/csg-notes.json"},
+                                                         {"part", root + "/scenes/csg-machined-part.json"}};
+    for (const auto& [geometry, scene] : scenes) {
+        std::shared_ptr<const csg::CsgShape> shape;
+        for (csg::NamedSolid& named : csg::loadSceneSolids(scene))
+            if (named.name == geometry) shape = std::make_shared<csg::CsgShape>(std::move(named.parsed));
         if (!shape) {
-            std::fprintf(stderr, "csg_bench: no geometry %s in %s\n", c.geometry.c_str(), c.scene.c_str());
+            std::fprintf(stderr, "csg_bench: no geometry %s in %s\n", geometry, scene.c_str());
             return 1;
         }
-        const csg::Solid& solid = shape->solid();
+        cases.push_back({std::string(geometry) == "part" ? "machined part" : "notes tree", shape, false});
+    }
+    for (const Case& c : cases) {
+        const csg::Solid& solid = c.shape->solid();
         const Camera camera = framing(solid.bounds());
         const glm::vec3 light = camera.eye + glm::vec3(0.0f, float(solid.bounds().diagonal()), 0.0f);
-        RTCScene csgSide = csgScene(device, *shape);
-        RTCScene sphereSide = sphereScene(device, solid);
+        RTCScene csgSide = csgScene(device, *c.shape);
+        std::string native;
+        RTCScene nativeSide;
+        if (c.sphere) {
+            const csg::Solid::Leaf& ball = solid.primitives()[0];
+            nativeSide = sphereScene(device, ball.solidFromLocal.translation, ball.primitive.radius);
+            native = "embree sphere";
+        } else {
+            const engine::TriangleMesh mesh = csg::tessellate(solid, 1e-4 * solid.bounds().diagonal());
+            nativeSide = meshScene(device, mesh);
+            native = "mesh of " + std::to_string(mesh.triangleCount()) + " triangles";
+        }
         for (const bool shadows : {false, true}) {
-            double csgSeconds = 1e30, sphereSeconds = 1e30;
-            std::size_t csgHits = 0, sphereHits = 0;
+            double csgSeconds = 1e30, nativeSeconds = 1e30;
+            std::size_t csgHits = 0, nativeHits = 0;
+            std::vector<std::uint8_t> csgMask, nativeMask;
             for (int r = 0; r <= options.repeats; ++r) {  // the first round warms up
-                const double a = trace(csgSide, camera, options, shadows, light, csgHits);
-                const double b = trace(sphereSide, camera, options, shadows, light, sphereHits);
+                const double a = trace(csgSide, camera, options, shadows, light, csgHits, csgMask);
+                const double b = trace(nativeSide, camera, options, shadows, light, nativeHits, nativeMask);
                 if (r == 0) continue;
                 csgSeconds = std::min(csgSeconds, a);
-                sphereSeconds = std::min(sphereSeconds, b);
+                nativeSeconds = std::min(nativeSeconds, b);
             }
+            std::size_t differing = 0;
+            for (std::size_t i = 0; i < csgMask.size(); ++i) differing += csgMask[i] != nativeMask[i];
             const double pixels = double(options.width) * options.height;
             const double csgRays = (pixels + (shadows ? double(csgHits) : 0.0)) / csgSeconds;
-            const double sphereRays = (pixels + (shadows ? double(sphereHits) : 0.0)) / sphereSeconds;
-            std::printf("%-14s %zu primitives (depth %zu), %-7s: csg %7.2f Mrays/s (%4.1f%% hit), %zu embree spheres "
-                        "%7.2f Mrays/s (%4.1f%% hit), csg_vs_spheres_ratio=%.3f\n",
-                        c.label, solid.primitives().size(), solid.depth(), shadows ? "shadow" : "primary", csgRays * 1e-6,
-                        100.0 * double(csgHits) / pixels, solid.primitives().size(), sphereRays * 1e-6,
-                        100.0 * double(sphereHits) / pixels, csgRays / sphereRays);
+            const double nativeRays = (pixels + (shadows ? double(nativeHits) : 0.0)) / nativeSeconds;
+            std::printf("%-13s %2zu primitives, %-7s: csg %6.2f Mrays/s (%4.1f%% hit), %s %6.2f Mrays/s (%4.1f%% hit), "
+                        "%zu pixels hit by one only, csg_vs_native_ratio=%.3f\n",
+                        c.label.c_str(), solid.primitives().size(), shadows ? "shadow" : "primary", csgRays * 1e-6,
+                        100.0 * double(csgHits) / pixels, native.c_str(), nativeRays * 1e-6,
+                        100.0 * double(nativeHits) / pixels, differing, csgRays / nativeRays);
+            std::fflush(stdout);
         }
         rtcReleaseScene(csgSide);
-        rtcReleaseScene(sphereSide);
+        rtcReleaseScene(nativeSide);
     }
     scalingCases(device, options);
     rtcReleaseDevice(device);
