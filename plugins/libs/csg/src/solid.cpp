@@ -377,6 +377,15 @@ void Solid::emit(std::uint32_t root) {
         std::size_t begin, middle;
     };
     std::vector<Frame> stack{{root, 0, 0, 0}};
+    auto step = [&](Instruction instruction, std::uint32_t index) {
+        const Node& node = nodes_[index];
+        Step result{instruction, node.op, node.cullBox.empty(), index, 0, node.leafIndex, {}};
+        for (int axis = 0; axis < 3; ++axis) {
+            result.box[axis] = node.cullBox.lower[axis];
+            result.box[3 + axis] = node.cullBox.upper[axis];
+        }
+        return result;
+    };
     program_.clear();
     programBegin_.assign(nodes_.size(), 0);
     programEnd_.assign(nodes_.size(), 0);
@@ -385,7 +394,7 @@ void Solid::emit(std::uint32_t root) {
         const Node& node = nodes_[frame.node];
         if (node.leaf) {
             programBegin_[frame.node] = static_cast<std::uint32_t>(program_.size());
-            program_.push_back({Instruction::Leaf, frame.node, 0});
+            program_.push_back(step(Instruction::Leaf, frame.node));
             programEnd_[frame.node] = static_cast<std::uint32_t>(program_.size());
             stack.pop_back();
             continue;
@@ -393,16 +402,16 @@ void Solid::emit(std::uint32_t root) {
         if (frame.stage == 0) {
             frame.begin = program_.size();
             programBegin_[frame.node] = static_cast<std::uint32_t>(frame.begin);
-            program_.push_back({Instruction::Begin, frame.node, 0});
+            program_.push_back(step(Instruction::Begin, frame.node));
             frame.stage = 1;
             stack.push_back({node.left, 0, 0, 0});
         } else if (frame.stage == 1) {
             frame.middle = program_.size();
-            program_.push_back({Instruction::Middle, frame.node, 0});
+            program_.push_back(step(Instruction::Middle, frame.node));
             frame.stage = 2;
             stack.push_back({node.right, 0, 0, 0});
         } else {
-            program_.push_back({Instruction::End, frame.node, 0});
+            program_.push_back(step(Instruction::End, frame.node));
             const auto after = static_cast<std::uint32_t>(program_.size());
             program_[frame.begin].jump = after;
             program_[frame.middle].jump = after;
@@ -488,48 +497,71 @@ const Boundary* firstSurfaceCrossing(std::span<const Span> spans, double near, d
 std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax,
                                    Workspace& workspace) const {
     workspace.reserve(*this);
-    const std::uint32_t end = run(0, program_.size(), o, d, tMin, tMax, workspace, 0);
+    const std::uint32_t end = run(0, program_.size(), query(o, d, tMin, tMax), workspace, 0);
     return {workspace.spans_.data(), end};
 }
 
-std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const glm::dvec3& o, const glm::dvec3& d,
-                         double tMin, double tMax, Workspace& workspace, std::uint32_t base) const {
+Solid::Query Solid::query(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax) const {
+    Query q;
+    q.o = o;
+    q.d = d;
+    q.invD = 1.0 / d;
+    q.tMin = tMin;
+    q.tMax = tMax;
+    q.eps = sliverLength_ / glm::length(d);
+    // As in Box::clipRay: each slab entered at the near side, chosen by the direction's sign.
+    for (int axis = 0; axis < 3; ++axis) {
+        const bool negative = std::signbit(q.invD[axis]);
+        q.nearSlab[axis] = negative ? 3 + axis : axis;
+        q.farSlab[axis] = negative ? axis : 3 + axis;
+    }
+    return q;
+}
+
+std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const Query& ray, Workspace& workspace,
+                         std::uint32_t base) const {
     Span* arena = workspace.spans_.data();
     std::uint32_t* starts = workspace.listStarts_.data();
     std::size_t lists = 0;
     std::uint32_t end = base;
-    const glm::dvec3 invD = 1.0 / d;
-    const double eps = sliverLength_ / glm::length(d);
-    auto hitsBox = [&](const Box& box) {
-        double t0 = tMin, t1 = tMax;
-        return !box.empty() && box.clipRay(o, invD, t0, t1);
+    const glm::dvec3& o = ray.o;
+    const glm::dvec3& invD = ray.invD;
+    // Box::clipRay's arithmetic on the step's copy of the culling box.
+    auto hitsBox = [&](const Step& step) {
+        if (step.culled) return false;
+        double t0 = ray.tMin, t1 = ray.tMax;
+        for (int axis = 0; axis < 3; ++axis) {
+            const double near = (step.box[ray.nearSlab[axis]] - o[axis]) * invD[axis];
+            const double far = (step.box[ray.farSlab[axis]] - o[axis]) * invD[axis];
+            if (near > t0) t0 = near;
+            if (far < t1) t1 = far;
+        }
+        return t0 <= t1;
     };
 
     std::size_t pc = begin;
     while (pc < programEnd) {
         const Step& step = program_[pc];
-        const Node& node = nodes_[step.node];
         switch (step.instruction) {
             case Instruction::Leaf: {
                 starts[lists++] = end;
                 ++pc;
-                if (!hitsBox(node.cullBox)) break;
-                const Leaf& leaf = leaves_[node.leafIndex];
-                const Affine& inv = localFromSolid_[node.leafIndex];
+                if (!hitsBox(step)) break;
+                const Affine& inv = localFromSolid_[step.leaf];
                 Span local[2];
-                const int count = primitiveSpans(leaf.primitive, inv.point(o), inv.vector(d), local);
+                const int count = primitiveSpans(leaves_[step.leaf].primitive, inv.point(o), inv.vector(ray.d), local);
                 for (int k = 0; k < count; ++k) {
                     Span s = local[k];
-                    if (s.enter.isSurface()) s.enter.primitive = node.leafIndex;
-                    if (s.exit.isSurface()) s.exit.primitive = node.leafIndex;
-                    if (s.enter.t < tMin) s.enter = Boundary{tMin};
-                    if (s.exit.t > tMax) s.exit = Boundary{tMax};
+                    if (s.enter.isSurface()) s.enter.primitive = step.leaf;
+                    if (s.exit.isSurface()) s.exit.primitive = step.leaf;
+                    if (s.enter.t < ray.tMin) s.enter = Boundary{ray.tMin};
+                    if (s.exit.t > ray.tMax) s.exit = Boundary{ray.tMax};
                     if (s.enter.t <= s.exit.t) arena[end++] = s;
                 }
                 break;
             }
             case Instruction::Begin:
-                if (hitsBox(node.cullBox)) {
+                if (hitsBox(step)) {
                     ++pc;
                 } else {
                     starts[lists++] = end;  // the whole subtree is empty along this ray
@@ -538,11 +570,11 @@ std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const glm::d
                 break;
             case Instruction::Middle:
                 // An empty left operand leaves an intersection or difference empty.
-                pc = (node.op != Operation::Union && end == starts[lists - 1]) ? step.jump : pc + 1;
+                pc = (step.op != Operation::Union && end == starts[lists - 1]) ? step.jump : pc + 1;
                 break;
             case Instruction::End: {
                 const std::uint32_t a = starts[lists - 2], b = starts[lists - 1];
-                const std::size_t n = combine(node.op, arena + a, b - a, arena + b, end - b, arena + end, eps);
+                const std::size_t n = combine(step.op, arena + a, b - a, arena + b, end - b, arena + end, ray.eps);
                 std::copy(arena + end, arena + end + n, arena + a);
                 end = a + static_cast<std::uint32_t>(n);
                 --lists;
@@ -601,8 +633,9 @@ bool Solid::firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, d
     Span* arena = workspace.spans_.data();
     std::vector<Workspace::Frontier>& frontier = workspace.frontier_;
     frontier.clear();
-    const glm::dvec3 invD = 1.0 / d;
-    const double eps = sliverLength_ / glm::length(d);
+    const Query ray = query(o, d, tMin, tMax);
+    const glm::dvec3& invD = ray.invD;
+    const double eps = ray.eps;
     auto nearestFirst = [](const Workspace::Frontier& a, const Workspace::Frontier& b) {
         return a.t > b.t || (a.t == b.t && a.order > b.order);
     };
@@ -662,7 +695,7 @@ bool Solid::firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, d
             // after it.
             const std::uint32_t skipBegin = nodes_[next.item].leaf ? 0 : 1;
             const std::uint32_t part =
-                run(next.order + skipBegin, programEnd_[next.item], o, d, tMin, tMax, workspace, merged);
+                run(next.order + skipBegin, programEnd_[next.item], ray, workspace, merged);
             const std::size_t n =
                 combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
             std::copy(arena + part, arena + part + n, arena);

@@ -241,16 +241,27 @@ private:
     enum class Instruction : std::uint8_t { Leaf, Begin, Middle, End };
     struct Step {
         Instruction instruction;
+        Operation op = Operation::Union;  // the node's operation (Begin, Middle, End)
+        bool culled = false;              // Leaf, Begin: the culling box is empty, no ray reaches the node
         std::uint32_t node;
-        std::uint32_t jump;  // Begin / Middle: the step after the node's End
+        std::uint32_t jump;               // Begin / Middle: the step after the node's End
+        std::uint32_t leaf = 0;           // Leaf: the leaf's index
+        double box[6] = {};               // Leaf, Begin: the culling box, lower x, y, z, then upper x, y, z
     };
+    // A ray query's constants, computed once per query.
+    struct Query {
+        glm::dvec3 o, d, invD;
+        double tMin, tMax;
+        double eps;                 // the sliver length in units of t
+        int nearSlab[3], farSlab[3];  // per axis: the index in Step::box of the side the ray enters and leaves by
+    };
+    Query query(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax) const;
     void emit(std::uint32_t node);
     std::size_t computeDepth() const;
     std::uint32_t groupByBounds(Operation op, std::span<std::uint32_t> operands);
     // Runs the program steps [begin, end) (one subtree) and leaves its span list at
     // arena[base, returned end).
-    std::uint32_t run(std::size_t begin, std::size_t end, const glm::dvec3& o, const glm::dvec3& d, double tMin,
-                      double tMax, Workspace& workspace, std::uint32_t base) const;
+    std::uint32_t run(std::size_t begin, std::size_t end, const Query& ray, Workspace& workspace, std::uint32_t base) const;
     bool firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
                                   Workspace& workspace, Boundary& crossing) const;
     void buildRootUnion();
