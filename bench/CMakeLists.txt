@@ -19,7 +19,8 @@ add_executable(viewer_bench viewer_bench.cpp)
 # viewer_support for the viewer's navigation quality (--frame-time).
 target_link_libraries(viewer_bench PRIVATE engine_gl engine::core viewer_support)
 
-# CSG rays per second against Embree's built-in spheres (see docs/csg.md).
+# CSG rays per second against Embree tracing the same shapes natively, and the scaling cases
+# against POV-Ray (see docs/csg.md).
 if(TARGET csg_core)
   add_executable(csg_bench csg_bench.cpp)
   target_link_libraries(csg_bench PRIVATE csg_core engine::core embree TBB::tbb)
