@@ -6,6 +6,7 @@
 
 #include "render_support.h"
 
+#include <csg/csg_shape.h>
 #include <csg/parse.h>
 #include <csg/solid.h>
 
@@ -230,6 +231,42 @@ TEST(CsgGrouping, RootUnionFrontToBackAgreesWithTheFullSpansAndHidesInnerSurface
     csg::SurfaceHit hit;
     ASSERT_TRUE(nested.firstHit({0, 0, 0}, {1, 0, 0}, 0.0, 10.0, workspace, hit));
     EXPECT_NEAR(hit.t, 2.0, 1e-12);
+}
+
+TEST(CsgGrouping, OcclusionAgreesWithIntersectionOnRootUnionsAndDifferences) {
+    // CsgShape::occluded takes the first crossing without its normal and uv; it must answer
+    // what intersect() accepts, for rays from outside and inside and ends before and after
+    // the first crossing.
+    const std::vector<Ball> balls = randomBalls(200, 4.0, 0.9, 5);
+    auto assembly = std::make_shared<Solid>();
+    addParts(*assembly, balls, identityOrder(balls.size()), true);
+    auto plate = std::make_shared<Solid>();
+    std::vector<std::uint32_t> operands{plate->addLeaf(Primitive::box({4.0, 0.5, 4.0}), {})};
+    for (const Ball& ball : randomBalls(60, 4.0, 0.4, 17)) {
+        csg::Affine at;
+        at.translation = {ball.centre.x, 0.0, ball.centre.z};
+        operands.push_back(plate->addLeaf(Primitive::cylinder(ball.radius, 1.0), at));
+    }
+    plate->finalize(plate->addOperation(Operation::Difference, operands));
+    for (const std::shared_ptr<Solid>& solid : {assembly, plate}) {
+        csg::ParsedSolid parsed;
+        parsed.solid = solid;
+        parsed.materials = {nullptr};
+        parsed.materialNames = {""};
+        const csg::CsgShape shape(std::move(parsed));
+        std::mt19937 random(23);
+        std::uniform_real_distribution<float> length(0.5f, 8.0f);
+        int occluded = 0, clear = 0;
+        for (const ProbeRay& probe : randomRays(2000, 4.0, 19)) {
+            const engine::Ray ray{glm::vec3(probe.o), glm::vec3(probe.d), 1e-4f, length(random), 0.0f};
+            engine::ShapeHit hit;
+            const bool hits = shape.intersect(ray, 0, hit);
+            ASSERT_EQ(shape.occluded(ray, 0), hits);
+            ++(hits ? occluded : clear);
+        }
+        EXPECT_GT(occluded, 200);
+        EXPECT_GT(clear, 200);
+    }
 }
 
 TEST(CsgGrouping, DistanceBoundOfAUnionOfBallsIsTheNearestBall) {
