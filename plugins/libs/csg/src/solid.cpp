@@ -673,22 +673,22 @@ bool Solid::firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, d
                 t1 = tFar < t1 ? tFar : t1;
             }
             const bool hit0 = t0[0] <= t1[0], hit1 = t0[1] <= t1[1];
-            const Workspace::Frontier a{t0[0], u.order[0], u.item[0]}, b{t0[1], u.order[1], u.item[1]};
-            // The nearer operand goes on unless the frontier holds a nearer node: it would be
-            // the next one taken from the frontier anyway.
-            const Workspace::Frontier* nearer = nullptr;
-            if (hit0 && hit1) {
-                const bool bFirst = nearestFirst(a, b);
-                push(bFirst ? a : b);
-                nearer = bFirst ? &b : &a;
-            } else if (hit0 || hit1) {
-                nearer = hit0 ? &a : &b;
+            if (hit0 || hit1) {
+                // Operand k is the nearer one (by the frontier's order); the other waits in the
+                // frontier. The nearer goes on unless the frontier holds a nearer node: it would
+                // be the next one taken from the frontier anyway.
+                int k = hit0 ? 0 : 1;
+                if (hit0 && hit1) {
+                    k = t0[1] < t0[0] || (t0[1] == t0[0] && u.order[1] < u.order[0]) ? 1 : 0;
+                    push({t0[1 - k], u.order[1 - k], u.item[1 - k]});
+                }
+                const Workspace::Frontier nearer{t0[k], u.order[k], u.item[k]};
+                if (frontier.empty() || nearestFirst(frontier.front(), nearer)) {
+                    next = nearer;
+                    continue;
+                }
+                push(nearer);
             }
-            if (nearer && (frontier.empty() || nearestFirst(frontier.front(), *nearer))) {
-                next = *nearer;
-                continue;
-            }
-            if (nearer) push(*nearer);
         } else {
             // The part's list goes behind the merged one, their union behind both. An
             // operation's Begin would only test the box just entered again, so its steps start
