@@ -11,7 +11,7 @@
 // operand's steps, End (combine the two span lists on top of the stack). The span lists live
 // one after another in the workspace, so a query allocates nothing and uses no recursion,
 // whatever the depth of the tree. The nearest hit of a solid whose root is a union is found
-// front to back instead (firstHitOfRootUnion), stopping as soon as no part further along the
+// front to back instead (firstCrossingOfRootUnion), stopping as soon as no part further along the
 // ray can change it.
 
 #include <csg/solid.h>
@@ -50,21 +50,6 @@ Box Box::overlap(const Box& b) const {
 }
 
 double Box::diagonal() const { return empty() ? 0.0 : glm::length(upper - lower); }
-
-bool Box::clipRay(const glm::dvec3& o, const glm::dvec3& invD, double& t0, double& t1) const {
-    // Slabs entered at the near side first, chosen by the direction's sign, so that no swap
-    // or early exit branches in this innermost loop of every query. A ray parallel to a slab
-    // (invD infinite) gets -inf / +inf from inside it and +inf / -inf from outside; a ray on
-    // a slab's plane gets NaN, which the comparisons ignore (on the boundary is inside).
-    for (int axis = 0; axis < 3; ++axis) {
-        const bool negative = std::signbit(invD[axis]);
-        const double near = ((negative ? upper[axis] : lower[axis]) - o[axis]) * invD[axis];
-        const double far = ((negative ? lower[axis] : upper[axis]) - o[axis]) * invD[axis];
-        if (near > t0) t0 = near;
-        if (far < t1) t1 = far;
-    }
-    return t0 <= t1;
-}
 
 Affine Affine::inverse() const {
     const glm::dmat3 inv = glm::inverse(linear);
@@ -345,21 +330,43 @@ void Solid::finalize(std::uint32_t root) {
 
     leafSpanCapacity_ = capacity[root_];
     depth_ = computeDepth();
-    // The root union's frontier holds at most the root and two operands per union node below it.
-    rootUnionFrontier_ = 0;
-    std::vector<std::uint32_t> unions;
-    if (!nodes_[root_].leaf && nodes_[root_].op == Operation::Union) unions.push_back(root_), rootUnionFrontier_ = 1;
-    while (!unions.empty()) {
-        const Node& node = nodes_[unions.back()];
-        unions.pop_back();
-        rootUnionFrontier_ += 2;
-        for (const std::uint32_t operand : {node.left, node.right})
-            if (!nodes_[operand].leaf && nodes_[operand].op == Operation::Union) unions.push_back(operand);
-    }
     const double diagonal = bounds_.diagonal();
     sliverLength_ = 1e-9 * diagonal;
     selfHitDistance_ = 1e-6 * diagonal;
     emit(root_);
+    buildRootUnion();
+}
+
+void Solid::buildRootUnion() {
+    unions_.clear();
+    rootUnionFrontier_ = 0;
+    auto isUnion = [&](std::uint32_t node) { return !nodes_[node].leaf && nodes_[node].op == Operation::Union; };
+    if (!isUnion(root_)) return;
+    // Breadth first from the root; a union operand's item is the index its own entry gets.
+    std::vector<std::uint32_t> pending{root_};
+    for (std::size_t next = 0; next < pending.size(); ++next) {
+        const Node& node = nodes_[pending[next]];
+        UnionNode entry;
+        const std::uint32_t operands[2] = {node.left, node.right};
+        for (int k = 0; k < 2; ++k) {
+            const std::uint32_t operand = operands[k];
+            const Box& box = nodes_[operand].cullBox;
+            for (int axis = 0; axis < 3; ++axis) {
+                entry.bounds[0][axis][k] = box.empty() ? kInf : box.lower[axis];
+                entry.bounds[1][axis][k] = box.empty() ? -kInf : box.upper[axis];
+            }
+            entry.order[k] = programBegin_[operand];
+            if (isUnion(operand)) {
+                entry.item[k] = Workspace::kUnionItem | static_cast<std::uint32_t>(pending.size());
+                pending.push_back(operand);
+            } else {
+                entry.item[k] = operand;
+            }
+        }
+        unions_.push_back(entry);
+    }
+    // The frontier holds at most the root and two operands per union node.
+    rootUnionFrontier_ = 1 + 2 * unions_.size();
 }
 
 void Solid::emit(std::uint32_t root) {
@@ -370,6 +377,15 @@ void Solid::emit(std::uint32_t root) {
         std::size_t begin, middle;
     };
     std::vector<Frame> stack{{root, 0, 0, 0}};
+    auto step = [&](Instruction instruction, std::uint32_t index) {
+        const Node& node = nodes_[index];
+        Step result{instruction, node.op, node.cullBox.empty(), index, 0, node.leafIndex, {}};
+        for (int axis = 0; axis < 3; ++axis) {
+            result.box[axis] = node.cullBox.lower[axis];
+            result.box[3 + axis] = node.cullBox.upper[axis];
+        }
+        return result;
+    };
     program_.clear();
     programBegin_.assign(nodes_.size(), 0);
     programEnd_.assign(nodes_.size(), 0);
@@ -378,7 +394,7 @@ void Solid::emit(std::uint32_t root) {
         const Node& node = nodes_[frame.node];
         if (node.leaf) {
             programBegin_[frame.node] = static_cast<std::uint32_t>(program_.size());
-            program_.push_back({Instruction::Leaf, frame.node, 0});
+            program_.push_back(step(Instruction::Leaf, frame.node));
             programEnd_[frame.node] = static_cast<std::uint32_t>(program_.size());
             stack.pop_back();
             continue;
@@ -386,16 +402,16 @@ void Solid::emit(std::uint32_t root) {
         if (frame.stage == 0) {
             frame.begin = program_.size();
             programBegin_[frame.node] = static_cast<std::uint32_t>(frame.begin);
-            program_.push_back({Instruction::Begin, frame.node, 0});
+            program_.push_back(step(Instruction::Begin, frame.node));
             frame.stage = 1;
             stack.push_back({node.left, 0, 0, 0});
         } else if (frame.stage == 1) {
             frame.middle = program_.size();
-            program_.push_back({Instruction::Middle, frame.node, 0});
+            program_.push_back(step(Instruction::Middle, frame.node));
             frame.stage = 2;
             stack.push_back({node.right, 0, 0, 0});
         } else {
-            program_.push_back({Instruction::End, frame.node, 0});
+            program_.push_back(step(Instruction::End, frame.node));
             const auto after = static_cast<std::uint32_t>(program_.size());
             program_[frame.begin].jump = after;
             program_[frame.middle].jump = after;
@@ -405,7 +421,7 @@ void Solid::emit(std::uint32_t root) {
     }
 }
 
-void Workspace::reserve(const Solid& solid) {
+void Workspace::grow(const Solid& solid) {
     // The pending lists on the stack belong to disjoint subtrees (at most maxSpans() in all),
     // and a combination writes at most as many again behind them.
     const std::size_t spans = 2 * solid.maxSpans() + 4;
@@ -481,48 +497,71 @@ const Boundary* firstSurfaceCrossing(std::span<const Span> spans, double near, d
 std::span<const Span> Solid::spans(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax,
                                    Workspace& workspace) const {
     workspace.reserve(*this);
-    const std::uint32_t end = run(0, program_.size(), o, d, tMin, tMax, workspace, 0);
+    const std::uint32_t end = run(0, program_.size(), query(o, d, tMin, tMax), workspace, 0);
     return {workspace.spans_.data(), end};
 }
 
-std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const glm::dvec3& o, const glm::dvec3& d,
-                         double tMin, double tMax, Workspace& workspace, std::uint32_t base) const {
+Solid::Query Solid::query(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax) const {
+    Query q;
+    q.o = o;
+    q.d = d;
+    q.invD = 1.0 / d;
+    q.tMin = tMin;
+    q.tMax = tMax;
+    q.eps = sliverLength_ / glm::length(d);
+    // As in Box::clipRay: each slab entered at the near side, chosen by the direction's sign.
+    for (int axis = 0; axis < 3; ++axis) {
+        const bool negative = std::signbit(q.invD[axis]);
+        q.nearSlab[axis] = negative ? 3 + axis : axis;
+        q.farSlab[axis] = negative ? axis : 3 + axis;
+    }
+    return q;
+}
+
+std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const Query& ray, Workspace& workspace,
+                         std::uint32_t base) const {
     Span* arena = workspace.spans_.data();
     std::uint32_t* starts = workspace.listStarts_.data();
     std::size_t lists = 0;
     std::uint32_t end = base;
-    const glm::dvec3 invD = 1.0 / d;
-    const double eps = sliverLength_ / glm::length(d);
-    auto hitsBox = [&](const Box& box) {
-        double t0 = tMin, t1 = tMax;
-        return !box.empty() && box.clipRay(o, invD, t0, t1);
+    const glm::dvec3& o = ray.o;
+    const glm::dvec3& invD = ray.invD;
+    // Box::clipRay's arithmetic on the step's copy of the culling box.
+    auto hitsBox = [&](const Step& step) {
+        if (step.culled) return false;
+        double t0 = ray.tMin, t1 = ray.tMax;
+        for (int axis = 0; axis < 3; ++axis) {
+            const double near = (step.box[ray.nearSlab[axis]] - o[axis]) * invD[axis];
+            const double far = (step.box[ray.farSlab[axis]] - o[axis]) * invD[axis];
+            if (near > t0) t0 = near;
+            if (far < t1) t1 = far;
+        }
+        return t0 <= t1;
     };
 
     std::size_t pc = begin;
     while (pc < programEnd) {
         const Step& step = program_[pc];
-        const Node& node = nodes_[step.node];
         switch (step.instruction) {
             case Instruction::Leaf: {
                 starts[lists++] = end;
                 ++pc;
-                if (!hitsBox(node.cullBox)) break;
-                const Leaf& leaf = leaves_[node.leafIndex];
-                const Affine& inv = localFromSolid_[node.leafIndex];
+                if (!hitsBox(step)) break;
+                const Affine& inv = localFromSolid_[step.leaf];
                 Span local[2];
-                const int count = primitiveSpans(leaf.primitive, inv.point(o), inv.vector(d), local);
+                const int count = primitiveSpans(leaves_[step.leaf].primitive, inv.point(o), inv.vector(ray.d), local);
                 for (int k = 0; k < count; ++k) {
                     Span s = local[k];
-                    if (s.enter.isSurface()) s.enter.primitive = node.leafIndex;
-                    if (s.exit.isSurface()) s.exit.primitive = node.leafIndex;
-                    if (s.enter.t < tMin) s.enter = Boundary{tMin};
-                    if (s.exit.t > tMax) s.exit = Boundary{tMax};
+                    if (s.enter.isSurface()) s.enter.primitive = step.leaf;
+                    if (s.exit.isSurface()) s.exit.primitive = step.leaf;
+                    if (s.enter.t < ray.tMin) s.enter = Boundary{ray.tMin};
+                    if (s.exit.t > ray.tMax) s.exit = Boundary{ray.tMax};
                     if (s.enter.t <= s.exit.t) arena[end++] = s;
                 }
                 break;
             }
             case Instruction::Begin:
-                if (hitsBox(node.cullBox)) {
+                if (hitsBox(step)) {
                     ++pc;
                 } else {
                     starts[lists++] = end;  // the whole subtree is empty along this ray
@@ -531,11 +570,11 @@ std::uint32_t Solid::run(std::size_t begin, std::size_t programEnd, const glm::d
                 break;
             case Instruction::Middle:
                 // An empty left operand leaves an intersection or difference empty.
-                pc = (node.op != Operation::Union && end == starts[lists - 1]) ? step.jump : pc + 1;
+                pc = (step.op != Operation::Union && end == starts[lists - 1]) ? step.jump : pc + 1;
                 break;
             case Instruction::End: {
                 const std::uint32_t a = starts[lists - 2], b = starts[lists - 1];
-                const std::size_t n = combine(node.op, arena + a, b - a, arena + b, end - b, arena + end, eps);
+                const std::size_t n = combine(step.op, arena + a, b - a, arena + b, end - b, arena + end, ray.eps);
                 std::copy(arena + end, arena + end + n, arena + a);
                 end = a + static_cast<std::uint32_t>(n);
                 --lists;
@@ -565,17 +604,25 @@ SurfaceHit Solid::surfaceAt(const Boundary& boundary, const glm::dvec3& o, const
 
 bool Solid::firstHit(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
                      SurfaceHit& hit) const {
+    Boundary crossing;
+    if (!firstCrossing(o, d, tMin, tMax, workspace, crossing)) return false;
+    hit = surfaceAt(crossing, o, d);
+    return true;
+}
+
+bool Solid::firstCrossing(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, Workspace& workspace,
+                          Boundary& crossing) const {
     const double lengthD = glm::length(d);
     if (!(lengthD > 0.0) || !std::isfinite(lengthD)) return false;
     const double near = std::max(tMin, selfHitDistance_ / lengthD);
-    if (rootUnionFrontier_ > 0) return firstHitOfRootUnion(o, d, tMin, tMax, near, workspace, hit);
+    if (!unions_.empty()) return firstCrossingOfRootUnion(o, d, tMin, tMax, near, workspace, crossing);
     const Boundary* first = firstSurfaceCrossing(spans(o, d, tMin, tMax, workspace), near, tMax);
-    if (first) hit = surfaceAt(*first, o, d);
+    if (first) crossing = *first;
     return first != nullptr;
 }
 
-bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
-                                Workspace& workspace, SurfaceHit& hit) const {
+bool Solid::firstCrossingOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double tMin, double tMax, double near,
+                                     Workspace& workspace, Boundary& crossing) const {
     // The union's operands (its "parts": the first nodes below it that are not unions) are
     // evaluated in the order the ray enters their culling boxes and merged into one span list.
     // A part the ray enters later than the merged list's first crossing (by more than the
@@ -586,43 +633,81 @@ bool Solid::firstHitOfRootUnion(const glm::dvec3& o, const glm::dvec3& d, double
     Span* arena = workspace.spans_.data();
     std::vector<Workspace::Frontier>& frontier = workspace.frontier_;
     frontier.clear();
-    const glm::dvec3 invD = 1.0 / d;
-    const double eps = sliverLength_ / glm::length(d);
+    const Query ray = query(o, d, tMin, tMax);
+    const glm::dvec3& invD = ray.invD;
+    const double eps = ray.eps;
     auto nearestFirst = [](const Workspace::Frontier& a, const Workspace::Frontier& b) {
         return a.t > b.t || (a.t == b.t && a.order > b.order);
     };
-    auto visit = [&](std::uint32_t node) {
-        double t0 = tMin, t1 = tMax;
-        const Box& box = nodes_[node].cullBox;
-        if (box.empty() || !box.clipRay(o, invD, t0, t1)) return;
-        frontier.push_back({t0, programBegin_[node], node});
+    auto push = [&](const Workspace::Frontier& entry) {
+        frontier.push_back(entry);
         std::push_heap(frontier.begin(), frontier.end(), nearestFirst);
     };
-    visit(root_);
+    Workspace::Frontier next;
+    {
+        double t0 = tMin, t1 = tMax;
+        const Box& box = nodes_[root_].cullBox;
+        if (box.empty() || !box.clipRay(o, invD, t0, t1)) return false;
+        next = {t0, programBegin_[root_], Workspace::kUnionItem};
+    }
+    // The near and far side of each slab, by the direction's sign.
+    int nearSide[3];
+    Pair origin[3], inverse[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        nearSide[axis] = std::signbit(invD[axis]) ? 1 : 0;
+        origin[axis] = Pair{o[axis], o[axis]};
+        inverse[axis] = Pair{invD[axis], invD[axis]};
+    }
     std::uint32_t merged = 0;  // the union of the parts evaluated so far: arena[0, merged)
     const Boundary* first = nullptr;
-    while (!frontier.empty()) {
-        std::pop_heap(frontier.begin(), frontier.end(), nearestFirst);
-        const Workspace::Frontier next = frontier.back();
-        frontier.pop_back();
+    for (;;) {
         if (first && next.t > first->t + 2.0 * eps) break;
-        const Node& node = nodes_[next.node];
-        if (!node.leaf && node.op == Operation::Union) {
-            visit(node.left);
-            visit(node.right);
-            continue;
+        if (next.item & Workspace::kUnionItem) {
+            // Both operands' boxes at once, with clipRay's arithmetic (the same entry distances).
+            const UnionNode& u = unions_[next.item & ~Workspace::kUnionItem];
+            Pair t0 = {tMin, tMin}, t1 = {tMax, tMax};
+            for (int axis = 0; axis < 3; ++axis) {
+                const Pair tNear = (u.bounds[nearSide[axis]][axis] - origin[axis]) * inverse[axis];
+                const Pair tFar = (u.bounds[1 - nearSide[axis]][axis] - origin[axis]) * inverse[axis];
+                t0 = tNear > t0 ? tNear : t0;
+                t1 = tFar < t1 ? tFar : t1;
+            }
+            const bool hit0 = t0[0] <= t1[0], hit1 = t0[1] <= t1[1];
+            if (hit0 || hit1) {
+                // Operand k is the nearer one (by the frontier's order); the other waits in the
+                // frontier. The nearer goes on unless the frontier holds a nearer node: it would
+                // be the next one taken from the frontier anyway.
+                int k = hit0 ? 0 : 1;
+                if (hit0 && hit1) {
+                    k = t0[1] < t0[0] || (t0[1] == t0[0] && u.order[1] < u.order[0]) ? 1 : 0;
+                    push({t0[1 - k], u.order[1 - k], u.item[1 - k]});
+                }
+                const Workspace::Frontier nearer{t0[k], u.order[k], u.item[k]};
+                if (frontier.empty() || nearestFirst(frontier.front(), nearer)) {
+                    next = nearer;
+                    continue;
+                }
+                push(nearer);
+            }
+        } else {
+            // The part's list goes behind the merged one, their union behind both. An
+            // operation's Begin would only test the box just entered again, so its steps start
+            // after it.
+            const std::uint32_t skipBegin = nodes_[next.item].leaf ? 0 : 1;
+            const std::uint32_t part =
+                run(next.order + skipBegin, programEnd_[next.item], ray, workspace, merged);
+            const std::size_t n =
+                combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
+            std::copy(arena + part, arena + part + n, arena);
+            merged = static_cast<std::uint32_t>(n);
+            first = firstSurfaceCrossing({arena, merged}, near, tMax);
         }
-        // The part's list goes behind the merged one, their union behind both. An operation's
-        // Begin would only test the box just entered again, so its steps start after it.
-        const std::uint32_t skipBegin = node.leaf ? 0 : 1;
-        const std::uint32_t part =
-            run(programBegin_[next.node] + skipBegin, programEnd_[next.node], o, d, tMin, tMax, workspace, merged);
-        const std::size_t n = combine(Operation::Union, arena, merged, arena + merged, part - merged, arena + part, eps);
-        std::copy(arena + part, arena + part + n, arena);
-        merged = static_cast<std::uint32_t>(n);
-        first = firstSurfaceCrossing({arena, merged}, near, tMax);
+        if (frontier.empty()) break;
+        std::pop_heap(frontier.begin(), frontier.end(), nearestFirst);
+        next = frontier.back();
+        frontier.pop_back();
     }
-    if (first) hit = surfaceAt(*first, o, d);
+    if (first) crossing = *first;
     return first != nullptr;
 }
 
