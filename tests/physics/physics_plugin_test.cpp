@@ -1,4 +1,4 @@
-// The "cloth" and "particles" geometries as scenes see them: build/plugins/physics.so loaded like the
+// The "cloth", "particles" and "flock" geometries as scenes see them: build/plugins/physics.so loaded like the
 // applications load it, every bad setting an error at its key, the shipped scenes loading
 // and stepping, and a frame rendered from the baked cache bit for bit the frame rendered after
 // simulating from the start.
@@ -18,9 +18,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A geometry that the plugin must refuse, and where and how.
+struct ErrorCase {
+    const char* json;
+    const char* key;
+    const char* message;
+};
+
 class PhysicsPlugin : public plugintest::PluginTest {
 protected:
     PhysicsPlugin() : PluginTest("physics") {}
+
+    void expectErrorsAtTheirKeys(std::initializer_list<ErrorCase> cases) {
+        for (const ErrorCase& c : cases) {
+            const engine::Diagnostic d = creationError(c.json);
+            EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
+            EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
+            EXPECT_GT(d.loc.line, 0) << d.toString();
+        }
+    }
 };
 
 TEST_F(PhysicsPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
@@ -41,12 +57,7 @@ TEST_F(PhysicsPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
 }
 
 TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
-    struct Case {
-        const char* json;
-        const char* key;
-        const char* message;
-    };
-    const Case cases[] = {
+    expectErrorsAtTheirKeys({
         {R"({"type": "cloth", "mass": -0.2})", "geometry.mass", "> 0"},
         {R"({"type": "cloth", "size": [1, 0]})", "geometry.size[1]", "> 0"},
         {R"({"type": "cloth", "resolution": [4, 4], "pinned": [[0, 4]]})", "geometry.pinned", "off the grid of 4 x 4"},
@@ -61,13 +72,7 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
         {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
         {R"({"type": "cloth", "stiffness": 3})", "geometry.stiffness", "unknown key"},
-    };
-    for (const Case& c : cases) {
-        const engine::Diagnostic d = creationError(c.json);
-        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
-        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
-        EXPECT_GT(d.loc.line, 0) << d.toString();
-    }
+    });
 }
 
 TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
@@ -82,24 +87,14 @@ TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
     EXPECT_NE(engine::rasterShape(*shape), nullptr);
     EXPECT_EQ(engine::rasterShape(*shape)->tessellate(0.01f).triangleCount(), 60u * 8u);
 
-    struct Case {
-        const char* json;
-        const char* key;
-        const char* message;
-    };
-    const Case cases[] = {
+    expectErrorsAtTheirKeys({
         {R"({"type": "particles", "max_particles": 2000000})", "geometry.max_particles", "in [0, 1000000]"},
         {R"({"type": "particles", "drag": 100})", "geometry.drag", "smaller time_step"},
         {R"({"type": "particles", "direction": [0, 0, 0]})", "geometry.direction", "zero"},
         {R"({"type": "particles", "restitution": 1.5})", "geometry.restitution", "in [0, 1]"},
         {R"({"type": "particles", "emitter": "cube"})", "geometry.emitter", "disk"},
         {R"({"type": "particles", "lifetime": 0})", "geometry.lifetime", "> 0"},
-    };
-    for (const Case& c : cases) {
-        const engine::Diagnostic d = creationError(c.json);
-        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
-        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
-    }
+    });
 }
 
 TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
@@ -113,12 +108,7 @@ TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
     ASSERT_NE(shape->triangles(), nullptr);
     EXPECT_EQ(shape->triangles()->triangleCount(), 30u * 4u);
 
-    struct Case {
-        const char* json;
-        const char* key;
-        const char* message;
-    };
-    const Case cases[] = {
+    expectErrorsAtTheirKeys({
         {R"({"type": "flock", "count": 0})", "geometry.count", "in [1, 100000]"},
         {R"({"type": "flock", "min_speed": 9})", "geometry.min_speed", "max_speed"},
         {R"({"type": "flock", "path": []})", "geometry.path", "non-empty list of points"},
@@ -126,12 +116,7 @@ TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
         {R"({"type": "flock", "goal": [1, 2, 3], "path": [[1, 2, 3]]})", "geometry.goal", "one of goal and path"},
         {R"({"type": "flock", "bank_limit": 95})", "geometry.bank_limit", "in [0, 89]"},
         {R"({"type": "flock", "colliders": [{"type": "sphere", "radius": -1}]})", "geometry.colliders[0].radius", "> 0"},
-    };
-    for (const Case& c : cases) {
-        const engine::Diagnostic d = creationError(c.json);
-        EXPECT_EQ(d.keyPath, c.key) << c.json << "\n" << d.toString();
-        EXPECT_NE(d.message.find(c.message), std::string::npos) << c.json << "\n" << d.toString();
-    }
+    });
 }
 
 TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
