@@ -1,16 +1,22 @@
 // Ray throughput of the engine's render loop against a bare Embree loop over the same rays,
-// on a heightfield of about one million triangles, in one process.
+// on a heightfield of about one million triangles (with vertex normals and uvs), in one process.
 //
 //   build/bin/ray_bench [--width W] [--height H] [--repeats N] [--grid N]
 //
-// Primary: the engine renders 1 sample per pixel with an integrator that returns the hit's
-// unit normal, so the engine side pays for its render loop (tiles, per-pixel random
-// streams, filter sampling, camera transform, accumulation) and the accelerator interface;
-// the bare loop generates the same pixel-centre camera rays and calls rtcIntersect1,
-// normalizing Ng.
-// Shadow: each primary hit also casts one shadow ray towards a point light (rtcOccluded1).
-// Both loops run over the same 32x32 tiles with TBB on every core. Each figure is the best
-// of N repeats. The last line is engine_vs_embree_primary_ratio=<engine / bare>.
+// The engine renders 1 sample per pixel through Renderer::render with integrators that do a
+// render's per-hit work: RenderContext::interaction (the instance's transform and material,
+// the shading normal and uv interpolated from the vertices), reduced to a colour. Two ways:
+//   single: Integrator::radiance, one ray at a time through Accelerator::intersect/occluded;
+//   packet: Integrator::radianceBatch over the tile's camera rays, through
+//           Accelerator::intersectBatch/occludedBatch (Embree: rtcIntersect16/rtcOccluded16),
+//           as the built-in integrators render.
+// The bare loops generate the same pixel-centre camera rays and call rtcIntersect1 (single) or
+// rtcIntersect16 on 16 rays in the renderer's order (packet), and normalize Ng; nothing more.
+// Shadow: each hit also casts one shadow ray towards a point light (rtcOccluded1 /
+// rtcOccluded16 on the hits' rays); rays are counted as traced, camera rays plus one per hit.
+// Every loop runs over the same 32x32 tiles with TBB on every core; each figure is the best
+// of N repeats, the engine and bare runs alternating. The last line is
+// engine_vs_embree_primary_ratio=<engine packet Mrays/s / bare packet Mrays/s>.
 
 #include "grid_mesh.h"
 
@@ -23,11 +29,15 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -58,15 +68,22 @@ BenchOptions parseArguments(int argc, char** argv) {
     return options;
 }
 
-// Rolling hills over [-1, 1]^2, so that neighbouring rays hit different triangles.
+// Rolling hills over [-1, 1]^2, so that neighbouring rays hit different triangles, with the
+// analytic normals and uvs over the square, so that a hit's shading interpolates both.
 engine::TriangleMesh heightfield(int n) {
     engine::TriangleMesh mesh;
     mesh.positions.reserve(std::size_t(n) * n);
+    mesh.normals.reserve(std::size_t(n) * n);
+    mesh.uvs.reserve(std::size_t(n) * n);
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
             const float x = -1.0f + 2.0f * i / float(n - 1), z = -1.0f + 2.0f * j / float(n - 1);
             const float y = 0.08f * std::sin(9.0f * x) * std::cos(7.0f * z) + 0.03f * std::sin(31.0f * x + 17.0f * z);
+            const float dydx = 0.72f * std::cos(9.0f * x) * std::cos(7.0f * z) + 0.93f * std::cos(31.0f * x + 17.0f * z);
+            const float dydz = -0.56f * std::sin(9.0f * x) * std::sin(7.0f * z) + 0.51f * std::cos(31.0f * x + 17.0f * z);
             mesh.positions.emplace_back(x, y, z);
+            mesh.normals.push_back(glm::normalize(glm::vec3(-dydx, 1.0f, -dydz)));
+            mesh.uvs.emplace_back(float(i) / float(n - 1), float(j) / float(n - 1));
         }
     bench::addGridTriangles(mesh, n);
     return mesh;
@@ -96,31 +113,67 @@ private:
 
 const glm::vec3 kLightPosition(0.6f, 2.0f, 0.4f);
 
-// The engine's primary-ray work, the same as the bare loop's: the nearest hit through the
-// accelerator interface and its unit geometric normal.
-class HitNormalIntegrator final : public engine::Integrator {
+// A render's per-hit work, reduced to a colour: the surface behind the hit (instance lookup,
+// interpolated shading normal and uv, the material) through the code every integrator uses.
+glm::vec3 shade(const engine::SurfaceInteraction& si) { return {si.shadingNormal.y, si.uv.x, si.uv.y}; }
+
+// Primary rays one at a time: the nearest hit through Accelerator::intersect, then shade().
+class SingleHitIntegrator : public engine::Integrator {
 public:
     glm::vec3 radiance(const engine::Ray& ray, const engine::RenderContext& context, engine::Rng&) const override {
         engine::Hit hit;
         if (!context.accelerator->intersect(ray, hit)) return glm::vec3(0.0f);
-        return glm::normalize(hit.geometricNormal);
+        return shade(context.interaction(ray, hit));
     }
 };
 
-// Primary work plus one shadow ray towards a point light, offset as the bare loop does.
-class ShadowIntegrator final : public engine::Integrator {
+// The same work for a tile's camera rays at once, through Accelerator::intersectBatch.
+class PacketHitIntegrator final : public SingleHitIntegrator {
+public:
+    void radianceBatch(std::span<const engine::Ray> rays, const engine::RenderContext& context, std::span<engine::Rng>,
+                       std::span<glm::vec3> out) const override {
+        std::vector<engine::Hit> hits(rays.size());
+        context.accelerator->intersectBatch(rays, hits, true);
+        for (std::size_t i = 0; i < rays.size(); ++i)
+            out[i] = hits[i].t == engine::kInfinity ? glm::vec3(0.0f) : shade(context.interaction(rays[i], hits[i]));
+    }
+};
+
+// Primary work plus, for each hit, a shadow ray towards a point light (RenderContext's).
+class SingleShadowIntegrator : public engine::Integrator {
 public:
     glm::vec3 radiance(const engine::Ray& ray, const engine::RenderContext& context, engine::Rng&) const override {
         engine::Hit hit;
         if (!context.accelerator->intersect(ray, hit)) return glm::vec3(0.0f);
-        const glm::vec3 n = glm::normalize(hit.geometricNormal);
-        engine::Ray shadow;
-        shadow.origin = ray.at(hit.t) + 1e-4f * n;
-        const glm::vec3 toLight = kLightPosition - shadow.origin;
+        const engine::SurfaceInteraction si = context.interaction(ray, hit);
+        const glm::vec3 toLight = kLightPosition - si.position;
         const float distance = glm::length(toLight);
-        shadow.direction = toLight / distance;
-        shadow.tMax = distance * (1.0f - 1e-4f);
-        return context.accelerator->occluded(shadow) ? glm::vec3(0.0f) : n;
+        return context.visible(si, toLight / distance, distance) ? shade(si) : glm::vec3(0.0f);
+    }
+};
+
+class PacketShadowIntegrator final : public SingleShadowIntegrator {
+public:
+    void radianceBatch(std::span<const engine::Ray> rays, const engine::RenderContext& context, std::span<engine::Rng>,
+                       std::span<glm::vec3> out) const override {
+        std::vector<engine::Hit> hits(rays.size());
+        context.accelerator->intersectBatch(rays, hits, true);
+        std::vector<engine::Ray> shadows;
+        std::vector<std::size_t> owners;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            out[i] = glm::vec3(0.0f);
+            if (hits[i].t == engine::kInfinity) continue;
+            const engine::SurfaceInteraction si = context.interaction(rays[i], hits[i]);
+            const glm::vec3 toLight = kLightPosition - si.position;
+            const float distance = glm::length(toLight);
+            shadows.push_back(engine::RenderContext::shadowRay(si, toLight / distance, distance));
+            owners.push_back(i);
+            out[i] = shade(si);
+        }
+        const auto blocked = std::make_unique<bool[]>(shadows.size());
+        context.accelerator->occludedBatch(shadows, std::span<bool>(blocked.get(), shadows.size()), true);
+        for (std::size_t j = 0; j < shadows.size(); ++j)
+            if (blocked[j]) out[owners[j]] = glm::vec3(0.0f);
     }
 };
 
@@ -135,19 +188,25 @@ double bestSeconds(int repeats, F&& run) {
     return best;
 }
 
-// The bare loop: same tiles, same pixel-centre rays, Embree called directly.
+// The bare loops: same tiles, same pixel-centre rays, Embree called directly. Packets take 16
+// rays in the renderer's order (rows of the tile). Returns the seconds; `hits` counts the hits.
 double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const BenchOptions& options, bool shadows,
-                         std::vector<float>& sink) {
+                         bool packets, std::vector<float>& sink, std::atomic<std::size_t>& hits) {
     const int w = options.width, h = options.height, tilesX = (w + 31) / 32, tiles = tilesX * ((h + 31) / 32);
     const float aspect = float(w) / float(h);
+    hits = 0;
     return bestSeconds(1, [&] {
         tbb::parallel_for(0, tiles, [&](int tile) {
             const int x0 = (tile % tilesX) * 32, y0 = (tile / tilesX) * 32;
-            for (int y = y0; y < std::min(y0 + 32, h); ++y)
-                for (int x = x0; x < std::min(x0 + 32, w); ++x) {
+            const int x1 = std::min(x0 + 32, w), y1 = std::min(y0 + 32, h), tileWidth = x1 - x0;
+            const int pixels = tileWidth * (y1 - y0);
+            std::size_t tileHits = 0;
+            RTCIntersectContext context;
+            rtcInitIntersectContext(&context);
+            if (!packets) {
+                for (int p = 0; p < pixels; ++p) {
+                    const int x = x0 + p % tileWidth, y = y0 + p / tileWidth;
                     const engine::Ray ray = camera.generateRay({{(x + 0.5f) / w, (y + 0.5f) / h}, {0.5f, 0.5f}}, aspect);
-                    RTCIntersectContext context;
-                    rtcInitIntersectContext(&context);
                     RTCRayHit rh{};
                     rh.ray = {ray.origin.x, ray.origin.y, ray.origin.z, 0.0f,
                               ray.direction.x, ray.direction.y, ray.direction.z, 0.0f,
@@ -156,6 +215,7 @@ double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const Ben
                     rtcIntersect1(scene, &context, &rh);
                     float value = 0.0f;
                     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+                        ++tileHits;
                         const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
                         value = n.y;
                         if (shadows) {
@@ -170,6 +230,55 @@ double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const Ben
                     }
                     sink[std::size_t(y) * w + x] = value;
                 }
+                hits += tileHits;
+                return;
+            }
+            for (int first = 0; first < pixels; first += 16) {
+                const int count = std::min(16, pixels - first);
+                alignas(64) int valid[16];
+                alignas(64) RTCRayHit16 rh;
+                for (int k = 0; k < 16; ++k) {
+                    const int p = first + std::min(k, count - 1), x = x0 + p % tileWidth, y = y0 + p / tileWidth;
+                    const engine::Ray ray = camera.generateRay({{(x + 0.5f) / w, (y + 0.5f) / h}, {0.5f, 0.5f}}, aspect);
+                    valid[k] = k < count ? -1 : 0;
+                    rh.ray.org_x[k] = ray.origin.x, rh.ray.org_y[k] = ray.origin.y, rh.ray.org_z[k] = ray.origin.z;
+                    rh.ray.dir_x[k] = ray.direction.x, rh.ray.dir_y[k] = ray.direction.y, rh.ray.dir_z[k] = ray.direction.z;
+                    rh.ray.tnear[k] = 0.0f, rh.ray.tfar[k] = engine::kInfinity, rh.ray.time[k] = 0.0f;
+                    rh.ray.mask[k] = 0xffffffffu, rh.ray.id[k] = unsigned(k), rh.ray.flags[k] = 0;
+                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect16(valid, scene, &context, &rh);
+                alignas(64) int shadowValid[16];
+                alignas(64) RTCRay16 shadow;
+                float value[16];
+                for (int k = 0; k < 16; ++k) {
+                    shadowValid[k] = 0;
+                    value[k] = 0.0f;
+                    shadow.org_x[k] = shadow.org_y[k] = shadow.org_z[k] = 0.0f;
+                    shadow.dir_x[k] = shadow.dir_y[k] = 0.0f, shadow.dir_z[k] = 1.0f;
+                    shadow.tnear[k] = 0.0f, shadow.tfar[k] = 0.0f, shadow.time[k] = 0.0f;
+                    shadow.mask[k] = 0xffffffffu, shadow.id[k] = unsigned(k), shadow.flags[k] = 0;
+                    if (k >= count || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+                    ++tileHits;
+                    const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+                    value[k] = n.y;
+                    if (!shadows) continue;
+                    const glm::vec3 p = glm::vec3(rh.ray.org_x[k], rh.ray.org_y[k], rh.ray.org_z[k]) +
+                                        rh.ray.tfar[k] * glm::vec3(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]) + 1e-4f * n;
+                    const glm::vec3 toLight = kLightPosition - p;
+                    const float distance = glm::length(toLight);
+                    shadowValid[k] = -1;
+                    shadow.org_x[k] = p.x, shadow.org_y[k] = p.y, shadow.org_z[k] = p.z;
+                    shadow.dir_x[k] = toLight.x / distance, shadow.dir_y[k] = toLight.y / distance, shadow.dir_z[k] = toLight.z / distance;
+                    shadow.tfar[k] = distance * (1.0f - 1e-4f);
+                }
+                if (shadows) rtcOccluded16(shadowValid, scene, &context, &shadow);
+                for (int k = 0; k < count; ++k) {
+                    const int p = first + k, x = x0 + p % tileWidth, y = y0 + p / tileWidth;
+                    sink[std::size_t(y) * w + x] = shadowValid[k] && shadow.tfar[k] < 0.0f ? 0.0f : value[k];
+                }
+            }
+            hits += tileHits;
         });
     });
 }
@@ -187,10 +296,14 @@ int main(int argc, char** argv) {
     engine::Registry registry;
     engine::registerBuiltinTypes(registry);
     engine::Registrar registrar("ray_bench");
-    registrar.add<engine::Integrator>("bench_hit_normal", "primary rays only",
-                                      [](const engine::Properties&, engine::HostServices&) { return std::make_shared<HitNormalIntegrator>(); });
-    registrar.add<engine::Integrator>("bench_shadow", "primary and shadow rays",
-                                      [](const engine::Properties&, engine::HostServices&) { return std::make_shared<ShadowIntegrator>(); });
+    auto addIntegrator = [&]<class T>(const char* name, const char* description) {
+        registrar.add<engine::Integrator>(name, description,
+                                          [](const engine::Properties&, engine::HostServices&) { return std::make_shared<T>(); });
+    };
+    addIntegrator.operator()<SingleHitIntegrator>("bench_single", "primary rays, one at a time");
+    addIntegrator.operator()<PacketHitIntegrator>("bench_packet", "primary rays, a tile at a time");
+    addIntegrator.operator()<SingleShadowIntegrator>("bench_single_shadow", "primary and shadow rays, one at a time");
+    addIntegrator.operator()<PacketShadowIntegrator>("bench_packet_shadow", "primary and shadow rays, a tile at a time");
     for (engine::TypeInfo& info : registrar.takeStaged()) registry.add(std::move(info));
 
     auto camera = std::make_shared<BenchCamera>();
@@ -231,37 +344,48 @@ int main(int argc, char** argv) {
     rtcCommitScene(bare);
     const double bareBuild = std::chrono::duration<double>(std::chrono::steady_clock::now() - buildStart).count();
     std::vector<float> sink(std::size_t(options.width) * options.height);
+    std::atomic<std::size_t> hitCount{0};
 
-    // Engine and bare runs alternate, so that a change in machine load during the benchmark
-    // affects both sides alike.
-    request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
+    request.settings.integrator = engine::RenderObjectChoice("bench_single");
     const engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
     const double engineBuild = first.accelerator.buildSeconds;
     const std::size_t engineBytes = first.accelerator.memoryBytes;
-    bareEmbreeSeconds(bare, *camera, options, false, sink);  // warms up
-    double enginePrimary = 1e30, barePrimary = 1e30, engineShadow = 1e30, bareShadow = 1e30;
-    for (int r = 0; r < options.repeats; ++r) {
-        request.settings.integrator = engine::RenderObjectChoice("bench_hit_normal");
-        enginePrimary = std::min(enginePrimary, renderer.render(request).seconds);
-        barePrimary = std::min(barePrimary, bareEmbreeSeconds(bare, *camera, options, false, sink));
-        request.settings.integrator = engine::RenderObjectChoice("bench_shadow");
-        engineShadow = std::min(engineShadow, renderer.render(request).seconds);
-        bareShadow = std::min(bareShadow, bareEmbreeSeconds(bare, *camera, options, true, sink));
-    }
+    bareEmbreeSeconds(bare, *camera, options, false, false, sink, hitCount);  // warms up, counts the hits
+    const double shadowRays = rays + double(hitCount.load());
+
+    // Engine and bare runs alternate, so that a change in machine load during the benchmark
+    // affects every side alike. [shadows][packets]
+    double engine[2][2], bareTimes[2][2];
+    for (auto* table : {engine, bareTimes})
+        for (int i = 0; i < 2; ++i) table[i][0] = table[i][1] = 1e30;
+    const char* integrators[2][2] = {{"bench_single", "bench_packet"}, {"bench_single_shadow", "bench_packet_shadow"}};
+    for (int r = 0; r < options.repeats; ++r)
+        for (int shadows = 0; shadows < 2; ++shadows)
+            for (int packets = 0; packets < 2; ++packets) {
+                request.settings.integrator = engine::RenderObjectChoice(integrators[shadows][packets]);
+                engine[shadows][packets] = std::min(engine[shadows][packets], renderer.render(request).seconds);
+                std::atomic<std::size_t> unused{0};
+                bareTimes[shadows][packets] =
+                    std::min(bareTimes[shadows][packets], bareEmbreeSeconds(bare, *camera, options, shadows, packets, sink, unused));
+            }
     rtcReleaseScene(bare);
     rtcReleaseDevice(device);
 
-    const double primaryRatio = barePrimary / enginePrimary;
-    const double shadowRatio = bareShadow / engineShadow;
-    std::printf("scene: heightfield, %zu triangles; image %dx%d, 1 ray per pixel, best of %d\n", triangles,
-                options.width, options.height, options.repeats);
+    std::printf("scene: heightfield, %zu triangles; image %dx%d, 1 ray per pixel, %zu hits, best of %d\n", triangles,
+                options.width, options.height, hitCount.load(), options.repeats);
     std::printf("bvh build: engine %.3f s (%s), bare embree %.3f s\n", engineBuild, first.accelerator.description.c_str(),
                 bareBuild);
     std::printf("bvh memory: engine %.1f bytes/triangle\n", double(engineBytes) / double(triangles));
-    std::printf("primary rays: engine %.2f Mrays/s, bare embree %.2f Mrays/s\n", rays / enginePrimary * 1e-6,
-                rays / barePrimary * 1e-6);
-    std::printf("primary+shadow rays: engine %.2f Mrays/s, bare embree %.2f Mrays/s (ratio %.3f)\n",
-                2.0 * rays / engineShadow * 1e-6, 2.0 * rays / bareShadow * 1e-6, shadowRatio);
-    std::printf("engine_vs_embree_primary_ratio=%.3f\n", primaryRatio);
+    const char* kinds[2] = {"single", "packet"};
+    for (int shadows = 0; shadows < 2; ++shadows)
+        for (int packets = 0; packets < 2; ++packets) {
+            const double count = shadows ? shadowRays : rays;
+            std::printf("%s rays, %s: engine %.2f Mrays/s, bare embree %.2f Mrays/s (ratio %.3f)\n",
+                        shadows ? "primary+shadow" : "primary", kinds[packets], count / engine[shadows][packets] * 1e-6,
+                        count / bareTimes[shadows][packets] * 1e-6, bareTimes[shadows][packets] / engine[shadows][packets]);
+        }
+    std::printf("engine_packet_vs_single_primary_speedup=%.3f\n", engine[0][0] / engine[0][1]);
+    std::printf("engine_vs_embree_single_primary_ratio=%.3f\n", bareTimes[0][0] / engine[0][0]);
+    std::printf("engine_vs_embree_primary_ratio=%.3f\n", bareTimes[0][1] / engine[0][1]);
     return 0;
 }

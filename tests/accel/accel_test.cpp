@@ -16,6 +16,7 @@
 #include <engine/accelerator.h>
 #include <engine/document.h>
 #include <engine/error.h>
+#include <engine/integrator.h>
 #include <engine/plugin_host.h>
 #include <engine/properties.h>
 #include <engine/render.h>
@@ -26,15 +27,45 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <tuple>
 #include <vector>
 
 namespace {
 
-// The built-in types, every plugin of the build and the deforming test grid (tests/motion).
+// One ray at a time: an accelerator and an integrator wrapping the registry's, which leave
+// Accelerator::intersectBatch, occludedBatch and Integrator::radianceBatch to their defaults, so
+// that a render through them traces every ray alone (the batch tests below compare with them).
+class SingleRayAccelerator final : public engine::Accelerator {
+public:
+    explicit SingleRayAccelerator(std::shared_ptr<engine::Accelerator> inner) : inner_(std::move(inner)) {}
+    void build(const engine::EvaluatedScene& scene) override { inner_->build(scene); }
+    bool intersect(const engine::Ray& ray, engine::Hit& hit) const override { return inner_->intersect(ray, hit); }
+    bool occluded(const engine::Ray& ray) const override { return inner_->occluded(ray); }
+    engine::AcceleratorStats stats() const override { return inner_->stats(); }
+
+private:
+    std::shared_ptr<engine::Accelerator> inner_;
+};
+
+class SingleRayIntegrator final : public engine::Integrator {
+public:
+    explicit SingleRayIntegrator(std::shared_ptr<engine::Integrator> inner) : inner_(std::move(inner)) {}
+    glm::vec3 radiance(const engine::Ray& ray, const engine::RenderContext& context, engine::Rng& rng) const override {
+        return inner_->radiance(ray, context, rng);
+    }
+
+private:
+    std::shared_ptr<engine::Integrator> inner_;
+};
+
+// The built-in types, every plugin of the build, the deforming test grid (tests/motion) and
+// the single-ray wrappers: "single_ray_embree", and "single_ray_" + each built-in integrator.
 const engine::Registry& accelRegistry() {
     static engine::Registry registry;
     static engine::PluginHost host(registry);
@@ -42,6 +73,19 @@ const engine::Registry& accelRegistry() {
         engine::registerBuiltinTypes(registry);
         host.loadSearchPath({ENGINE_PLUGIN_DIR});
         if (const engine::LoadResult result = host.load(DEFORMING_PLUGIN); !result.ok()) throw engine::Error(result.message);
+        engine::Registrar registrar("accel_tests");
+        registrar.add<engine::Accelerator>("single_ray_embree", "embree, one ray at a time",
+                                           [](const engine::Properties& properties, engine::HostServices& services) {
+                                               return std::make_shared<SingleRayAccelerator>(
+                                                   services.create<engine::Accelerator>("embree", properties));
+                                           });
+        for (const char* type : {"path", "whitted", "normals"})
+            registrar.add<engine::Integrator>(std::string("single_ray_") + type, "one ray at a time",
+                                              [type](const engine::Properties& properties, engine::HostServices& services) {
+                                                  return std::make_shared<SingleRayIntegrator>(
+                                                      services.create<engine::Integrator>(type, properties));
+                                              });
+        for (engine::TypeInfo& info : registrar.takeStaged()) registry.add(std::move(info));
         return true;
     }();
     (void)loaded;
@@ -228,6 +272,171 @@ TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
         EXPECT_EQ(tested->stats().deformingBuilt, 1u);
         expectSameAnswers(evaluated, *tested, "motion " + accelerator);
     }
+}
+
+// Accelerator::intersectBatch and occludedBatch give exactly what intersect and occluded give
+// for each ray (Embree traces coherent batches in packets of 16 with rtcIntersect16 and
+// rtcOccluded16, the others a ray at a time; the plugin's accelerators keep the default loop):
+// the same hit record, bit for bit, on the camera and random rays of testRays, in batches of 37
+// (two whole packets and a part of one), marked coherent and not in turn. The shadow rays end
+// at a random fraction of the hit distance as in expectSameAnswers.
+void expectBatchesAnswerAsSingleRays(const engine::EvaluatedScene& scene, const engine::Accelerator& accelerator,
+                                     const std::string& what) {
+    const std::vector<engine::Ray> rays = testRays(scene, 24, 1500);
+    std::mt19937 random(3);
+    std::uniform_real_distribution<float> fraction(0.5f, 1.5f);
+    const float sceneSize = glm::length(scene.bounds.extent());
+    constexpr std::size_t kBatch = 37;
+    int hits = 0, blocked = 0, procedural = 0;
+    for (std::size_t first = 0; first < rays.size(); first += kBatch) {
+        const std::span<const engine::Ray> batch(rays.data() + first, std::min(kBatch, rays.size() - first));
+        const bool coherent = (first / kBatch) % 2 == 0;
+        std::vector<engine::Hit> batchHits(batch.size());
+        for (engine::Hit& hit : batchHits) hit.t = -1.0f;  // every record must be written
+        accelerator.intersectBatch(batch, batchHits, coherent);
+        std::vector<engine::Ray> shadows(batch.begin(), batch.end());
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            SCOPED_TRACE(what + ", ray " + std::to_string(first + i) + (coherent ? ", coherent" : ""));
+            engine::Hit expected;
+            const bool isHit = accelerator.intersect(batch[i], expected);
+            const engine::Hit& actual = batchHits[i];
+            ASSERT_EQ(actual.t != engine::kInfinity, isHit);
+            shadows[i].tMax = isHit ? expected.t * fraction(random) : 2.0f * sceneSize / glm::length(batch[i].direction);
+            if (!isHit) continue;
+            ++hits;
+            ASSERT_EQ(actual.t, expected.t);
+            ASSERT_EQ(actual.instance, expected.instance);
+            ASSERT_EQ(actual.primitive, expected.primitive);
+            ASSERT_EQ(actual.barycentric, expected.barycentric);
+            ASSERT_EQ(actual.geometricNormal, expected.geometricNormal);
+            // What a procedural shape filled (a triangle hit leaves it unread).
+            if (scene.instances[expected.instance].shape->triangles()) continue;
+            ++procedural;
+            ASSERT_EQ(actual.shapeHit.t, expected.shapeHit.t);
+            ASSERT_EQ(actual.shapeHit.geometricNormal, expected.shapeHit.geometricNormal);
+            ASSERT_EQ(actual.shapeHit.shadingNormal, expected.shapeHit.shadingNormal);
+            ASSERT_EQ(actual.shapeHit.uv, expected.shapeHit.uv);
+            ASSERT_EQ(actual.shapeHit.materialSlot, expected.shapeHit.materialSlot);
+        }
+        const auto batchBlocked = std::make_unique<bool[]>(batch.size());
+        accelerator.occludedBatch(shadows, std::span<bool>(batchBlocked.get(), batch.size()), coherent);
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            ASSERT_EQ(batchBlocked[i], accelerator.occluded(shadows[i])) << what << ", shadow ray " << first + i;
+            blocked += batchBlocked[i] ? 1 : 0;
+        }
+    }
+    std::printf("%s: %d hits (%d procedural), %d of %zu shadow rays blocked\n", what.c_str(), hits, procedural, blocked,
+                rays.size());
+    EXPECT_GT(hits, int(rays.size()) / 10) << what;
+    EXPECT_GT(blocked, int(rays.size()) / 20) << what;
+}
+
+class GoldenSceneBatches : public testing::TestWithParam<std::string> {};
+
+TEST_P(GoldenSceneBatches, AnswerAsSingleRays) {
+    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (GetParam() + ".json"), accelRegistry());
+    const engine::EvaluatedScene evaluated = scene->evaluate(scene->frameTime(scene->settings.frameStart));
+    const auto embree = newAccelerator(R"({"type": "embree"})");
+    embree->build(evaluated);
+    expectBatchesAnswerAsSingleRays(evaluated, *embree, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneBatches,
+                         testing::Values("mesh-obj", "cornell-whitted", "csg-notes", "csg-machined-part", "terrain-notes",
+                                         "terrain-notes-heightfield", "animated-frame5", "materials"),
+                         engine_test::goldenTestName);
+
+TEST(InstancedScene, BatchesAnswerAsSingleRays) {
+    const auto scene = loadText(instancesScene(), "instances_batches");
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    for (const std::string& accelerator : {std::string(R"({"type": "embree"})"), kDefaultAccelerators[0]}) {
+        const auto tested = newAccelerator(accelerator);
+        tested->build(evaluated);
+        expectBatchesAnswerAsSingleRays(evaluated, *tested, "instances " + accelerator);
+    }
+}
+
+const char* const kMotionScene = R"({"version": 1,
+      "render": {"width": 64, "height": 48, "spp": 1, "fps": 1, "shutter": [0, 0.5], "motion_steps": 3},
+      "geometries": {"ball": {"type": "sphere", "radius": 1},
+                     "wave": {"type": "test_deforming_grid", "size": 3, "divisions": 16, "wave": 0.4, "velocity": [1, 0, 0]},
+                     "box": {"type": "box", "size": [1, 1, 1]}},
+      "cameras": [{"name": "c", "type": "perspective", "from": [0, 2, 8], "to": [0, 0, 0], "fov": 50}],
+      "lights": [{"type": "quad", "center": [0, 4, 2], "u": [1, 0, 0], "v": [0, 0, 1], "radiance": 8},
+                 {"type": "point", "position": [3, 3, 3], "intensity": 20}],
+      "environment": {"type": "constant", "radiance": 0.1},
+      "nodes": [{"name": "ball", "geometry": "ball", "animation": {"translation": {"interpolation": "linear", "keys": [
+                  {"time": 0, "value": [-3, 0, 0]}, {"time": 1, "value": [3, 1, 0]}]}}},
+                {"name": "spinning", "geometry": "box", "translate": [0, 2, 0], "animation": {"rotation": {"interpolation": "linear", "keys": [
+                  {"time": 0, "value": [0, 0, 0]}, {"time": 1, "value": [0, 90, 0]}]}}},
+                {"name": "wave", "geometry": "wave", "rotate": [-60, 0, 0], "translate": [0, -1, 0]}]})";
+
+TEST(MotionBlur, BatchesAnswerAsSingleRays) {
+    const auto scene = loadText(kMotionScene, "motion_batches");
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0, {}, {0.0, 0.5, 3});
+    ASSERT_TRUE(evaluated.shutter.blurs());
+    const auto embree = newAccelerator(R"({"type": "embree"})");
+    embree->build(evaluated);
+    expectBatchesAnswerAsSingleRays(evaluated, *embree, "motion");
+}
+
+// A render is the same, bit for bit, whether its rays go one at a time (single_ray_embree and
+// single_ray_<integrator>), through the integrators' batches (the renderer's tiles of camera
+// rays, the path and whitted integrators' rounds of bounces and shadow rays) with single rays
+// underneath (single_ray_embree), or through those batches and Embree's packets (the default),
+// coverage AOV included.
+void expectBatchedRenderIsSingleRayRender(engine::Scene& scene, const std::string& what) {
+    auto render = [&](bool singleRayAccelerator, bool singleRayIntegrator) {
+        engine::RenderRequest request;
+        request.settings = scene.settings;
+        if (singleRayAccelerator) request.settings.accelerator = engine::RenderObjectChoice("single_ray_embree");
+        if (singleRayIntegrator) request.settings.integrator.type = "single_ray_" + request.settings.integrator.type;
+        request.time = scene.frameTime(scene.settings.frameStart);
+        request.aovs = {engine::Aov::Coverage};
+        engine::Renderer renderer(scene, accelRegistry());
+        return renderer.render(request);
+    };
+    const engine::RenderResult single = render(true, true), batched = render(true, false), packets = render(false, false);
+    ASSERT_EQ(batched.color.pixels.size(), single.color.pixels.size());
+    EXPECT_EQ(std::memcmp(batched.color.pixels.data(), single.color.pixels.data(), batched.color.pixels.size() * sizeof(float)), 0)
+        << what << ": the batched render differs from the single-ray one";
+    EXPECT_EQ(batched.aovs.at(0).second.pixels, single.aovs.at(0).second.pixels) << what << ": coverage";
+    EXPECT_GT(engine_test::channelMean(batched.color, 0), 0.0) << what << ": a black image proves nothing";
+    EXPECT_EQ(std::memcmp(packets.color.pixels.data(), single.color.pixels.data(), packets.color.pixels.size() * sizeof(float)), 0)
+        << what << ": the render through Embree's packets differs from the single-ray one";
+    EXPECT_EQ(packets.aovs.at(0).second.pixels, single.aovs.at(0).second.pixels) << what << ": coverage with packets";
+}
+
+class GoldenSceneBatchedRender : public testing::TestWithParam<std::string> {};
+
+TEST_P(GoldenSceneBatchedRender, IsTheSingleRayRender) {
+    const auto scene = engine::loadScene(engine_test::kGoldenSceneFolder / (GetParam() + ".json"), accelRegistry());
+    expectBatchedRenderIsSingleRayRender(*scene, GetParam());
+}
+
+// Path (Cornell box, materials, terrain), Whitted (Cornell box, CSG, glass), instances of a mesh.
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenSceneBatchedRender,
+                         testing::Values("cornell-path", "cornell-whitted", "csg-notes", "csg-glass-lens", "materials",
+                                         "terrain-notes-heightfield", "mesh-obj", "animated-frame5"),
+                         engine_test::goldenTestName);
+
+TEST(MotionBlur, BatchedRenderIsTheSingleRayRender) {
+    const auto scene = loadText(kMotionScene, "motion_render");
+    for (const char* integrator : {"path", "whitted", "normals"}) {
+        scene->settings.integrator = engine::RenderObjectChoice(integrator);
+        scene->settings.samplesPerPixel = 4;
+        expectBatchedRenderIsSingleRayRender(*scene, std::string("motion ") + integrator);
+    }
+}
+
+TEST(InstancedScene, BatchedRenderIsTheSingleRayRender) {
+    std::string text = instancesScene();
+    text.replace(text.find(R"("nodes": [)"), 0,
+                 R"("lights": [{"type": "quad", "center": [0, 5, 3], "u": [1, 0, 0], "v": [0, 0, 1], "radiance": 8}],
+                    "environment": {"type": "constant", "radiance": 0.1}, )");
+    const auto scene = loadText(text, "instances_render");
+    scene->settings.samplesPerPixel = 4;
+    expectBatchedRenderIsSingleRayRender(*scene, "instances");
 }
 
 // docs/acceleration.md: the accelerators render the golden scenes as Embree does, within their

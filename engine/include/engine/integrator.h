@@ -9,6 +9,7 @@
 #include <engine/scene.h>
 
 #include <cstdint>
+#include <span>
 
 namespace engine {
 
@@ -48,8 +49,12 @@ struct ENGINE_API RenderContext {
 
     // The surface behind a hit, with world-space normals and uv.
     SurfaceInteraction interaction(const Ray& ray, const Hit& hit) const;
-    // Visibility between two points, with offsets that avoid self-intersection.
+    // Visibility between two points, with offsets that avoid self-intersection: whether
+    // shadowRay(from, direction, distance) is not occluded.
     bool visible(const SurfaceInteraction& from, const glm::vec3& direction, float distance) const;
+    // The ray visible() traces from `from` to the point `distance` along `direction` (infinite:
+    // towards a light at infinity).
+    static Ray shadowRay(const SurfaceInteraction& from, const glm::vec3& direction, float distance);
     // Origin offset along the geometric normal, scaled to the magnitude of p.
     static glm::vec3 offsetOrigin(const glm::vec3& p, const glm::vec3& ng, const glm::vec3& direction);
 };
@@ -59,6 +64,15 @@ public:
     static constexpr Category kCategory = Category::Integrator;
     // Radiance along `ray` (world space). rng is the pixel sample's own generator.
     virtual glm::vec3 radiance(const Ray& ray, const RenderContext& context, Rng& rng) const = 0;
+    // radiance(rays[i], context, rngs[i]) into out[i] for every i, bit for bit, so that an
+    // integrator may trace the rays together: the renderer hands it the camera rays of a tile
+    // (one sample each). The default calls radiance() for each ray; the built-in path and
+    // whitted integrators trace each bounce and each round of shadow rays as one batch
+    // (Accelerator::intersectBatch, occludedBatch).
+    virtual void radianceBatch(std::span<const Ray> rays, const RenderContext& context, std::span<Rng> rngs,
+                               std::span<glm::vec3> out) const {
+        for (std::size_t i = 0; i < rays.size(); ++i) out[i] = radiance(rays[i], context, rngs[i]);
+    }
 };
 
 }  // namespace engine

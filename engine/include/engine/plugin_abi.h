@@ -35,15 +35,17 @@ extern "C" {
 /* One version per interface, raised when a change to it could break a plugin built before
  * (docs/plugins.md says what counts). Version 1 of each is the interface as of contract 6.
  * integrator 2: RenderContext lost maxDepth (an integrator reads its own "max_depth").
- * material 2, texture 2: TextureCoord::time and SurfaceInteraction::sceneTime (animated textures). */
+ * material 2, texture 2: TextureCoord::time and SurfaceInteraction::sceneTime (animated textures).
+ * accelerator 2: Accelerator::intersectBatch and occludedBatch (packets of rays).
+ * integrator 3: Integrator::radianceBatch (camera rays of a tile traced together). */
 #define ENGINE_GEOMETRY_INTERFACE_VERSION 1u    /* <engine/geometry.h>: Geometry, Shape, TriangleMesh... */
 #define ENGINE_MATERIAL_INTERFACE_VERSION 2u    /* <engine/material.h>: Material, BsdfSample... */
 #define ENGINE_TEXTURE_INTERFACE_VERSION 2u     /* <engine/texture.h> */
 #define ENGINE_LIGHT_INTERFACE_VERSION 1u       /* <engine/light.h>: Light, LightPreview */
 #define ENGINE_ENVIRONMENT_INTERFACE_VERSION 1u /* Environment and its Light base: raised with light */
 #define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* <engine/camera.h> */
-#define ENGINE_INTEGRATOR_INTERFACE_VERSION 2u  /* <engine/integrator.h>: Integrator, RenderContext */
-#define ENGINE_ACCELERATOR_INTERFACE_VERSION 1u /* <engine/accelerator.h> */
+#define ENGINE_INTEGRATOR_INTERFACE_VERSION 3u  /* <engine/integrator.h>: Integrator, RenderContext */
+#define ENGINE_ACCELERATOR_INTERFACE_VERSION 2u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).
  * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5). */

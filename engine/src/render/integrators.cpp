@@ -8,7 +8,9 @@
 #include <engine/integrator.h>
 
 #include <algorithm>
+#include <memory>
 #include <span>
+#include <vector>
 #include <type_traits>
 
 namespace engine {
@@ -114,7 +116,7 @@ SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) co
     return si;
 }
 
-bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& direction, float distance) const {
+Ray RenderContext::shadowRay(const SurfaceInteraction& from, const glm::vec3& direction, float distance) {
     Ray shadow;
     shadow.origin = offsetOrigin(from.position, from.geometricNormal, direction);
     shadow.tMin = 0.0f;
@@ -122,7 +124,7 @@ bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& dir
     if (std::isinf(distance)) {
         shadow.direction = direction;
         shadow.tMax = kInfinity;
-        return !accelerator->occluded(shadow);
+        return shadow;
     }
     // Aim from the offset origin at the sampled point itself (t = 1 there) and stop just short
     // of it. A ray parallel to `direction` from the offset origin would meet a curved light
@@ -130,7 +132,11 @@ bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& dir
     // itself wherever it is seen obliquely.
     shadow.direction = from.position + distance * direction - shadow.origin;
     shadow.tMax = 1.0f - 1e-4f;
-    return !accelerator->occluded(shadow);
+    return shadow;
+}
+
+bool RenderContext::visible(const SurfaceInteraction& from, const glm::vec3& direction, float distance) const {
+    return !accelerator->occluded(shadowRay(from, direction, distance));
 }
 
 namespace {
@@ -161,135 +167,254 @@ glm::vec3 environmentRadiance(const RenderContext& context, const glm::vec3& dir
     return environment ? environment->environment(glm::normalize(direction)) : glm::vec3(0.0f);
 }
 
-class NormalsIntegrator final : public Integrator {
+// A batch of paths traced together, one bounce at a time: every round intersects the rays of
+// the paths still going as one batch, shades each hit in the paths' order (each path with its
+// own generator, drawing what it draws when traced alone), then traces the round's shadow rays
+// as one batch and adds their contributions in the order they were cast. Each path's sums
+// therefore see the same terms in the same order as a path traced alone: the image is bit for
+// bit that of one ray at a time. Camera rays and their shadow rays are coherent, later
+// bounces not.
+class Wavefront {
 public:
-    glm::vec3 radiance(const Ray& ray, const RenderContext& context, Rng&) const override {
-        Hit hit;
-        if (!context.accelerator->intersect(ray, hit)) return glm::vec3(0.0f);
-        return 0.5f * (context.interaction(ray, hit).shadingNormal + 1.0f);
+    explicit Wavefront(std::size_t paths) : active_(paths) {
+        for (std::size_t i = 0; i < paths; ++i) active_[i] = std::uint32_t(i);
+    }
+
+    bool done() const { return active_.empty(); }
+
+    // One round: rayOf(path) gives a path's ray, shade(path, ray, hit) shades it, may cast
+    // shadow rays (castShadow) and returns whether the path goes on; then the shadow rays are
+    // traced and shadowDone(path, shadow index, blocked) is called for each in casting order.
+    template <class RayOf, class Shade, class ShadowDone>
+    void round(const Accelerator& accelerator, bool coherent, RayOf&& rayOf, Shade&& shade, ShadowDone&& shadowDone) {
+        rays_.resize(active_.size());
+        hits_.resize(active_.size());
+        for (std::size_t k = 0; k < active_.size(); ++k) rays_[k] = rayOf(active_[k]);
+        accelerator.intersectBatch(rays_, hits_, coherent);
+        shadowRays_.clear();
+        shadowOwners_.clear();
+        next_.clear();
+        for (std::size_t k = 0; k < active_.size(); ++k) {
+            current_ = active_[k];
+            if (shade(active_[k], rays_[k], hits_[k])) next_.push_back(active_[k]);
+        }
+        if (!shadowRays_.empty()) {
+            if (blockedSize_ < shadowRays_.size()) {
+                blocked_ = std::make_unique<bool[]>(shadowRays_.size());
+                blockedSize_ = shadowRays_.size();
+            }
+            const std::span<bool> blocked(blocked_.get(), shadowRays_.size());
+            accelerator.occludedBatch(shadowRays_, blocked, coherent);
+            for (std::size_t j = 0; j < shadowRays_.size(); ++j) shadowDone(shadowOwners_[j], j, blocked[j]);
+        }
+        active_.swap(next_);
+    }
+
+    // Called from shade(): a shadow ray of the path being shaded; returns its index.
+    std::size_t castShadow(const Ray& ray) {
+        shadowRays_.push_back(ray);
+        shadowOwners_.push_back(current_);
+        return shadowRays_.size() - 1;
+    }
+
+private:
+    std::vector<std::uint32_t> active_, next_;
+    std::vector<Ray> rays_;
+    std::vector<Hit> hits_;
+    std::vector<Ray> shadowRays_;
+    std::vector<std::uint32_t> shadowOwners_;
+    std::unique_ptr<bool[]> blocked_;
+    std::size_t blockedSize_ = 0;
+    std::uint32_t current_ = 0;
+};
+
+// An integrator that traces batches: radiance() is a batch of one, so that a ray alone and a
+// ray in a batch take the same code.
+class BatchIntegrator : public Integrator {
+public:
+    glm::vec3 radiance(const Ray& ray, const RenderContext& context, Rng& rng) const final {
+        glm::vec3 out;
+        radianceBatch(std::span<const Ray>(&ray, 1), context, std::span<Rng>(&rng, 1), std::span<glm::vec3>(&out, 1));
+        return out;
+    }
+};
+
+class NormalsIntegrator final : public BatchIntegrator {
+public:
+    void radianceBatch(std::span<const Ray> rays, const RenderContext& context, std::span<Rng>,
+                       std::span<glm::vec3> out) const override {
+        std::vector<Hit> hits(rays.size());
+        context.accelerator->intersectBatch(rays, hits, true);
+        for (std::size_t i = 0; i < rays.size(); ++i)
+            out[i] = hits[i].t == kInfinity ? glm::vec3(0.0f) : 0.5f * (context.interaction(rays[i], hits[i]).shadingNormal + 1.0f);
     }
 };
 
 // The longest path, in bounces after the camera ray: the key "max_depth" of the integrators that follow paths.
 int readMaxDepth(const Properties& properties) { return properties.get<int>("max_depth", 8, Range{1, 1024}); }
 
-class WhittedIntegrator final : public Integrator {
+class WhittedIntegrator final : public BatchIntegrator {
 public:
     explicit WhittedIntegrator(const Properties& properties) : maxDepth_(readMaxDepth(properties)) {}
 
-    glm::vec3 radiance(const Ray& cameraRay, const RenderContext& context, Rng& rng) const override {
-        glm::vec3 result(0.0f), throughput(1.0f);
-        Ray ray = cameraRay;
-        for (int depth = 0; depth <= maxDepth_; ++depth) {
-            Hit hit;
-            if (!context.accelerator->intersect(ray, hit)) {
-                result += throughput * environmentRadiance(context, ray.direction);
-                break;
-            }
-            const SurfaceInteraction si = context.interaction(ray, hit);
-            const glm::vec3 wo = -glm::normalize(ray.direction);
-            // Only camera rays and mirror/glass paths see emitters: diffuse surfaces get their
-            // light from the explicit light loop below.
-            result += throughput * surfaceEmission(context, si, wo);
-            if (si.lightIndex >= 0) break;
-            if (si.material->isDelta()) {
-                const auto bs = si.material->sample(si, wo, rng.next2D(), rng.next1D());
-                if (!bs) break;
-                throughput *= bs->weight;
-                ray = spawnRay(si, bs->wi);
-                continue;
-            }
-            for (const Light* light : context.scene->lights) {
-                const auto ls = light->sample(si.position, rng.next2D());
-                if (!ls || ls->pdf <= 0.0f || isBlack(ls->radiance)) continue;
-                const glm::vec3 f = si.material->eval(si, wo, ls->wi);
-                if (isBlack(f) || !context.visible(si, ls->wi, ls->distance)) continue;
-                result += throughput * f * ls->radiance / ls->pdf;
-            }
-            break;
+    void radianceBatch(std::span<const Ray> cameraRays, const RenderContext& context, std::span<Rng> rngs,
+                       std::span<glm::vec3> out) const override {
+        struct Path {
+            Ray ray;
+            glm::vec3 throughput{1.0f};
+        };
+        std::vector<Path> paths(cameraRays.size());
+        for (std::size_t i = 0; i < cameraRays.size(); ++i) paths[i].ray = cameraRays[i], out[i] = glm::vec3(0.0f);
+        std::vector<glm::vec3> shadowTerms;  // what each shadow ray of a round adds if it is not blocked
+        Wavefront wavefront(cameraRays.size());
+        for (int depth = 0; depth <= maxDepth_ && !wavefront.done(); ++depth) {
+            shadowTerms.clear();
+            wavefront.round(
+                *context.accelerator, depth == 0, [&](std::uint32_t i) { return paths[i].ray; },
+                [&](std::uint32_t i, const Ray& ray, const Hit& hit) {
+                    Path& path = paths[i];
+                    glm::vec3& result = out[i];
+                    Rng& rng = rngs[i];
+                    if (hit.t == kInfinity) {
+                        result += path.throughput * environmentRadiance(context, ray.direction);
+                        return false;
+                    }
+                    const SurfaceInteraction si = context.interaction(ray, hit);
+                    const glm::vec3 wo = -glm::normalize(ray.direction);
+                    // Only camera rays and mirror/glass paths see emitters: diffuse surfaces get their
+                    // light from the explicit light loop below.
+                    result += path.throughput * surfaceEmission(context, si, wo);
+                    if (si.lightIndex >= 0) return false;
+                    if (si.material->isDelta()) {
+                        const auto bs = si.material->sample(si, wo, rng.next2D(), rng.next1D());
+                        if (!bs) return false;
+                        path.throughput *= bs->weight;
+                        path.ray = spawnRay(si, bs->wi);
+                        return true;
+                    }
+                    for (const Light* light : context.scene->lights) {
+                        const auto ls = light->sample(si.position, rng.next2D());
+                        if (!ls || ls->pdf <= 0.0f || isBlack(ls->radiance)) continue;
+                        const glm::vec3 f = si.material->eval(si, wo, ls->wi);
+                        if (isBlack(f)) continue;
+                        wavefront.castShadow(RenderContext::shadowRay(si, ls->wi, ls->distance));
+                        shadowTerms.push_back(path.throughput * f * ls->radiance / ls->pdf);
+                    }
+                    return false;
+                },
+                [&](std::uint32_t i, std::size_t shadow, bool blocked) {
+                    if (!blocked) out[i] += shadowTerms[shadow];
+                });
         }
-        return result;
     }
 
 private:
     int maxDepth_;
 };
 
-class PathIntegrator final : public Integrator {
+class PathIntegrator final : public BatchIntegrator {
 public:
     explicit PathIntegrator(const Properties& properties) : maxDepth_(readMaxDepth(properties)) {}
 
-    glm::vec3 radiance(const Ray& cameraRay, const RenderContext& context, Rng& rng) const override {
+    void radianceBatch(std::span<const Ray> cameraRays, const RenderContext& context, std::span<Rng> rngs,
+                       std::span<glm::vec3> out) const override {
         const auto& lights = context.scene->lights;
         const float lightSelectPdf = lights.empty() ? 0.0f : 1.0f / float(lights.size());
-        glm::vec3 result(0.0f), throughput(1.0f);
-        Ray ray = cameraRay;
-        bool specularBounce = true;  // camera rays count emission in full
-        float bsdfPdf = 0.0f;
-        glm::vec3 previousPosition(0.0f);
+        struct Path {
+            Ray ray;
+            glm::vec3 throughput{1.0f};
+            bool specularBounce = true;  // camera rays count emission in full
+            float bsdfPdf = 0.0f;
+            glm::vec3 previousPosition{0.0f};
+            // Next-event estimation of this round: added as lightThroughput * lightValue if
+            // its shadow ray is not blocked, as lightThroughput * 0 if it is.
+            glm::vec3 lightThroughput{0.0f};
+            glm::vec3 lightValue{0.0f};
+        };
+        std::vector<Path> paths(cameraRays.size());
+        for (std::size_t i = 0; i < cameraRays.size(); ++i) paths[i].ray = cameraRays[i], out[i] = glm::vec3(0.0f);
+        Wavefront wavefront(cameraRays.size());
+        for (int depth = 0; !wavefront.done(); ++depth) {
+            wavefront.round(
+                *context.accelerator, depth == 0, [&](std::uint32_t i) { return paths[i].ray; },
+                [&](std::uint32_t i, const Ray& ray, const Hit& hit) {
+                    Path& path = paths[i];
+                    glm::vec3& result = out[i];
+                    Rng& rng = rngs[i];
+                    if (hit.t == kInfinity) {
+                        const glm::vec3 background = environmentRadiance(context, ray.direction);
+                        if (isBlack(background)) return false;
+                        float weight = 1.0f;
+                        if (!path.specularBounce) {
+                            const glm::vec3 dir = glm::normalize(ray.direction);
+                            weight = powerHeuristic(path.bsdfPdf,
+                                                    context.scene->environment->pdf(path.previousPosition, dir, {}) * lightSelectPdf);
+                        }
+                        result += path.throughput * background * weight;
+                        return false;
+                    }
+                    const SurfaceInteraction si = context.interaction(ray, hit);
+                    const glm::vec3 wo = -glm::normalize(ray.direction);
 
-        for (int depth = 0;; ++depth) {
-            Hit hit;
-            if (!context.accelerator->intersect(ray, hit)) {
-                const glm::vec3 background = environmentRadiance(context, ray.direction);
-                if (isBlack(background)) break;
-                float weight = 1.0f;
-                if (!specularBounce) {
-                    const glm::vec3 dir = glm::normalize(ray.direction);
-                    weight = powerHeuristic(bsdfPdf, context.scene->environment->pdf(previousPosition, dir, {}) * lightSelectPdf);
-                }
-                result += throughput * background * weight;
-                break;
-            }
-            const SurfaceInteraction si = context.interaction(ray, hit);
-            const glm::vec3 wo = -glm::normalize(ray.direction);
+                    const glm::vec3 emitted = surfaceEmission(context, si, wo);
+                    if (!isBlack(emitted)) {
+                        float weight = 1.0f;
+                        if (si.lightIndex >= 0 && !path.specularBounce) {
+                            const Light* light = lights[std::size_t(si.lightIndex)];
+                            const float lightPdf = light->pdf(path.previousPosition, -wo, si.position) * lightSelectPdf;
+                            weight = powerHeuristic(path.bsdfPdf, lightPdf);
+                        }
+                        result += path.throughput * emitted * weight;
+                    }
+                    if (si.lightIndex >= 0 || depth == maxDepth_) return false;
 
-            const glm::vec3 emitted = surfaceEmission(context, si, wo);
-            if (!isBlack(emitted)) {
-                float weight = 1.0f;
-                if (si.lightIndex >= 0 && !specularBounce) {
-                    const Light* light = lights[std::size_t(si.lightIndex)];
-                    const float lightPdf = light->pdf(previousPosition, -wo, si.position) * lightSelectPdf;
-                    weight = powerHeuristic(bsdfPdf, lightPdf);
-                }
-                result += throughput * emitted * weight;
-            }
-            if (si.lightIndex >= 0 || depth == maxDepth_) break;
+                    if (!si.material->isDelta() && !lights.empty()) {
+                        path.lightThroughput = path.throughput;
+                        Ray shadow;
+                        if (sampleOneLight(context, si, wo, lightSelectPdf, rng, path.lightValue, shadow))
+                            wavefront.castShadow(shadow);
+                        else
+                            result += path.throughput * glm::vec3(0.0f);
+                    }
 
-            if (!si.material->isDelta() && !lights.empty()) {
-                result += throughput * sampleOneLight(context, si, wo, lightSelectPdf, rng);
-            }
+                    const auto bs = si.material->sample(si, wo, rng.next2D(), rng.next1D());
+                    if (!bs || isBlack(bs->weight)) return false;
+                    path.throughput *= bs->weight;
+                    path.specularBounce = bs->delta;
+                    path.bsdfPdf = bs->pdf;
+                    path.previousPosition = si.position;
+                    path.ray = spawnRay(si, bs->wi);
 
-            const auto bs = si.material->sample(si, wo, rng.next2D(), rng.next1D());
-            if (!bs || isBlack(bs->weight)) break;
-            throughput *= bs->weight;
-            specularBounce = bs->delta;
-            bsdfPdf = bs->pdf;
-            previousPosition = si.position;
-            ray = spawnRay(si, bs->wi);
-
-            if (depth >= 3) {
-                const float survive = std::min(0.95f, std::max({throughput.r, throughput.g, throughput.b}));
-                if (rng.next1D() >= survive) break;
-                throughput /= survive;
-            }
+                    if (depth >= 3) {
+                        const float survive = std::min(0.95f, std::max({path.throughput.r, path.throughput.g, path.throughput.b}));
+                        if (rng.next1D() >= survive) return false;
+                        path.throughput /= survive;
+                    }
+                    return true;
+                },
+                [&](std::uint32_t i, std::size_t, bool blocked) {
+                    out[i] += paths[i].lightThroughput * (blocked ? glm::vec3(0.0f) : paths[i].lightValue);
+                });
         }
-        return result;
     }
 
 private:
-    static glm::vec3 sampleOneLight(const RenderContext& context, const SurfaceInteraction& si, const glm::vec3& wo,
-                                    float lightSelectPdf, Rng& rng) {
+    // One light chosen uniformly and sampled: false if it contributes nothing whatever the
+    // shadow ray finds, else its contribution if `shadow` is not blocked.
+    static bool sampleOneLight(const RenderContext& context, const SurfaceInteraction& si, const glm::vec3& wo,
+                               float lightSelectPdf, Rng& rng, glm::vec3& value, Ray& shadow) {
         const auto& lights = context.scene->lights;
         const std::size_t index = std::min(lights.size() - 1, std::size_t(rng.next1D() * float(lights.size())));
         const glm::vec2 u = rng.next2D();
         const auto ls = lights[index]->sample(si.position, u);
-        if (!ls || ls->pdf <= 0.0f || isBlack(ls->radiance)) return glm::vec3(0.0f);
+        if (!ls || ls->pdf <= 0.0f || isBlack(ls->radiance)) return false;
         const glm::vec3 f = si.material->eval(si, wo, ls->wi);
-        if (isBlack(f) || !context.visible(si, ls->wi, ls->distance)) return glm::vec3(0.0f);
+        if (isBlack(f)) return false;
         const float lightPdf = ls->pdf * lightSelectPdf;
         const float weight = ls->delta ? 1.0f : powerHeuristic(lightPdf, si.material->pdf(si, wo, ls->wi));
-        return f * ls->radiance * weight / lightPdf;
+        value = f * ls->radiance * weight / lightPdf;
+        shadow = RenderContext::shadowRay(si, ls->wi, ls->distance);
+        return true;
     }
 
     int maxDepth_;

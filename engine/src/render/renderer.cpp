@@ -15,6 +15,7 @@
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <vector>
 #include <utility>
 
 namespace engine {
@@ -304,8 +305,8 @@ RenderResult Renderer::render(const RenderRequest& request) {
     std::atomic<bool> cancelled{false};
     std::mutex progressMutex;
 
-    // Polled once per tile row, so that Ctrl-C is felt within a fraction of a second even
-    // at thousands of samples per pixel.
+    // Polled before each round of samples of a tile, so that Ctrl-C is felt within a fraction
+    // of a second even at thousands of samples per pixel.
     auto cancelRequested = [&] {
         if (!request.cancel || !request.cancel->load(std::memory_order_relaxed)) return false;
         cancelled = true;
@@ -317,77 +318,97 @@ RenderResult Renderer::render(const RenderRequest& request) {
         // of a whole render; the result's images are indexed from the region's corner.
         const int x0 = region.x + (tile % tilesX) * kTileSize, y0 = region.y + (tile / tilesX) * kTileSize;
         const int x1 = std::min(x0 + kTileSize, region.x + region.width), y1 = std::min(y0 + kTileSize, region.y + region.height);
+        const int tileWidth = x1 - x0;
+        const std::size_t pixels = std::size_t(tileWidth) * std::size_t(y1 - y0);
+        auto imageIndex = [&](std::size_t p) {
+            return std::size_t(y0 - region.y + int(p) / tileWidth) * std::size_t(region.width) + std::size_t(x0 - region.x + int(p) % tileWidth);
+        };
+        std::vector<glm::dvec3> sum(pixels, glm::dvec3(0.0));
+        std::vector<std::uint32_t> kept(pixels, 0), covered(pixels, 0);
+        std::vector<std::uint64_t> seeds(pixels);
+        for (std::size_t p = 0; p < pixels; ++p) {
+            seeds[p] = pixelSeed(x0 + int(p) % tileWidth, y0 + int(p) / tileWidth, request.time, request.seed);
+            if (!sums) continue;
+            const std::size_t index = imageIndex(p);
+            sum[p] = glm::dvec3(sums->radiance[3 * index], sums->radiance[3 * index + 1], sums->radiance[3 * index + 2]);
+            kept[p] = sums->kept[index];
+            covered[p] = sums->covered[index];
+        }
+        // One round per sample index: the camera rays of every pixel of the tile go to the
+        // integrator as one batch (Integrator::radianceBatch). Each pixel still sums its
+        // samples in sample order, so the image is the one a pixel-by-pixel loop gives.
+        std::vector<Ray> rays(pixels);
+        std::vector<Rng> rngs;
+        rngs.reserve(pixels);
+        std::vector<glm::vec3> radiance(pixels);
+        std::vector<Hit> coverageHits(coverageImage ? pixels : 0);
         std::uint64_t tileDiscarded = 0;
-        for (int y = y0; y < y1; ++y) {
+        for (int s = 0; s < settings.samplesPerPixel; ++s) {
             if (cancelRequested()) return;
-            for (int x = x0; x < x1; ++x) {
-                const int ix = x - region.x, iy = y - region.y;
-                const std::size_t index = std::size_t(iy) * std::size_t(region.width) + std::size_t(ix);
-                const std::uint64_t seed = pixelSeed(x, y, request.time, request.seed);
-                const glm::vec2 centre(x + 0.5f, y + 0.5f);
-                glm::dvec3 sum(0.0);
-                std::uint32_t kept = 0, covered = 0;
-                if (sums) {
-                    sum = glm::dvec3(sums->radiance[3 * index], sums->radiance[3 * index + 1], sums->radiance[3 * index + 2]);
-                    kept = sums->kept[index];
-                    covered = sums->covered[index];
-                }
-                for (int s = 0; s < settings.samplesPerPixel; ++s) {
-                    // One stream per sample index: samples [a, b) are the same whether
-                    // rendered at once or in passes (progressive rendering).
-                    Rng rng(seed, std::uint64_t(request.firstSample) + std::uint64_t(s));
-                    const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
-                    const glm::vec2 lens = rng.next2D();
-                    // Drawn only while the shutter is open, so that a closed one leaves every
-                    // other random number, and so the image, as it was.
-                    const float shutterTime = blurs ? rng.next1D() : 0.0f;
-                    const Ray ray = cameraRay(centre + offset, lens, shutterTime);
-                    if (coverageImage) {
-                        Hit coverageHit;
-                        covered += accelerator.intersect(ray, coverageHit) ? 1 : 0;
-                    }
-                    const glm::vec3 radiance = integrator.radiance(ray, context, rng);
-                    // One NaN or infinity would ruin the pixel: drop the sample and count it.
-                    if (!std::isfinite(radiance.x) || !std::isfinite(radiance.y) || !std::isfinite(radiance.z)) {
-                        ++tileDiscarded;
-                        continue;
-                    }
-                    sum += glm::dvec3(radiance);
-                    ++kept;
-                }
-                if (sums) {
-                    sums->radiance[3 * index] = sum.x, sums->radiance[3 * index + 1] = sum.y, sums->radiance[3 * index + 2] = sum.z;
-                    sums->kept[index] = kept;
-                    sums->covered[index] = covered;
-                }
-                float* color = result.color.at(ix, iy);
-                const glm::dvec3 mean = kept > 0 ? sum * (1.0 / double(kept)) : glm::dvec3(0.0);
-                color[0] = float(mean.x), color[1] = float(mean.y), color[2] = float(mean.z);
-                if (coverageImage) coverageImage->at(ix, iy)[0] = float(covered) / float(totalSamples);
-
-                if (!needCentreRay) continue;
-                // The middle of the shutter: the AOVs of one ray show where things are on average.
-                const Ray ray = cameraRay(centre, glm::vec2(0.5f), blurs ? 0.5f : 0.0f);
-                Hit hit;
-                const bool isHit = accelerator.intersect(ray, hit);
-                if (request.mask) result.mask.at(ix, iy)[0] = isHit ? 1.0f : 0.0f;
-                if (!isHit) {
-                    if (depthImage) depthImage->at(ix, iy)[0] = kInfinity;
+            rngs.clear();
+            for (std::size_t p = 0; p < pixels; ++p) {
+                const glm::vec2 centre(float(x0 + int(p) % tileWidth) + 0.5f, float(y0 + int(p) / tileWidth) + 0.5f);
+                // One stream per sample index: samples [a, b) are the same whether
+                // rendered at once or in passes (progressive rendering).
+                Rng& rng = rngs.emplace_back(seeds[p], std::uint64_t(request.firstSample) + std::uint64_t(s));
+                const glm::vec2 offset(filter.sample(rng.next1D()), filter.sample(rng.next1D()));
+                const glm::vec2 lens = rng.next2D();
+                // Drawn only while the shutter is open, so that a closed one leaves every
+                // other random number, and so the image, as it was.
+                const float shutterTime = blurs ? rng.next1D() : 0.0f;
+                rays[p] = cameraRay(centre + offset, lens, shutterTime);
+            }
+            if (coverageImage) {
+                accelerator.intersectBatch(rays, coverageHits, true);
+                for (std::size_t p = 0; p < pixels; ++p) covered[p] += coverageHits[p].t != kInfinity ? 1 : 0;
+            }
+            integrator.radianceBatch(rays, context, rngs, radiance);
+            for (std::size_t p = 0; p < pixels; ++p) {
+                // One NaN or infinity would ruin the pixel: drop the sample and count it.
+                if (!std::isfinite(radiance[p].x) || !std::isfinite(radiance[p].y) || !std::isfinite(radiance[p].z)) {
+                    ++tileDiscarded;
                     continue;
                 }
-                const SurfaceInteraction si = context.interaction(ray, hit);
-                if (depthImage) depthImage->at(ix, iy)[0] = hit.t;
-                if (normalImage) {
-                    float* n = normalImage->at(ix, iy);
-                    n[0] = si.shadingNormal.x, n[1] = si.shadingNormal.y, n[2] = si.shadingNormal.z;
-                }
-                if (albedoImage) {
-                    const glm::vec3 albedo = si.material->albedo(si);
-                    float* a = albedoImage->at(ix, iy);
-                    a[0] = albedo.r, a[1] = albedo.g, a[2] = albedo.b;
-                }
-                if (idImage) idImage->at(ix, iy)[0] = float(si.objectId);
+                sum[p] += glm::dvec3(radiance[p]);
+                ++kept[p];
             }
+        }
+        for (std::size_t p = 0; p < pixels; ++p) {
+            const int x = x0 + int(p) % tileWidth, y = y0 + int(p) / tileWidth;
+            const int ix = x - region.x, iy = y - region.y;
+            if (sums) {
+                const std::size_t index = imageIndex(p);
+                sums->radiance[3 * index] = sum[p].x, sums->radiance[3 * index + 1] = sum[p].y, sums->radiance[3 * index + 2] = sum[p].z;
+                sums->kept[index] = kept[p];
+                sums->covered[index] = covered[p];
+            }
+            float* color = result.color.at(ix, iy);
+            const glm::dvec3 mean = kept[p] > 0 ? sum[p] * (1.0 / double(kept[p])) : glm::dvec3(0.0);
+            color[0] = float(mean.x), color[1] = float(mean.y), color[2] = float(mean.z);
+            if (coverageImage) coverageImage->at(ix, iy)[0] = float(covered[p]) / float(totalSamples);
+
+            if (!needCentreRay) continue;
+            // The middle of the shutter: the AOVs of one ray show where things are on average.
+            const Ray ray = cameraRay(glm::vec2(x + 0.5f, y + 0.5f), glm::vec2(0.5f), blurs ? 0.5f : 0.0f);
+            Hit hit;
+            const bool isHit = accelerator.intersect(ray, hit);
+            if (request.mask) result.mask.at(ix, iy)[0] = isHit ? 1.0f : 0.0f;
+            if (!isHit) {
+                if (depthImage) depthImage->at(ix, iy)[0] = kInfinity;
+                continue;
+            }
+            const SurfaceInteraction si = context.interaction(ray, hit);
+            if (depthImage) depthImage->at(ix, iy)[0] = hit.t;
+            if (normalImage) {
+                float* n = normalImage->at(ix, iy);
+                n[0] = si.shadingNormal.x, n[1] = si.shadingNormal.y, n[2] = si.shadingNormal.z;
+            }
+            if (albedoImage) {
+                const glm::vec3 albedo = si.material->albedo(si);
+                float* a = albedoImage->at(ix, iy);
+                a[0] = albedo.r, a[1] = albedo.g, a[2] = albedo.b;
+            }
+            if (idImage) idImage->at(ix, iy)[0] = float(si.objectId);
         }
         discarded += tileDiscarded;
         const int done = ++tilesDone;

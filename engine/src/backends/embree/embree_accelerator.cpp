@@ -35,11 +35,11 @@
 namespace engine {
 namespace {
 
-// Embree passes this through rtcIntersect1 to the user-geometry callbacks, which store the
-// full ShapeHit of an accepted procedural hit here.
+// Embree passes this through rtcIntersect1 and rtcIntersect16 to the user-geometry callbacks,
+// which store the full ShapeHit of an accepted procedural hit in hits[ray id].
 struct EngineIntersectContext {
     RTCIntersectContext embree;
-    ShapeHit* shapeHit;
+    Hit* hits;
 };
 
 // Embree calls this from C code, where no exception may pass: keep the first message and
@@ -61,34 +61,45 @@ void proceduralBounds(const RTCBoundsFunctionArguments* args) {
     *args->bounds_o = {b.lower.x, b.lower.y, b.lower.z, 0.0f, b.upper.x, b.upper.y, b.upper.z, 0.0f};
 }
 
+// The callbacks serve single rays (N = 1) and packets (N = 16, only the valid lanes).
+Ray rayOfLane(RTCRayN* rays, unsigned n, unsigned i) {
+    return {{RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i)},
+            {RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i)},
+            RTCRayN_tnear(rays, n, i), RTCRayN_tfar(rays, n, i), RTCRayN_time(rays, n, i)};
+}
+
 void proceduralIntersect(const RTCIntersectFunctionNArguments* args) {
-    if (!args->valid[0]) return;
     const Shape* shape = static_cast<const Shape*>(args->geometryUserPtr);
-    RTCRayHit* rayHit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-    RTCRay& r = rayHit->ray;
-    const Ray ray{{r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, r.tnear, r.tfar, r.time};
-    ShapeHit hit;
-    if (!shape->intersect(ray, args->primID, hit) || !(hit.t > r.tnear && hit.t < r.tfar)) return;
-    r.tfar = hit.t;
-    RTCHit& h = rayHit->hit;
-    h.Ng_x = hit.geometricNormal.x;
-    h.Ng_y = hit.geometricNormal.y;
-    h.Ng_z = hit.geometricNormal.z;
-    h.u = hit.uv.x;
-    h.v = hit.uv.y;
-    h.primID = args->primID;
-    h.geomID = args->geomID;
-    for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level) h.instID[level] = args->context->instID[level];
-    *reinterpret_cast<EngineIntersectContext*>(args->context)->shapeHit = hit;
+    RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (!args->valid[i]) continue;
+        const Ray ray = rayOfLane(rays, args->N, i);
+        ShapeHit hit;
+        if (!shape->intersect(ray, args->primID, hit) || !(hit.t > ray.tMin && hit.t < ray.tMax)) continue;
+        RTCRayN_tfar(rays, args->N, i) = hit.t;
+        RTCHitN_Ng_x(hits, args->N, i) = hit.geometricNormal.x;
+        RTCHitN_Ng_y(hits, args->N, i) = hit.geometricNormal.y;
+        RTCHitN_Ng_z(hits, args->N, i) = hit.geometricNormal.z;
+        RTCHitN_u(hits, args->N, i) = hit.uv.x;
+        RTCHitN_v(hits, args->N, i) = hit.uv.y;
+        RTCHitN_primID(hits, args->N, i) = args->primID;
+        RTCHitN_geomID(hits, args->N, i) = args->geomID;
+        for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
+            RTCHitN_instID(hits, args->N, i, level) = args->context->instID[level];
+        reinterpret_cast<EngineIntersectContext*>(args->context)->hits[RTCRayN_id(rays, args->N, i)].shapeHit = hit;
+    }
 }
 
 void proceduralOccluded(const RTCOccludedFunctionNArguments* args) {
-    if (!args->valid[0]) return;
     const Shape* shape = static_cast<const Shape*>(args->geometryUserPtr);
-    RTCRay* r = reinterpret_cast<RTCRay*>(args->ray);
-    const Ray ray{{r->org_x, r->org_y, r->org_z}, {r->dir_x, r->dir_y, r->dir_z}, r->tnear, r->tfar, r->time};
-    if (shape->occluded(ray, args->primID)) r->tfar = -kInfinity;
+    for (unsigned i = 0; i < args->N; ++i)
+        if (args->valid[i] && shape->occluded(rayOfLane(args->ray, args->N, i), args->primID))
+            RTCRayN_tfar(args->ray, args->N, i) = -kInfinity;
 }
+
+// Packets of up to 16 rays, the width of Embree's widest kernels (AVX-512).
+constexpr std::size_t kPacketSize = 16;
 
 using ShapeSteps = std::span<const std::shared_ptr<const Shape>>;
 using TransformSteps = std::span<const glm::mat4>;
@@ -162,31 +173,72 @@ public:
     bool intersect(const Ray& ray, Hit& hit) const override {
         EngineIntersectContext context;
         rtcInitIntersectContext(&context.embree);
-        context.shapeHit = &hit.shapeHit;
+        context.hits = &hit;
         RTCRayHit rayHit;
         setRay(ray, rayHit.ray);
         rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(top_, &context.embree, &rayHit);
         if (rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-        const unsigned topID = rayHit.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rayHit.hit.instID[0] : rayHit.hit.geomID;
-        hit.t = rayHit.ray.tfar;
-        hit.instance = instanceOfGeometry_[topID];
-        hit.primitive = rayHit.hit.primID;
-        hit.barycentric = {rayHit.hit.u, rayHit.hit.v};
-        hit.geometricNormal = {rayHit.hit.Ng_x, rayHit.hit.Ng_y, rayHit.hit.Ng_z};
+        readHit(reinterpret_cast<RTCRayHitN*>(&rayHit), 1, 0, hit);
         return true;
     }
 
     bool occluded(const Ray& ray) const override {
         EngineIntersectContext context;
         rtcInitIntersectContext(&context.embree);
-        ShapeHit unused;
-        context.shapeHit = &unused;
+        context.hits = nullptr;  // occlusion callbacks store no hit
         RTCRay r;
         setRay(ray, r);
         rtcOccluded1(top_, &context.embree, &r);
         return r.tfar < 0.0f;
+    }
+
+    // Coherent batches in packets of 16 (the last one partly valid) through rtcIntersect16 and
+    // rtcOccluded16; incoherent ones a ray at a time, as Embree traces rays going different
+    // ways faster alone. The packets give the single-ray answers bit for bit (tests/accel).
+    // The context keeps its default flags: with RTC_INTERSECT_CONTEXT_FLAG_COHERENT, Embree
+    // 3.13.5 rounded some hit distances differently and rtcOccluded16 never returned on scenes
+    // with instances.
+    void intersectBatch(std::span<const Ray> rays, std::span<Hit> hits, bool coherent) const override {
+        if (!coherent) return Accelerator::intersectBatch(rays, hits, coherent);
+        for (std::size_t first = 0; first < rays.size(); first += kPacketSize) {
+            const std::size_t count = std::min(kPacketSize, rays.size() - first);
+            EngineIntersectContext context;
+            rtcInitIntersectContext(&context.embree);
+            context.hits = &hits[first];
+            alignas(64) int valid[kPacketSize];
+            alignas(64) RTCRayHit16 packet;
+            RTCRayHitN* lanes = reinterpret_cast<RTCRayHitN*>(&packet);
+            for (std::size_t i = 0; i < kPacketSize; ++i) {
+                valid[i] = i < count ? -1 : 0;
+                setLane(i < count ? rays[first + i] : Ray{}, RTCRayHitN_RayN(lanes, kPacketSize), unsigned(i));
+                packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            for (std::size_t i = 0; i < count; ++i) hits[first + i] = Hit{};
+            rtcIntersect16(valid, top_, &context.embree, &packet);
+            for (std::size_t i = 0; i < count; ++i)
+                if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) readHit(lanes, kPacketSize, unsigned(i), hits[first + i]);
+        }
+    }
+
+    void occludedBatch(std::span<const Ray> rays, std::span<bool> blocked, bool coherent) const override {
+        if (!coherent) return Accelerator::occludedBatch(rays, blocked, coherent);
+        for (std::size_t first = 0; first < rays.size(); first += kPacketSize) {
+            const std::size_t count = std::min(kPacketSize, rays.size() - first);
+            EngineIntersectContext context;
+            rtcInitIntersectContext(&context.embree);
+            context.hits = nullptr;
+            alignas(64) int valid[kPacketSize];
+            alignas(64) RTCRay16 packet;
+            for (std::size_t i = 0; i < kPacketSize; ++i) {
+                valid[i] = i < count ? -1 : 0;
+                setLane(i < count ? rays[first + i] : Ray{}, reinterpret_cast<RTCRayN*>(&packet), unsigned(i));
+            }
+            rtcOccluded16(valid, top_, &context.embree, &packet);
+            for (std::size_t i = 0; i < count; ++i) blocked[first + i] = packet.tfar[i] < 0.0f;
+        }
     }
 
     AcceleratorStats stats() const override {
@@ -217,19 +269,36 @@ private:
         std::size_t vertexCount = 0;
     };
 
-    static void setRay(const Ray& ray, RTCRay& r) {
-        r.org_x = ray.origin.x;
-        r.org_y = ray.origin.y;
-        r.org_z = ray.origin.z;
-        r.dir_x = ray.direction.x;
-        r.dir_y = ray.direction.y;
-        r.dir_z = ray.direction.z;
-        r.tnear = ray.tMin;
-        r.tfar = ray.tMax;
-        r.time = ray.time;
-        r.mask = 0xFFFFFFFFu;
-        r.id = 0;
-        r.flags = 0;
+    static void setRay(const Ray& ray, RTCRay& r) { setLane(ray, reinterpret_cast<RTCRayN*>(&r), 0, 1); }
+
+    // Lane i of a packet of n rays (n = 1: a single RTCRay); the id is the lane, the index of
+    // its Hit for the user-geometry callbacks.
+    static void setLane(const Ray& ray, RTCRayN* rays, unsigned i, unsigned n = kPacketSize) {
+        RTCRayN_org_x(rays, n, i) = ray.origin.x;
+        RTCRayN_org_y(rays, n, i) = ray.origin.y;
+        RTCRayN_org_z(rays, n, i) = ray.origin.z;
+        RTCRayN_dir_x(rays, n, i) = ray.direction.x;
+        RTCRayN_dir_y(rays, n, i) = ray.direction.y;
+        RTCRayN_dir_z(rays, n, i) = ray.direction.z;
+        RTCRayN_tnear(rays, n, i) = ray.tMin;
+        RTCRayN_tfar(rays, n, i) = ray.tMax;
+        RTCRayN_time(rays, n, i) = ray.time;
+        RTCRayN_mask(rays, n, i) = 0xFFFFFFFFu;
+        RTCRayN_id(rays, n, i) = n == 1 ? 0 : i;
+        RTCRayN_flags(rays, n, i) = 0;
+    }
+
+    // The hit of lane i into `hit`, whose shapeHit a user-geometry callback may have filled.
+    void readHit(RTCRayHitN* rayHits, unsigned n, unsigned i, Hit& hit) const {
+        RTCRayN* rays = RTCRayHitN_RayN(rayHits, n);
+        RTCHitN* hits = RTCRayHitN_HitN(rayHits, n);
+        const unsigned instance = RTCHitN_instID(hits, n, i, 0);
+        const unsigned topID = instance != RTC_INVALID_GEOMETRY_ID ? instance : RTCHitN_geomID(hits, n, i);
+        hit.t = RTCRayN_tfar(rays, n, i);
+        hit.instance = instanceOfGeometry_[topID];
+        hit.primitive = RTCHitN_primID(hits, n, i);
+        hit.barycentric = {RTCHitN_u(hits, n, i), RTCHitN_v(hits, n, i)};
+        hit.geometricNormal = {RTCHitN_Ng_x(hits, n, i), RTCHitN_Ng_y(hits, n, i), RTCHitN_Ng_z(hits, n, i)};
     }
 
     static void writeVertices(void* buffer, const TriangleMesh& mesh, const glm::mat4* worldFromLocal) {
