@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <span>
 #include <string>
@@ -355,18 +356,24 @@ int main(int argc, char** argv) {
 
     // Engine and bare runs alternate, so that a change in machine load during the benchmark
     // affects every side alike. [shadows][packets]
-    double engine[2][2], bareTimes[2][2];
-    for (auto* table : {engine, bareTimes})
+    // Wall seconds, and the process's processor seconds (all threads), which other work on the
+    // machine disturbs less.
+    double engine[2][2], bareTimes[2][2], engineCpu[2][2], bareCpu[2][2];
+    for (auto* table : {engine, bareTimes, engineCpu, bareCpu})
         for (int i = 0; i < 2; ++i) table[i][0] = table[i][1] = 1e30;
     const char* integrators[2][2] = {{"bench_single", "bench_packet"}, {"bench_single_shadow", "bench_packet_shadow"}};
     for (int r = 0; r < options.repeats; ++r)
         for (int shadows = 0; shadows < 2; ++shadows)
             for (int packets = 0; packets < 2; ++packets) {
                 request.settings.integrator = engine::RenderObjectChoice(integrators[shadows][packets]);
+                std::clock_t cpuStart = std::clock();
                 engine[shadows][packets] = std::min(engine[shadows][packets], renderer.render(request).seconds);
+                engineCpu[shadows][packets] = std::min(engineCpu[shadows][packets], double(std::clock() - cpuStart) / CLOCKS_PER_SEC);
                 std::atomic<std::size_t> unused{0};
+                cpuStart = std::clock();
                 bareTimes[shadows][packets] =
                     std::min(bareTimes[shadows][packets], bareEmbreeSeconds(bare, *camera, options, shadows, packets, sink, unused));
+                bareCpu[shadows][packets] = std::min(bareCpu[shadows][packets], double(std::clock() - cpuStart) / CLOCKS_PER_SEC);
             }
     rtcReleaseScene(bare);
     rtcReleaseDevice(device);
@@ -380,11 +387,17 @@ int main(int argc, char** argv) {
     for (int shadows = 0; shadows < 2; ++shadows)
         for (int packets = 0; packets < 2; ++packets) {
             const double count = shadows ? shadowRays : rays;
-            std::printf("%s rays, %s: engine %.2f Mrays/s, bare embree %.2f Mrays/s (ratio %.3f)\n",
+            std::printf("%s rays, %s: engine %.2f Mrays/s, bare embree %.2f Mrays/s (ratio %.3f); per processor second: "
+                        "engine %.2f, bare %.2f Mrays (ratio %.3f)\n",
                         shadows ? "primary+shadow" : "primary", kinds[packets], count / engine[shadows][packets] * 1e-6,
-                        count / bareTimes[shadows][packets] * 1e-6, bareTimes[shadows][packets] / engine[shadows][packets]);
+                        count / bareTimes[shadows][packets] * 1e-6, bareTimes[shadows][packets] / engine[shadows][packets],
+                        count / engineCpu[shadows][packets] * 1e-6, count / bareCpu[shadows][packets] * 1e-6,
+                        bareCpu[shadows][packets] / engineCpu[shadows][packets]);
         }
-    std::printf("engine_packet_vs_single_primary_speedup=%.3f\n", engine[0][0] / engine[0][1]);
+    std::printf("bare_packet_vs_single_primary_speedup=%.3f (processor time: %.3f)\n", bareTimes[0][0] / bareTimes[0][1],
+                bareCpu[0][0] / bareCpu[0][1]);
+    std::printf("engine_packet_vs_single_primary_speedup=%.3f (processor time: %.3f)\n", engine[0][0] / engine[0][1],
+                engineCpu[0][0] / engineCpu[0][1]);
     std::printf("engine_vs_embree_single_primary_ratio=%.3f\n", bareTimes[0][0] / engine[0][0]);
     std::printf("engine_vs_embree_primary_ratio=%.3f\n", bareTimes[0][1] / engine[0][1]);
     return 0;
