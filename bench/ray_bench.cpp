@@ -134,7 +134,7 @@ public:
     void radianceBatch(std::span<const engine::Ray> rays, const engine::RenderContext& context, std::span<engine::Rng>,
                        std::span<glm::vec3> out) const override {
         std::vector<engine::Hit> hits(rays.size());
-        context.accelerator->intersectBatch(rays, hits, true);
+        context.accelerator->intersectBatch(rays, hits);
         for (std::size_t i = 0; i < rays.size(); ++i)
             out[i] = hits[i].t == engine::kInfinity ? glm::vec3(0.0f) : shade(context.interaction(rays[i], hits[i]));
     }
@@ -158,7 +158,7 @@ public:
     void radianceBatch(std::span<const engine::Ray> rays, const engine::RenderContext& context, std::span<engine::Rng>,
                        std::span<glm::vec3> out) const override {
         std::vector<engine::Hit> hits(rays.size());
-        context.accelerator->intersectBatch(rays, hits, true);
+        context.accelerator->intersectBatch(rays, hits);
         std::vector<engine::Ray> shadows;
         std::vector<std::size_t> owners;
         for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -172,7 +172,7 @@ public:
             out[i] = shade(si);
         }
         const auto blocked = std::make_unique<bool[]>(shadows.size());
-        context.accelerator->occludedBatch(shadows, std::span<bool>(blocked.get(), shadows.size()), true);
+        context.accelerator->occludedBatch(shadows, std::span<bool>(blocked.get(), shadows.size()));
         for (std::size_t j = 0; j < shadows.size(); ++j)
             if (blocked[j]) out[owners[j]] = glm::vec3(0.0f);
     }

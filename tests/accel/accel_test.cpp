@@ -275,10 +275,9 @@ TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
 }
 
 // Accelerator::intersectBatch and occludedBatch give exactly what intersect and occluded give
-// for each ray (Embree traces coherent batches in packets of 16 with rtcIntersect16 and
-// rtcOccluded16, the others a ray at a time; the plugin's accelerators keep the default loop):
-// the same hit record, bit for bit, on the camera and random rays of testRays, in batches of 37
-// (two whole packets and a part of one), marked coherent and not in turn. The shadow rays end
+// for each ray (Embree traces packets of 16 with rtcIntersect16 and rtcOccluded16; the plugin's
+// accelerators keep the default loop): the same hit record, bit for bit, on the camera and
+// random rays of testRays, in batches of 37 (two whole packets and a part of one). The shadow rays end
 // at a random fraction of the hit distance as in expectSameAnswers.
 void expectBatchesAnswerAsSingleRays(const engine::EvaluatedScene& scene, const engine::Accelerator& accelerator,
                                      const std::string& what) {
@@ -290,13 +289,12 @@ void expectBatchesAnswerAsSingleRays(const engine::EvaluatedScene& scene, const 
     int hits = 0, blocked = 0, procedural = 0;
     for (std::size_t first = 0; first < rays.size(); first += kBatch) {
         const std::span<const engine::Ray> batch(rays.data() + first, std::min(kBatch, rays.size() - first));
-        const bool coherent = (first / kBatch) % 2 == 0;
         std::vector<engine::Hit> batchHits(batch.size());
         for (engine::Hit& hit : batchHits) hit.t = -1.0f;  // every record must be written
-        accelerator.intersectBatch(batch, batchHits, coherent);
+        accelerator.intersectBatch(batch, batchHits);
         std::vector<engine::Ray> shadows(batch.begin(), batch.end());
         for (std::size_t i = 0; i < batch.size(); ++i) {
-            SCOPED_TRACE(what + ", ray " + std::to_string(first + i) + (coherent ? ", coherent" : ""));
+            SCOPED_TRACE(what + ", ray " + std::to_string(first + i));
             engine::Hit expected;
             const bool isHit = accelerator.intersect(batch[i], expected);
             const engine::Hit& actual = batchHits[i];
@@ -319,7 +317,7 @@ void expectBatchesAnswerAsSingleRays(const engine::EvaluatedScene& scene, const 
             ASSERT_EQ(actual.shapeHit.materialSlot, expected.shapeHit.materialSlot);
         }
         const auto batchBlocked = std::make_unique<bool[]>(batch.size());
-        accelerator.occludedBatch(shadows, std::span<bool>(batchBlocked.get(), batch.size()), coherent);
+        accelerator.occludedBatch(shadows, std::span<bool>(batchBlocked.get(), batch.size()));
         for (std::size_t i = 0; i < batch.size(); ++i) {
             ASSERT_EQ(batchBlocked[i], accelerator.occluded(shadows[i])) << what << ", shadow ray " << first + i;
             blocked += batchBlocked[i] ? 1 : 0;

@@ -52,18 +52,14 @@ public:
     // Batches: exactly the answers of intersect() and occluded() for each ray, so that an
     // accelerator may trace the rays together (Embree: packets of 16). hits[i] is the nearest
     // hit of rays[i], a default Hit (t == kInfinity) if there is none; blocked[i] whether
-    // rays[i] is occluded. `coherent` says the rays are neighbours going the same way (camera
-    // rays of a tile, their shadow rays), a hint only. The defaults ask one ray at a time.
-    // Thread-safe.
-    virtual void intersectBatch(std::span<const Ray> rays, std::span<Hit> hits, bool coherent) const {
-        (void)coherent;
+    // rays[i] is occluded. The defaults ask one ray at a time. Thread-safe.
+    virtual void intersectBatch(std::span<const Ray> rays, std::span<Hit> hits) const {
         for (std::size_t i = 0; i < rays.size(); ++i) {
             hits[i] = Hit{};
             if (!intersect(rays[i], hits[i])) hits[i] = Hit{};
         }
     }
-    virtual void occludedBatch(std::span<const Ray> rays, std::span<bool> blocked, bool coherent) const {
-        (void)coherent;
+    virtual void occludedBatch(std::span<const Ray> rays, std::span<bool> blocked) const {
         for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = occluded(rays[i]);
     }
     virtual AcceleratorStats stats() const = 0;

@@ -172,8 +172,7 @@ glm::vec3 environmentRadiance(const RenderContext& context, const glm::vec3& dir
 // own generator, drawing what it draws when traced alone), then traces the round's shadow rays
 // as one batch and adds their contributions in the order they were cast. Each path's sums
 // therefore see the same terms in the same order as a path traced alone: the image is bit for
-// bit that of one ray at a time. Camera rays and their shadow rays are coherent, later
-// bounces not.
+// bit that of one ray at a time.
 class Wavefront {
 public:
     explicit Wavefront(std::size_t paths) : active_(paths) {
@@ -186,11 +185,11 @@ public:
     // shadow rays (castShadow) and returns whether the path goes on; then the shadow rays are
     // traced and shadowDone(path, shadow index, blocked) is called for each in casting order.
     template <class RayOf, class Shade, class ShadowDone>
-    void round(const Accelerator& accelerator, bool coherent, RayOf&& rayOf, Shade&& shade, ShadowDone&& shadowDone) {
+    void round(const Accelerator& accelerator, RayOf&& rayOf, Shade&& shade, ShadowDone&& shadowDone) {
         rays_.resize(active_.size());
         hits_.resize(active_.size());
         for (std::size_t k = 0; k < active_.size(); ++k) rays_[k] = rayOf(active_[k]);
-        accelerator.intersectBatch(rays_, hits_, coherent);
+        accelerator.intersectBatch(rays_, hits_);
         shadowRays_.clear();
         shadowOwners_.clear();
         next_.clear();
@@ -204,7 +203,7 @@ public:
                 blockedSize_ = shadowRays_.size();
             }
             const std::span<bool> blocked(blocked_.get(), shadowRays_.size());
-            accelerator.occludedBatch(shadowRays_, blocked, coherent);
+            accelerator.occludedBatch(shadowRays_, blocked);
             for (std::size_t j = 0; j < shadowRays_.size(); ++j) shadowDone(shadowOwners_[j], j, blocked[j]);
         }
         active_.swap(next_);
@@ -244,7 +243,7 @@ public:
     void radianceBatch(std::span<const Ray> rays, const RenderContext& context, std::span<Rng>,
                        std::span<glm::vec3> out) const override {
         std::vector<Hit> hits(rays.size());
-        context.accelerator->intersectBatch(rays, hits, true);
+        context.accelerator->intersectBatch(rays, hits);
         for (std::size_t i = 0; i < rays.size(); ++i)
             out[i] = hits[i].t == kInfinity ? glm::vec3(0.0f) : 0.5f * (context.interaction(rays[i], hits[i]).shadingNormal + 1.0f);
     }
@@ -270,7 +269,7 @@ public:
         for (int depth = 0; depth <= maxDepth_ && !wavefront.done(); ++depth) {
             shadowTerms.clear();
             wavefront.round(
-                *context.accelerator, depth == 0, [&](std::uint32_t i) { return paths[i].ray; },
+                *context.accelerator, [&](std::uint32_t i) { return paths[i].ray; },
                 [&](std::uint32_t i, const Ray& ray, const Hit& hit) {
                     Path& path = paths[i];
                     glm::vec3& result = out[i];
@@ -336,7 +335,7 @@ public:
         Wavefront wavefront(cameraRays.size());
         for (int depth = 0; !wavefront.done(); ++depth) {
             wavefront.round(
-                *context.accelerator, depth == 0, [&](std::uint32_t i) { return paths[i].ray; },
+                *context.accelerator, [&](std::uint32_t i) { return paths[i].ray; },
                 [&](std::uint32_t i, const Ray& ray, const Hit& hit) {
                     Path& path = paths[i];
                     glm::vec3& result = out[i];

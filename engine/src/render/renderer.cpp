@@ -359,7 +359,7 @@ RenderResult Renderer::render(const RenderRequest& request) {
                 rays[p] = cameraRay(centre + offset, lens, shutterTime);
             }
             if (coverageImage) {
-                accelerator.intersectBatch(rays, coverageHits, true);
+                accelerator.intersectBatch(rays, coverageHits);
                 for (std::size_t p = 0; p < pixels; ++p) covered[p] += coverageHits[p].t != kInfinity ? 1 : 0;
             }
             integrator.radianceBatch(rays, context, rngs, radiance);
