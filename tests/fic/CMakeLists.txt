@@ -17,7 +17,14 @@ engine_add_test(fic_tests
   SHARDS 2)
 
 # The OpenImageIO plugin fic.imageio.so: reading .fic files through OIIO, decode size hints,
-# broken files, and a .fic image texture in a rendered scene.
+# broken files, and a .fic image texture in a rendered scene. Under AddressSanitizer the
+# system's (uninstrumented) iinfo and oiiotool load the instrumented plugin only with the ASan
+# runtime preloaded.
+set(fic_tool_preload "")
+if(ENGINE_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE fic_tool_preload OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
 engine_add_test(fic_imageio_tests
   SOURCES imageio_test.cpp
   LIBRARIES fic engine::core engine_test_support OpenImageIO::OpenImageIO
@@ -25,6 +32,7 @@ engine_add_test(fic_imageio_tests
     FIC_TEST_IMAGES="${FIC_TEST_IMAGES}"
     FIC_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output/fic"
     FIC_IMAGEIO_DIR="${FIC_IMAGEIO_OUTPUT_DIRECTORY}"
+    FIC_TOOL_PRELOAD="${fic_tool_preload}"
     ENGINE_PLUGIN_DIR="${ENGINE_PLUGIN_OUTPUT_DIRECTORY}"
   DEPENDS fic_imageio shapes
   LABELS fic)

@@ -267,7 +267,10 @@ TEST(FicImageIO, OiioToolsReadFicFiles) {
     const fs::path fic = ficFile(true);
     const fs::path png = fic_test::outputFolder() / "oiiotool_512.png";
     fs::remove(png);
-    const std::string env = "OIIO_LIBRARY_PATH=" + std::string(FIC_IMAGEIO_DIR) + " ";
+    std::string env = "OIIO_LIBRARY_PATH=" + std::string(FIC_IMAGEIO_DIR) + " ";
+    // A sanitized build's plugin needs the ASan runtime first in the tools' libraries; the
+    // tools' own leaks at exit are not the plugin's.
+    if (!std::string(FIC_TOOL_PRELOAD).empty()) env += "LD_PRELOAD=" + std::string(FIC_TOOL_PRELOAD) + " ASAN_OPTIONS=detect_leaks=0 ";
     const auto runs = engine_test::runTogether("env", {env + "iinfo -v " + fic.string(),
                                                       env + "oiiotool -iconfig fic:width 512 " + fic.string() + " -o " + png.string()});
     ASSERT_EQ(runs.size(), 2u);
