@@ -17,6 +17,19 @@ option(ENGINE_WERROR "Treat compiler warnings as errors" OFF)
 option(ENGINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ENGINE_BUILD_TESTS "Build the test suite" ON)
 option(ENGINE_BUILD_BENCHMARKS "Build the benchmarks in bench/" ON)
+# A build of the fuzz targets alone (tests/fuzz, docs/testing.md "Fuzzing"; tools/fuzz makes it
+# in build-fuzz): clang, every target instrumented for libFuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer; `cmake --build build-fuzz --target fuzz_targets` builds only
+# what the targets need. The test suite and the benchmarks are left out.
+option(ENGINE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+set(ENGINE_FUZZ_RUNTIME "" CACHE FILEPATH
+  "With ENGINE_FUZZ: a shared library holding libFuzzer (without its main) and the sanitizer runtimes, linked instead of clang's own (-fsanitize=fuzzer, Debian's libclang-rt-14-dev)")
+if(ENGINE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "ENGINE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang, or use tools/fuzz")
+endif()
+if(ENGINE_FUZZ AND ENGINE_SANITIZE)
+  message(FATAL_ERROR "ENGINE_FUZZ brings its own sanitizers: leave ENGINE_SANITIZE off")
+endif()
 
 # Every binary lands in build/bin, every plugin in build/plugins: the binaries find
 # their plugins at ../plugins relative to themselves.
@@ -91,14 +104,16 @@ endif()
 add_dependencies(render engine_plugins)
 add_dependencies(viewer engine_plugins)
 
-if(ENGINE_BUILD_TESTS)
+if(ENGINE_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(ENGINE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   include(EngineTest)
   add_subdirectory(tests)
 endif()
-if(ENGINE_BUILD_BENCHMARKS)
+if(ENGINE_BUILD_BENCHMARKS AND NOT ENGINE_FUZZ)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

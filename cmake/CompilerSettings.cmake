@@ -17,7 +17,7 @@ endif()
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
-if(CMAKE_UNITY_BUILD)
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # In a batch every source is an included file, for which GCC warns of a class with a member
   # of a type from an anonymous namespace, as it would in a header; here it is only one file's.
   add_compile_options(-Wno-subobject-linkage)
@@ -33,4 +33,22 @@ if(ENGINE_SANITIZE)
   add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(ENGINE_FUZZ)
+  # Coverage for libFuzzer in every target (the fuzz targets link only the parsers' libraries
+  # and the engine core), the sanitizers as in ENGINE_SANITIZE. Undefined behaviour aborts, so
+  # that libFuzzer keeps the input.
+  add_compile_options(-O1 -g1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  if(ENGINE_FUZZ_RUNTIME)
+    # Linked into every binary and shared library in place of the sanitizers' own runtimes.
+    # Such runtimes (atheris's asan_with_fuzzer.so) leave out UBSan's C++ part, which holds the
+    # handlers of its vptr and function checks.
+    add_compile_options(-fno-sanitize=vptr,function)
+    get_filename_component(engine_fuzz_runtime_dir "${ENGINE_FUZZ_RUNTIME}" DIRECTORY)
+    add_link_options("${ENGINE_FUZZ_RUNTIME}" "-Wl,-rpath,${engine_fuzz_runtime_dir}")
+  else()
+    # The shared runtime, so that the engine core (a shared library linked with --no-undefined)
+    # finds the sanitizers' symbols too; -fsanitize=fuzzer is added to the fuzz targets' link.
+    add_link_options(-fsanitize=address,undefined -shared-libasan)
+  endif()
 endif()
