@@ -15,8 +15,15 @@ namespace engine {
 // Largest image the engine allocates (per side and in pixels), checked before allocating.
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr std::int64_t kMaxImagePixels = std::int64_t(8192) * 8192;
+// Most channels an image may have, and most values (pixels times channels) in all: four
+// channels at the pixel limit, 1 GiB of floats.
+inline constexpr int kMaxImageChannels = 64;
+inline constexpr std::int64_t kMaxImageValues = kMaxImagePixels * 4;
 // Throws engine::Error naming the limit if width x height is not allowed.
 ENGINE_API void checkImageSize(int width, int height);
+// The same, and channels in 1..kMaxImageChannels with width x height x channels at most
+// kMaxImageValues.
+ENGINE_API void checkImageSize(int width, int height, int channels);
 
 // A rectangle of pixels, (x, y) its top-left corner, y down.
 struct PixelRect {

@@ -24,8 +24,17 @@ void checkImageSize(int width, int height) {
     }
 }
 
+void checkImageSize(int width, int height, int channels) {
+    checkImageSize(width, height);
+    if (channels < 1 || channels > kMaxImageChannels)
+        throw Error("image of " + std::to_string(channels) + " channels: the limit is 1 to " + std::to_string(kMaxImageChannels));
+    if (std::int64_t(width) * height * channels > kMaxImageValues)
+        throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) + " with " + std::to_string(channels) +
+                    " channels exceeds the limit of " + std::to_string(kMaxImageValues) + " values (pixels times channels)");
+}
+
 Image::Image(int w, int h, int c) : width(w), height(h), channels(c) {
-    checkImageSize(w, h);
+    checkImageSize(w, h, c);
     pixels.assign(std::size_t(w) * h * c, 0.0f);
 }
 
@@ -134,15 +143,16 @@ struct StoredImage {
     int alphaChannel = -1;
 };
 
-// Opens an image file whose header sizes (its pixels' and, for a tile, the whole picture's)
-// are within the limits, checked before anything is allocated; errors name the file.
+// Opens an image file whose header sizes (its pixels' with their channels and, for a tile, the
+// whole picture's) are within the limits, checked before anything is allocated; errors name
+// the file.
 std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path) {
     if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     try {
-        checkImageSize(spec.width, spec.height);
+        checkImageSize(spec.width, spec.height, spec.nchannels);
         checkImageSize(spec.full_width, spec.full_height);
     } catch (const Error& e) {
         throw Error(path.string() + ": " + e.what());
