@@ -164,6 +164,17 @@ void readMtlFile(const fs::path& path, MaterialLibrary& library, ImportReport& r
     library.files.push_back(path.filename().string());
 }
 
+// Whether `path` names a file (or, for exists, anything): false, not an exception, for a name the
+// system refuses (too long, say), which is then "not found" like any other.
+bool objPathExists(const fs::path& path) {
+    std::error_code error;
+    return fs::exists(path, error);
+}
+bool objIsFile(const fs::path& path) {
+    std::error_code error;
+    return fs::is_regular_file(path, error);
+}
+
 // Reads the MTL files of every mtllib statement, wherever it is. A file that is not where the
 // statement says is looked for beside the OBJ file (exporters write absolute paths of the
 // machine they ran on); one that is not there either leaves its materials to the default.
@@ -174,16 +185,16 @@ MaterialLibrary readMaterialLibraries(const fs::path& file, const ObjStatements&
         const std::string argument = withForwardSlashes(mtllib.argument, file, mtllib.line, report);
         // One name with spaces, or several names.
         std::vector<std::string> names{argument};
-        if (!fs::exists(folder / argument)) {
+        if (!objPathExists(folder / argument)) {
             names.clear();
             std::istringstream words(argument);
             for (std::string word; words >> word;) names.push_back(word);
         }
         for (const std::string& name : names) {
             fs::path path = folder / name;
-            if (!fs::is_regular_file(path)) {
+            if (!objIsFile(path)) {
                 const fs::path beside = folder / fs::path(name).filename();
-                if (fs::is_regular_file(beside)) {
+                if (objIsFile(beside)) {
                     report.warn(file, mtllib.line, "mtllib \"" + name + "\" is not there",
                                 "read " + beside.filename().string() + " beside the OBJ file");
                     path = beside;
@@ -278,7 +289,7 @@ std::shared_ptr<const engine::Material> createMaterial(const tinyobj::material_t
                                                        ImportReport& report) {
     const fs::path folder = file.parent_path();
     std::string textureFile = material.diffuse_texname;
-    if (!textureFile.empty() && !fs::is_regular_file(folder / textureFile)) {
+    if (!textureFile.empty() && !objIsFile(folder / textureFile)) {
         report.warn(file, 0, "material \"" + material.name + "\": texture \"" + textureFile + "\" is not found",
                     "its Kd colour is used");
         textureFile.clear();

@@ -147,7 +147,8 @@ struct StoredImage {
 // whole picture's) are within the limits, checked before anything is allocated; errors name
 // the file.
 std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path)) throw Error(path.string() + ": file not found");
+    std::error_code error;  // a name the system refuses (too long) is not found either
+    if (!std::filesystem::exists(path, error)) throw Error(path.string() + ": file not found");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
