@@ -171,7 +171,9 @@ private:
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return double(load(std::uint32_t{}));
         case TINYGLTF_COMPONENT_TYPE_BYTE: return toUnit ? std::max(load(std::int8_t{}) / 127.0, -1.0) : load(std::int8_t{});
         case TINYGLTF_COMPONENT_TYPE_SHORT: return toUnit ? std::max(load(std::int16_t{}) / 32767.0, -1.0) : load(std::int16_t{});
-        default: return load(double{});  // TINYGLTF_COMPONENT_TYPE_DOUBLE, not in glTF 2.0 but accepted by tinygltf
+        // Not in glTF 2.0 but accepted by tinygltf: 4 bytes each.
+        case TINYGLTF_COMPONENT_TYPE_INT: return double(load(std::int32_t{}));
+        default: return load(double{});  // TINYGLTF_COMPONENT_TYPE_DOUBLE, the one other size read() lets through
         }
     }
 
