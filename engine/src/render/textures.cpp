@@ -216,7 +216,7 @@ std::filesystem::path mipmappedCopy(const std::filesystem::path& source, double 
     std::snprintf(hex, sizeof hex, "%016zx", key);
     const std::filesystem::path folder = textureCacheFolder();
     const std::filesystem::path cached = folder / (source.stem().string() + "-" + hex + ".exr");
-    if (std::filesystem::exists(cached)) {
+    if (std::filesystem::exists(cached, error)) {  // a name the system refuses is not cached: made below, or an error there
         std::filesystem::last_write_time(cached, std::filesystem::file_time_type::clock::now(), error);  // recently used
         return cached;
     }
