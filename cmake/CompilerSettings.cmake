@@ -49,6 +49,9 @@ if(ENGINE_FUZZ)
   else()
     # The shared runtime, so that the engine core (a shared library linked with --no-undefined)
     # finds the sanitizers' symbols too; -fsanitize=fuzzer is added to the fuzz targets' link.
-    add_link_options(-fsanitize=address,undefined -shared-libasan)
+    # The loader finds that runtime in clang's resource folder, which is on no search path.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-resource-dir OUTPUT_VARIABLE engine_clang_resource_dir
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    add_link_options(-fsanitize=address,undefined -shared-libasan "-Wl,-rpath,${engine_clang_resource_dir}/lib/linux")
   endif()
 endif()
