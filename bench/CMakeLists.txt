@@ -64,8 +64,8 @@ endif()
 if(TARGET spatial)
   add_executable(spatial_bench spatial_bench.cpp)
   target_link_libraries(spatial_bench PRIVATE spatial engine::core)
-  # The test meshes (tests/spatial/closed_meshes.h): a torus and its exact shape.
-  target_include_directories(spatial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/spatial)
+  # The test meshes (tests/spatial/closed_meshes.h, on tests/solid/test_shapes.h): a torus and its exact shape.
+  target_include_directories(spatial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/spatial ${PROJECT_SOURCE_DIR}/tests/solid)
 endif()
 
 # Each benchmark run once at a tiny size by the test suite (label bench), so that none stops

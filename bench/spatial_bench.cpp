@@ -23,9 +23,9 @@ double seconds(std::chrono::steady_clock::time_point start) {
 
 std::vector<glm::vec3> randomPoints(int count, std::uint32_t seed) {
     std::mt19937 random(seed);
-    std::uniform_real_distribution<float> x(-1.4f, 1.4f), y(-0.4f, 0.4f);
+    std::uniform_real_distribution<float> across(-1.4f, 1.4f), along(-0.4f, 0.4f);  // the torus lies about z
     std::vector<glm::vec3> points(static_cast<std::size_t>(count));
-    for (glm::vec3& p : points) p = {x(random), y(random), x(random)};
+    for (glm::vec3& p : points) p = {across(random), across(random), along(random)};
     return points;
 }
 

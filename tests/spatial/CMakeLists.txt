@@ -4,5 +4,6 @@ if(TARGET spatial)
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/spatial_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/closed_mesh_octree_test.cpp
             ${CMAKE_CURRENT_SOURCE_DIR}/polygon_bsp_test.cpp
     LIBRARIES spatial engine::core
+    INCLUDES ${PROJECT_SOURCE_DIR}/tests/solid  # test_shapes.h: the torus mesh
     LABELS spatial)
 endif()

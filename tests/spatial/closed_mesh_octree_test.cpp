@@ -49,7 +49,7 @@ TEST(ClosedMeshOctree, TorusAgreesWithTheExactTorusAwayFromTheSurface) {
     std::mt19937 random(7);
     int compared = 0, insideCount = 0;
     for (int i = 0; i < 40000; ++i) {
-        const glm::vec3 p = randomPoint(random, glm::vec3(-1.5f, -0.5f, -1.5f), glm::vec3(1.5f, 0.5f, 1.5f));
+        const glm::vec3 p = randomPoint(random, glm::vec3(-1.5f, -1.5f, -0.5f), glm::vec3(1.5f, 1.5f, 0.5f));
         const float distance = spatial_test::torusDistance(p, major, tube);
         if (std::abs(distance) < margin) continue;
         ++compared;
@@ -64,13 +64,13 @@ TEST(ClosedMeshOctree, OverlappingShellsAgreeWithRayParity) {
     // Two tori through each other and a box around part of both: parity, not union, is what a
     // ray counts, and the octree must count the same.
     IndexedMesh mesh = spatial_test::torusMesh(1.0f, 0.3f, 40, 20);
-    mesh.append(spatial_test::torusMesh(0.8f, 0.25f, 36, 18, glm::vec3(0.5f, 0.1f, 0.2f)));
-    mesh.append(spatial_test::boxMesh(glm::vec3(-0.3f, -0.4f, -0.2f), glm::vec3(0.9f, 0.35f, 1.1f)));
+    mesh.append(spatial_test::torusMesh(0.8f, 0.25f, 36, 18, glm::vec3(0.5f, 0.2f, 0.1f)));
+    mesh.append(spatial_test::boxMesh(glm::vec3(-0.3f, -0.2f, -0.4f), glm::vec3(0.9f, 1.1f, 0.35f)));
     std::mt19937 random(11);
     std::vector<glm::vec3> points;
     std::vector<bool> expected;
     for (int i = 0; i < 2000; ++i) {
-        points.push_back(randomPoint(random, glm::vec3(-1.6f, -0.6f, -1.6f), glm::vec3(2.0f, 0.6f, 2.0f)));
+        points.push_back(randomPoint(random, glm::vec3(-1.6f, -1.6f, -0.6f), glm::vec3(2.0f, 2.0f, 0.6f)));
         expected.push_back(insideByRayParity(mesh, points.back(), random));
     }
     EXPECT_GT(std::count(expected.begin(), expected.end(), true), 200);

@@ -3,6 +3,8 @@
 // Closed triangle meshes with a known inside, for the closed-mesh octree's tests and benchmark
 // (bench/spatial_bench.cpp).
 
+#include "test_shapes.h"
+
 #include <glm/glm.hpp>
 
 #include <cmath>
@@ -22,34 +24,25 @@ struct IndexedMesh {
     }
 };
 
-// A torus around the y axis (major radius R, tube radius r) from a welded rings x segments
-// grid, so every edge has two triangles.
-inline IndexedMesh torusMesh(float majorRadius, float tubeRadius, int rings, int segments, glm::vec3 centre = glm::vec3(0.0f)) {
+// The solid tests' torus about the z axis (tests/solid/test_shapes.h: a welded grid of
+// around x tube quads, so every edge has two triangles), in float, moved to `centre`.
+inline IndexedMesh torusMesh(float majorRadius, float tubeRadius, int around, int tube, glm::vec3 centre = glm::vec3(0.0f)) {
+    const solid_test::Mesh torus = solid_test::torus(majorRadius, tubeRadius, around, tube);
     IndexedMesh mesh;
-    const float twoPi = 6.28318530717958647692f;
-    for (int i = 0; i < rings; ++i)
-        for (int j = 0; j < segments; ++j) {
-            const float u = twoPi * float(i) / float(rings), v = twoPi * float(j) / float(segments);
-            const float radial = majorRadius + tubeRadius * std::cos(v);
-            mesh.positions.push_back(centre + glm::vec3(radial * std::cos(u), tubeRadius * std::sin(v), radial * std::sin(u)));
-        }
-    const auto vertex = [&](int i, int j) { return std::uint32_t((i % rings) * segments + (j % segments)); };
-    for (int i = 0; i < rings; ++i)
-        for (int j = 0; j < segments; ++j) {
-            const std::uint32_t a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
-            mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
-        }
+    for (const glm::dvec3& p : torus.points) mesh.positions.push_back(centre + glm::vec3(p));
+    mesh.indices = torus.indices;
     return mesh;
 }
 
 // Signed distance to the exact torus of torusMesh (negative inside).
 inline float torusDistance(const glm::vec3& p, float majorRadius, float tubeRadius, glm::vec3 centre = glm::vec3(0.0f)) {
     const glm::vec3 q = p - centre;
-    const float radial = std::sqrt(q.x * q.x + q.z * q.z) - majorRadius;
-    return std::sqrt(radial * radial + q.y * q.y) - tubeRadius;
+    const float radial = std::sqrt(q.x * q.x + q.y * q.y) - majorRadius;
+    return std::sqrt(radial * radial + q.z * q.z) - tubeRadius;
 }
 
-// An axis-aligned box of twelve triangles.
+// An axis-aligned box of twelve triangles on eight shared corners (the solid tests' box gives
+// each face its own vertices, which is not closed by index).
 inline IndexedMesh boxMesh(const glm::vec3& lower, const glm::vec3& upper) {
     IndexedMesh mesh;
     for (int corner = 0; corner < 8; ++corner)
