@@ -275,7 +275,7 @@ TEST(MotionBlur, MovingAndDeformingShapesGiveEmbreesHits) {
 }
 
 // Accelerator::intersectBatch and occludedBatch give exactly what intersect and occluded give
-// for each ray (Embree traces packets of 16 with rtcIntersect16 and rtcOccluded16; the plugin's
+// for each ray (Embree traces packets of the CPU's native width, 16, 8 or 4; the plugin's
 // accelerators keep the default loop): the same hit record, bit for bit, on the camera and
 // random rays of testRays, in batches of 37 (two whole packets and a part of one). The shadow rays end
 // at a random fraction of the hit distance as in expectSameAnswers.

@@ -35,11 +35,15 @@
 namespace engine {
 namespace {
 
-// Embree passes this through rtcIntersect1 and rtcIntersect16 to the user-geometry callbacks,
-// which store the full ShapeHit of an accepted procedural hit in hits[ray id].
+// Embree passes this through rtcIntersect1 and the packet calls to the user-geometry callbacks,
+// which store the full ShapeHit of an accepted procedural hit in hits[ray id]. A ray that
+// reaches a callback without the id it was given (Embree's ray-stream path, which serves packet
+// widths the CPU has no kernels for, does not keep ids) sets lostHit instead of writing.
 struct EngineIntersectContext {
     RTCIntersectContext embree;
     Hit* hits;
+    unsigned hitCount = 0;
+    bool lostHit = false;
 };
 
 // Embree calls this from C code, where no exception may pass: keep the first message and
@@ -87,7 +91,10 @@ void proceduralIntersect(const RTCIntersectFunctionNArguments* args) {
         RTCHitN_geomID(hits, args->N, i) = args->geomID;
         for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
             RTCHitN_instID(hits, args->N, i, level) = args->context->instID[level];
-        reinterpret_cast<EngineIntersectContext*>(args->context)->hits[RTCRayN_id(rays, args->N, i)].shapeHit = hit;
+        auto* context = reinterpret_cast<EngineIntersectContext*>(args->context);
+        const unsigned id = RTCRayN_id(rays, args->N, i);
+        if (id < context->hitCount) context->hits[id].shapeHit = hit;
+        else context->lostHit = true;
     }
 }
 
@@ -98,8 +105,30 @@ void proceduralOccluded(const RTCOccludedFunctionNArguments* args) {
             RTCRayN_tfar(args->ray, args->N, i) = -kInfinity;
 }
 
-// Packets of up to 16 rays, the width of Embree's widest kernels (AVX-512).
-constexpr std::size_t kPacketSize = 16;
+// Embree's packet types and calls by width.
+template <int K>
+struct EmbreePacket;
+template <>
+struct EmbreePacket<4> {
+    using RayHit = RTCRayHit4;
+    using Ray = RTCRay4;
+    static constexpr auto intersect = rtcIntersect4;
+    static constexpr auto occluded = rtcOccluded4;
+};
+template <>
+struct EmbreePacket<8> {
+    using RayHit = RTCRayHit8;
+    using Ray = RTCRay8;
+    static constexpr auto intersect = rtcIntersect8;
+    static constexpr auto occluded = rtcOccluded8;
+};
+template <>
+struct EmbreePacket<16> {
+    using RayHit = RTCRayHit16;
+    using Ray = RTCRay16;
+    static constexpr auto intersect = rtcIntersect16;
+    static constexpr auto occluded = rtcOccluded16;
+};
 
 using ShapeSteps = std::span<const std::shared_ptr<const Shape>>;
 using TransformSteps = std::span<const glm::mat4>;
@@ -111,6 +140,13 @@ public:
         if (!device_) throw Error("cannot create the Embree device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
         rtcSetDeviceErrorFunction(device_, recordDeviceError, &deviceError_);
         rtcSetDeviceMemoryMonitorFunction(device_, reportMemory, &memoryBytes_);
+        // The widest packets this CPU has kernels for (16: AVX-512, 8: AVX2, 4: SSE); other
+        // widths would go through Embree's slower ray-stream path.
+        const auto native = [this](RTCDeviceProperty property) { return rtcGetDeviceProperty(device_, property) != 0; };
+        packetWidth_ = native(RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)  ? 16
+                       : native(RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ? 8
+                       : native(RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED) ? 4
+                                                                           : 1;
     }
     ~EmbreeAccelerator() override {
         releaseScenes();
@@ -174,6 +210,7 @@ public:
         EngineIntersectContext context;
         rtcInitIntersectContext(&context.embree);
         context.hits = &hit;
+        context.hitCount = 1;
         RTCRayHit rayHit;
         setRay(ray, rayHit.ray);
         rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -194,50 +231,30 @@ public:
         return r.tfar < 0.0f;
     }
 
-    // Packets of 16 (the last one partly valid) through rtcIntersect16 and rtcOccluded16, for
-    // camera rays and bounces alike: where a packet's rays part, Embree's hybrid traversal goes
-    // on with them one by one, and on the Cornell box packets for the bounces too saved 13% of
-    // the render's processor time. The packets give the single-ray answers bit for bit
-    // (tests/accel).
+    // Packets of the CPU's native width (the last one partly valid), for camera rays and
+    // bounces alike: where a packet's rays part, Embree's hybrid traversal goes on with them one
+    // by one, and on the Cornell box packets for the bounces too saved 13% of the render's
+    // processor time. The packets give the single-ray answers bit for bit (tests/accel).
     // The context keeps its default flags: with RTC_INTERSECT_CONTEXT_FLAG_COHERENT, Embree
     // 3.13.5 rounded some hit distances differently and rtcOccluded16 never returned on scenes
     // with instances.
     void intersectBatch(std::span<const Ray> rays, std::span<Hit> hits) const override {
-        for (std::size_t first = 0; first < rays.size(); first += kPacketSize) {
-            const std::size_t count = std::min(kPacketSize, rays.size() - first);
-            EngineIntersectContext context;
-            rtcInitIntersectContext(&context.embree);
-            context.hits = &hits[first];
-            alignas(64) int valid[kPacketSize];
-            alignas(64) RTCRayHit16 packet;
-            RTCRayHitN* lanes = reinterpret_cast<RTCRayHitN*>(&packet);
-            for (std::size_t i = 0; i < kPacketSize; ++i) {
-                valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, RTCRayHitN_RayN(lanes, kPacketSize), unsigned(i));
-                packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-            }
-            for (std::size_t i = 0; i < count; ++i) hits[first + i] = Hit{};
-            rtcIntersect16(valid, top_, &context.embree, &packet);
-            for (std::size_t i = 0; i < count; ++i)
-                if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) readHit(lanes, kPacketSize, unsigned(i), hits[first + i]);
+        switch (packetWidth_) {
+            case 16: return intersectPackets<16>(rays, hits);
+            case 8: return intersectPackets<8>(rays, hits);
+            case 4: return intersectPackets<4>(rays, hits);
+            default:
+                for (std::size_t i = 0; i < rays.size(); ++i) intersectAlone(rays[i], hits[i]);
         }
     }
 
     void occludedBatch(std::span<const Ray> rays, std::span<bool> blocked) const override {
-        for (std::size_t first = 0; first < rays.size(); first += kPacketSize) {
-            const std::size_t count = std::min(kPacketSize, rays.size() - first);
-            EngineIntersectContext context;
-            rtcInitIntersectContext(&context.embree);
-            context.hits = nullptr;
-            alignas(64) int valid[kPacketSize];
-            alignas(64) RTCRay16 packet;
-            for (std::size_t i = 0; i < kPacketSize; ++i) {
-                valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, reinterpret_cast<RTCRayN*>(&packet), unsigned(i));
-            }
-            rtcOccluded16(valid, top_, &context.embree, &packet);
-            for (std::size_t i = 0; i < count; ++i) blocked[first + i] = packet.tfar[i] < 0.0f;
+        switch (packetWidth_) {
+            case 16: return occludedPackets<16>(rays, blocked);
+            case 8: return occludedPackets<8>(rays, blocked);
+            case 4: return occludedPackets<4>(rays, blocked);
+            default:
+                for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = occluded(rays[i]);
         }
     }
 
@@ -249,7 +266,7 @@ public:
         s.deformingRefitted = deformingRefitted_;
         s.deformingBuilt = deformingBuilt_;
         s.description = "embree " + std::to_string(RTC_VERSION_MAJOR) + "." + std::to_string(RTC_VERSION_MINOR) + "." +
-                        std::to_string(RTC_VERSION_PATCH) + ", high-quality BVH";
+                        std::to_string(RTC_VERSION_PATCH) + ", high-quality BVH, packets of " + std::to_string(packetWidth_);
         return s;
     }
 
@@ -269,11 +286,65 @@ private:
         std::size_t vertexCount = 0;
     };
 
+    void intersectAlone(const Ray& ray, Hit& hit) const {
+        hit = Hit{};
+        intersect(ray, hit);
+    }
+
+    template <int K>
+    void intersectPackets(std::span<const Ray> rays, std::span<Hit> hits) const {
+        using Packet = EmbreePacket<K>;
+        for (std::size_t first = 0; first < rays.size(); first += K) {
+            const std::size_t count = std::min(std::size_t(K), rays.size() - first);
+            EngineIntersectContext context;
+            rtcInitIntersectContext(&context.embree);
+            context.hits = &hits[first];
+            context.hitCount = unsigned(count);
+            alignas(64) int valid[K];
+            alignas(64) typename Packet::RayHit packet;
+            RTCRayHitN* lanes = reinterpret_cast<RTCRayHitN*>(&packet);
+            for (unsigned i = 0; i < unsigned(K); ++i) {
+                valid[i] = i < count ? -1 : 0;
+                setLane(i < count ? rays[first + i] : Ray{}, RTCRayHitN_RayN(lanes, K), i, K);
+                packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            for (std::size_t i = 0; i < count; ++i) hits[first + i] = Hit{};
+            Packet::intersect(valid, top_, &context.embree, &packet);
+            if (context.lostHit) {
+                // Never seen with native widths; the single-ray calls give the same answers.
+                for (std::size_t i = 0; i < count; ++i) intersectAlone(rays[first + i], hits[first + i]);
+                continue;
+            }
+            for (unsigned i = 0; i < count; ++i)
+                if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) readHit(lanes, K, i, hits[first + i]);
+        }
+    }
+
+    template <int K>
+    void occludedPackets(std::span<const Ray> rays, std::span<bool> blocked) const {
+        using Packet = EmbreePacket<K>;
+        for (std::size_t first = 0; first < rays.size(); first += K) {
+            const std::size_t count = std::min(std::size_t(K), rays.size() - first);
+            EngineIntersectContext context;
+            rtcInitIntersectContext(&context.embree);
+            context.hits = nullptr;  // occlusion callbacks store no hit
+            alignas(64) int valid[K];
+            alignas(64) typename Packet::Ray packet;
+            for (unsigned i = 0; i < unsigned(K); ++i) {
+                valid[i] = i < count ? -1 : 0;
+                setLane(i < count ? rays[first + i] : Ray{}, reinterpret_cast<RTCRayN*>(&packet), i, K);
+            }
+            Packet::occluded(valid, top_, &context.embree, &packet);
+            for (std::size_t i = 0; i < count; ++i) blocked[first + i] = packet.tfar[i] < 0.0f;
+        }
+    }
+
     static void setRay(const Ray& ray, RTCRay& r) { setLane(ray, reinterpret_cast<RTCRayN*>(&r), 0, 1); }
 
     // Lane i of a packet of n rays (n = 1: a single RTCRay); the id is the lane, the index of
     // its Hit for the user-geometry callbacks.
-    static void setLane(const Ray& ray, RTCRayN* rays, unsigned i, unsigned n = kPacketSize) {
+    static void setLane(const Ray& ray, RTCRayN* rays, unsigned i, unsigned n) {
         RTCRayN_org_x(rays, n, i) = ray.origin.x;
         RTCRayN_org_y(rays, n, i) = ray.origin.y;
         RTCRayN_org_z(rays, n, i) = ray.origin.z;
@@ -418,6 +489,7 @@ private:
 
     std::string deviceError_;
     RTCDevice device_ = nullptr;
+    int packetWidth_ = 1;  // rays per rtcIntersect/rtcOccluded call of the batch methods
     RTCScene top_ = nullptr;
     std::unordered_map<const Shape*, ShapeScene> shapeScenes_;
     std::unordered_map<std::uint64_t, DeformingScene> deformingScenes_;  // by Shape::topologyId()
