@@ -4,6 +4,7 @@
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;
+#include "skinning.glsl"
 
 uniform mat4 worldFromLocal;
 uniform mat3 normalMatrix;  // transpose(inverse(mat3(worldFromLocal)))
@@ -14,9 +15,10 @@ out vec3 worldNormal;
 out vec2 uv;
 
 void main() {
-    vec4 world = worldFromLocal * vec4(inPosition, 1.0);
+    mat4 skin = skinMatrix();
+    vec4 world = worldFromLocal * (skin * vec4(inPosition, 1.0));
     worldPosition = world.xyz;
-    worldNormal = normalMatrix * inNormal;
+    worldNormal = normalMatrix * skinNormal(skin, inNormal);
     uv = inUv;
     gl_Position = clipFromWorld * world;
 }

@@ -6,15 +6,18 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
 //
-// Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
-// the CPU. All shapes of one character share a topology id, so the Embree backend refits its
-// BVH from frame to frame and the viewer re-uploads only positions and normals; both backends
-// draw the triangles directly (no RasterShape extension is needed for triangle shapes).
+// Every evaluation samples the clip(s), blends and runs forward kinematics. Characters without
+// morph targets give a SkinnedShape (skinned_shape.h), which skins its triangles when a backend
+// asks and offers the viewer its palette to skin on the GPU (engine::RasterSkin); the others
+// are skinned here on the CPU. All shapes of one character share a topology id, so the Embree
+// backend refits its BVH from frame to frame and the viewer re-uploads only the palette (or
+// the positions and normals).
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
 
 #include "animation_jobs.h"
 #include "bvh_import.h"
 #include "gltf_import.h"
+#include "skinned_shape.h"
 
 #include <engine/error.h>
 #include <engine/geometry.h>
@@ -83,6 +86,7 @@ public:
             for (std::uint32_t index : mesh.indices) template_.indices.push_back(base + index);
             template_.faceMaterials.insert(template_.faceMaterials.end(), mesh.indices.size() / 3, mesh.materialSlot);
         }
+        skin_ = CharacterSkin::make(asset_, template_);
     }
 
     bool isAnimated() const override {
@@ -96,6 +100,8 @@ public:
         const MotionSample sample = motionAt(time);
         computePose(sample);
         LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
+        // Skinned when a backend asks for triangles, or by a rasterizer on the GPU.
+        if (skin_) return withMaterials(skin_->pose(asset_, models_, topologyId_));
         engine::TriangleMesh mesh = template_;
         const bool normals = !mesh.normals.empty();
         std::size_t offset = 0;
@@ -118,13 +124,16 @@ public:
             if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
             offset += n;
         }
-        auto shape = std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
+        return withMaterials(std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_));
+    }
+
+private:
+    std::shared_ptr<const engine::Shape> withMaterials(std::shared_ptr<engine::Shape> shape) const {
         shape->materials = materials_;
         for (const MaterialDescription& material : asset_.materials) shape->materialNames.push_back(material.name);
         return shape;
     }
 
-private:
     MotionSample motionAt(double time) const {
         const Motion& m = motion_;
         if (m.clip < 0) return {};
@@ -173,6 +182,7 @@ private:
     std::vector<std::shared_ptr<const engine::Material>> materials_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
+    std::shared_ptr<const CharacterSkin> skin_;  // null: morphed and skinned on the CPU here
     // Scratch buffers of evaluate(), sized once: Geometry::evaluate is called from one thread.
     mutable std::vector<JointTransform> poseA_, poseB_, pose_;
     mutable std::vector<glm::mat4> models_;
@@ -293,6 +303,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 }
 
 void registerTypes(engine::Registrar& registrar) {
+    registrar.uses<engine::RasterSkin>();  // SkinnedShape
     registrar.add<engine::Geometry>(
         "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
         &createCharacter);

@@ -10,7 +10,7 @@ target_compile_definitions(gl_test_support PRIVATE ENGINE_SOURCE_SHADER_DIR="${P
 
 if(ENGINE_SCENE_PLUGINS_BUILT)
   engine_add_test(viewer_tests
-    SOURCES agreement_test.cpp backend_test.cpp
+    SOURCES agreement_test.cpp backend_test.cpp skinning_test.cpp
     LIBRARIES gl_test_support engine_test_support viewer_support
     DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEPENDS engine_plugins

@@ -49,9 +49,11 @@ extern "C" {
 #define ENGINE_ACCELERATOR_INTERFACE_VERSION 2u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).
- * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5). */
+ * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5).
+ * raster.skin 1: skinRest, skinPalette, jointPositions, jointParents (GPU skinning). */
 #define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 1u
 #define ENGINE_RASTER_MATERIAL_INTERFACE_VERSION 1u
+#define ENGINE_RASTER_SKIN_INTERFACE_VERSION 1u
 #define ENGINE_SIMULATION_INTERFACE_VERSION 1u  /* <engine/simulation.h>: Simulation, SimulationState, StepContext... */
 
 typedef struct EnginePluginInterfaceVersion {
@@ -74,6 +76,7 @@ typedef struct EnginePluginInterfaceVersion {
     {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION},          \
     {"raster.shape", ENGINE_RASTER_SHAPE_INTERFACE_VERSION},        \
     {"raster.material", ENGINE_RASTER_MATERIAL_INTERFACE_VERSION},  \
+    {"raster.skin", ENGINE_RASTER_SKIN_INTERFACE_VERSION},          \
     {"simulation", ENGINE_SIMULATION_INTERFACE_VERSION}
 
 /* Opaque handle to the host's registrar, valid only during register_types. */

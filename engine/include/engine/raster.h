@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -120,9 +121,54 @@ public:
     virtual MaterialShader previewShader() const = 0;
 };
 
+// The rest form of a skinned mesh, which a rasterizer uploads once and skins in its vertex
+// shader: every shape one deforming geometry evaluates to shares it (the same pointer), and
+// only the palette (RasterSkin::skinPalette) changes between them.
+struct SkinnedMeshRest {
+    // Rest (bind-space) positions and normals, with the indices, uvs and face materials every
+    // posed shape has: what triangles() holds once skinned.
+    TriangleMesh mesh;
+    std::vector<glm::u16vec4> joints;  // per vertex: four entries of the palette
+    std::vector<glm::vec4> weights;    // per vertex: their weights, summing to 1
+    std::size_t paletteSize = 0;       // every joint index is below it
+};
+
+// A deforming triangle shape a rasterizer may skin on the GPU (linear blend skinning with
+// four influences) instead of drawing triangles(), and the skeleton it is posed by, for an
+// overlay. The shape's triangles() stay what every backend without this extension draws,
+// computed by the same formula:
+//
+//     C = sum_i weights[v][i] * palette[joints[v][i]]        (the blended matrix)
+//     position' = C * position
+//     normal'   = sign(det C) * normalize(cofactor(mat3(C)) * normal)   (the inverse
+//                 transpose up to scale; a collapsed C with no cofactor keeps the rest normal)
+//
+// A shape that implements it should make its triangles() lazily (when a backend first asks),
+// so that a rasterizer skinning on the GPU costs the CPU only the palette.
+class ENGINE_API RasterSkin {
+public:
+    // Its entry in the plugin's interface versions (ENGINE_RASTER_SKIN_INTERFACE_VERSION): a
+    // plugin with shapes that implement it declares registrar.uses<engine::RasterSkin>().
+    static constexpr const char* kInterface = "raster.skin";
+    virtual ~RasterSkin();
+
+    // The rest mesh and its influences, or null when this shape is not GPU-skinnable (the
+    // backend then draws triangles()). Must be the same pointer for every shape of one
+    // Shape::topologyId().
+    virtual std::shared_ptr<const SkinnedMeshRest> skinRest() const = 0;
+    // The skinning matrices at this shape's time (rest space to the shape's local space),
+    // skinRest()->paletteSize of them.
+    virtual std::span<const glm::mat4> skinPalette() const = 0;
+    // The posed skeleton in the shape's local space, for a skeleton overlay: each joint's
+    // position and its parent's index (-1 for a root; parents come before their children).
+    virtual std::span<const glm::vec3> jointPositions() const = 0;
+    virtual std::span<const int> jointParents() const = 0;
+};
+
 // The extensions of an object, or null when it does not implement them: a dynamic_cast,
 // cheap next to what a backend does with the answer (once per shape or material slot).
 inline const RasterShape* rasterShape(const Shape& shape) { return dynamic_cast<const RasterShape*>(&shape); }
 inline const RasterMaterial* rasterMaterial(const Material& material) { return dynamic_cast<const RasterMaterial*>(&material); }
+inline const RasterSkin* rasterSkin(const Shape& shape) { return dynamic_cast<const RasterSkin*>(&shape); }
 
 }  // namespace engine

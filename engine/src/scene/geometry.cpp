@@ -20,6 +20,8 @@ RasterShape::~RasterShape() = default;
 
 RasterMaterial::~RasterMaterial() = default;
 
+RasterSkin::~RasterSkin() = default;
+
 Bounds3 Shape::primitiveBounds(std::uint32_t) const { return bounds(); }
 
 bool Shape::intersect(const Ray&, std::uint32_t, ShapeHit&) const { return false; }

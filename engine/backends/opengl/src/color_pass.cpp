@@ -164,6 +164,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
         // Materials are looked up once per instance and slot, not once per piece.
         std::vector<std::optional<MaterialLook>> looks(instance.materialBySlot.size());
         std::uint32_t boundSlot = ~0u;
+        const ShadingProgram* slotProgram = nullptr;  // boundSlot's
         for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
             glBindVertexArray(gpu->vao);
             stats.triangles += gpu->triangles;
@@ -172,6 +173,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
                 useProgram(program);
                 setInstance(program.program, instance);
                 setLightSurface(program.program, scene, instance, gpu->firstFaceNormal);
+                bindSkin(program.program, *gpu);
                 gpu->drawAll();
                 continue;
             }
@@ -180,12 +182,14 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
                 if (slot != boundSlot) {
                     if (!looks[slot]) looks[slot].emplace(*instance.materialBySlot[slot]);
                     const ShadingProgram& program = resources.programs.scene(looks[slot]->source());
+                    slotProgram = &program;
                     useProgram(program);
                     setInstance(program.program, instance);
                     program.program.set("shadowSlack", resources.meshes.shadowSlack(instance));
                     bindMaterial(program, *looks[slot], resources.textures);
                     boundSlot = std::uint32_t(slot);
                 }
+                bindSkin(slotProgram->program, *gpu);
                 glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                                reinterpret_cast<const void*>(std::size_t(range.first) * sizeof(std::uint32_t)));
             }

@@ -6,6 +6,7 @@
 #include <cxxabi.h>
 #include <cstddef>
 #include <numeric>
+#include <span>
 #include <string>
 #include <typeinfo>
 
@@ -49,6 +50,11 @@ void GpuMesh::release() const {
     if (normalVao) {
         glDeleteVertexArrays(1, &normalVao);
         glDeleteBuffers(1, &normalBuffer);
+    }
+    if (skinRest) {
+        glDeleteBuffers(1, &influenceBuffer);
+        glDeleteTextures(1, &paletteTexture);
+        glDeleteBuffers(1, &paletteBuffer);
     }
 }
 
@@ -174,6 +180,104 @@ bool updateMeshVertices(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape,
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(surface.size() * sizeof(SurfaceVertex)), surface.data());
     checkErrors("updating a deforming shape's vertices");
     return true;
+}
+
+namespace {
+
+// What attributes 3 and 4 of a skinned vertex hold.
+struct Influence {
+    glm::u16vec4 joints;
+    glm::vec4 weights;
+};
+
+std::vector<Influence> vertexInfluences(const SkinnedMeshRest& rest) {
+    const TriangleMesh& m = rest.mesh;
+    std::vector<Influence> influences;
+    if (perCorner(m)) {
+        influences.reserve(m.indices.size());
+        for (std::uint32_t v : m.indices) influences.push_back({rest.joints[v], rest.weights[v]});
+    } else {
+        influences.resize(m.positions.size());
+        for (std::size_t v = 0; v < m.positions.size(); ++v) influences[v] = {rest.joints[v], rest.weights[v]};
+    }
+    return influences;
+}
+
+void checkSkin(const SkinnedMeshRest& rest, std::span<const glm::mat4> palette) {
+    const std::size_t vertices = rest.mesh.positions.size();
+    if (rest.joints.size() != vertices || rest.weights.size() != vertices)
+        throw Error("a skinned shape's rest mesh has " + std::to_string(vertices) + " vertices but " + std::to_string(rest.joints.size()) +
+                    " joint and " + std::to_string(rest.weights.size()) + " weight entries (engine::SkinnedMeshRest)");
+    if (palette.size() != rest.paletteSize)
+        throw Error("a skinned shape's palette has " + std::to_string(palette.size()) + " matrices, its rest mesh " +
+                    std::to_string(rest.paletteSize) + " (engine::RasterSkin::skinPalette)");
+    for (const glm::u16vec4& joints : rest.joints)
+        if (glm::any(glm::greaterThanEqual(glm::uvec4(joints), glm::uvec4(rest.paletteSize))))
+            throw Error("a skinned shape's joint index is past its palette of " + std::to_string(rest.paletteSize) + " (engine::SkinnedMeshRest)");
+    GLint maxTexels = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+    if (4 * rest.paletteSize > std::size_t(maxTexels))
+        throw Error("a skinned shape's palette of " + std::to_string(rest.paletteSize) + " matrices is past this context's " +
+                    std::to_string(maxTexels / 4) + " (GL_MAX_TEXTURE_BUFFER_SIZE / 4)");
+}
+
+}  // namespace
+
+GpuMesh uploadSkinnedMesh(const std::shared_ptr<const Shape>& shape, const RasterSkin& skin) {
+    const std::shared_ptr<const SkinnedMeshRest> rest = skin.skinRest();
+    const std::span<const glm::mat4> palette = skin.skinPalette();
+    checkSkin(*rest, palette);
+    GpuMesh gpu = uploadMesh(shape, rest->mesh);
+    // The pose's bounds, not the rest mesh's: culling and the normal lines' length go by them.
+    gpu.bounds = shape->bounds();
+    gpu.diagonal = std::max(glm::length(gpu.bounds.extent()), 1e-6f);
+    gpu.skinRest = rest;
+    const std::vector<Influence> influences = vertexInfluences(*rest);
+    glBindVertexArray(gpu.vao);
+    glGenBuffers(1, &gpu.influenceBuffer);
+    glBindBuffer(GL_ARRAY_BUFFER, gpu.influenceBuffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(influences.size() * sizeof(Influence)), influences.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(3);
+    glVertexAttribIPointer(3, 4, GL_UNSIGNED_SHORT, sizeof(Influence), reinterpret_cast<const void*>(offsetof(Influence, joints)));
+    glEnableVertexAttribArray(4);
+    glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, sizeof(Influence), reinterpret_cast<const void*>(offsetof(Influence, weights)));
+    glBindVertexArray(0);
+    glGenBuffers(1, &gpu.paletteBuffer);
+    glBindBuffer(GL_TEXTURE_BUFFER, gpu.paletteBuffer);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(palette.size_bytes()), palette.data(), GL_DYNAMIC_DRAW);
+    glGenTextures(1, &gpu.paletteTexture);
+    glBindTexture(GL_TEXTURE_BUFFER, gpu.paletteTexture);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, gpu.paletteBuffer);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    checkErrors("uploading a skinned shape");
+    return gpu;
+}
+
+bool updateSkinPalette(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const RasterSkin& skin) {
+    if (!gpu.skinRest || skin.skinRest() != gpu.skinRest) return false;
+    const std::span<const glm::mat4> palette = skin.skinPalette();
+    if (palette.size() != gpu.skinRest->paletteSize)
+        throw Error("a skinned shape's palette has " + std::to_string(palette.size()) + " matrices, its rest mesh " +
+                    std::to_string(gpu.skinRest->paletteSize) + " (engine::RasterSkin::skinPalette)");
+    gpu.shape = shape;
+    gpu.bounds = shape->bounds();
+    gpu.diagonal = std::max(glm::length(gpu.bounds.extent()), 1e-6f);
+    releaseNormalLines(gpu);  // of the old pose; made again when next shown
+    glBindBuffer(GL_TEXTURE_BUFFER, gpu.paletteBuffer);
+    glBufferSubData(GL_TEXTURE_BUFFER, 0, GLsizeiptr(palette.size_bytes()), palette.data());
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    checkErrors("updating a skinned shape's palette");
+    return true;
+}
+
+void bindSkin(const ShaderProgram& program, const GpuMesh& gpu) {
+    program.set("skinned", gpu.skinRest != nullptr);
+    program.set("skinPalette", kSkinPaletteUnit);
+    if (!gpu.skinRest) return;
+    glActiveTexture(GL_TEXTURE0 + kSkinPaletteUnit);
+    glBindTexture(GL_TEXTURE_BUFFER, gpu.paletteTexture);
+    glActiveTexture(GL_TEXTURE0);  // where the passes bind their own textures
 }
 
 void buildNormalLines(GpuMesh& gpu) {

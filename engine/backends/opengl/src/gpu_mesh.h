@@ -4,6 +4,7 @@
 // deforming shape changes), one of uvs, and an index buffer ordered by material slot.
 
 #include "engine_gl/gl.h"
+#include "engine_gl/shader.h"
 
 #include <engine/geometry.h>
 #include <engine/raster.h>
@@ -49,6 +50,11 @@ struct GpuMesh {
     std::shared_ptr<const TriangleMesh> piece;
     // The shadow caster of a shape with level of detail: its tolerance, local units.
     float casterTolerance = 0.0f;
+    // A mesh skinned on the GPU (engine::RasterSkin): the rest mesh the vertex buffers hold,
+    // the buffer of its joints and weights (attributes 3 and 4), and the palette's texture
+    // buffer, the one thing a new pose uploads. Null and 0 for meshes drawn as they are.
+    std::shared_ptr<const SkinnedMeshRest> skinRest;
+    GLuint influenceBuffer = 0, paletteBuffer = 0, paletteTexture = 0;
 
     void release() const;
     // Draws every triangle (the vertex array bound).
@@ -67,6 +73,23 @@ GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh
 // False, with nothing changed, if the mesh does not have gpu's vertex and triangle counts
 // (a shape that broke the topologyId contract): it then needs a full upload.
 bool updateMeshVertices(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const TriangleMesh& mesh);
+
+// Uploads the rest mesh of a shape skinned on the GPU (skin.skinRest(), not null), its joints
+// and weights, and its palette. Throws engine::Error if the rest mesh's influences do not
+// fit it (sizes, joint indices) or the palette is past what the context can hold.
+GpuMesh uploadSkinnedMesh(const std::shared_ptr<const Shape>& shape, const RasterSkin& skin);
+
+// Makes gpu `shape`'s buffers by uploading only its palette, for a shape of the deforming
+// geometry whose earlier pose gpu holds. False, with nothing changed, if gpu holds another
+// rest mesh (or none): it then needs a full upload.
+bool updateSkinPalette(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, const RasterSkin& skin);
+
+// The texture unit skinning.glsl's palette is read from: none of a program's other samplers use it.
+inline constexpr GLint kSkinPaletteUnit = 4;
+
+// Sets a program of skinning.glsl for drawing gpu: whether it is skinned, and its palette on
+// kSkinPaletteUnit. Every draw of a mesh with such a program calls it.
+void bindSkin(const ShaderProgram& program, const GpuMesh& gpu);
 
 // Makes gpu's normal lines (a short line along each vertex normal, or each face's for flat
 // meshes) unless it has them.

@@ -75,6 +75,7 @@ void LinesPass::drawWireframe(const EvaluatedScene& scene, const FrameCamera& ca
         program_.set("worldFromLocal", instance.worldFromLocal);
         for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
             glBindVertexArray(gpu->vao);
+            bindSkin(program_, *gpu);
             gpu->drawAll();
         }
     }
@@ -83,6 +84,7 @@ void LinesPass::drawWireframe(const EvaluatedScene& scene, const FrameCamera& ca
 }
 
 void LinesPass::drawNormals(const EvaluatedScene& scene, const FrameCamera& camera, SceneResources& resources) {
+    program_.set("skinned", false);  // the lines are made from the posed triangles()
     for (std::size_t index = 0; index < scene.instances.size(); ++index) {
         const Instance& instance = scene.instances[index];
         if (resources.raycast.find(instance.shape)) continue;  // no vertices
@@ -112,6 +114,7 @@ void LinesPass::draw(const EvaluatedScene& scene, const FrameCamera& camera, con
     if (options.lights) addLightMarkers(scene, lights, world);
     if (!world.empty()) {
         program_.set("worldFromLocal", glm::mat4(1.0f));
+        program_.set("skinned", false);
         glBindVertexArray(vao_);
         glBindBuffer(GL_ARRAY_BUFFER, buffer_);
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(world.size() * sizeof(LineVertex)), world.data(), GL_STREAM_DRAW);

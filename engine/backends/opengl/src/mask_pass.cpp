@@ -23,6 +23,7 @@ Image MaskPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
         setInstance(program_, instance);
         for (GpuMesh* gpu : resources.meshes.instanceMeshes(scene, index, camera)) {
             glBindVertexArray(gpu->vao);
+            bindSkin(program_, *gpu);
             gpu->drawAll();
         }
     }

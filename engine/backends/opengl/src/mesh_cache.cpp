@@ -32,34 +32,52 @@ MeshCache::~MeshCache() {
     for (auto& [piece, mesh] : pieces_) mesh.release();
 }
 
+const RasterSkin* MeshCache::gpuSkin(const Shape& shape) const {
+    const RasterSkin* skin = gpuSkinning_ ? rasterSkin(shape) : nullptr;
+    return skin && skin->skinRest() ? skin : nullptr;
+}
+
 GpuMesh& MeshCache::mesh(const std::shared_ptr<const Shape>& shape) {
+    const RasterSkin* skin = gpuSkin(*shape);
     auto it = meshes_.find(shape.get());
+    // A shape's mesh stays unless DrawOptions::gpuSkinning changed how it is drawn.
+    if (it != meshes_.end() && (it->second.skinRest != nullptr) != (skin != nullptr)) {
+        it->second.release();
+        meshes_.erase(it);
+        it = meshes_.end();
+    }
     if (it != meshes_.end()) {
         it->second.lastUsed = frame_;
         return it->second;
     }
     if (GpuMesh* deformed = takeOverDeformed(shape)) return *deformed;
-    GpuMesh& gpu = meshes_.emplace(shape.get(), upload(shape)).first->second;
+    GpuMesh& gpu = meshes_.emplace(shape.get(), skin ? uploadSkinnedMesh(shape, *skin) : upload(shape)).first->second;
+    if (skin) ++stats_.meshUploads;
     gpu.lastUsed = frame_;
-    if (const std::uint64_t id = shape->topologyId(); id != 0 && shape->triangles()) deforming_[id] = shape.get();
+    if (const std::uint64_t id = shape->topologyId(); id != 0 && (skin || shape->triangles())) deforming_[id] = shape.get();
     return gpu;
 }
 
 GpuMesh* MeshCache::takeOverDeformed(const std::shared_ptr<const Shape>& shape) {
     const std::uint64_t id = shape->topologyId();
-    const TriangleMesh* triangles = shape->triangles();
-    if (id == 0 || !triangles) return nullptr;
+    const RasterSkin* skin = gpuSkin(*shape);
+    const TriangleMesh* triangles = skin ? nullptr : shape->triangles();
+    if (id == 0 || !(skin || triangles)) return nullptr;
     const auto owner = deforming_.find(id);
     if (owner == deforming_.end()) return nullptr;
     const auto previous = meshes_.find(owner->second);
     // Still drawn this frame (the geometry evaluated at two times at once): it keeps them.
     if (previous == meshes_.end() || previous->second.lastUsed == frame_) return nullptr;
     auto node = meshes_.extract(previous);
-    if (!updateMeshVertices(node.mapped(), shape, *triangles)) {
+    // Skinned on the GPU: the new pose is its palette. Else its positions and normals (a mesh
+    // that held a skin has no room for them: the shape is then uploaded afresh).
+    const bool updated = skin ? updateSkinPalette(node.mapped(), shape, *skin)
+                              : !node.mapped().skinRest && updateMeshVertices(node.mapped(), shape, *triangles);
+    if (!updated) {
         meshes_.insert(std::move(node));
         return nullptr;
     }
-    ++stats_.meshVertexUpdates;
+    ++(skin ? stats_.skinPaletteUpdates : stats_.meshVertexUpdates);
     node.key() = shape.get();
     node.mapped().lastUsed = frame_;
     owner->second = shape.get();
@@ -110,7 +128,7 @@ void MeshCache::updateViewMeshes(const EvaluatedScene& scene, const FrameCamera&
     for (std::size_t index = 0; index < scene.instances.size(); ++index) {
         const Instance& instance = scene.instances[index];
         const Shape* shape = instance.shape.get();
-        if (raycast_.find(instance.shape) || shape->triangles()) continue;
+        if (raycast_.find(instance.shape) || gpuSkin(*shape) || shape->triangles()) continue;
         const RasterShape& raster = rasterExtension(*shape);  // or the error, at first sight
         auto [it, isNew] = viewShapes_.try_emplace(shape);
         ViewShape& entry = it->second;

@@ -1,8 +1,9 @@
 #pragma once
 
 // The triangles the GPU holds for the scene's shapes: one mesh per Shape (its triangles(),
-// else its tessellation; a deforming shape's new Shape takes over the buffers of the one with
-// its topologyId() and re-uploads only positions and normals), and for shapes with level of detail (RasterShape::viewTessellation) the
+// else its tessellation, or the rest mesh of a shape skinned on the GPU; a deforming shape's
+// new Shape takes over the buffers of the one with its topologyId() and re-uploads only
+// positions and normals, or only the palette), and for shapes with level of detail (RasterShape::viewTessellation) the
 // pieces each instance's view selects, with their shape's view-independent mesh kept as its
 // shadow caster.
 
@@ -32,6 +33,9 @@ public:
     // The texels across the shadow maps (DrawOptions::shadowMapSize), which set the detail of
     // the shadow casters uploaded from then on.
     void setShadowMapSize(int size) { shadowMapSize_ = size; }
+    // Whether shapes that offer it (engine::RasterSkin) are skinned on the GPU
+    // (DrawOptions::gpuSkinning); else their triangles() are drawn.
+    void setGpuSkinning(bool on) { gpuSkinning_ = on; }
 
     // The shape's one mesh, uploaded on first use.
     GpuMesh& mesh(const std::shared_ptr<const Shape>& shape);
@@ -73,6 +77,8 @@ private:
     };
 
     GpuMesh upload(const std::shared_ptr<const Shape>& shape);
+    // The shape's GPU skin when it is to be skinned on the GPU, else null.
+    const RasterSkin* gpuSkin(const Shape& shape) const;
     // The buffers of an earlier Shape of `shape`'s deforming geometry (same topologyId()),
     // moved to `shape` with its vertices re-uploaded; null if there are none to take.
     GpuMesh* takeOverDeformed(const std::shared_ptr<const Shape>& shape);
@@ -89,6 +95,7 @@ private:
     std::vector<GpuMesh*> drawList_;  // instanceMeshes()'s result
     std::uint64_t frame_ = 0;
     int shadowMapSize_ = 1024;
+    bool gpuSkinning_ = true;
 };
 
 }  // namespace engine::gl

@@ -5,6 +5,7 @@
 // resolved once per program so that no pass builds "lightPosition[3]" every frame.
 
 #include "engine_gl/scene_renderer.h"
+#include "gpu_mesh.h"
 #include "engine_gl/shader.h"
 
 #include <engine/geometry.h>

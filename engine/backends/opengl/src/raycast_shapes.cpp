@@ -34,9 +34,9 @@ RaycastShape* RaycastShapes::find(const std::shared_ptr<const Shape>& shape) {
     if (!enabled_) return nullptr;
     auto it = shapes_.find(shape.get());
     if (it == shapes_.end()) {
-        if (shape->triangles()) return nullptr;
+        // Not triangles(): a shape skinned on the GPU makes them only when asked.
         const RasterShape* raster = rasterShape(*shape);
-        if (!raster) return nullptr;  // the mesh cache says why it cannot be drawn
+        if (!raster || shape->triangles()) return nullptr;  // for shapes without either, the mesh cache says why
         std::optional<ShaderShape> shader = raster->shaderShape();
         if (!shader) return nullptr;
         if (shader->parameters.size() > ShaderShape::kMaxParameters)

@@ -27,6 +27,7 @@ struct SceneResources {
         ++frame;
         raycast.beginFrame(frame, options.raycast);
         meshes.beginFrame(frame);
+        meshes.setGpuSkinning(options.gpuSkinning);
         textures.beginFrame(frame, time);
     }
 

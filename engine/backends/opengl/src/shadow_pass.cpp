@@ -151,6 +151,7 @@ void ShadowPass::draw(const EvaluatedScene& scene, std::vector<ShadowLight>& lig
             if (layer == 0) stats_.shadowTriangles += gpu.triangles;
             program_.set("worldFromLocal", instance.worldFromLocal);
             glBindVertexArray(gpu.vao);
+            bindSkin(program_, gpu);
             gpu.drawAll();
         }
         const glm::vec2 viewport(float(options.shadowMapSize));

@@ -9,7 +9,8 @@
 // environment through Light::environment(). Shape buffers are
 // uploaded once per Shape and kept while the evaluated scene still uses that Shape, so static
 // geometry is uploaded once and animated geometry whenever its evaluate() gives a new Shape; a
-// deforming one (the same non-zero Shape::topologyId()) re-uploads only positions and normals.
+// deforming one (the same non-zero Shape::topologyId()) re-uploads only positions and normals,
+// or, skinned on the GPU (engine::RasterSkin), only its palette.
 //
 // Needs a current OpenGL 3.3 core context with the functions loaded (gl.h).
 
@@ -39,6 +40,8 @@ struct DrawOptions {
     bool bounds = false;      // each instance's world-space bounding box
     bool lights = false;      // markers at the lights
     bool raycast = true;      // ray-cast shapes that offer RasterShape::shaderShape() (else tessellate them)
+    bool gpuSkinning = true;  // skin shapes that offer engine::RasterSkin in the vertex shader (else draw their triangles())
+    bool skeletons = false;   // each skinned shape's skeleton (RasterSkin::jointPositions), over the scene
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
     // Shapes with level of detail (RasterShape::viewTessellation): the screen-space error wanted, in
     // pixels, and the most triangles each may give (0: no limit), past which it coarsens
@@ -58,6 +61,9 @@ struct FrameStats {
     // Deforming shapes (the same Shape::topologyId() as one drawn before) whose positions and
     // normals were re-uploaded into that one's buffers instead, since the renderer was made.
     std::size_t meshVertexUpdates = 0;
+    // Shapes skinned on the GPU whose pose was uploaded as their palette alone, into the buffers
+    // of an earlier pose of theirs, since the renderer was made.
+    std::size_t skinPaletteUpdates = 0;
     std::size_t residentMeshes = 0;   // shapes with buffers on the GPU now
     std::size_t raycastShapes = 0;    // shapes drawn by ray-casting their GLSL
     std::size_t viewMeshUpdates = 0;  // times a shape's view pieces (RasterShape::viewTessellation) changed since the renderer was made

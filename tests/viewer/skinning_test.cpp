@@ -1,0 +1,171 @@
+// GPU skinning in the OpenGL backend (engine::RasterSkin): a character skinned in the vertex
+// shader covers the pixels and has the colours of the same frame drawn from its CPU-skinned
+// triangles() (the path the Embree renderer takes), a new pose uploads only its palette, and
+// the skeleton overlay draws at the joints' projected positions.
+
+#include "gl_support.h"
+#include "render_support.h"
+
+#include <engine/raster.h>
+#include <engine/scene_loader.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kCesiumMan = fs::path(ENGINE_SOURCE_DIR) / "scenes" / "cesium-man.json";
+
+struct Frame {
+    engine::Image color;  // linear RGB
+    engine::Image mask;
+};
+
+Frame drawAt(engine::gl::SceneRenderer& renderer, const engine::Scene& scene, double time, const engine::gl::DrawOptions& options) {
+    const engine::EvaluatedScene evaluated = scene.evaluate(time);
+    const engine::gl::View view{evaluated.camera, evaluated.worldFromCamera, scene.settings.width, scene.settings.height};
+    renderer.draw(evaluated, view, options);
+    Frame frame{renderer.readColor(), {}};
+    frame.mask = renderer.drawMask(evaluated, view, options);
+    return frame;
+}
+
+Frame drawFresh(const engine::Scene& scene, double time, const engine::gl::DrawOptions& options) {
+    gl_test::ensureContext();
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    return drawAt(renderer, scene, time, options);
+}
+
+std::size_t differingMaskPixels(const engine::Image& a, const engine::Image& b) {
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) differing += (a.pixels[i] > 0.5f) != (b.pixels[i] > 0.5f) ? 1 : 0;
+    return differing;
+}
+
+// How the sRGB-encoded images differ over the pixels both cover inside (gl_support.h).
+struct Difference {
+    std::size_t pixels = 0;
+    std::size_t over = 0;  // pixels with a channel more than kLevels apart
+    double mean = 0.0;     // per channel
+};
+
+constexpr float kLevels = 2.5f / 255.0f;
+
+Difference interiorDifference(const Frame& a, const Frame& b) {
+    const engine::Image inside = gl_test::interior(a.mask, b.mask);
+    const engine::Image ea = gl_test::encodeSrgb(a.color), eb = gl_test::encodeSrgb(b.color);
+    Difference d;
+    double sum = 0.0;
+    for (int y = 0; y < inside.height; ++y)
+        for (int x = 0; x < inside.width; ++x) {
+            if (inside.at(x, y)[0] < 0.5f) continue;
+            ++d.pixels;
+            float worst = 0.0f;
+            for (int c = 0; c < 3; ++c) {
+                const float channel = std::abs(ea.at(x, y)[c] - eb.at(x, y)[c]);
+                sum += channel;
+                worst = std::max(worst, channel);
+            }
+            d.over += worst > kLevels ? 1 : 0;
+        }
+    d.mean = d.pixels ? sum / double(3 * d.pixels) : 0.0;
+    return d;
+}
+
+std::size_t covered(const engine::Image& mask) {
+    return std::size_t(std::count_if(mask.pixels.begin(), mask.pixels.end(), [](float v) { return v > 0.5f; }));
+}
+
+engine::gl::DrawOptions cpuSkinning() {
+    engine::gl::DrawOptions options;
+    options.gpuSkinning = false;
+    return options;
+}
+
+// The same frame of CesiumMan, skinned in the vertex shader and from its triangles(): the GPU
+// evaluates the same blended matrix and cofactor normal in float arithmetic, in another order,
+// so the two differ by rounding alone. That leaves the masks equal but for a few pixels on
+// silhouettes, and colours within 2.5 levels but for a handful of pixels where rounding moves
+// a shadow-map depth test or the nearer of two touching triangles (measured: 0 mask pixels,
+// 5 of 37,000 interior pixels over 2.5 levels, mean 0.00002). A pose the GPU got wrong (a
+// joint index off by one, a stale palette, normals left in the rest pose) moves whole limbs
+// or their shading: thousands of pixels.
+TEST(GpuSkinning, CesiumManMatchesTheCpuSkinnedFrame) {
+    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    const double time = 0.7;  // mid-stride: arms and legs far from the bind pose
+    const Frame gpu = drawFresh(*scene, time, {});
+    const Frame cpu = drawFresh(*scene, time, cpuSkinning());
+    const engine::Image rest = drawFresh(*scene, 0.0, {}).mask;
+    ASSERT_GT(covered(cpu.mask), 2000u);
+    EXPECT_GT(differingMaskPixels(rest, cpu.mask), 200u) << "the pose at 0.7 s must differ from the one at 0 s, or this proves nothing";
+    const std::size_t differing = differingMaskPixels(gpu.mask, cpu.mask);
+    EXPECT_LE(differing, 8u) << "mask pixels differ";
+    const Difference d = interiorDifference(gpu, cpu);
+    ASSERT_GT(d.pixels, 10000u);
+    EXPECT_LE(double(d.over) / double(d.pixels), 5e-4) << d.over << " of " << d.pixels << " interior pixels differ by over 2.5 levels";
+    EXPECT_LE(d.mean, 2e-4);
+    std::printf("GPU vs CPU skinning: %zu mask pixels, %zu of %zu interior pixels over 2.5 levels, mean %g\n", differing, d.over,
+                d.pixels, d.mean);
+}
+
+// A renderer that draws two poses uploads the second as its palette alone, and draws what a
+// fresh renderer draws at that time: a palette left from the first pose fails both checks.
+TEST(GpuSkinning, ANewPoseUploadsOnlyItsPalette) {
+    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    gl_test::ensureContext();
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    const Frame first = drawAt(renderer, *scene, 0.3, {});
+    const std::size_t uploads = renderer.stats().meshUploads;
+    const Frame second = drawAt(renderer, *scene, 1.1, {});
+    EXPECT_EQ(renderer.stats().meshUploads, uploads) << "no new buffers for the new pose";
+    EXPECT_EQ(renderer.stats().skinPaletteUpdates, 1u);
+    EXPECT_EQ(renderer.stats().meshVertexUpdates, 0u) << "no vertices uploaded: the GPU skins them";
+    const Frame fresh = drawFresh(*scene, 1.1, {});
+    EXPECT_GT(differingMaskPixels(first.mask, fresh.mask), 200u) << "the two poses must differ, or this proves nothing";
+    EXPECT_EQ(differingMaskPixels(second.mask, fresh.mask), 0u);
+    EXPECT_EQ(second.color.pixels, fresh.color.pixels) << "the second frame shows the second pose";
+}
+
+// Without GPU skinning the same renderer re-uploads vertices instead: the option is honoured.
+TEST(GpuSkinning, TurnedOffTheTrianglesAreUploaded) {
+    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    gl_test::ensureContext();
+    engine::gl::SceneRenderer renderer(gl_test::shaderFolder());
+    drawAt(renderer, *scene, 0.3, cpuSkinning());
+    drawAt(renderer, *scene, 1.1, cpuSkinning());
+    EXPECT_EQ(renderer.stats().skinPaletteUpdates, 0u);
+    EXPECT_EQ(renderer.stats().meshVertexUpdates, 1u);
+}
+
+// The character's shape offers the extension, and its conservative bounds hold every
+// skinned vertex.
+TEST(GpuSkinning, TheCharactersShapeHoldsItsTrianglesInItsBounds) {
+    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.7);
+    const engine::RasterSkin* skin = nullptr;
+    const engine::Shape* shape = nullptr;
+    for (const engine::Instance& instance : evaluated.instances)
+        if ((skin = engine::rasterSkin(*instance.shape))) {
+            shape = instance.shape.get();
+            break;
+        }
+    ASSERT_NE(skin, nullptr) << "CesiumMan's shape implements engine::RasterSkin";
+    ASSERT_NE(skin->skinRest(), nullptr);
+    EXPECT_EQ(skin->skinPalette().size(), skin->skinRest()->paletteSize);
+    EXPECT_EQ(skin->jointPositions().size(), skin->jointParents().size());
+    const engine::Bounds3 bounds = shape->bounds();
+    const engine::TriangleMesh* mesh = shape->triangles();
+    ASSERT_NE(mesh, nullptr);
+    for (const glm::vec3& p : mesh->positions)
+        ASSERT_TRUE(glm::all(glm::lessThanEqual(bounds.lower, p)) && glm::all(glm::lessThanEqual(p, bounds.upper)));
+    engine::Bounds3 exact;
+    for (const glm::vec3& p : mesh->positions) exact.extend(p);
+    EXPECT_LE(glm::length(bounds.extent()), 1.5f * glm::length(exact.extent())) << "close around the triangles";
+}
+
+}  // namespace
