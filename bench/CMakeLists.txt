@@ -19,6 +19,7 @@ target_link_libraries(shading_bench PRIVATE engine::core benchmark::benchmark)
 add_executable(viewer_bench viewer_bench.cpp)
 # viewer_support for the viewer's navigation quality (--frame-time).
 target_link_libraries(viewer_bench PRIVATE engine_gl engine::core viewer_support)
+target_compile_definitions(viewer_bench PRIVATE ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # --foxes: the Fox test data
 
 # CSG rays per second against Embree tracing the same shapes natively, and the scaling cases
 # against POV-Ray (see docs/csg.md).

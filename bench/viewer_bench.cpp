@@ -28,12 +28,24 @@
 // (engine/apps/viewer/navigation_quality.h) as a moving view in the viewer does. It also
 // prints terrain_setup_ms (generating the heights and the quadtree), lod_updates (frames whose
 // selection changed) and the patches drawn and culled.
+//
+//   build/bin/viewer_bench --foxes N [--width W] [--height H] [--frames F] [--samples S]
+//
+// --foxes draws N animated Foxes (tests/character/data/Fox, 1728 vertices and 24 joints each,
+// every one its own geometry playing Run at its own speed) on a floor under a directional light
+// with shadow maps, at 1280x720, for F frames of consecutive scene times, each frame the work
+// the viewer does for it: Scene::evaluate (sampling, blending, forward kinematics, and on the
+// CPU path skinning) and draw. Once with GPU skinning (engine::RasterSkin: only palettes are
+// uploaded) and once with the CPU path (DrawOptions::gpuSkinning off: each Fox's triangles()
+// skinned and re-uploaded). Prints the median evaluate, draw and frame times of each, and last
+// fox_cpu_vs_gpu_ratio=<CPU frame / GPU frame>.
 
 #include <engine/document.h>
 #include <engine/plugin_host.h>
 #include <engine/properties.h>
 #include <engine/registry.h>
 #include <engine/scene.h>
+#include <engine/scene_loader.h>
 #include <engine_gl/gl.h>
 #include <engine_gl/offscreen_context.h>
 #include <engine_gl/scene_renderer.h>
@@ -47,6 +59,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 namespace {
@@ -60,6 +75,7 @@ struct BenchOptions {
     bool terrain = false;
     float pixelError = 1.0f;
     int triangleBudget = 0;
+    int foxes = 0;  // > 0: the animated Foxes instead
     double frameTimeTargetMs = 0.0;  // > 0: moving frames through the viewer's NavigationQuality
     bool sizeGiven = false;
 };
@@ -92,6 +108,7 @@ BenchOptions parseArguments(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--samples")) options.samples = value;
         else if (!std::strcmp(argv[i], "--triangle-budget")) options.triangleBudget = value;
         else if (!std::strcmp(argv[i], "--frame-time")) options.frameTimeTargetMs = value;
+        else if (!std::strcmp(argv[i], "--foxes")) options.foxes = value;
         else {
             std::fprintf(stderr, "viewer_bench: unknown option %s\n", argv[i]);
             std::exit(2);
@@ -138,10 +155,88 @@ double median(std::vector<double> values) {
     return values[values.size() / 2];
 }
 
+// A scene file of `count` Foxes in rows on a floor, each its own geometry running at its own speed.
+std::filesystem::path writeFoxScene(int count) {
+    const std::filesystem::path fox = std::filesystem::path(ENGINE_SOURCE_DIR) / "tests/character/data/Fox/Fox.glb";
+    std::string geometries = R"("floor": {"type": "quad", "size": [3000, 3000]})", nodes = R"({"name": "floor", "geometry": "floor", "rotate": [-90, 0, 0]})";
+    const int perRow = int(std::ceil(std::sqrt(double(count))));
+    for (int i = 0; i < count; ++i) {
+        char text[512];
+        std::snprintf(text, sizeof text, R"(, "fox%d": {"type": "character", "file": "%s", "animation": "Run", "speed": %.3f})", i,
+                      fox.string().c_str(), 0.8 + 0.4 * double(i) / double(std::max(count - 1, 1)));
+        geometries += text;
+        std::snprintf(text, sizeof text, R"(, {"name": "fox%d", "geometry": "fox%d", "translate": [%d, 0, %d], "rotate": [0, %d, 0]})", i, i,
+                      (i % perRow - perRow / 2) * 160, (i / perRow - perRow / 2) * 160, (i * 37) % 360);
+        nodes += text;
+    }
+    const std::filesystem::path file = std::filesystem::temp_directory_path() / "viewer_bench_foxes.json";
+    std::ofstream out(file);
+    out << R"({"version": 1, "render": {"fps": 24}, "geometries": {)" << geometries << R"(},
+  "materials": {}, "cameras": [{"name": "main", "type": "perspective", "from": [0, 900, 1400], "to": [0, 0, 0], "fov": 45}],
+  "environment": {"type": "constant", "radiance": 0.3},
+  "lights": [{"type": "directional", "direction": [-0.5, -1, -0.4], "irradiance": 2.5}],
+  "nodes": [)" << nodes << "]}\n";
+    return file;
+}
+
+// The median evaluate, draw and whole-frame times of `frames` consecutive frames.
+struct FoxTimes {
+    double evaluateMs = 0.0, drawMs = 0.0, frameMs = 0.0;
+    std::size_t paletteUpdates = 0, vertexUpdates = 0;
+};
+
+FoxTimes timeFoxes(const engine::Scene& scene, const BenchOptions& options, bool gpuSkinning) {
+    engine::gl::SceneRenderer renderer(engine::gl::defaultShaderFolder());
+    engine::gl::DrawOptions drawOptions;
+    drawOptions.samples = options.samples;
+    drawOptions.gpuSkinning = gpuSkinning;
+    std::vector<double> evaluateMs, drawMs, frameMs;
+    for (int i = 0; i <= options.frames; ++i) {  // frame 0 uploads: not timed
+        const auto start = std::chrono::steady_clock::now();
+        const engine::EvaluatedScene evaluated = scene.evaluate(scene.frameTime(i));
+        const double evaluated_ = millisecondsSince(start);
+        const auto drawStart = std::chrono::steady_clock::now();
+        renderer.draw(evaluated, {evaluated.camera, evaluated.worldFromCamera, options.width, options.height}, drawOptions);
+        glFinish();
+        if (i == 0) continue;
+        evaluateMs.push_back(evaluated_);
+        drawMs.push_back(millisecondsSince(drawStart));
+        frameMs.push_back(millisecondsSince(start));
+    }
+    return {median(evaluateMs), median(drawMs), median(frameMs), renderer.stats().skinPaletteUpdates, renderer.stats().meshVertexUpdates};
+}
+
+int runFoxes(const BenchOptions& options) {
+    engine::Registry registry;
+    engine::registerBuiltinTypes(registry);
+    engine::PluginHost host(registry);
+    host.loadSearchPath(engine::PluginHost::defaultSearchPath());
+    const std::filesystem::path file = writeFoxScene(options.foxes);
+    const auto scene = engine::loadScene(file, registry);
+    std::filesystem::remove(file);
+    engine::gl::OffscreenContext context;
+    const FoxTimes gpu = timeFoxes(*scene, options, true);
+    const FoxTimes cpu = timeFoxes(*scene, options, false);
+    std::printf("viewer_bench: %s\n", engine::gl::contextDescription().c_str());
+    std::printf("foxes: %d animated Foxes (1728 vertices, 24 joints each), %dx%d, %d MSAA samples, median of %d frames\n", options.foxes,
+                options.width, options.height, options.samples, options.frames);
+    const auto print = [](const char* path, const FoxTimes& t) {
+        std::printf("%s: evaluate_ms=%.2f draw_ms=%.2f frame_ms=%.2f (palette uploads %zu, vertex uploads %zu)\n", path, t.evaluateMs,
+                    t.drawMs, t.frameMs, t.paletteUpdates, t.vertexUpdates);
+    };
+    print("gpu_skinning", gpu);
+    print("cpu_skinning", cpu);
+    std::printf("fox_gpu_frame_ms=%.2f\n", gpu.frameMs);
+    std::printf("fox_cpu_frame_ms=%.2f\n", cpu.frameMs);
+    std::printf("fox_cpu_vs_gpu_ratio=%.2f\n", cpu.frameMs / gpu.frameMs);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const BenchOptions options = parseArguments(argc, argv);
+    if (options.foxes > 0) return runFoxes(options);
     engine::Registry registry;
     engine::registerBuiltinTypes(registry);
     engine::PluginHost host(registry);

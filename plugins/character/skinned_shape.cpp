@@ -13,7 +13,6 @@ std::shared_ptr<const CharacterSkin> CharacterSkin::make(const CharacterAsset& a
     rest->mesh = joined;
     auto skin = std::make_shared<CharacterSkin>();
     skin->parents = asset.skeleton.parents;
-    skin->gpuSkinnable = !joined.normals.empty();
     for (const SkinnedMesh& mesh : asset.meshes) {
         const auto first = std::uint16_t(rest->paletteSize);
         rest->paletteSize += mesh.palette.size();

@@ -25,9 +25,6 @@ struct CharacterSkin : std::enable_shared_from_this<CharacterSkin> {
     std::shared_ptr<const engine::SkinnedMeshRest> rest;
     std::vector<engine::Bounds3> influenceBounds;  // by palette entry; empty for entries no vertex uses
     std::vector<int> parents;                      // the skeleton's, for the overlay
-    // False for meshes without normals (a BVH figure's bones): a rasterizer would shade them
-    // with rest-pose face normals, so they are drawn from triangles() instead.
-    bool gpuSkinnable = true;
 
     // The skin of the asset's meshes joined in order, whose rest mesh is `joined` (their
     // positions, normals, uvs, indices and face materials in that order). Null when a mesh has
@@ -51,7 +48,7 @@ public:
     // Skinned on first call (thread-safe); the same numbers as the GPU's formula.
     const engine::TriangleMesh* triangles() const override;
 
-    std::shared_ptr<const engine::SkinnedMeshRest> skinRest() const override { return skin_->gpuSkinnable ? skin_->rest : nullptr; }
+    std::shared_ptr<const engine::SkinnedMeshRest> skinRest() const override { return skin_->rest; }
     std::span<const glm::mat4> skinPalette() const override { return palette_; }
     std::span<const glm::vec3> jointPositions() const override { return joints_; }
     std::span<const int> jointParents() const override { return skin_->parents; }

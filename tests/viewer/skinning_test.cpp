@@ -87,17 +87,20 @@ engine::gl::DrawOptions cpuSkinning() {
     return options;
 }
 
-// The same frame of CesiumMan, skinned in the vertex shader and from its triangles(): the GPU
-// evaluates the same blended matrix and cofactor normal in float arithmetic, in another order,
-// so the two differ by rounding alone. That leaves the masks equal but for a few pixels on
-// silhouettes, and colours within 2.5 levels but for a handful of pixels where rounding moves
-// a shadow-map depth test or the nearer of two touching triangles (measured: 0 mask pixels,
-// 5 of 37,000 interior pixels over 2.5 levels, mean 0.00002). A pose the GPU got wrong (a
-// joint index off by one, a stale palette, normals left in the rest pose) moves whole limbs
-// or their shading: thousands of pixels.
-TEST(GpuSkinning, CesiumManMatchesTheCpuSkinnedFrame) {
-    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
-    const double time = 0.7;  // mid-stride: arms and legs far from the bind pose
+// The same frame of a character, skinned in the vertex shader and from its triangles():
+// CesiumMan (vertex normals, skinned by their cofactors) and the Fox (no normals: face normals
+// of the posed triangles). The GPU evaluates the same blended matrix in float arithmetic, in
+// another order, so the two differ by rounding alone. That leaves the masks equal but for a
+// few silhouette pixels, and colours within 2.5 levels but for a handful of pixels where
+// rounding moves a shadow-map depth test or the nearer of two touching triangles (measured,
+// CesiumMan: 0 mask pixels, 5 of 37,000 interior pixels over 2.5 levels, mean 0.00001). A
+// pose the GPU got wrong (a joint index off by one, a stale palette, normals left in the rest
+// pose) moves whole limbs or their shading: thousands of pixels (measured: 3,835 and 2,532).
+class GpuSkinningAgreement : public testing::TestWithParam<const char*> {};
+
+TEST_P(GpuSkinningAgreement, MatchesTheCpuSkinnedFrame) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / GetParam(), engine_test::fullRegistry());
+    const double time = 0.7;  // mid-stride: legs far from the bind pose
     const Frame gpu = drawFresh(*scene, time, {});
     const Frame cpu = drawFresh(*scene, time, cpuSkinning());
     const engine::Image rest = drawFresh(*scene, 0.0, {}).mask;
@@ -109,9 +112,11 @@ TEST(GpuSkinning, CesiumManMatchesTheCpuSkinnedFrame) {
     ASSERT_GT(d.pixels, 10000u);
     EXPECT_LE(double(d.over) / double(d.pixels), 5e-4) << d.over << " of " << d.pixels << " interior pixels differ by over 2.5 levels";
     EXPECT_LE(d.mean, 2e-4);
-    std::printf("GPU vs CPU skinning: %zu mask pixels, %zu of %zu interior pixels over 2.5 levels, mean %g\n", differing, d.over,
-                d.pixels, d.mean);
+    std::printf("%s: GPU vs CPU skinning: %zu mask pixels, %zu of %zu interior pixels over 2.5 levels, mean %g\n", GetParam(), differing,
+                d.over, d.pixels, d.mean);
 }
+
+INSTANTIATE_TEST_SUITE_P(Characters, GpuSkinningAgreement, testing::Values("scenes/cesium-man.json", "tests/viewer/data/fox-skinned.json"));
 
 // A renderer that draws two poses uploads the second as its palette alone, and draws what a
 // fresh renderer draws at that time: a palette left from the first pose fails both checks.

@@ -126,7 +126,8 @@ public:
 // only the palette (RasterSkin::skinPalette) changes between them.
 struct SkinnedMeshRest {
     // Rest (bind-space) positions and normals, with the indices, uvs and face materials every
-    // posed shape has: what triangles() holds once skinned.
+    // posed shape has: what triangles() holds once skinned. Without normals the rasterizer
+    // shades each posed triangle with its face normal, as it does triangles() without them.
     TriangleMesh mesh;
     std::vector<glm::u16vec4> joints;  // per vertex: four entries of the palette
     std::vector<glm::vec4> weights;    // per vertex: their weights, summing to 1

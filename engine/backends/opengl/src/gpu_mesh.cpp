@@ -273,6 +273,7 @@ bool updateSkinPalette(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, 
 
 void bindSkin(const ShaderProgram& program, const GpuMesh& gpu) {
     program.set("skinned", gpu.skinRest != nullptr);
+    program.set("faceNormals", gpu.skinRest && gpu.skinRest->mesh.normals.empty());
     program.set("skinPalette", kSkinPaletteUnit);
     if (!gpu.skinRest) return;
     glActiveTexture(GL_TEXTURE0 + kSkinPaletteUnit);

@@ -87,8 +87,9 @@ bool updateSkinPalette(GpuMesh& gpu, const std::shared_ptr<const Shape>& shape, 
 // The texture unit skinning.glsl's palette is read from: none of a program's other samplers use it.
 inline constexpr GLint kSkinPaletteUnit = 4;
 
-// Sets a program of skinning.glsl for drawing gpu: whether it is skinned, and its palette on
-// kSkinPaletteUnit. Every draw of a mesh with such a program calls it.
+// Sets a program of skinning.glsl for drawing gpu: whether it is skinned (and, without vertex
+// normals, shaded with its posed face normals), and its palette on kSkinPaletteUnit. Every
+// draw of a mesh with such a program calls it.
 void bindSkin(const ShaderProgram& program, const GpuMesh& gpu);
 
 // Makes gpu's normal lines (a short line along each vertex normal, or each face's for flat
