@@ -734,7 +734,7 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     const viewer::Options o = parse({"s.json", "--headless", "-o", "x.png", "--mask", "m.png", "--width", "30", "--height",
                                      "20", "--frames", "2-4", "--camera", "side", "--samples", "8", "--no-shadows",
                                      "--shader-dir", "sh", "--plugin-path", "a:b", "-q", "--pixel-error", "2.5",
-                                     "--triangle-budget", "0", "--cache", "sim", "--strict-import"});
+                                     "--triangle-budget", "0", "--cache", "sim", "--strict-import", "--skeletons", "--cpu-skinning"});
     EXPECT_TRUE(o.headless);
     EXPECT_EQ(o.output, "x.png");
     EXPECT_EQ(o.mask, fs::path("m.png"));
@@ -753,6 +753,8 @@ TEST(ViewerOptions, ReadsEveryFlag) {
     EXPECT_EQ(o.pixelError, 2.5f);
     EXPECT_EQ(o.triangleBudget, 0);
     EXPECT_TRUE(o.strictImport);
+    EXPECT_TRUE(o.skeletons);
+    EXPECT_FALSE(o.gpuSkinning);
     EXPECT_EQ(o.frameTimeTargetMs, viewer::kDefaultFrameTimeTargetMs);
     const viewer::Options defaults = parse({"s.json"});
     EXPECT_EQ(defaults.pixelError, 1.0f);

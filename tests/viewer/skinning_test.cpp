@@ -173,4 +173,81 @@ TEST(GpuSkinning, TheCharactersShapeHoldsItsTrianglesInItsBounds) {
     EXPECT_LE(glm::length(bounds.extent()), 1.5f * glm::length(exact.extent())) << "close around the triangles";
 }
 
+// The skeleton overlay draws its bones over the mesh: at the middle of every bone seen on
+// screen the frame with the overlay has the bone colour (green, over everything else; or the
+// magenta of a joint's cross that lies over it), and far
+// from all bones it leaves the frame as it was. The bones' screen positions come from the
+// shape's joint positions projected here by the scene camera, independently of the backend.
+TEST(SkeletonOverlay, DrawsBonesAtTheJointsProjectedPositions) {
+    const auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    const double time = 0.7;
+    engine::gl::DrawOptions overlay;
+    overlay.skeletons = true;
+    const Frame plain = drawFresh(*scene, time, {});
+    const Frame drawn = drawFresh(*scene, time, overlay);
+
+    const engine::EvaluatedScene evaluated = scene->evaluate(time);
+    const int width = scene->settings.width, height = scene->settings.height;
+    const glm::mat4 worldFromEye = evaluated.worldFromCamera * evaluated.camera->parentFromEye();
+    const glm::mat4 clipFromWorld = evaluated.camera->projection(float(width) / float(height), 0.01f, 100.0f) * glm::inverse(worldFromEye);
+    const auto pixelOf = [&](const glm::vec3& world) {
+        const glm::vec4 clip = clipFromWorld * glm::vec4(world, 1.0f);
+        const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+        return glm::vec2((ndc.x + 1.0f) * 0.5f * float(width), (1.0f - ndc.y) * 0.5f * float(height));  // rows top to bottom
+    };
+    std::vector<std::pair<glm::vec2, glm::vec2>> bones;
+    for (const engine::Instance& instance : evaluated.instances) {
+        const engine::RasterSkin* skin = engine::rasterSkin(*instance.shape);
+        if (!skin) continue;
+        const auto joints = skin->jointPositions();
+        const auto parents = skin->jointParents();
+        for (std::size_t j = 0; j < joints.size(); ++j) {
+            if (parents[j] < 0) continue;
+            const auto world = [&](std::size_t k) { return glm::vec3(instance.worldFromLocal * glm::vec4(joints[k], 1.0f)); };
+            bones.emplace_back(pixelOf(world(std::size_t(parents[j]))), pixelOf(world(j)));
+        }
+    }
+    ASSERT_GT(bones.size(), 10u);
+    const auto greenAt = [&](int x, int y) {
+        // Within a pixel of the line: rasterized lines land on the nearest pixel centres.
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int xx = std::clamp(x + dx, 0, width - 1), yy = std::clamp(y + dy, 0, height - 1);
+                const float* c = drawn.color.at(xx, yy);
+                const bool bone = c[1] > 0.5f && c[1] > 2.0f * c[0] && c[1] > 2.0f * c[2];
+                const bool joint = c[0] > 0.5f && c[2] > 0.4f && c[0] > 2.0f * c[1];  // a cross drawn over the bone
+                if (bone || joint) return true;
+            }
+        return false;
+    };
+    std::size_t checked = 0, green = 0;
+    for (const auto& [a, b] : bones) {
+        if (glm::length(b - a) < 6.0f) continue;  // joints' crosses cover short bones' middles
+        const glm::vec2 middle = 0.5f * (a + b);
+        if (middle.x < 1 || middle.y < 1 || middle.x > float(width - 2) || middle.y > float(height - 2)) continue;
+        ++checked;
+        green += greenAt(int(middle.x), int(middle.y)) ? 1 : 0;
+    }
+    ASSERT_GT(checked, 8u);
+    EXPECT_EQ(green, checked) << "bone middles drawn in the overlay's colours";
+    // Far from every bone (over 8 pixels from each line segment) nothing changed.
+    const auto distanceToSegment = [](glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+        const glm::vec2 ab = b - a;
+        const float t = glm::dot(ab, ab) > 0.0f ? std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f) : 0.0f;
+        return glm::length(p - (a + t * ab));
+    };
+    std::size_t far = 0, changed = 0;
+    for (int y = 0; y < height; y += 3)
+        for (int x = 0; x < width; x += 3) {
+            const glm::vec2 p(float(x) + 0.5f, float(y) + 0.5f);
+            bool near = false;
+            for (const auto& [a, b] : bones) near = near || distanceToSegment(p, a, b) < 8.0f;
+            if (near) continue;
+            ++far;
+            for (int c = 0; c < 3; ++c) changed += drawn.color.at(x, y)[c] != plain.color.at(x, y)[c] ? 1 : 0;
+        }
+    EXPECT_GT(far, 1000u);
+    EXPECT_EQ(changed, 0u) << "the overlay drew away from the bones";
+}
+
 }  // namespace

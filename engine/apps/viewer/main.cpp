@@ -33,6 +33,8 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene, std:
     drawOptions.samples = options.samples;
     drawOptions.shadows = options.shadows;
     drawOptions.raycast = options.raycast;
+    drawOptions.skeletons = options.skeletons;
+    drawOptions.gpuSkinning = options.gpuSkinning;
     drawOptions.pixelError = options.pixelError;
     drawOptions.triangleBudget = std::size_t(options.triangleBudget);
 

@@ -46,6 +46,10 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.offline = true;
         } else if (argument == "--tessellate") {
             options.raycast = false;
+        } else if (argument == "--skeletons") {
+            options.skeletons = true;
+        } else if (argument == "--cpu-skinning") {
+            options.gpuSkinning = false;
         } else if (argument == "--shader-dir") {
             options.shaderDir = value();
         } else if (argument == "--plugin-path") {
@@ -100,6 +104,9 @@ control), or headless through OSMesa into an image.
                          draw at a lower resolution, without MSAA and with a smaller triangle
                          budget, until the view rests (default 100; 0: always full quality)
       --tessellate       draw shapes that offer GLSL ray-casting (spheres) as triangles
+      --skeletons        draw skinned characters' skeletons over the scene (the K key)
+      --cpu-skinning     draw skinned characters from their CPU-skinned triangles instead of
+                         skinning them in the vertex shader
       --exit-after N     window: draw N frames, then exit (with --screenshot: save the last)
       --screenshot OUT   window: the image --exit-after saves, and where the screenshot keys
                          write (default: viewer-NNNN.png in the current folder); it holds

@@ -38,6 +38,8 @@ struct Options {
     // MSAA and with a proportionally smaller triangle budget (0: always at full quality).
     double frameTimeTargetMs = kDefaultFrameTimeTargetMs;
     bool raycast = true;                           // false: --tessellate
+    bool skeletons = false;                        // --skeletons: the skeleton overlay (the K key)
+    bool gpuSkinning = true;                       // false: --cpu-skinning
     bool offline = false;                          // window: start in the offline (Embree) view
     std::optional<std::filesystem::path> shaderDir;
     std::vector<std::filesystem::path> pluginPaths;

@@ -81,7 +81,7 @@ const char* const kHelp[] = {
     "  C, SHIFT+C, 1-9  NEXT, PREVIOUS, N-TH SCENE CAMERA; 0: BACK TO IT",
     "  SPACE            PLAY / PAUSE",
     "  LEFT / RIGHT     STEP ONE FRAME; HOME / END: FIRST / LAST",
-    "  Z N B L          WIREFRAME, NORMALS, BOUNDS, LIGHTS",
+    "  Z N B L K        WIREFRAME, NORMALS, BOUNDS, LIGHTS, SKELETONS",
     "  H                SHADOWS;  M: MSAA ON / OFF;  T: RAY-CAST / TESSELLATED SPHERES",
     "  [ / ]            FINER / COARSER LEVEL OF DETAIL (HALF, TWICE THE PIXEL ERROR)",
     "  R                OFFLINE (EMBREE) VIEW, PROGRESSIVE",
@@ -98,6 +98,8 @@ public:
         drawOptions_.samples = options.samples;
         drawOptions_.shadows = options.shadows;
         drawOptions_.raycast = options.raycast;
+        drawOptions_.skeletons = options.skeletons;
+        drawOptions_.gpuSkinning = options.gpuSkinning;
         drawOptions_.pixelError = options.pixelError;
         drawOptions_.triangleBudget = std::size_t(options.triangleBudget);
         frame_ = scene.settings.frameStart;
@@ -305,6 +307,7 @@ private:
         if (drawOptions_.wireframe) flags += " WIRE";
         if (drawOptions_.normals) flags += " NORMALS";
         if (drawOptions_.bounds) flags += " BOUNDS";
+        if (drawOptions_.skeletons) flags += " SKELETON";
         if (drawOptions_.lights) flags += " LIGHTS";
         if (!drawOptions_.shadows) flags += " NOSHADOW";
         if (drawnSamples_ <= 1) flags += " NOMSAA";
@@ -462,6 +465,7 @@ private:
             case GLFW_KEY_Z: drawOptions_.wireframe = !drawOptions_.wireframe; break;
             case GLFW_KEY_N: drawOptions_.normals = !drawOptions_.normals; break;
             case GLFW_KEY_B: drawOptions_.bounds = !drawOptions_.bounds; break;
+            case GLFW_KEY_K: drawOptions_.skeletons = !drawOptions_.skeletons; break;
             case GLFW_KEY_L: drawOptions_.lights = !drawOptions_.lights; break;
             case GLFW_KEY_H: drawOptions_.shadows = !drawOptions_.shadows; break;
             case GLFW_KEY_T: drawOptions_.raycast = !drawOptions_.raycast; break;

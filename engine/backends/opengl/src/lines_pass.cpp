@@ -46,6 +46,33 @@ void addLightMarkers(const EvaluatedScene& scene, const std::vector<ShadowLight>
     }
 }
 
+// Each skinned shape's bones (RasterSkin::jointPositions: a line from each joint to its
+// parent) and a small cross at every joint, in world space.
+void addSkeletons(const EvaluatedScene& scene, std::vector<LineVertex>& world) {
+    const float size = scene.bounds.empty() ? 0.01f : 0.004f * glm::length(scene.bounds.extent());
+    const glm::vec3 bone(0.1f, 1.0f, 0.3f), joint(1.0f, 0.2f, 0.8f);
+    for (const Instance& instance : scene.instances) {
+        const RasterSkin* skin = rasterSkin(*instance.shape);
+        if (!skin) continue;
+        const std::span<const glm::vec3> joints = skin->jointPositions();
+        const std::span<const int> parents = skin->jointParents();
+        const auto at = [&](std::size_t j) { return glm::vec3(instance.worldFromLocal * glm::vec4(joints[j], 1.0f)); };
+        for (std::size_t j = 0; j < joints.size() && j < parents.size(); ++j) {
+            const glm::vec3 p = at(j);
+            if (parents[j] >= 0 && std::size_t(parents[j]) < joints.size()) {
+                world.push_back({at(std::size_t(parents[j])), bone});
+                world.push_back({p, bone});
+            }
+            for (int k = 0; k < 3; ++k) {
+                glm::vec3 d(0.0f);
+                d[k] = size;
+                world.push_back({p - d, joint});
+                world.push_back({p + d, joint});
+            }
+        }
+    }
+}
+
 }  // namespace
 
 LinesPass::LinesPass(const std::filesystem::path& shaderFolder) : program_(shaderFolder, "lines.vert.glsl", "lines.frag.glsl") {
@@ -99,7 +126,7 @@ void LinesPass::drawNormals(const EvaluatedScene& scene, const FrameCamera& came
 
 void LinesPass::draw(const EvaluatedScene& scene, const FrameCamera& camera, const std::vector<ShadowLight>& lights,
                      const DrawOptions& options, SceneResources& resources) {
-    if (!options.wireframe && !options.normals && !options.bounds && !options.lights) return;
+    if (!options.wireframe && !options.normals && !options.bounds && !options.lights && !options.skeletons) return;
     program_.use();
     program_.set("clipFromWorld", camera.clipFromWorld);
     if (options.wireframe) drawWireframe(scene, camera, resources);
@@ -112,13 +139,19 @@ void LinesPass::draw(const EvaluatedScene& scene, const FrameCamera& camera, con
             if (!b.empty()) addBoxEdges(b, world);
         }
     if (options.lights) addLightMarkers(scene, lights, world);
+    const std::size_t depthTested = world.size();
+    // Skeletons are inside their meshes: drawn over everything.
+    if (options.skeletons) addSkeletons(scene, world);
     if (!world.empty()) {
         program_.set("worldFromLocal", glm::mat4(1.0f));
         program_.set("skinned", false);
         glBindVertexArray(vao_);
         glBindBuffer(GL_ARRAY_BUFFER, buffer_);
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(world.size() * sizeof(LineVertex)), world.data(), GL_STREAM_DRAW);
-        glDrawArrays(GL_LINES, 0, GLsizei(world.size()));
+        glDrawArrays(GL_LINES, 0, GLsizei(depthTested));
+        glDisable(GL_DEPTH_TEST);
+        glDrawArrays(GL_LINES, GLint(depthTested), GLsizei(world.size() - depthTested));
+        glEnable(GL_DEPTH_TEST);
     }
     checkErrors("drawing overlays");
 }
