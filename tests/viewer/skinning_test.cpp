@@ -116,6 +116,25 @@ TEST_P(GpuSkinningAgreement, MatchesTheCpuSkinnedFrame) {
                 d.over, d.pixels, d.mean);
 }
 
+// The GPU-skinned frame covers the pixels the Embree renderer's pixel-centre rays hit on the
+// same frame's triangles, within the 0.5% of pixels the issue allows masks of any frame
+// (measured: no pixel differs for either). The shutter is closed: the viewer draws the
+// frame's own pose, the renderer would blur across the shutter.
+TEST_P(GpuSkinningAgreement, CoversWhatTheRendererSees) {
+    auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / GetParam(), engine_test::fullRegistry());
+    scene->settings.shutter = {};
+    const double time = 0.7;
+    engine::RenderSettings settings = scene->settings;
+    settings.samplesPerPixel = 1;
+    const engine::RenderResult embree = engine_test::renderScene(*scene, settings, {}, true, 0, time);
+    const Frame gpu = drawFresh(*scene, time, {});
+    ASSERT_EQ(gpu.mask.pixels.size(), embree.mask.pixels.size());
+    ASSERT_GT(covered(embree.mask), 2000u);
+    const std::size_t differing = differingMaskPixels(gpu.mask, embree.mask);
+    std::printf("%s: GPU-skinned mask vs Embree: %zu of %zu pixels differ\n", GetParam(), differing, gpu.mask.pixels.size());
+    EXPECT_LE(double(differing) / double(gpu.mask.pixels.size()), 0.005);
+}
+
 INSTANTIATE_TEST_SUITE_P(Characters, GpuSkinningAgreement, testing::Values("scenes/cesium-man.json", "tests/viewer/data/fox-skinned.json"));
 
 // A renderer that draws two poses uploads the second as its palette alone, and draws what a
