@@ -192,6 +192,86 @@ TEST(GpuSkinning, TheCharactersShapeHoldsItsTrianglesInItsBounds) {
     EXPECT_LE(glm::length(bounds.extent()), 1.5f * glm::length(exact.extent())) << "close around the triangles";
 }
 
+// A quad of two joints whose right edge joint 1 moves by (time, 0, 0): the extension's contract
+// from the backend's side, independent of the character plugin. Its triangles() are the
+// closed form, counted each time a backend asks for them.
+class StretchingQuadShape final : public engine::Shape, public engine::RasterSkin {
+public:
+    StretchingQuadShape(std::shared_ptr<const engine::SkinnedMeshRest> rest, float stretch, std::uint64_t topology, int& trianglesCalls)
+        : rest_(std::move(rest)), topology_(topology), calls_(trianglesCalls) {
+        palette_ = {glm::mat4(1.0f), glm::mat4(1.0f)};
+        palette_[1][3] = glm::vec4(stretch, 0.0f, 0.0f, 1.0f);
+        mesh_ = rest_->mesh;
+        for (std::size_t v = 0; v < mesh_.positions.size(); ++v)
+            if (rest_->joints[v].x == 1) mesh_.positions[v].x += stretch;
+        for (const glm::vec3& p : mesh_.positions) bounds_.extend(p);
+    }
+    engine::Bounds3 bounds() const override { return bounds_; }
+    std::uint64_t topologyId() const override { return topology_; }
+    const engine::TriangleMesh* triangles() const override {
+        ++calls_;
+        return &mesh_;
+    }
+    std::shared_ptr<const engine::SkinnedMeshRest> skinRest() const override { return rest_; }
+    std::span<const glm::mat4> skinPalette() const override { return palette_; }
+    std::span<const glm::vec3> jointPositions() const override { return joints_; }
+    std::span<const int> jointParents() const override { return parents_; }
+
+private:
+    std::shared_ptr<const engine::SkinnedMeshRest> rest_;
+    std::vector<glm::mat4> palette_;
+    std::vector<glm::vec3> joints_{{-0.5f, 0.0f, 0.0f}, {0.5f, 0.0f, 0.0f}};
+    std::vector<int> parents_{-1, 0};
+    engine::TriangleMesh mesh_;
+    engine::Bounds3 bounds_;
+    std::uint64_t topology_;
+    int& calls_;
+};
+
+class StretchingQuad final : public engine::Geometry {
+public:
+    StretchingQuad() {
+        auto rest = std::make_shared<engine::SkinnedMeshRest>();
+        rest->mesh.positions = {{-0.5f, 0.2f, 0.0f}, {0.5f, 0.2f, 0.0f}, {0.5f, 1.2f, 0.0f}, {-0.5f, 1.2f, 0.0f}};
+        rest->mesh.normals.assign(4, glm::vec3(0.0f, 0.0f, 1.0f));
+        rest->mesh.uvs = {{0.0f, 0.0f}, {1.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 1.0f}};
+        rest->mesh.indices = {0, 1, 2, 0, 2, 3};
+        rest->joints = {glm::u16vec4(0), glm::u16vec4(1), glm::u16vec4(1), glm::u16vec4(0)};
+        rest->weights.assign(4, glm::vec4(1.0f, 0.0f, 0.0f, 0.0f));
+        rest->paletteSize = 2;
+        rest_ = std::move(rest);
+    }
+    bool isAnimated() const override { return true; }
+    std::shared_ptr<const engine::Shape> evaluate(double time) const override {
+        return std::make_shared<StretchingQuadShape>(rest_, float(time), topology_, trianglesCalls);
+    }
+    mutable int trianglesCalls = 0;
+
+private:
+    std::shared_ptr<const engine::SkinnedMeshRest> rest_;
+    std::uint64_t topology_ = engine::newTopologyId();
+};
+
+// With GPU skinning the backend never asks a RasterSkin shape for its triangles (the CPU's
+// share of a frame is the palette), and covers what those triangles cover; without it, it
+// draws them. A backend that still called triangles() would cost the CPU the skinning it is
+// meant to save.
+TEST(GpuSkinning, AShapeSkinnedOnTheGpuIsNotAskedForItsTriangles) {
+    auto scene = engine::loadScene(kCesiumMan, engine_test::fullRegistry());
+    scene->settings.shutter = {};
+    const auto man = std::find(scene->geometryNames.begin(), scene->geometryNames.end(), "man");
+    ASSERT_NE(man, scene->geometryNames.end());
+    auto quad = std::make_shared<StretchingQuad>();
+    scene->geometries[std::size_t(man - scene->geometryNames.begin())] = quad;
+    const Frame rest = drawFresh(*scene, 0.0, {});
+    const Frame gpu = drawFresh(*scene, 0.6, {});
+    EXPECT_EQ(quad->trianglesCalls, 0);
+    const Frame cpu = drawFresh(*scene, 0.6, cpuSkinning());
+    EXPECT_GT(quad->trianglesCalls, 0);
+    EXPECT_GT(differingMaskPixels(rest.mask, cpu.mask), 1000u) << "the stretch must show, or this proves nothing";
+    EXPECT_LE(differingMaskPixels(gpu.mask, cpu.mask), 4u);
+}
+
 // The skeleton overlay draws its bones over the mesh: at the middle of every bone seen on
 // screen the frame with the overlay has the bone colour (green, over everything else; or the
 // magenta of a joint's cross that lies over it), and far

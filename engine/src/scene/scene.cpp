@@ -1,5 +1,6 @@
 // Evaluating the scene graph at a time: transforms, shapes, resolved materials and lights.
 
+#include <engine/raster.h>
 #include <engine/scene.h>
 
 #include <algorithm>
@@ -42,7 +43,11 @@ namespace {
 // shape, its triangles or the node name.
 std::size_t slotCount(const Shape& shape, const SceneNode& node) {
     std::size_t count = std::max<std::size_t>({1, shape.materials.size(), node.materials.size()});
-    if (const TriangleMesh* mesh = shape.triangles(); mesh && !mesh->faceMaterials.empty())
+    // A shape a rasterizer may skin (RasterSkin) has its face materials in its rest mesh too:
+    // asking it for triangles() would skin it on the CPU in every evaluation.
+    const RasterSkin* skin = rasterSkin(shape);
+    const std::shared_ptr<const SkinnedMeshRest> rest = skin ? skin->skinRest() : nullptr;
+    if (const TriangleMesh* mesh = rest ? &rest->mesh : shape.triangles(); mesh && !mesh->faceMaterials.empty())
         count = std::max<std::size_t>(count, *std::max_element(mesh->faceMaterials.begin(), mesh->faceMaterials.end()) + 1);
     return count;
 }
