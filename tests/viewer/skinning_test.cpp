@@ -88,8 +88,8 @@ engine::gl::DrawOptions cpuSkinning() {
 }
 
 // The same frame of a character, skinned in the vertex shader and from its triangles():
-// CesiumMan (vertex normals, skinned by their cofactors) and the Fox (no normals: face normals
-// of the posed triangles). The GPU evaluates the same blended matrix in float arithmetic, in
+// CesiumMan (vertex normals, skinned by their cofactors), the Fox (no normals: face normals
+// of the posed triangles) and a BVH figure (scenes/bvh-walk.json: bones bound rigidly). The GPU evaluates the same blended matrix in float arithmetic, in
 // another order, so the two differ by rounding alone. That leaves the masks equal but for a
 // few silhouette pixels, and colours within 2.5 levels but for a handful of pixels where
 // rounding moves a shadow-map depth test or the nearer of two touching triangles (measured,
@@ -118,7 +118,7 @@ TEST_P(GpuSkinningAgreement, MatchesTheCpuSkinnedFrame) {
 
 // The GPU-skinned frame covers the pixels the Embree renderer's pixel-centre rays hit on the
 // same frame's triangles, within the 0.5% of pixels the issue allows masks of any frame
-// (measured: no pixel differs for either). The shutter is closed: the viewer draws the
+// (measured: no pixel differs for the first two, one for the BVH figure). The shutter is closed: the viewer draws the
 // frame's own pose, the renderer would blur across the shutter.
 TEST_P(GpuSkinningAgreement, CoversWhatTheRendererSees) {
     auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / GetParam(), engine_test::fullRegistry());
@@ -135,7 +135,8 @@ TEST_P(GpuSkinningAgreement, CoversWhatTheRendererSees) {
     EXPECT_LE(double(differing) / double(gpu.mask.pixels.size()), 0.005);
 }
 
-INSTANTIATE_TEST_SUITE_P(Characters, GpuSkinningAgreement, testing::Values("scenes/cesium-man.json", "tests/viewer/data/fox-skinned.json"));
+INSTANTIATE_TEST_SUITE_P(Characters, GpuSkinningAgreement, testing::Values("scenes/cesium-man.json", "tests/viewer/data/fox-skinned.json",
+                                                                                "scenes/bvh-walk.json"));
 
 // A renderer that draws two poses uploads the second as its palette alone, and draws what a
 // fresh renderer draws at that time: a palette left from the first pose fails both checks.
