@@ -15,6 +15,7 @@
 #include "animation_jobs.h"
 #include "bvh_import.h"
 #include "gltf_import.h"
+#include "gltf_texture.h"
 
 #include <engine/error.h>
 #include <engine/geometry.h>
@@ -203,18 +204,27 @@ int clipIndex(const engine::Properties& properties, const std::string& key, cons
     return clip;
 }
 
-std::vector<std::shared_ptr<const engine::Material>> createMaterials(const CharacterAsset& asset, const engine::Properties& properties,
-                                                                     engine::HostServices& services) {
+// Each material a "diffuse" one; a base colour texture is a "gltf_texture" of the file.
+std::vector<std::shared_ptr<const engine::Material>> createMaterials(const CharacterAsset& asset, const std::filesystem::path& file,
+                                                                     const engine::Properties& properties, engine::HostServices& services) {
     const engine::Value* fileValue = properties.getValue("file");
     const engine::FileLoc loc = fileValue ? fileValue->loc() : properties.loc();
     std::vector<std::shared_ptr<const engine::Material>> materials;
     for (const MaterialDescription& description : asset.materials) {
         const glm::vec3& c = description.baseColor;
+        engine::Value albedo = engine::Value::makeArray(
+            {engine::Value::makeNumber(c.r, loc), engine::Value::makeNumber(c.g, loc), engine::Value::makeNumber(c.b, loc)}, loc);
+        if (description.baseColorTexture >= 0) {
+            engine::Value texture = engine::Value::makeObject(loc);
+            texture.set("type", engine::Value::makeString("gltf_texture", loc), loc);
+            texture.set("file", engine::Value::makeString(std::filesystem::absolute(file).string(), loc), loc);
+            texture.set("texture", engine::Value::makeNumber(description.baseColorTexture, loc), loc);
+            texture.set("factor", std::move(albedo), loc);
+            albedo = std::move(texture);
+        }
         const engine::Properties parameters =
             engine::Properties(engine::Value::makeObject(loc), properties.keyPath("file") + "#" + description.name, properties.baseDir())
-                .with("albedo", engine::Value::makeArray({engine::Value::makeNumber(c.r, loc), engine::Value::makeNumber(c.g, loc),
-                                                          engine::Value::makeNumber(c.b, loc)},
-                                                         loc));
+                .with("albedo", std::move(albedo));
         materials.push_back(services.create<engine::Material>("diffuse", parameters));
     }
     return materials;
@@ -288,7 +298,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
             motion.crossFade = std::pair<double, double>(fade->x, fade->y);
         }
     }
-    auto materials = createMaterials(asset, properties, services);
+    auto materials = createMaterials(asset, file, properties, services);
     return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
 }
 
@@ -296,6 +306,8 @@ void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
         "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
         &createCharacter);
+    registrar.add<engine::Texture>("gltf_texture", "a glTF file's texture times a colour, with its sampler's wrap modes {file, texture, factor}",
+                                   &createGltfTexture);
 }
 
 }  // namespace

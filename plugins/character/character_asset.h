@@ -106,9 +106,11 @@ struct SkinnedMesh {
 };
 
 // A material as the file describes it, mapped onto the engine's "diffuse" material.
+// baseColorTexture is the glTF texture whose image multiplies baseColor, or -1.
 struct MaterialDescription {
     std::string name;
     glm::vec3 baseColor{1.0f};
+    int baseColorTexture = -1;
 };
 
 struct CharacterAsset {

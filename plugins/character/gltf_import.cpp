@@ -5,10 +5,13 @@
 #include "gltf_import.h"
 
 #include <engine/error.h>
+#include <engine/image.h>
 
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
+// External images are read by readGltfTexture(), through the engine's image I/O.
+#define TINYGLTF_NO_EXTERNAL_IMAGE
 #include <tiny_gltf.h>
 
 #include <cmath>
@@ -27,14 +30,31 @@ namespace fs = std::filesystem;
 // Accessors without a buffer view (all zeros) are refused past this many elements before allocating.
 constexpr std::size_t kMaxElements = std::size_t(1) << 26;
 
-// Images are not decoded: only base colour factors reach the engine's materials.
-bool skipImage(tinygltf::Image*, int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Images are decoded only when a texture is made (readGltfTexture). tinygltf hands over the
+// bytes of data URIs here, which are kept as they are; those of buffer views stay in the buffer
+// (tinygltf passes them without checking that the view fits in its buffer).
+bool keepEncodedImage(tinygltf::Image* image, int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+    if (image->bufferView < 0) {
+        image->image.assign(bytes, bytes + size);
+        image->as_is = true;
+    }
     return true;
 }
 
 std::string lowercase(std::string text) {
     for (char& c : text) c = char(std::tolower(static_cast<unsigned char>(c)));
     return text;
+}
+
+// The image of texture `texture`, after checking that both exist; throws engine::Error naming them.
+const tinygltf::Image& textureImage(const tinygltf::Model& model, int texture) {
+    if (texture < 0 || std::size_t(texture) >= model.textures.size())
+        throw engine::Error("texture " + std::to_string(texture) + " does not exist (the file has " + std::to_string(model.textures.size()) + ")");
+    const int source = model.textures[std::size_t(texture)].source;
+    if (source < 0 || std::size_t(source) >= model.images.size())
+        throw engine::Error("texture " + std::to_string(texture) + ": image " + std::to_string(source) + " does not exist (the file has " +
+                            std::to_string(model.images.size()) + ")");
+    return model.images[std::size_t(source)];
 }
 
 class Importer {
@@ -199,6 +219,17 @@ private:
                 description.name = m.name.empty() ? "material " + std::to_string(material) : m.name;
                 const std::vector<double>& factor = m.pbrMetallicRoughness.baseColorFactor;
                 if (factor.size() >= 3) description.baseColor = {float(factor[0]), float(factor[1]), float(factor[2])};
+                const tinygltf::TextureInfo& texture = m.pbrMetallicRoughness.baseColorTexture;
+                if (texture.index >= 0) {
+                    const std::string element = "material " + std::to_string(material) + " baseColorTexture";
+                    try {
+                        textureImage(model_, texture.index);
+                    } catch (const engine::Error& e) {
+                        fail(element, e.what());
+                    }
+                    if (texture.texCoord != 0) fail(element, "uses TEXCOORD_" + std::to_string(texture.texCoord) + "; only TEXCOORD_0 is imported");
+                    description.baseColorTexture = texture.index;
+                }
             }
             asset_.materials.push_back(description);
         }
@@ -432,11 +463,9 @@ private:
     std::map<std::uint32_t, std::uint32_t> morphTargetsOfJoint_;  // morph target count of each mesh node
 };
 
-}  // namespace
-
-CharacterAsset importGltf(const fs::path& file) {
+tinygltf::Model loadModel(const fs::path& file) {
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(&skipImage, nullptr);
+    loader.SetImageLoader(&keepEncodedImage, nullptr);
     tinygltf::Model model;
     std::string error, warning;
     const bool binary = lowercase(file.extension().string()) == ".glb";
@@ -446,7 +475,68 @@ CharacterAsset importGltf(const fs::path& file) {
         while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
         throw engine::Error(file.string() + ": not a valid glTF 2.0 file: " + (error.empty() ? "unknown problem" : error));
     }
+    return model;
+}
+
+TextureWrap wrapMode(int mode, const std::string& element) {
+    switch (mode) {
+    case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureWrap::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureWrap::MirroredRepeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureWrap::ClampToEdge;
+    default: throw engine::Error(element + ": unknown wrap mode " + std::to_string(mode));
+    }
+}
+
+// The reader for an embedded image's MIME type: glTF allows PNG and JPEG.
+std::string imageFormat(const std::string& mimeType, const std::string& element) {
+    if (mimeType == "image/png") return "png";
+    if (mimeType == "image/jpeg") return "jpg";
+    throw engine::Error(element + ": MIME type \"" + mimeType + "\" is not supported (image/png and image/jpeg are)");
+}
+
+}  // namespace
+
+CharacterAsset importGltf(const fs::path& file) {
+    const tinygltf::Model model = loadModel(file);
     return Importer(file, model).run();
+}
+
+GltfTextureImage readGltfTexture(const fs::path& file, int texture) {
+    const tinygltf::Model model = loadModel(file);
+    const std::string prefix = file.string() + ": ";
+    try {
+        const tinygltf::Image& image = textureImage(model, texture);
+        const int source = model.textures[std::size_t(texture)].source;
+        const std::string element = "texture " + std::to_string(texture) + " image " + std::to_string(source);
+        GltfTextureImage result;
+        if (const int sampler = model.textures[std::size_t(texture)].sampler; sampler >= 0) {
+            const std::string samplerElement = "texture " + std::to_string(texture) + " sampler " + std::to_string(sampler);
+            if (std::size_t(sampler) >= model.samplers.size()) throw engine::Error(samplerElement + ": does not exist");
+            result.wrapS = wrapMode(model.samplers[std::size_t(sampler)].wrapS, samplerElement + " wrapS");
+            result.wrapT = wrapMode(model.samplers[std::size_t(sampler)].wrapT, samplerElement + " wrapT");
+        }
+        if (image.bufferView >= 0) {
+            const tinygltf::BufferView& view = model.bufferViews[std::size_t(image.bufferView)];  // tinygltf checked the index
+            const tinygltf::Buffer& buffer = model.buffers[std::size_t(view.buffer)];
+            if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+                throw engine::Error(element + ": buffer view " + std::to_string(image.bufferView) + " lies past the end of its buffer: truncated?");
+            result.image = engine::readImageFromMemory({buffer.data.data() + view.byteOffset, view.byteLength}, imageFormat(image.mimeType, element),
+                                                       prefix + element);
+        } else if (image.as_is) {
+            result.image = engine::readImageFromMemory(image.image, imageFormat(image.mimeType, element), prefix + element);
+        } else {
+            // An external file, relative to the glTF file; its errors name it.
+            try {
+                result.image = engine::readImage(file.parent_path() / tinygltf::dlib::urldecode(image.uri));
+            } catch (const engine::Error& e) {
+                throw engine::Error(element + ": " + e.what());
+            }
+        }
+        return result;
+    } catch (const engine::Error& e) {
+        const std::string message = e.what();
+        throw engine::Error(message.starts_with(prefix) ? message : prefix + message);
+    }
 }
 
 }  // namespace character

@@ -4,6 +4,9 @@
 // only gltf_import.cpp includes: it is heavy to compile.
 
 #include "character_asset.h"
+#include "gltf_texture.h"
+
+#include <engine/image.h>
 
 #include <filesystem>
 
@@ -16,5 +19,19 @@ namespace character {
 // value that is not finite, times that do not increase) throws engine::Error naming the file
 // and the element ("animation 0 sampler 1: ...").
 CharacterAsset importGltf(const std::filesystem::path& file);
+
+// The image of a glTF texture, decoded to linear light through the engine's image I/O
+// (engine::readImage, engine::readImageFromMemory: the size limits of <engine/image.h>),
+// and its sampler's wrap modes (repeat without a sampler).
+struct GltfTextureImage {
+    engine::Image image;
+    TextureWrap wrapS = TextureWrap::Repeat;
+    TextureWrap wrapT = TextureWrap::Repeat;
+};
+// Texture `texture` of the file: its image embedded in a buffer view, in a data URI, or in a
+// file beside the glTF file (PNG or JPEG). Throws engine::Error naming the glTF file and the
+// texture, image or sampler: no such texture or image, an unknown wrap mode or MIME type, a
+// missing or undecodable image file.
+GltfTextureImage readGltfTexture(const std::filesystem::path& file, int texture);
 
 }  // namespace character

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace character_test {
 
@@ -37,6 +38,33 @@ inline std::shared_ptr<engine::Geometry> createCharacter(const std::string& json
     engine::BasicHostServices services(registry());
     const engine::Properties properties(engine::parseJson(json, "test.json"), "geometry", CHARACTER_TEST_DATA);
     return std::static_pointer_cast<engine::Geometry>(registry().create(engine::Category::Geometry, properties, services));
+}
+
+// Standard base64 (RFC 4648), characters outside the alphabet skipped: the tests' own decoder
+// for glTF data URIs.
+inline std::vector<unsigned char> decodeBase64(const std::string& text) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+') return 62;
+        if (c == '/') return 63;
+        return -1;
+    };
+    std::vector<unsigned char> out;
+    unsigned bits = 0;
+    int count = 0;
+    for (char c : text) {
+        const int v = value(c);
+        if (v < 0) continue;
+        bits = (bits << 6) | unsigned(v);
+        count += 6;
+        if (count >= 8) {
+            count -= 8;
+            out.push_back(static_cast<unsigned char>((bits >> count) & 0xffu));
+        }
+    }
+    return out;
 }
 
 }  // namespace character_test

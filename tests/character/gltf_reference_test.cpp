@@ -1,5 +1,5 @@
 // Skinned vertex positions of the "character" geometry against an independent reference: this
-// file reads the glTF JSON itself (nlohmann-json and its own base64 decoder, not tinygltf), and
+// file reads the glTF JSON itself (nlohmann-json and the tests' own base64 decoder, not tinygltf), and
 // applies the glTF 2.0 formulas in double precision with recursion over the node tree, where
 // the plugin uses floats, flat arrays and one forward pass:
 //
@@ -23,31 +23,7 @@
 namespace {
 
 using json = nlohmann::json;
-
-std::vector<unsigned char> decodeBase64(const std::string& text) {
-    auto value = [](char c) -> int {
-        if (c >= 'A' && c <= 'Z') return c - 'A';
-        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-        if (c >= '0' && c <= '9') return c - '0' + 52;
-        if (c == '+') return 62;
-        if (c == '/') return 63;
-        return -1;
-    };
-    std::vector<unsigned char> out;
-    unsigned bits = 0;
-    int count = 0;
-    for (char c : text) {
-        const int v = value(c);
-        if (v < 0) continue;
-        bits = (bits << 6) | unsigned(v);
-        count += 6;
-        if (count >= 8) {
-            count -= 8;
-            out.push_back(static_cast<unsigned char>((bits >> count) & 0xffu));
-        }
-    }
-    return out;
-}
+using character_test::decodeBase64;
 
 // A glTF file with data-URI buffers, read the plain way.
 class ReferenceGltf {

@@ -255,3 +255,75 @@ TEST(ImageTexture, TheCacheDropsTheLeastRecentlyUsedTexturesPastItsLimit) {
 }
 
 }  // namespace
+
+namespace {
+
+std::vector<unsigned char> bytesOf(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// CRC-32 (ISO-HDLC, as PNG chunks use it), bit by bit.
+std::uint32_t crc32(const unsigned char* data, std::size_t size) {
+    std::uint32_t crc = 0xffffffffu;
+    for (std::size_t i = 0; i < size; ++i) {
+        crc ^= data[i];
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+// An image embedded in another file decodes as the same bytes read from a file do, in PNG and
+// JPEG; bytes that are no image, and a header past the size limits, are errors naming the source.
+TEST(ImageFiles, DecodingFromMemoryMatchesReadingTheFile) {
+    TempDir dir;
+    Image colour(37, 21, 3);
+    for (int y = 0; y < colour.height; ++y)
+        for (int x = 0; x < colour.width; ++x)
+            for (int c = 0; c < 3; ++c) colour.at(x, y)[c] = float((x * 7 + y * 13 + c * 29) % 64) / 63.0f;
+    for (const char* extension : {"png", "jpg"}) {
+        const std::filesystem::path file = dir.path() / (std::string("colour.") + extension);
+        writeImage(file, colour);
+        const Image fromFile = readImage(file);
+        const Image fromMemory = readImageFromMemory(bytesOf(file), extension, "embedded");
+        ASSERT_EQ(fromMemory.width, colour.width) << extension;
+        ASSERT_EQ(fromMemory.height, colour.height) << extension;
+        ASSERT_EQ(fromMemory.channels, fromFile.channels) << extension;
+        EXPECT_EQ(fromMemory.pixels, fromFile.pixels) << extension;
+        // The lossless 8-bit file gives back the linear values written, within its
+        // quantisation: decoded from sRGB.
+        if (std::string(extension) == "png") {
+            for (int x = 0; x < colour.width; ++x) EXPECT_NEAR(fromMemory.at(x, 4)[1], colour.at(x, 4)[1], 4e-3f) << x;
+        }
+    }
+
+    const std::string noImage = "not an image at all";
+    const std::vector<unsigned char> garbage(noImage.begin(), noImage.end());
+    try {
+        readImageFromMemory(garbage, "png", "model.glb: image 3");
+        ADD_FAILURE() << "garbage decoded";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("model.glb: image 3"), std::string::npos) << e.what();
+    }
+
+    // The same PNG with a header claiming 100000 x 100000 pixels (its CRC made right): refused
+    // from the header, before the pixels are allocated.
+    writeImage(dir.path() / "small.png", colour);
+    std::vector<unsigned char> huge = bytesOf(dir.path() / "small.png");
+    ASSERT_GT(huge.size(), 33u);
+    for (const std::size_t at : {std::size_t(16), std::size_t(20)}) {  // IHDR width, height (big-endian)
+        const std::uint32_t side = 100000;
+        for (int i = 0; i < 4; ++i) huge[at + std::size_t(i)] = static_cast<unsigned char>(side >> (24 - 8 * i));
+    }
+    const std::uint32_t crc = crc32(huge.data() + 12, 17);  // chunk type and data
+    for (int i = 0; i < 4; ++i) huge[29 + std::size_t(i)] = static_cast<unsigned char>(crc >> (24 - 8 * i));
+    try {
+        readImageFromMemory(huge, "png", "huge.glb: image 0");
+        ADD_FAILURE() << "a 100000 x 100000 image was decoded";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("huge.glb: image 0"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("exceeds the limit"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,12 @@ ENGINE_API ImageTile readImageTile(const std::filesystem::path& path, const std:
 
 // Reads any format OIIO knows, converted to linear float (8/16-bit sRGB files are decoded).
 ENGINE_API Image readImage(const std::filesystem::path& path);
+// Decodes an image file held in memory (an image embedded in another file: a glTF buffer view
+// or data URI) as readImage(path) decodes a file: to linear float, 8/16-bit sRGB decoded, the
+// header's size checked against the limits above before the pixels are allocated. `format` is
+// the extension of the file type ("png", "jpg", "jpeg", "exr", ...): it picks the reader. `name`
+// says in error messages where the bytes came from ("Fox.glb: image 0"). Throws engine::Error.
+ENGINE_API Image readImageFromMemory(std::span<const unsigned char> encoded, const std::string& format, const std::string& name);
 // Reads an image that holds data rather than colour (height maps, masks): the values as
 // stored, integer formats scaled to [0, 1], whatever colour space the file claims.
 ENGINE_API Image readDataImage(const std::filesystem::path& path);

@@ -5,6 +5,7 @@
 #include "image/image_read.h"
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
@@ -218,51 +219,56 @@ struct StoredImage {
     int alphaChannel = -1;
 };
 
-// Opens an image file whose header sizes (its pixels' with their channels and, for a tile, the
-// whole picture's) are within the limits, checked before anything is allocated; errors name
-// the file. `config` goes to the reader's open (OIIO's open-time configuration hints).
-std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
-    std::error_code error;  // a name the system refuses (too long) is not found either
-    if (!std::filesystem::exists(path, error)) throw Error(path.string() + ": file not found");
-    auto in = OIIO::ImageInput::open(path.string(), config);
-    if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
+// Checks an opened image's header sizes (its pixels' with their channels and, for a tile, the
+// whole picture's) against the limits, before anything is allocated; errors name `name`.
+std::unique_ptr<OIIO::ImageInput> checkedSizes(std::unique_ptr<OIIO::ImageInput> in, const std::string& name) {
     const OIIO::ImageSpec& spec = in->spec();
     try {
         checkImageSize(spec.width, spec.height, spec.nchannels);
         checkImageSize(spec.full_width, spec.full_height);
     } catch (const Error& e) {
-        throw Error(path.string() + ": " + e.what());
+        throw Error(name + ": " + e.what());
     }
     return in;
 }
 
+// Opens an image file whose header sizes are within the limits; errors name the file.
+// `config` goes to the reader's open (OIIO's open-time configuration hints).
+std::unique_ptr<OIIO::ImageInput> openImage(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
+    std::error_code error;  // a name the system refuses (too long) is not found either
+    if (!std::filesystem::exists(path, error)) throw Error(path.string() + ": file not found");
+    auto in = OIIO::ImageInput::open(path.string(), config);
+    if (!in) throw Error(path.string() + ": cannot read image: " + OIIO::geterror());
+    return checkedSizes(std::move(in), path.string());
+}
+
 // Every channel of an opened image as floats (integer formats scaled to [0, 1]).
-Image readPixels(OIIO::ImageInput& in, const std::filesystem::path& path) {
+Image readPixels(OIIO::ImageInput& in, const std::string& name) {
     const OIIO::ImageSpec& spec = in.spec();
     Image image(spec.width, spec.height, spec.nchannels);
     image.channelNames = spec.channelnames;
     if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-        throw Error(path.string() + ": cannot read image: " + in.geterror());
+        throw Error(name + ": cannot read image: " + in.geterror());
     return image;
 }
 
-StoredImage readStored(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
-    const std::unique_ptr<OIIO::ImageInput> in = openImage(path, config);
-    const OIIO::ImageSpec& spec = in->spec();
+// The pixels of an opened image and what its header says of them.
+StoredImage readStored(OIIO::ImageInput& in, const std::string& name) {
+    const OIIO::ImageSpec& spec = in.spec();
     StoredImage stored;
-    stored.image = readPixels(*in, path);
+    stored.image = readPixels(in, name);
     stored.integer = !spec.format.is_floating_point();
     stored.colorSpace = spec.get_string_attribute("oiio:ColorSpace", stored.integer ? "sRGB" : "Linear");
     stored.alphaChannel = spec.alpha_channel;
     return stored;
 }
 
-}  // namespace
+StoredImage readStored(const std::filesystem::path& path, const OIIO::ImageSpec* config = nullptr) {
+    return readStored(*openImage(path, config), path.string());
+}
 
-Image readImage(const std::filesystem::path& path) { return readImage(path, OIIO::ImageSpec()); }
-
-Image readImage(const std::filesystem::path& path, const OIIO::ImageSpec& config) {
-    StoredImage stored = readStored(path, &config);
+// Colour channels of integer files that are not declared linear are sRGB-encoded: decoded here.
+Image toLinear(StoredImage stored) {
     Image& image = stored.image;
     if (stored.integer && stored.colorSpace != "Linear") {
         for (std::size_t i = 0; i < image.pixels.size(); ++i) {
@@ -275,6 +281,20 @@ Image readImage(const std::filesystem::path& path, const OIIO::ImageSpec& config
     return std::move(stored.image);
 }
 
+}  // namespace
+
+Image readImage(const std::filesystem::path& path) { return readImage(path, OIIO::ImageSpec()); }
+
+Image readImage(const std::filesystem::path& path, const OIIO::ImageSpec& config) { return toLinear(readStored(path, &config)); }
+
+Image readImageFromMemory(std::span<const unsigned char> encoded, const std::string& format, const std::string& name) {
+    OIIO::Filesystem::IOMemReader reader(encoded.data(), encoded.size());
+    // The reader is chosen by the extension of the name it is given; the bytes come from `reader`.
+    auto in = OIIO::ImageInput::open("memory." + format, nullptr, &reader);
+    if (!in) throw Error(name + ": cannot decode the " + format + " image: " + OIIO::geterror());
+    return toLinear(readStored(*checkedSizes(std::move(in), name), name));
+}
+
 Image readDataImage(const std::filesystem::path& path) { return std::move(readStored(path).image); }
 
 ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std::string>& attributeNames) {
@@ -283,7 +303,7 @@ ImageTile readImageTile(const std::filesystem::path& path, const std::vector<std
     ImageTile tile;
     tile.window = {spec.x - spec.full_x, spec.y - spec.full_y, spec.width, spec.height};
     tile.fullWidth = spec.full_width, tile.fullHeight = spec.full_height;
-    tile.image = readPixels(*in, path);
+    tile.image = readPixels(*in, path.string());
     for (const std::string& name : attributeNames) tile.attributes.emplace_back(name, spec.get_string_attribute(name));
     return tile;
 }
