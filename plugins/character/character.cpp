@@ -5,6 +5,7 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
+//   {"type": "character", "file": "RiggedFigure.glb", "motion": "131_01.bvh", "joint_map": "cmu-131.json"}
 //
 // Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
 // the CPU. All shapes of one character share a topology id, so the Embree backend refits its
@@ -16,6 +17,7 @@
 #include "bvh_import.h"
 #include "gltf_import.h"
 #include "gltf_texture.h"
+#include "retarget.h"
 
 #include <engine/error.h>
 #include <engine/geometry.h>
@@ -268,10 +270,39 @@ std::string lowercase(std::string text) {
     return text;
 }
 
+// "motion" and "joint_map": the BVH capture retargeted onto the glTF skeleton, added as a clip
+// named after the capture file. Returns its index.
+int addRetargetedMotion(CharacterAsset& asset, const engine::Properties& properties, const std::filesystem::path& file, float metresPerUnit) {
+    const std::filesystem::path motionFile = properties.getPath("motion");
+    if (lowercase(motionFile.extension().string()) != ".bvh") throw properties.error("motion", motionFile.string() + ": expected a .bvh motion capture");
+    const std::filesystem::path mapFile = properties.getPath("joint_map");
+    CharacterAsset capture;
+    try {
+        capture = importBvh(motionFile, metresPerUnit);
+    } catch (const engine::Error& e) {
+        throw properties.error("motion", e.what());
+    }
+    std::vector<JointPair> pairs;
+    try {
+        pairs = resolveJointMap(readJointMap(mapFile), capture.skeleton, motionFile.filename().string(), asset.skeleton, file.filename().string());
+    } catch (const engine::Error& e) {
+        throw properties.error("joint_map", e.what());
+    }
+    Retargeting retargeting;
+    try {
+        retargeting = alignRestPoses(capture.skeleton, asset.skeleton, std::move(pairs));
+    } catch (const engine::Error& e) {
+        throw properties.error("joint_map", mapFile.string() + ": " + e.what());
+    }
+    asset.clips.push_back(retargetClip(retargeting, capture.skeleton, capture.clips.front(), asset.skeleton, motionFile.stem().string()));
+    return int(asset.clips.size()) - 1;
+}
+
 std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& properties, engine::HostServices& services) {
     const std::filesystem::path file = properties.getPath("file");
     const bool bvh = lowercase(file.extension().string()) == ".bvh";
-    const float metresPerUnit = bvh ? properties.get<float>("bvh_unit", kCmuMetresPerUnit, engine::Range::positive()) : 1.0f;
+    const bool retargeted = properties.has("motion");
+    const float metresPerUnit = bvh || retargeted ? properties.get<float>("bvh_unit", kCmuMetresPerUnit, engine::Range::positive()) : 1.0f;
     CharacterAsset asset;
     try {
         asset = bvh ? importBvh(file, metresPerUnit) : importGltf(file);
@@ -282,8 +313,14 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
         throw properties.error("file", e.what());
     }
     if (asset.meshes.empty()) throw properties.error("file", file.string() + " has no mesh");
+    int retargetedClip = -1;
+    if (retargeted) {
+        if (bvh) throw properties.error("motion", "retargets a capture onto a glTF character; a .bvh \"file\" plays its own capture");
+        retargetedClip = addRetargetedMotion(asset, properties, file, metresPerUnit);
+    }
     Motion motion;
     if (properties.has("animation")) motion.clip = clipIndex(properties, "animation", asset, file.string());
+    else if (retargetedClip >= 0) motion.clip = retargetedClip;
     else if (!asset.clips.empty()) motion.clip = 0;
     motion.playback.speed = properties.get<float>("speed", 1.0f, engine::Range{-1000.0, 1000.0});
     motion.playback.loop = properties.get<bool>("loop", true);
@@ -304,7 +341,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, motion, joint_map}",
         &createCharacter);
     registrar.add<engine::Texture>("gltf_texture", "a glTF file's texture times a colour, with its sampler's wrap modes {file, texture, factor}",
                                    &createGltfTexture);
