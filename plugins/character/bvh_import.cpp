@@ -12,13 +12,6 @@ namespace character {
 
 namespace {
 
-enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
-
-struct BvhJoint {
-    std::vector<BvhChannel> channels;
-    std::size_t firstValue = 0;  // of its channels in a frame line
-};
-
 // Splits the text into whitespace-separated tokens (CR counts as whitespace, so CRLF, LF and
 // mixed files read alike), keeping each token's line.
 class Tokens {
@@ -85,9 +78,9 @@ private:
 
 class BvhParser {
 public:
-    BvhParser(Tokens& tokens, float metresPerUnit) : tokens_(tokens), scale_(metresPerUnit) {}
+    explicit BvhParser(Tokens& tokens) : tokens_(tokens) {}
 
-    CharacterAsset run(const std::string& clipName) {
+    BvhMotion run() {
         tokens_.expect("HIERARCHY");
         tokens_.expect("ROOT");
         parseJoint(-1, 0);
@@ -105,18 +98,21 @@ public:
         if (channelCount_ == 0 || frameCount > kMaxBvhValues / channelCount_)
             tokens_.fail(std::to_string(frameCount) + " frames of " + std::to_string(channelCount_) + " channels: more than the " +
                          std::to_string(kMaxBvhValues) + " values supported, or no channels");
-        return buildAsset(clipName, readFrames(frameCount), frameCount, frameTime);
+        motion_.frames = frameCount;
+        motion_.frameTime = frameTime;
+        motion_.values = readFrames(frameCount);
+        return std::move(motion_);
     }
 
 private:
     static constexpr int kMaxDepth = 256;
 
-    // "OFFSET x y z": a joint's position in its parent's frame, in metres.
+    // "OFFSET x y z": a joint's position in its parent's frame.
     glm::vec3 offset() {
         tokens_.expect("OFFSET");
         glm::vec3 value;
         for (int c = 0; c < 3; ++c) value[c] = tokens_.number();
-        return value * scale_;
+        return value;
     }
 
     void parseJoint(int parent, int depth) {
@@ -124,11 +120,11 @@ private:
         const std::string name(tokens_.next());
         const int index = addJoint(name, parent);
         tokens_.expect("{");
-        asset_.skeleton.rest[std::size_t(index)].translation = offset();
+        motion_.joints[std::size_t(index)].offset = offset();
         tokens_.expect("CHANNELS");
         const float count = tokens_.number();
         if (!(count >= 0.0f && count <= 6.0f && count == std::floor(count))) tokens_.fail("a joint has 0 to 6 channels");
-        BvhJoint& joint = joints_[std::size_t(index)];
+        BvhJoint& joint = motion_.joints[std::size_t(index)];
         joint.firstValue = channelCount_;
         for (int c = 0; c < int(count); ++c) joint.channels.push_back(channel(tokens_.next()));
         channelCount_ += joint.channels.size();
@@ -140,8 +136,9 @@ private:
             } else if (token == "End") {
                 tokens_.expect("Site");
                 const int end = addJoint(name + " end", index);
+                motion_.joints[std::size_t(end)].endSite = true;
                 tokens_.expect("{");
-                asset_.skeleton.rest[std::size_t(end)].translation = offset();
+                motion_.joints[std::size_t(end)].offset = offset();
                 tokens_.expect("}");
             } else {
                 tokens_.fail("expected \"JOINT\", \"End Site\" or \"}\", found \"" + std::string(token) + "\"");
@@ -150,12 +147,8 @@ private:
     }
 
     int addJoint(const std::string& name, int parent) {
-        Skeleton& skeleton = asset_.skeleton;
-        skeleton.names.push_back(name);
-        skeleton.parents.push_back(parent);
-        skeleton.rest.push_back(JointTransform{});
-        joints_.push_back({});
-        return int(skeleton.size()) - 1;
+        motion_.joints.push_back({name, parent});
+        return int(motion_.joints.size()) - 1;
     }
 
     BvhChannel channel(std::string_view token) const {
@@ -196,62 +189,79 @@ private:
         return values;
     }
 
-    CharacterAsset buildAsset(const std::string& clipName, const std::vector<float>& values, std::size_t frameCount, float frameTime) {
-        Clip& clip = asset_.clips.emplace_back();
-        clip.name = clipName;
-        clip.start = 0.0f;
-        clip.end = float(double(frameCount - 1) * frameTime);
-        for (std::size_t f = 0; f < frameCount; ++f) clip.times.push_back(float(double(f) * frameTime));
-        const auto keys = std::uint32_t(frameCount);
-        for (std::size_t j = 0; j < joints_.size(); ++j) {
-            const BvhJoint& joint = joints_[j];
-            bool hasPosition = false, hasRotation = false;
-            for (BvhChannel c : joint.channels) (c <= BvhChannel::Zposition ? hasPosition : hasRotation) = true;
-            if (hasPosition) {
-                clip.channels.push_back({std::uint32_t(j), ChannelTarget::Translation, Interpolation::Linear, 0, keys, std::uint32_t(clip.values.size())});
-                for (std::size_t f = 0; f < frameCount; ++f) {
-                    glm::vec3 t = asset_.skeleton.rest[j].translation;
-                    for (std::size_t c = 0; c < joint.channels.size(); ++c)
-                        if (joint.channels[c] <= BvhChannel::Zposition)
-                            t[int(joint.channels[c])] += scale_ * values[f * channelCount_ + joint.firstValue + c];
-                    clip.values.push_back(glm::vec4(t, 0.0f));
-                }
-            }
-            if (hasRotation) {
-                clip.channels.push_back({std::uint32_t(j), ChannelTarget::Rotation, Interpolation::Linear, 0, keys, std::uint32_t(clip.values.size())});
-                for (std::size_t f = 0; f < frameCount; ++f) {
-                    // In the order listed: "Zrotation Yrotation Xrotation" is R = Rz Ry Rx.
-                    glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
-                    for (std::size_t c = 0; c < joint.channels.size(); ++c) {
-                        if (joint.channels[c] <= BvhChannel::Zposition) continue;
-                        glm::vec3 axis(0.0f);
-                        axis[int(joint.channels[c]) - int(BvhChannel::Xrotation)] = 1.0f;
-                        q = q * glm::angleAxis(engine::radians(values[f * channelCount_ + joint.firstValue + c]), axis);
-                    }
-                    q = glm::normalize(q);
-                    clip.values.push_back({q.x, q.y, q.z, q.w});
-                }
-            }
-        }
-        return std::move(asset_);
-    }
-
     Tokens& tokens_;
-    float scale_;
-    CharacterAsset asset_;
-    std::vector<BvhJoint> joints_;  // by skeleton joint
+    BvhMotion motion_;
     std::size_t channelCount_ = 0;
 };
 
 }  // namespace
 
-CharacterAsset importBvh(const std::filesystem::path& file, float metresPerUnit) {
+std::size_t BvhMotion::channelCount() const {
+    std::size_t count = 0;
+    for (const BvhJoint& joint : joints) count += joint.channels.size();
+    return count;
+}
+
+BvhMotion readBvh(const std::filesystem::path& file) {
     std::ifstream in(file, std::ios::binary);
     if (!in) throw engine::Error(file.string() + ": cannot be read");
     std::ostringstream text;
     text << in.rdbuf();
     Tokens tokens(text.str(), file.string());
-    return BvhParser(tokens, metresPerUnit).run(file.stem().string());
+    return BvhParser(tokens).run();
+}
+
+CharacterAsset assetFromBvh(const BvhMotion& motion, float metresPerUnit, const std::string& clipName) {
+    CharacterAsset asset;
+    Skeleton& skeleton = asset.skeleton;
+    for (const BvhJoint& joint : motion.joints) {
+        skeleton.names.push_back(joint.name);
+        skeleton.parents.push_back(joint.parent);
+        skeleton.rest.push_back({joint.offset * metresPerUnit});
+    }
+    const std::size_t frameCount = motion.frames, channelCount = motion.channelCount();
+    const std::vector<float>& values = motion.values;
+    const double frameTime = motion.frameTime;
+    Clip& clip = asset.clips.emplace_back();
+    clip.name = clipName;
+    clip.start = 0.0f;
+    clip.end = float(double(frameCount - 1) * frameTime);
+    for (std::size_t f = 0; f < frameCount; ++f) clip.times.push_back(float(double(f) * frameTime));
+    const auto keys = std::uint32_t(frameCount);
+    for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+        const BvhJoint& joint = motion.joints[j];
+        bool hasPosition = false, hasRotation = false;
+        for (BvhChannel c : joint.channels) (c <= BvhChannel::Zposition ? hasPosition : hasRotation) = true;
+        if (hasPosition) {
+            clip.channels.push_back({std::uint32_t(j), ChannelTarget::Translation, Interpolation::Linear, 0, keys, std::uint32_t(clip.values.size())});
+            for (std::size_t f = 0; f < frameCount; ++f) {
+                glm::vec3 t = skeleton.rest[j].translation;
+                for (std::size_t c = 0; c < joint.channels.size(); ++c)
+                    if (joint.channels[c] <= BvhChannel::Zposition) t[int(joint.channels[c])] += metresPerUnit * values[f * channelCount + joint.firstValue + c];
+                clip.values.push_back(glm::vec4(t, 0.0f));
+            }
+        }
+        if (hasRotation) {
+            clip.channels.push_back({std::uint32_t(j), ChannelTarget::Rotation, Interpolation::Linear, 0, keys, std::uint32_t(clip.values.size())});
+            for (std::size_t f = 0; f < frameCount; ++f) {
+                // In the order listed: "Zrotation Yrotation Xrotation" is R = Rz Ry Rx.
+                glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
+                for (std::size_t c = 0; c < joint.channels.size(); ++c) {
+                    if (joint.channels[c] <= BvhChannel::Zposition) continue;
+                    glm::vec3 axis(0.0f);
+                    axis[int(joint.channels[c]) - int(BvhChannel::Xrotation)] = 1.0f;
+                    q = q * glm::angleAxis(engine::radians(values[f * channelCount + joint.firstValue + c]), axis);
+                }
+                q = glm::normalize(q);
+                clip.values.push_back({q.x, q.y, q.z, q.w});
+            }
+        }
+    }
+    return asset;
+}
+
+CharacterAsset importBvh(const std::filesystem::path& file, float metresPerUnit) {
+    return assetFromBvh(readBvh(file), metresPerUnit, file.stem().string());
 }
 
 }  // namespace character
