@@ -74,13 +74,13 @@ glm::vec3 GltfTexture::bilinear(const Level& level, glm::vec2 st) const {
 
 glm::vec3 GltfTexture::eval(const engine::TextureCoord& coord) const {
     glm::vec2 st(coord.uv.x, 1.0f - coord.uv.y);
-    // Far outside the texture the texel index would overflow int: brought back by whole periods
-    // of the wrap (2 covers both repeats), or next to the texture when clamping.
+    // Brought into (-2, 2) by whole periods of the wrap (fmod is exact; 2 is a period of both
+    // repeats), or next to the texture when clamping, so that texel indices stay small.
     const TextureWrap wraps[2] = {wrapS_, wrapT_};
     for (int axis = 0; axis < 2; ++axis) {
         if (!std::isfinite(st[axis])) st[axis] = 0.0f;
         else if (wraps[axis] == TextureWrap::ClampToEdge) st[axis] = std::clamp(st[axis], -1.0f, 2.0f);
-        else if (std::abs(st[axis]) > 1e6f) st[axis] = std::fmod(st[axis], 2.0f);
+        else st[axis] = std::fmod(st[axis], 2.0f);
     }
     const Level& base = levels_.front();
     const float footprint = std::max({std::abs(coord.duvdx.x) * float(base.width), std::abs(coord.duvdy.x) * float(base.width),
