@@ -208,3 +208,28 @@ TEST(GltfTextures, BrokenTexturesAreErrorsNamingTheFileAndTheElement) {
         for (const char* part : c.parts) EXPECT_NE(message.find(part), std::string::npos) << "\"" << part << "\" in: " << message;
     }
 }
+
+TEST(GltfTextures, TheGltfTextureTypeInAScene) {
+    engine::BasicHostServices services(character_test::registry());
+    auto create = [&](const std::string& json) {
+        const engine::Properties properties(engine::parseJson(json, "scene.json"), "textures.t", CHARACTER_TEST_DATA);
+        return std::static_pointer_cast<engine::Texture>(character_test::registry().create(engine::Category::Texture, properties, services));
+    };
+    const engine::Image expected = engine::readImage(character_test::dataFile("textures/camera_256.png"));
+    const auto texture = create(R"({"type": "gltf_texture", "file": "textures/textured_quad.gltf", "factor": [2, 1, 0.5]})");
+    engine::TextureCoord coord;
+    coord.uv = texelCentre(expected, 17, 200);
+    const glm::vec3 value = texture->eval(coord);
+    EXPECT_NEAR(value.r, 2.0f * rgb(expected, 17, 200).r, 1e-5f);
+    EXPECT_NEAR(value.b, 0.5f * rgb(expected, 17, 200).b, 1e-5f);
+    EXPECT_EQ(texture->resolution(), glm::ivec2(256, 256));
+    try {
+        create(R"({"type": "gltf_texture", "file": "textures/textured_quad.gltf", "texture": 1})");
+        ADD_FAILURE() << "texture 1 of 1 was made";
+    } catch (const engine::Error& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("scene.json:1:"), std::string::npos) << message;
+        EXPECT_NE(message.find("textures.t.file"), std::string::npos) << message;
+        EXPECT_NE(message.find("texture 1 does not exist"), std::string::npos) << message;
+    }
+}
