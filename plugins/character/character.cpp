@@ -5,6 +5,7 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
+//   {"type": "character", "file": "RiggedFigure.glb", "motion": "131_01.bvh", "joint_map": "cmu-131.json"}
 //
 // Every evaluation samples the clip(s), blends and runs forward kinematics. Characters without
 // morph targets give a SkinnedShape (skinned_shape.h), which skins its triangles when a backend
@@ -17,6 +18,8 @@
 #include "animation_jobs.h"
 #include "bvh_import.h"
 #include "gltf_import.h"
+#include "gltf_texture.h"
+#include "retarget.h"
 #include "skinned_shape.h"
 
 #include <engine/error.h>
@@ -213,18 +216,27 @@ int clipIndex(const engine::Properties& properties, const std::string& key, cons
     return clip;
 }
 
-std::vector<std::shared_ptr<const engine::Material>> createMaterials(const CharacterAsset& asset, const engine::Properties& properties,
-                                                                     engine::HostServices& services) {
+// Each material a "diffuse" one; a base colour texture is a "gltf_texture" of the file.
+std::vector<std::shared_ptr<const engine::Material>> createMaterials(const CharacterAsset& asset, const std::filesystem::path& file,
+                                                                     const engine::Properties& properties, engine::HostServices& services) {
     const engine::Value* fileValue = properties.getValue("file");
     const engine::FileLoc loc = fileValue ? fileValue->loc() : properties.loc();
     std::vector<std::shared_ptr<const engine::Material>> materials;
     for (const MaterialDescription& description : asset.materials) {
         const glm::vec3& c = description.baseColor;
+        engine::Value albedo = engine::Value::makeArray(
+            {engine::Value::makeNumber(c.r, loc), engine::Value::makeNumber(c.g, loc), engine::Value::makeNumber(c.b, loc)}, loc);
+        if (description.baseColorTexture >= 0) {
+            engine::Value texture = engine::Value::makeObject(loc);
+            texture.set("type", engine::Value::makeString("gltf_texture", loc), loc);
+            texture.set("file", engine::Value::makeString(std::filesystem::absolute(file).string(), loc), loc);
+            texture.set("texture", engine::Value::makeNumber(description.baseColorTexture, loc), loc);
+            texture.set("factor", std::move(albedo), loc);
+            albedo = std::move(texture);
+        }
         const engine::Properties parameters =
             engine::Properties(engine::Value::makeObject(loc), properties.keyPath("file") + "#" + description.name, properties.baseDir())
-                .with("albedo", engine::Value::makeArray({engine::Value::makeNumber(c.r, loc), engine::Value::makeNumber(c.g, loc),
-                                                          engine::Value::makeNumber(c.b, loc)},
-                                                         loc));
+                .with("albedo", std::move(albedo));
         materials.push_back(services.create<engine::Material>("diffuse", parameters));
     }
     return materials;
@@ -268,10 +280,39 @@ std::string lowercase(std::string text) {
     return text;
 }
 
+// "motion" and "joint_map": the BVH capture retargeted onto the glTF skeleton, added as a clip
+// named after the capture file. Returns its index.
+int addRetargetedMotion(CharacterAsset& asset, const engine::Properties& properties, const std::filesystem::path& file, float metresPerUnit) {
+    const std::filesystem::path motionFile = properties.getPath("motion");
+    if (lowercase(motionFile.extension().string()) != ".bvh") throw properties.error("motion", motionFile.string() + ": expected a .bvh motion capture");
+    const std::filesystem::path mapFile = properties.getPath("joint_map");
+    CharacterAsset capture;
+    try {
+        capture = importBvh(motionFile, metresPerUnit);
+    } catch (const engine::Error& e) {
+        throw properties.error("motion", e.what());
+    }
+    std::vector<JointPair> pairs;
+    try {
+        pairs = resolveJointMap(readJointMap(mapFile), capture.skeleton, motionFile.filename().string(), asset.skeleton, file.filename().string());
+    } catch (const engine::Error& e) {
+        throw properties.error("joint_map", e.what());
+    }
+    Retargeting retargeting;
+    try {
+        retargeting = alignRestPoses(capture.skeleton, asset.skeleton, std::move(pairs));
+    } catch (const engine::Error& e) {
+        throw properties.error("joint_map", mapFile.string() + ": " + e.what());
+    }
+    asset.clips.push_back(retargetClip(retargeting, capture.skeleton, capture.clips.front(), asset.skeleton, motionFile.stem().string()));
+    return int(asset.clips.size()) - 1;
+}
+
 std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& properties, engine::HostServices& services) {
     const std::filesystem::path file = properties.getPath("file");
     const bool bvh = lowercase(file.extension().string()) == ".bvh";
-    const float metresPerUnit = bvh ? properties.get<float>("bvh_unit", kCmuMetresPerUnit, engine::Range::positive()) : 1.0f;
+    const bool retargeted = properties.has("motion");
+    const float metresPerUnit = bvh || retargeted ? properties.get<float>("bvh_unit", kCmuMetresPerUnit, engine::Range::positive()) : 1.0f;
     CharacterAsset asset;
     try {
         asset = bvh ? importBvh(file, metresPerUnit) : importGltf(file);
@@ -282,8 +323,14 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
         throw properties.error("file", e.what());
     }
     if (asset.meshes.empty()) throw properties.error("file", file.string() + " has no mesh");
+    int retargetedClip = -1;
+    if (retargeted) {
+        if (bvh) throw properties.error("motion", "retargets a capture onto a glTF character; a .bvh \"file\" plays its own capture");
+        retargetedClip = addRetargetedMotion(asset, properties, file, metresPerUnit);
+    }
     Motion motion;
     if (properties.has("animation")) motion.clip = clipIndex(properties, "animation", asset, file.string());
+    else if (retargetedClip >= 0) motion.clip = retargetedClip;
     else if (!asset.clips.empty()) motion.clip = 0;
     motion.playback.speed = properties.get<float>("speed", 1.0f, engine::Range{-1000.0, 1000.0});
     motion.playback.loop = properties.get<bool>("loop", true);
@@ -298,15 +345,17 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
             motion.crossFade = std::pair<double, double>(fade->x, fade->y);
         }
     }
-    auto materials = createMaterials(asset, properties, services);
+    auto materials = createMaterials(asset, file, properties, services);
     return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
 }
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::RasterSkin>();  // SkinnedShape
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, motion, joint_map}",
         &createCharacter);
+    registrar.add<engine::Texture>("gltf_texture", "a glTF file's texture times a colour, with its sampler's wrap modes {file, texture, factor}",
+                                   &createGltfTexture);
 }
 
 }  // namespace
