@@ -5,6 +5,7 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
+//   {"type": "character", "file": "CesiumMan.gltf", "subdivision": {"level": 2}}
 //
 // Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
 // the CPU. All shapes of one character share a topology id, so the Embree backend refits its
@@ -21,6 +22,8 @@
 #include <engine/material.h>
 #include <engine/plugin.h>
 #include <engine/properties.h>
+
+#include <subdivision/subdivision.h>
 
 #include <cmath>
 #include <memory>
@@ -51,7 +54,8 @@ struct MotionSample {
 
 class CharacterGeometry final : public engine::Geometry {
 public:
-    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials)
+    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials,
+                      const engine::Properties& properties)
         : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), topologyId_(engine::newTopologyId()) {
         const std::size_t joints = asset_.skeleton.size();
         poseA_.resize(joints);
@@ -82,6 +86,12 @@ public:
             if (uvs) template_.uvs.insert(template_.uvs.end(), mesh.uvs.begin(), mesh.uvs.end());
             for (std::uint32_t index : mesh.indices) template_.indices.push_back(base + index);
             template_.faceMaterials.insert(template_.faceMaterials.end(), mesh.indices.size() / 3, mesh.materialSlot);
+        }
+        // The skinned meshes as the cage of a subdivision surface, refined after skinning.
+        if (const std::optional<subdivision::Settings> settings = subdivision::readSettings(properties)) {
+            const subdivision::Cage cage = subdivision::cageFromTriangles(template_);
+            subdivision::checkRefinedSize(properties, *settings, cage);
+            subdivider_.emplace(cage, settings->level);
         }
     }
 
@@ -117,6 +127,11 @@ public:
                             normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>()};
             if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
             offset += n;
+        }
+        if (subdivider_) {
+            engine::TriangleMesh refined = subdivider_->mesh();
+            subdivider_->evaluate(mesh.positions, refined);
+            mesh = std::move(refined);
         }
         auto shape = std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
         shape->materials = materials_;
@@ -173,6 +188,7 @@ private:
     std::vector<std::shared_ptr<const engine::Material>> materials_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
+    std::optional<subdivision::Subdivider> subdivider_;  // set with a "subdivision" key
     // Scratch buffers of evaluate(), sized once: Geometry::evaluate is called from one thread.
     mutable std::vector<JointTransform> poseA_, poseB_, pose_;
     mutable std::vector<glm::mat4> models_;
@@ -289,12 +305,18 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
         }
     }
     auto materials = createMaterials(asset, properties, services);
-    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
+    try {
+        return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials), properties);
+    } catch (const engine::SceneError&) {
+        throw;
+    } catch (const engine::Error& e) {
+        throw properties.error("subdivision", e.what());  // the Subdivider's refusal of the cage
+    }
 }
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, subdivision}",
         &createCharacter);
 }
 

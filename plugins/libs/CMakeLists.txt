@@ -12,3 +12,4 @@ add_subdirectory(fic EXCLUDE_FROM_ALL)       # target fic: fractal image compres
 add_subdirectory(anim2d EXCLUDE_FROM_ALL)    # target anim2d: sprites and morphing (docs/2d-animation.md)
 add_subdirectory(spatial EXCLUDE_FROM_ALL)   # target spatial: octree queries (docs/acceleration.md)
 add_subdirectory(spheres EXCLUDE_FROM_ALL)   # target sphere_set: many spheres as one Shape (point clouds, particles)
+add_subdirectory(subdivision EXCLUDE_FROM_ALL) # target subdivision: Catmull-Clark cages through OpenSubdiv (docs/subdivision.md)

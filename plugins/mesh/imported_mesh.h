@@ -6,6 +6,8 @@
 #include <engine/geometry.h>
 #include <engine/material.h>
 
+#include <subdivision/subdivision.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +26,7 @@ struct ImportedMesh {
     std::vector<std::shared_ptr<const engine::Material>> materials;
     std::vector<std::string> materialNames;
     PointCloud points;  // set instead of mesh for a file with vertices only
+    subdivision::Cage cage;  // set instead of mesh when an OBJ file's polygons are kept (loadObj)
 
     bool isPointCloud() const { return mesh.indices.empty() && !points.positions.empty(); }
 };

@@ -1,5 +1,6 @@
 #include "obj_loader.h"
 
+#include "obj_cage.h"
 #include "text_file.h"
 
 #include <engine/document.h>
@@ -377,7 +378,7 @@ void keepPointsAndLinesApart(const fs::path& file, const ObjStatements& statemen
 }  // namespace
 
 ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine::HostServices& services,
-                     ImportReport& report) {
+                     ImportReport& report, bool keepPolygons) {
     const std::string name = file.string();
     const std::string text = decodeText(readFileBytes(file), file, report);
     const ObjStatements statements = scanStatements(text);
@@ -399,7 +400,7 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
     std::istringstream stream(textForTinyObj(text, statements, file, report));
     PreloadedMaterials reader(library);
     const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, &stream, &reader,
-                                     /*triangulate=*/true, /*default_vcols_fallback=*/false);
+                                     /*triangulate=*/!keepPolygons, /*default_vcols_fallback=*/false);
     if (!ok || !errors.empty()) throw engine::Error(name + ": " + trimmed(errors.empty() ? "cannot read the file" : errors));
     checkWarnings(name, warnings);
 
@@ -437,6 +438,11 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
     if (useSlots && anyDefaultMaterial) {
         result.materials.push_back(nullptr);
         result.materialNames.emplace_back();
+    }
+    if (keepPolygons) {
+        result.cage = objCage(file, text, attrib, shapes, useSlots ? std::span<const std::uint32_t>(slotOf) : std::span<const std::uint32_t>(),
+                              defaultSlot, report);
+        return result;
     }
 
     engine::TriangleMesh& mesh = result.mesh;

@@ -22,8 +22,10 @@ namespace meshio {
 // file names is a path separator; point (p) and line (l) statements beside faces are
 // skipped. Each is a warning in `report`. A file with vertices and no faces is a point cloud:
 // its p statements' vertices, or all vertices (with their colours, v x y z r g b).
+// keepPolygons: the faces are not triangulated but kept as a subdivision cage (ImportedMesh::cage,
+// with the file's crease and corner tags; obj_cage.h), and the triangle mesh is left empty.
 // Throws engine::Error "<file>: ..." for problems of the OBJ or MTL file.
 ImportedMesh loadObj(const std::filesystem::path& file, const engine::Properties& properties,
-                     engine::HostServices& services, ImportReport& report);
+                     engine::HostServices& services, ImportReport& report, bool keepPolygons = false);
 
 }  // namespace meshio

@@ -1,0 +1,123 @@
+#pragma once
+
+// Catmull-Clark subdivision surfaces through OpenSubdiv's Far layer (docs/subdivision.md).
+//
+// A polygon cage (any face sizes, with creases and corner sharpness) is refined uniformly once,
+// when the Subdivider is made: the refined topology, its uvs (face-varying data) and a stencil
+// table that gives every refined vertex as a weighted sum of cage vertices. Each frame,
+// evaluate() moves a deformed cage's positions through the stencils into a triangle mesh of
+// the same topology, and recomputes its normals, without allocating: a skinned character
+// subdivided after skinning keeps its topology id, so the Embree backend refits.
+//
+// Without OpenSubdiv (the library built with subdivision_unavailable.cpp) kAvailable is false
+// and making a Subdivider throws, so scenes asking for subdivision are errors at the key.
+
+#include <engine/geometry.h>
+#include <engine/properties.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace subdivision {
+
+extern const bool kAvailable;  // built with OpenSubdiv
+
+// OpenSubdiv's sharpness of an infinitely sharp crease or corner (Sdc::Crease::SHARPNESS_INFINITE):
+// sharpness s in (0, 10) is semi-sharp, the edge sharp for the first s levels and smooth after.
+constexpr float kInfinitelySharp = 10.0f;
+
+struct Crease {
+    std::uint32_t a, b;  // cage vertices joined by an edge of the cage
+    float sharpness;
+};
+
+struct Corner {
+    std::uint32_t vertex;
+    float sharpness;
+};
+
+// A polygon cage: faces of 3 or more vertices, counter-clockwise seen from outside.
+struct Cage {
+    std::vector<glm::vec3> positions;
+    std::vector<std::uint32_t> faceSizes;
+    std::vector<std::uint32_t> faceVertices;  // faceSizes[f] per face, in order
+    // Texture coordinates as face-varying data: uvs[faceUvs[k]] is the uv of corner k. Both
+    // empty without uvs.
+    std::vector<glm::vec2> uvs;
+    std::vector<std::uint32_t> faceUvs;
+    std::vector<std::uint32_t> faceMaterials;  // empty, or a material slot per face
+    std::vector<Crease> creases;
+    std::vector<Corner> corners;
+    // Where each cage vertex is in the positions evaluate() is given: empty when it is the same
+    // index, or one index per cage vertex (a triangle mesh welded into a cage, cageFromTriangles).
+    std::vector<std::uint32_t> sourceVertex;
+
+    std::size_t faceCount() const { return faceSizes.size(); }
+};
+
+// A triangle mesh as a cage: vertices at the same position (split by the mesh at uv or normal
+// seams) welded into one cage vertex, so the surface stays closed across the seams; the mesh's
+// uvs become face-varying data and its face materials carry over. Triangles that weld to fewer
+// than three vertices are left out. sourceVertex maps each cage vertex to one of its mesh
+// vertices, so evaluate() takes the mesh's own positions.
+Cage cageFromTriangles(const engine::TriangleMesh& mesh);
+
+// The "subdivision" key of a geometry: {"scheme": "catmull_clark", "level": 2}.
+struct Settings {
+    int level = 2;
+};
+constexpr int kMaxLevel = 6;
+// Refined triangles a subdivision may make: a cage is refused past it before anything is
+// refined, since the refinement and its stencil table grow with them.
+constexpr std::size_t kMaxRefinedTriangles = std::size_t(1) << 22;
+
+// Reads geometry's "subdivision" object (nothing if the key is absent).
+std::optional<Settings> readSettings(const engine::Properties& geometry);
+
+// The triangles a uniform Catmull-Clark refinement of `cage` to `level` makes: every n-gon
+// gives n quads at level 1, and every quad four at each further level; two triangles a quad.
+std::size_t refinedTriangleCount(const Cage& cage, int level);
+
+// Throws the scene error at "subdivision.level" when the refinement would pass
+// kMaxRefinedTriangles.
+void checkRefinedSize(const engine::Properties& geometry, const Settings& settings, const Cage& cage);
+
+class Subdivider {
+public:
+    // Validates the cage (indices, face sizes, creases on edges, finite sharpness >= 0) and
+    // refines it; throws engine::Error naming the problem. level in [1, kMaxLevel].
+    Subdivider(const Cage& cage, int level);
+
+    // The refined mesh at the cage's own positions: its indices, uvs and face materials are
+    // those of every evaluate(); its positions and normals have the sizes evaluate() fills.
+    const engine::TriangleMesh& mesh() const { return rest_; }
+
+    // How many positions evaluate() reads (the cage's, or its sourceVertex range).
+    std::size_t inputSize() const { return inputSize_; }
+    std::size_t refinedVertexCount() const { return stencilOffsets_.size() - 1; }
+
+    // Writes mesh.positions (the refined vertices of the cage at `input`) and mesh.normals (the
+    // area-weighted normals of the refined quads). mesh must have the sizes of mesh(), and input
+    // inputSize() positions. Allocates nothing; safe to call from several threads on
+    // different meshes.
+    void evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const;
+
+private:
+    std::size_t inputSize_ = 0;
+    // The stencil table: refined vertex v is the sum over k in [stencilOffsets_[v],
+    // stencilOffsets_[v + 1]) of stencilWeights_[k] * input[stencilSources_[k]].
+    std::vector<std::uint32_t> stencilOffsets_;
+    std::vector<std::uint32_t> stencilSources_;
+    std::vector<float> stencilWeights_;
+    // The refined quads by refined vertex (4 a quad), for the normals.
+    std::vector<std::uint32_t> quads_;
+    // Output vertices [0, refinedVertexCount()) are the refined vertices; those after are copies
+    // of seamCopies_[i - refinedVertexCount()] with other uvs (face-varying seams).
+    std::vector<std::uint32_t> seamCopies_;
+    engine::TriangleMesh rest_;
+};
+
+}  // namespace subdivision
