@@ -171,7 +171,7 @@ void checkRefinedSize(const engine::Properties& geometry, const Settings& settin
 
 void Subdivider::evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const {
     const std::size_t refined = refinedVertexCount();
-    if (input.size() != inputSize_ || mesh.positions.size() != rest_.positions.size() ||
+    if (input.size() < inputSize_ || mesh.positions.size() != rest_.positions.size() ||
         mesh.normals.size() != rest_.normals.size())
         throw engine::Error("Subdivider::evaluate: the input or the mesh does not have the subdivider's sizes");
     for (std::size_t v = 0; v < refined; ++v) {

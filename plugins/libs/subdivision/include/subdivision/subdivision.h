@@ -95,13 +95,13 @@ public:
     // those of every evaluate(); its positions and normals have the sizes evaluate() fills.
     const engine::TriangleMesh& mesh() const { return rest_; }
 
-    // How many positions evaluate() reads (the cage's, or its sourceVertex range).
+    // How many positions evaluate() reads at least (the cage's, or up to its last sourceVertex).
     std::size_t inputSize() const { return inputSize_; }
     std::size_t refinedVertexCount() const { return stencilOffsets_.size() - 1; }
 
     // Writes mesh.positions (the refined vertices of the cage at `input`) and mesh.normals (the
     // area-weighted normals of the refined quads). mesh must have the sizes of mesh(), and input
-    // inputSize() positions. Allocates nothing; safe to call from several threads on
+    // at least inputSize() positions. Allocates nothing; safe to call from several threads on
     // different meshes.
     void evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const;
 

@@ -1,0 +1,14 @@
+# Tests of the subdivision library (docs/subdivision.md) against closed forms of Catmull-Clark
+# surfaces, and of the "subdivision" key of the mesh and character geometries through their
+# plugins loaded from the build tree.
+if(TARGET mesh AND TARGET character)
+  engine_add_test(subdivision_tests
+    SOURCES subdivision_test.cpp subdivision_geometry_test.cpp
+    LIBRARIES subdivision engine::core
+    DEFINITIONS
+      MESH_PLUGIN="$<TARGET_FILE:mesh>"
+      CHARACTER_PLUGIN="$<TARGET_FILE:character>"
+      ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DEPENDS mesh character
+    LABELS subdivision)
+endif()
