@@ -12,3 +12,14 @@ if(TARGET mesh AND TARGET character)
     DEPENDS mesh character
     LABELS subdivision)
 endif()
+
+# scenes/subdivision.json in both backends (OpenGL through OSMesa, tests/viewer's support).
+if(ENGINE_SCENE_PLUGINS_BUILT AND TARGET mesh AND TARGET character)
+  engine_add_test(subdivision_scene_tests
+    SOURCES subdivision_scene_test.cpp
+    LIBRARIES gl_test_support engine_test_support subdivision
+    DEFINITIONS ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DEPENDS engine_plugins
+    LABELS opengl
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${ENGINE_TEST_LSAN_SUPPRESSIONS}")
+endif()
