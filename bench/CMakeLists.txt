@@ -68,6 +68,10 @@ if(TARGET spatial)
   target_include_directories(spatial_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/spatial ${PROJECT_SOURCE_DIR}/tests/solid)
 endif()
 
+# Catmull-Clark per-frame evaluation of a refined cage (see docs/subdivision.md).
+add_executable(subdivision_bench subdivision_bench.cpp)
+target_link_libraries(subdivision_bench PRIVATE subdivision engine::core)
+
 # Each benchmark run once at a tiny size by the test suite (label bench), so that none stops
 # building or running unnoticed; the figures of such a run mean nothing and nothing asserts
 # them (docs/benchmarks.md has the real runs).
@@ -84,7 +88,8 @@ if(ENGINE_BUILD_TESTS)
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
     "flock_bench --benchmark_filter=Flock/1000$"
-    "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
+    "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100"
+    "subdivision_bench --rings 8 --segments 6 --frames 2")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")
     list(POP_FRONT arguments bench)
