@@ -23,3 +23,11 @@ if(ENGINE_SCENE_PLUGINS_BUILT AND TARGET mesh AND TARGET character)
     LABELS opengl
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${ENGINE_TEST_LSAN_SUPPRESSIONS}")
 endif()
+
+# evaluate() allocates nothing: a binary of its own, since tests/allocation's counter replaces
+# the global operator new.
+engine_add_test(subdivision_allocation_tests
+  SOURCES subdivision_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/allocation/counting_allocator.cpp
+  LIBRARIES subdivision engine::core
+  INCLUDES ${PROJECT_SOURCE_DIR}/tests/allocation
+  LABELS subdivision)
