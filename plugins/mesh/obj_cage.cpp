@@ -2,6 +2,8 @@
 
 #include <engine/error.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -30,24 +32,30 @@ std::vector<Tag> readTags(const std::filesystem::path& file, std::string_view te
         Tag tag;
         tag.line = line;
         std::string counts;
-        char slash1 = 0, slash2 = 0;
-        long long intCount = 0, floatCount = 0, stringCount = 0;
         const auto bad = [&](const std::string& what) {
             return engine::Error(locationPrefix(file, line) + "tag \"" + tag.name + "\": " + what);
         };
         if (!(words >> tag.name >> counts)) throw bad("expected a name and counts (t name ints/floats/strings ...)");
-        std::istringstream countWords(counts);
-        countWords >> intCount >> slash1 >> floatCount;
-        if (countWords >> slash2) countWords >> stringCount;
-        if (!countWords.eof() || countWords.fail() || slash1 != '/' || (slash2 != 0 && slash2 != '/') || intCount < 0 ||
-            floatCount < 0 || stringCount < 0 || intCount > 1 << 20 || floatCount > 1 << 20)
-            throw bad("\"" + counts + "\" is not a count triple such as 2/1/0");
-        for (long long i = 0; i < intCount; ++i) {
+        // ints/floats or ints/floats/strings; the strings (after the numbers) are not needed.
+        std::vector<int> sizes;
+        for (std::size_t start = 0; start <= counts.size() && sizes.size() < 4;) {
+            const std::size_t end = std::min(counts.find('/', start), counts.size());
+            int size = -1;
+            const auto [rest, problem] = std::from_chars(counts.data() + start, counts.data() + end, size);
+            if (problem != std::errc() || rest != counts.data() + end || end == start) size = -1;
+            sizes.push_back(size);
+            start = end + 1;
+        }
+        const auto invalid = [](int size) { return size < 0 || size > 1 << 20; };
+        if (sizes.size() < 2 || sizes.size() > 3 || std::any_of(sizes.begin(), sizes.end(), invalid))
+            throw bad("\"" + counts + "\" is not a count pair or triple such as 2/1/0");
+        const int intCount = sizes[0], floatCount = sizes[1];
+        for (int i = 0; i < intCount; ++i) {
             long long value = 0;
             if (!(words >> value)) throw bad("expected " + std::to_string(intCount) + " integers");
             tag.ints.push_back(value);
         }
-        for (long long i = 0; i < floatCount; ++i) {
+        for (int i = 0; i < floatCount; ++i) {
             float value = 0.0f;
             if (!(words >> value) || !std::isfinite(value) || value < 0.0f)
                 throw bad("expected " + std::to_string(floatCount) + " sharpness values, finite and >= 0");

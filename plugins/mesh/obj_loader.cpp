@@ -342,7 +342,7 @@ void keepPointsAndLinesApart(const fs::path& file, const ObjStatements& statemen
         lineCount += shape.lines.num_line_vertices.size();
         for (const tinyobj::index_t& point : shape.points.indices) pointVertices.push_back(point.vertex_index);
     }
-    const bool hasFaces = !result.mesh.indices.empty();
+    const bool hasFaces = !result.mesh.indices.empty() || !result.cage.faceSizes.empty();
     if (lineCount > 0) {
         report.warn(file, statements.firstLineLine, std::to_string(lineCount) + " line statements (l)",
                     "skipped: lines are not rendered");
@@ -442,6 +442,7 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
     if (keepPolygons) {
         result.cage = objCage(file, text, attrib, shapes, useSlots ? std::span<const std::uint32_t>(slotOf) : std::span<const std::uint32_t>(),
                               defaultSlot, report);
+        keepPointsAndLinesApart(file, statements, attrib, shapes, result, report);
         return result;
     }
 

@@ -143,6 +143,11 @@ TEST_F(SubdivisionGeometry, KeyAndCageErrorsNameTheirPlace) {
     write("bad_count.obj", std::string(kCreasedCube) + "t crease 2/1/0 0 1\n");
     EXPECT_NE(error(R"({"type": "mesh", "file": "bad_count.obj", "subdivision": {}})", folder_).find("bad_count.obj: line 21: tag \"crease\": expected 1 sharpness"),
               std::string::npos);
+    write("bad_counts.obj", std::string(kCreasedCube) + "t crease 2/x 0 1 10\n");
+    EXPECT_NE(error(R"({"type": "mesh", "file": "bad_counts.obj", "subdivision": {}})", folder_).find("line 21: tag \"crease\": \"2/x\" is not a count"),
+              std::string::npos);
+    write("pair.obj", std::string(kCreasedCube) + "t crease 2/1 0 1 10\n");  // a count pair, no strings
+    EXPECT_EQ(error(R"({"type": "mesh", "file": "pair.obj", "subdivision": {"level": 1}})", folder_), "");
     write("far_vertex.obj", std::string(kCreasedCube) + "t corner 1/1/0 8 10\n");
     EXPECT_NE(error(R"({"type": "mesh", "file": "far_vertex.obj", "subdivision": {}})", folder_).find("line 21: tag \"corner\": vertex 8"),
               std::string::npos);

@@ -99,10 +99,9 @@ void validateCage(const Cage& cage, int level) {
             throw engine::Error("subdivision cage: corner " + std::to_string(c) + " has sharpness " +
                                 std::to_string(sharp.sharpness) + ", not >= 0");
     }
-    if (refinedTriangleCount(cage, level) > kMaxRefinedTriangles)
-        throw engine::Error("subdivision: level " + std::to_string(level) + " would make " +
-                            std::to_string(refinedTriangleCount(cage, level)) + " triangles, more than the " +
-                            std::to_string(kMaxRefinedTriangles) + " allowed");
+    if (const std::size_t triangles = refinedTriangleCount(cage, level); triangles > kMaxRefinedTriangles)
+        throw engine::Error("subdivision: level " + std::to_string(level) + " would make " + std::to_string(triangles) +
+                            " triangles, more than the " + std::to_string(kMaxRefinedTriangles) + " allowed");
 }
 
 Cage cageFromTriangles(const engine::TriangleMesh& mesh) {
