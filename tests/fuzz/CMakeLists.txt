@@ -58,7 +58,7 @@ engine_fuzz_target(scene SOURCES scene_fuzz.cpp
   SEEDS ${src}/scenes/*.json ${src}/tests/scene_errors/*.json ${src}/tests/scene_errors/includes/*.json
         ${src}/tests/golden/*.json ${src}/tests/viewer/data/*.json)
 if(TARGET mesh_io)
-  engine_fuzz_target(obj SOURCES obj_fuzz.cpp LIBRARIES mesh_io SEEDS ${src}/tests/golden/data/*.obj)
+  engine_fuzz_target(obj SOURCES obj_fuzz.cpp LIBRARIES mesh_io SEEDS ${src}/tests/golden/data/*.obj ${src}/scenes/subdivision/*.obj)
   engine_fuzz_target(mtl SOURCES mtl_fuzz.cpp LIBRARIES mesh_io SEEDS ${src}/tests/golden/data/*.mtl)
   engine_fuzz_target(ply SOURCES ply_fuzz.cpp LIBRARIES mesh_io)
   engine_fuzz_target(stl SOURCES stl_fuzz.cpp LIBRARIES mesh_io)
