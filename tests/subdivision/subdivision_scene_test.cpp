@@ -7,6 +7,7 @@
 
 #include <subdivision/subdivision.h>
 
+#include <engine/render.h>
 #include <engine/scene_loader.h>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,25 @@ TEST(SubdivisionScene, BothBackendsCoverTheSamePixels) {
     // The floor's 2 triangles, the cage's 12, two cubes' 6 * 4^3 quads and CesiumMan's 4672
     // triangles as 3 quads each at level 1.
     EXPECT_EQ(embree.accelerator.triangleCount, 2u + 12u + 2u * 2u * 6u * 64u + 2u * 3u * 4672u);
+}
+
+// The subdivided CesiumMan keeps one topology id, so Embree builds it once and refits it on the
+// following frames (the cubes are static: neither built as deforming nor refitted).
+TEST(SubdivisionScene, TheSubdividedCharacterIsRefittedFromFrameToFrame) {
+    if (!subdivision::kAvailable) GTEST_SKIP() << "built without OpenSubdiv";
+    const auto scene = engine::loadScene(std::filesystem::path(ENGINE_SOURCE_DIR) / "scenes/subdivision.json", engine_test::fullRegistry());
+    engine::Renderer renderer(*scene, engine_test::fullRegistry());
+    engine::RenderRequest request;
+    request.settings = scene->settings;
+    request.settings.width = 16;
+    request.settings.height = 12;
+    request.settings.samplesPerPixel = 1;
+    for (int frame = 0; frame < 3; ++frame) {
+        request.time = scene->frameTime(frame);
+        const engine::RenderResult result = renderer.render(request);
+        EXPECT_EQ(result.accelerator.deformingBuilt, frame == 0 ? 1u : 0u) << "frame " << frame;
+        EXPECT_EQ(result.accelerator.deformingRefitted, frame == 0 ? 0u : 1u) << "frame " << frame;
+    }
 }
 
 }  // namespace
