@@ -176,12 +176,12 @@ TEST(Subdivision, RegularGridIsTheBicubicBSpline) {
                 ++checked;
             }
         EXPECT_GT(checked, 0);
-        EXPECT_LT(worstMask, 2e-5) << "level " << level;
+        EXPECT_LT(worstMask, 1e-6) << "level " << level;  // float sums: about 1e-7
         // The control points approach the surface as O(h^2): a quarter per level.
         EXPECT_LT(worstVertex, 0.3 * previousError + 1e-5) << "level " << level;
         previousError = worstVertex;
     }
-    EXPECT_LT(previousError, 2e-3);
+    EXPECT_LT(previousError, 1e-3);  // 4.4e-4 at level 5 (seed 7)
 }
 
 // The limit position of a vertex is the same from its one-ring at every level; for the cube's
@@ -201,7 +201,7 @@ TEST(Subdivision, CubeConvergesToTheCornersLimitInsideTheCube) {
         const auto quads = refinedQuads(mesh);
         const std::uint32_t corner = nearestVertex(mesh.positions, subdivider.refinedVertexCount(), glm::vec3(1.0f));
         const glm::dvec3 limit = limitPosition(mesh.positions, quads, corner);
-        EXPECT_LT(glm::length(limit - cornerLimit), 1e-5) << "level " << level;
+        EXPECT_LT(glm::length(limit - cornerLimit), 1e-6) << "level " << level;
         const double distance = glm::length(glm::dvec3(mesh.positions[corner]) - cornerLimit);
         EXPECT_LT(distance, previousDistance) << "level " << level;
         previousDistance = distance;
