@@ -346,6 +346,41 @@ TEST(Subdivision, TriangleMeshesAreWeldedIntoOneCage) {
     EXPECT_LT(glm::length(frame.positions[5] - 2.0f * mesh.positions[5]), 1e-5f);
 }
 
+// Topology OpenSubdiv takes but a careful modeller avoids: an edge of three faces, a face wound
+// against its neighbours, a vertex no face uses, two fans sharing one vertex. Each refines to
+// finite positions and normals (OpenSubdiv tags such parts non-manifold and keeps them sharp).
+TEST(Subdivision, NonManifoldCagesRefineToFiniteMeshes) {
+    if (!subdivision::kAvailable) GTEST_SKIP() << "built without OpenSubdiv";
+    std::vector<Cage> cages;
+    Cage fin;  // three quads on the edge 0-1
+    fin.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -1, 0}, {0, -1, 0}, {1, 0, 1}, {0, 0, 1}};
+    fin.faceSizes = {4, 4, 4};
+    fin.faceVertices = {0, 1, 2, 3, 1, 0, 5, 4, 0, 1, 6, 7};
+    cages.push_back(fin);
+    Cage flipped = gridCage(3, 2);  // the middle quad wound the other way
+    std::reverse(flipped.faceVertices.begin() + 16, flipped.faceVertices.begin() + 20);
+    cages.push_back(flipped);
+    Cage isolated = cubeCage();
+    isolated.positions.emplace_back(5.0f, 5.0f, 5.0f);
+    cages.push_back(isolated);
+    Cage bowtie;  // two triangles touching at vertex 0 only
+    bowtie.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
+    bowtie.faceSizes = {3, 3};
+    bowtie.faceVertices = {0, 1, 2, 0, 3, 4};
+    cages.push_back(bowtie);
+    for (std::size_t c = 0; c < cages.size(); ++c) {
+        const Subdivider subdivider(cages[c], 2);
+        const engine::TriangleMesh& mesh = subdivider.mesh();
+        EXPECT_EQ(mesh.triangleCount(), subdivision::refinedTriangleCount(cages[c], 2)) << "cage " << c;
+        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+            ASSERT_TRUE(std::isfinite(mesh.positions[v].x) && std::isfinite(mesh.positions[v].y) && std::isfinite(mesh.positions[v].z))
+                << "cage " << c << ", vertex " << v;
+            ASSERT_NEAR(glm::length(mesh.normals[v]), 1.0f, 1e-4f) << "cage " << c << ", vertex " << v;
+        }
+        for (std::uint32_t index : mesh.indices) ASSERT_LT(index, mesh.positions.size());
+    }
+}
+
 TEST(Subdivision, BadCagesAndLevelsAreErrors) {
     if (!subdivision::kAvailable) GTEST_SKIP() << "built without OpenSubdiv";
     EXPECT_NE(errorOf(cubeCage(), 0).find("level 0 is not in [1, 6]"), std::string::npos);
