@@ -89,7 +89,7 @@ if(ENGINE_BUILD_TESTS)
     "cloth_bench --benchmark_filter=Cloth/64"
     "flock_bench --benchmark_filter=Flock/1000$"
     "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100"
-    "subdivision_bench --rings 8 --segments 6 --frames 2")
+    "subdivision_bench --rings 8 --segments 6 --frames 2 --surface limit")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")
     list(POP_FRONT arguments bench)

@@ -5,7 +5,7 @@
 // the character geometry does it (copying the refined mesh for the frame's shape, then
 // evaluating). See docs/benchmarks.md. The last line is refined_vertices_per_second=<evaluate()>.
 //
-//   subdivision_bench [--rings 128] [--segments 64] [--level 2] [--frames 50]
+//   subdivision_bench [--rings 128] [--segments 64] [--level 2] [--frames 50] [--surface refined|limit]
 
 #include <subdivision/subdivision.h>
 
@@ -44,10 +44,13 @@ subdivision::Cage torusCage(int rings, int segments) {
 
 int main(int argc, char** argv) {
     int rings = 128, segments = 64, level = 2, frames = 50;
+    subdivision::Surface surface = subdivision::Surface::Refined;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string option = argv[i];
         const int value = std::atoi(argv[i + 1]);
-        if (option == "--rings") rings = value;
+        if (option == "--surface" && (std::string(argv[i + 1]) == "refined" || std::string(argv[i + 1]) == "limit"))
+            surface = std::string(argv[i + 1]) == "limit" ? subdivision::Surface::Limit : subdivision::Surface::Refined;
+        else if (option == "--rings") rings = value;
         else if (option == "--segments") segments = value;
         else if (option == "--level") level = value;
         else if (option == "--frames") frames = value;
@@ -67,11 +70,12 @@ int main(int argc, char** argv) {
     }
     const subdivision::Cage cage = torusCage(rings, segments);
     auto start = std::chrono::steady_clock::now();
-    const subdivision::Subdivider subdivider(cage, level);
+    const subdivision::Subdivider subdivider(cage, level, surface);
     const double refineSeconds = seconds(start);
     const std::size_t refined = subdivider.refinedVertexCount();
-    std::printf("cage: %zu vertices, %zu quads; level %d: %zu refined vertices, %zu triangles\n", cage.positions.size(),
-                cage.faceCount(), level, refined, subdivider.mesh().triangleCount());
+    std::printf("cage: %zu vertices, %zu quads; level %d (%s surface): %zu refined vertices, %zu triangles\n",
+                cage.positions.size(), cage.faceCount(), level, surface == subdivision::Surface::Limit ? "limit" : "refined", refined,
+                subdivider.mesh().triangleCount());
     std::printf("refinement and stencil table (once): %.1f ms\n", refineSeconds * 1e3);
 
     // The cage moves every frame (a travelling wave), as skinning moves it.

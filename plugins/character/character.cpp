@@ -91,7 +91,7 @@ public:
         if (const std::optional<subdivision::Settings> settings = subdivision::readSettings(properties)) {
             const subdivision::Cage cage = subdivision::cageFromTriangles(template_);
             subdivision::checkRefinedSize(properties, *settings, cage);
-            subdivider_.emplace(cage, settings->level);
+            subdivider_.emplace(cage, settings->level, settings->surface);
         }
     }
 

@@ -82,7 +82,7 @@ std::shared_ptr<engine::MeshShape> subdividedShape(ImportedMesh& imported, const
                                                    const subdivision::Settings& settings) {
     subdivision::Cage cage = imported.cage.faceSizes.empty() ? subdivision::cageFromTriangles(imported.mesh) : std::move(imported.cage);
     subdivision::checkRefinedSize(properties, settings, cage);
-    return std::make_shared<engine::MeshShape>(subdivision::Subdivider(cage, settings.level).mesh());
+    return std::make_shared<engine::MeshShape>(subdivision::Subdivider(cage, settings.level, settings.surface).mesh());
 }
 
 std::shared_ptr<engine::Geometry> createMesh(const engine::Properties& properties, engine::HostServices& services) {

@@ -134,6 +134,8 @@ TEST_F(SubdivisionGeometry, KeyAndCageErrorsNameTheirPlace) {
     EXPECT_NE(error(R"({"type": "mesh", "file": "cube.obj", "subdivision": {"scheme": "loop"}})", folder_).find("catmull_clark"),
               std::string::npos);
     EXPECT_NE(error(R"({"type": "mesh", "file": "cube.obj", "subdivision": {"levels": 2}})", folder_).find("levels"), std::string::npos);
+    EXPECT_NE(error(R"({"type": "mesh", "file": "cube.obj", "subdivision": {"surface": "exact"}})", folder_).find("\"limit\""),
+              std::string::npos);
 
     write("bad_tag.obj", std::string(kCreasedCube) + "t crease 2/1/0 0 7 10\n");
     const std::string badTag = R"({"type": "mesh", "file": "bad_tag.obj", "subdivision": {}})";

@@ -184,6 +184,46 @@ TEST(Subdivision, RegularGridIsTheBicubicBSpline) {
     EXPECT_LT(previousError, 1e-3);  // 4.4e-4 at level 5 (seed 7)
 }
 
+// The derivative of cubicBSpline.
+double cubicBSplineDerivative(double t) {
+    const double sign = t < 0.0 ? -1.0 : 1.0;
+    t = std::abs(t);
+    if (t >= 2.0) return 0.0;
+    if (t >= 1.0) return -sign * (2.0 - t) * (2.0 - t) / 2.0;
+    return sign * (-12.0 * t + 9.0 * t * t) / 6.0;
+}
+
+// Surface::Limit puts the refined vertices on the limit surface itself: on the regular grid the
+// cage's bicubic B-spline, with its normal (from the basis derivatives, computed in the test).
+TEST(Subdivision, LimitSurfaceIsTheBicubicBSplineWithItsNormals) {
+    if (!subdivision::kAvailable) GTEST_SKIP() << "built without OpenSubdiv";
+    const int n = 8;
+    const Cage grid = gridCage(n, 11);
+    for (int level = 1; level <= 3; ++level) {
+        const Subdivider subdivider(grid, level, subdivision::Surface::Limit);
+        const engine::TriangleMesh& mesh = subdivider.mesh();
+        int checked = 0;
+        for (std::size_t v = 0; v < subdivider.refinedVertexCount(); ++v) {
+            const glm::vec3 p = mesh.positions[v];
+            if (p.x < 3.0f || p.x > n - 3.0f || p.y < 3.0f || p.y > n - 3.0f) continue;
+            double z = 0.0, dzdu = 0.0, dzdv = 0.0;
+            for (int j = 0; j <= n; ++j)
+                for (int i = 0; i <= n; ++i) {
+                    const double h = grid.positions[std::size_t(j * (n + 1) + i)].z;
+                    z += cubicBSpline(p.x - i) * cubicBSpline(p.y - j) * h;
+                    dzdu += cubicBSplineDerivative(p.x - i) * cubicBSpline(p.y - j) * h;
+                    dzdv += cubicBSpline(p.x - i) * cubicBSplineDerivative(p.y - j) * h;
+                }
+            ASSERT_NEAR(p.z, z, 1e-5) << "level " << level << ", vertex " << v;
+            // x and y are the parameters, so the surface's normal is (-dz/du, -dz/dv, 1), normalised.
+            const glm::dvec3 normal = glm::normalize(glm::dvec3(-dzdu, -dzdv, 1.0));
+            ASSERT_LT(glm::length(glm::dvec3(mesh.normals[v]) - normal), 1e-4) << "level " << level << ", vertex " << v;
+            ++checked;
+        }
+        EXPECT_GT(checked, 4 << (2 * level));
+    }
+}
+
 // The limit position of a vertex is the same from its one-ring at every level; for the cube's
 // valence-3 corners the formula on the cage gives (1/2, 1/2, 1/2) times the corner's signs.
 TEST(Subdivision, CubeConvergesToTheCornersLimitInsideTheCube) {
@@ -205,6 +245,12 @@ TEST(Subdivision, CubeConvergesToTheCornersLimitInsideTheCube) {
         const double distance = glm::length(glm::dvec3(mesh.positions[corner]) - cornerLimit);
         EXPECT_LT(distance, previousDistance) << "level " << level;
         previousDistance = distance;
+        // The limit surface has the corner at its limit, and normals on the side of the refined
+        // quads' normals.
+        const Subdivider onLimit(cube, level, subdivision::Surface::Limit);
+        EXPECT_LT(glm::length(glm::dvec3(onLimit.mesh().positions[corner]) - cornerLimit), 1e-6) << "level " << level;
+        for (std::size_t v = 0; v < subdivider.refinedVertexCount(); ++v)
+            ASSERT_GT(glm::dot(onLimit.mesh().normals[v], mesh.normals[v]), 0.9f) << "vertex " << v << " at level " << level;
         // The convex hull property: the surface stays in the cage's hull, and each refined vertex
         // is no nearer the centre than the face centres' limit (computed from their ring).
         const std::uint32_t faceCentre = nearestVertex(mesh.positions, subdivider.refinedVertexCount(), glm::vec3(0, 0, 1));

@@ -1,7 +1,8 @@
 // The Subdivider made with OpenSubdiv's Far layer: a TopologyRefiner from the cage, uniform
 // refinement, the stencil table of the last level (copied into the Subdivider's own arrays, with
-// the cage's source indices folded into its control indices), and the refined quads, uvs and
-// face materials as a triangle mesh.
+// the cage's source indices folded into its control indices), for the limit surface composed with
+// the limit masks of the last level's vertices, and the refined quads, uvs and face materials as
+// a triangle mesh.
 
 #include "cage_checks.h"
 
@@ -31,6 +32,20 @@ struct FaceVaryingUv {
     glm::vec2 uv{0.0f};
     void Clear() { uv = glm::vec2(0.0f); }
     void AddWithWeight(const FaceVaryingUv& source, float weight) { uv += weight * source.uv; }
+};
+
+// A weighted sum of last-level vertices: the primvar through which PrimvarRefiner::Limit() hands
+// out its position and tangent masks.
+struct LastLevelMask {
+    std::vector<std::pair<std::uint32_t, float>> terms;
+    void Clear() { terms.clear(); }
+    void AddWithWeight(const LastLevelMask& source, float weight) {
+        for (const auto& [vertex, w] : source.terms) {
+            const auto same = std::find_if(terms.begin(), terms.end(), [&](const auto& term) { return term.first == vertex; });
+            if (same != terms.end()) same->second += weight * w;
+            else terms.emplace_back(vertex, weight * w);
+        }
+    }
 };
 
 template <class T>
@@ -83,30 +98,70 @@ std::unique_ptr<Far::TopologyRefiner> createRefiner(const Cage& cage) {
 
 }  // namespace
 
-Subdivider::Subdivider(const Cage& cage, int level) {
+Subdivider::Subdivider(const Cage& cage, int level, Surface surface) {
     validateCage(cage, level);
     const std::unique_ptr<Far::TopologyRefiner> refiner = createRefiner(cage);
-    refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
+    Far::TopologyRefiner::UniformOptions refineOptions(level);
+    refineOptions.fullTopologyInLastLevel = surface == Surface::Limit;  // PrimvarRefiner::Limit needs it
+    refiner->RefineUniform(refineOptions);
 
     Far::StencilTableFactory::Options stencilOptions;
     stencilOptions.generateIntermediateLevels = false;  // the last level's vertices only
     stencilOptions.generateOffsets = true;
     const std::unique_ptr<const Far::StencilTable> stencils(Far::StencilTableFactory::Create(*refiner, stencilOptions));
     const int refined = stencils->GetNumStencils();
-    stencilOffsets_.resize(std::size_t(refined) + 1);
-    stencilSources_.reserve(stencils->GetControlIndices().size());
-    stencilWeights_.reserve(stencils->GetWeights().size());
+    positions_.offsets.reserve(std::size_t(refined) + 1);
+    positions_.sources.reserve(stencils->GetControlIndices().size());
+    positions_.weights.reserve(stencils->GetWeights().size());
     for (int v = 0; v < refined; ++v) {
         const Far::Stencil stencil = stencils->GetStencil(v);
         for (int k = 0; k < stencil.GetSize(); ++k) {
             const auto control = std::uint32_t(stencil.GetVertexIndices()[k]);
-            stencilSources_.push_back(cage.sourceVertex.empty() ? control : cage.sourceVertex[control]);
-            stencilWeights_.push_back(stencil.GetWeights()[k]);
+            positions_.sources.push_back(cage.sourceVertex.empty() ? control : cage.sourceVertex[control]);
+            positions_.weights.push_back(stencil.GetWeights()[k]);
         }
-        stencilOffsets_[std::size_t(v) + 1] = std::uint32_t(stencilSources_.size());
+        positions_.offsets.push_back(std::uint32_t(positions_.sources.size()));
     }
     inputSize_ = cage.positions.size();
     if (!cage.sourceVertex.empty()) inputSize_ = std::size_t(*std::max_element(cage.sourceVertex.begin(), cage.sourceVertex.end())) + 1;
+
+    if (surface == Surface::Limit) {
+        // The limit masks over the last level's vertices, composed with their stencils into
+        // stencils over the input.
+        std::vector<LastLevelMask> last(static_cast<std::size_t>(refined)), position(last.size()), du(last.size()), dv(last.size());
+        for (std::size_t v = 0; v < last.size(); ++v) last[v].terms = {{std::uint32_t(v), 1.0f}};
+        Far::PrimvarRefiner(*refiner).Limit(last, position, du, dv);
+        std::vector<float> sum(inputSize_, 0.0f);
+        std::vector<bool> used(inputSize_, false);
+        std::vector<std::uint32_t> touched;
+        const auto compose = [&](const std::vector<LastLevelMask>& masks) {
+            Stencils composed;
+            for (const LastLevelMask& mask : masks) {
+                for (const auto& [vertex, weight] : mask.terms)
+                    for (std::uint32_t k = positions_.offsets[vertex]; k < positions_.offsets[vertex + 1]; ++k) {
+                        const std::uint32_t source = positions_.sources[k];
+                        if (!used[source]) touched.push_back(source);
+                        used[source] = true;
+                        sum[source] += weight * positions_.weights[k];
+                    }
+                std::sort(touched.begin(), touched.end());
+                for (const std::uint32_t source : touched) {
+                    if (sum[source] != 0.0f) {
+                        composed.sources.push_back(source);
+                        composed.weights.push_back(sum[source]);
+                    }
+                    sum[source] = 0.0f;
+                    used[source] = false;
+                }
+                touched.clear();
+                composed.offsets.push_back(std::uint32_t(composed.sources.size()));
+            }
+            return composed;
+        };
+        tangentsU_ = compose(du);
+        tangentsV_ = compose(dv);
+        positions_ = compose(position);
+    }
 
     // The refined quads, and the cage face each comes from (for its material).
     const Far::TopologyLevel& last = refiner->GetLevel(level);

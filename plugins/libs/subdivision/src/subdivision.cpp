@@ -148,6 +148,7 @@ std::optional<Settings> readSettings(const engine::Properties& geometry) {
     object->getEnum("scheme", "catmull_clark", {"catmull_clark"});
     Settings settings;
     settings.level = object->get<int>("level", settings.level, engine::Range{1.0, double(kMaxLevel)});
+    if (object->getEnum("surface", "refined", {"refined", "limit"}) == "limit") settings.surface = Surface::Limit;
     if (!kAvailable)
         throw geometry.error("subdivision", "this build has no OpenSubdiv (Debian: libosd-dev), so it cannot subdivide");
     return settings;
@@ -173,19 +174,19 @@ void Subdivider::evaluate(std::span<const glm::vec3> input, engine::TriangleMesh
     if (input.size() < inputSize_ || mesh.positions.size() != rest_.positions.size() ||
         mesh.normals.size() != rest_.normals.size())
         throw engine::Error("Subdivider::evaluate: the input or the mesh does not have the subdivider's sizes");
-    for (std::size_t v = 0; v < refined; ++v) {
-        glm::vec3 p(0.0f);
-        for (std::uint32_t k = stencilOffsets_[v]; k < stencilOffsets_[v + 1]; ++k)
-            p += stencilWeights_[k] * input[stencilSources_[k]];
-        mesh.positions[v] = p;
-    }
-    std::fill(mesh.normals.begin(), mesh.normals.begin() + std::ptrdiff_t(refined), glm::vec3(0.0f));
-    for (std::size_t q = 0; q < quads_.size(); q += 4) {
-        const std::uint32_t* quad = &quads_[q];
-        // Twice the area of a planar quad, along its normal.
-        const glm::vec3 n = glm::cross(mesh.positions[quad[2]] - mesh.positions[quad[0]],
-                                       mesh.positions[quad[3]] - mesh.positions[quad[1]]);
-        for (int k = 0; k < 4; ++k) mesh.normals[quad[k]] += n;
+    for (std::size_t v = 0; v < refined; ++v) mesh.positions[v] = positions_.apply(v, input);
+    if (tangentsU_.rows() == refined) {
+        for (std::size_t v = 0; v < refined; ++v)
+            mesh.normals[v] = glm::cross(tangentsU_.apply(v, input), tangentsV_.apply(v, input));
+    } else {
+        std::fill(mesh.normals.begin(), mesh.normals.begin() + std::ptrdiff_t(refined), glm::vec3(0.0f));
+        for (std::size_t q = 0; q < quads_.size(); q += 4) {
+            const std::uint32_t* quad = &quads_[q];
+            // Twice the area of a planar quad, along its normal.
+            const glm::vec3 n = glm::cross(mesh.positions[quad[2]] - mesh.positions[quad[0]],
+                                           mesh.positions[quad[3]] - mesh.positions[quad[1]]);
+            for (int k = 0; k < 4; ++k) mesh.normals[quad[k]] += n;
+        }
     }
     for (std::size_t v = 0; v < refined; ++v) {
         const float length = glm::length(mesh.normals[v]);

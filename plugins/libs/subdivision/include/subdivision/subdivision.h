@@ -65,9 +65,15 @@ struct Cage {
 // vertices, so evaluate() takes the mesh's own positions.
 Cage cageFromTriangles(const engine::TriangleMesh& mesh);
 
-// The "subdivision" key of a geometry: {"scheme": "catmull_clark", "level": 2}.
+// Where the refined vertices are put: at the refined control points (which approach the surface
+// as the level rises, normals from the refined quads), or projected onto the limit surface (exact
+// positions and normals from its tangents, through wider stencils: three tables instead of one).
+enum class Surface { Refined, Limit };
+
+// The "subdivision" key of a geometry: {"scheme": "catmull_clark", "level": 2, "surface": "refined"}.
 struct Settings {
     int level = 2;
+    Surface surface = Surface::Refined;
 };
 constexpr int kMaxLevel = 6;
 // Refined triangles a subdivision may make: a cage is refused past it before anything is
@@ -89,7 +95,7 @@ class Subdivider {
 public:
     // Validates the cage (indices, face sizes, creases on edges, finite sharpness >= 0) and
     // refines it; throws engine::Error naming the problem. level in [1, kMaxLevel].
-    Subdivider(const Cage& cage, int level);
+    Subdivider(const Cage& cage, int level, Surface surface = Surface::Refined);
 
     // The refined mesh at the cage's own positions: its indices, uvs and face materials are
     // those of every evaluate(); its positions and normals have the sizes evaluate() fills.
@@ -97,21 +103,34 @@ public:
 
     // How many positions evaluate() reads at least (the cage's, or up to its last sourceVertex).
     std::size_t inputSize() const { return inputSize_; }
-    std::size_t refinedVertexCount() const { return stencilOffsets_.size() - 1; }
+    std::size_t refinedVertexCount() const { return positions_.rows(); }
 
-    // Writes mesh.positions (the refined vertices of the cage at `input`) and mesh.normals (the
-    // area-weighted normals of the refined quads). mesh must have the sizes of mesh(), and input
+    // Writes mesh.positions (the refined vertices of the cage at `input`, or their limit
+    // positions) and mesh.normals (the area-weighted normals of the refined quads, or the limit
+    // surface's). mesh must have the sizes of mesh(), and input
     // at least inputSize() positions. Allocates nothing; safe to call from several threads on
     // different meshes.
     void evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const;
 
 private:
+    // A stencil table: row v is the sum over k in [offsets[v], offsets[v + 1]) of
+    // weights[k] * input[sources[k]].
+    struct Stencils {
+        std::vector<std::uint32_t> offsets{0};
+        std::vector<std::uint32_t> sources;
+        std::vector<float> weights;
+
+        std::size_t rows() const { return offsets.size() - 1; }
+        glm::vec3 apply(std::size_t row, std::span<const glm::vec3> input) const {
+            glm::vec3 sum(0.0f);
+            for (std::uint32_t k = offsets[row]; k < offsets[row + 1]; ++k) sum += weights[k] * input[sources[k]];
+            return sum;
+        }
+    };
+
     std::size_t inputSize_ = 0;
-    // The stencil table: refined vertex v is the sum over k in [stencilOffsets_[v],
-    // stencilOffsets_[v + 1]) of stencilWeights_[k] * input[stencilSources_[k]].
-    std::vector<std::uint32_t> stencilOffsets_;
-    std::vector<std::uint32_t> stencilSources_;
-    std::vector<float> stencilWeights_;
+    Stencils positions_;              // of each refined vertex, or of its limit position
+    Stencils tangentsU_, tangentsV_;  // Surface::Limit: of the limit surface's two tangents; else empty
     // The refined quads by refined vertex (4 a quad), for the normals.
     std::vector<std::uint32_t> quads_;
     // Output vertices [0, refinedVertexCount()) are the refined vertices; those after are copies
