@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
     std::printf("cage: %zu vertices, %zu quads; level %d (%s surface): %zu refined vertices, %zu triangles\n",
                 cage.positions.size(), cage.faceCount(), level, surface == subdivision::Surface::Limit ? "limit" : "refined", refined,
                 subdivider.mesh().triangleCount());
-    std::printf("refinement and stencil table (once): %.1f ms\n", refineSeconds * 1e3);
+    std::printf("refinement and stencil table (once): %.1f ms; stencils %.1f MB, %.0f bytes a refined vertex\n", refineSeconds * 1e3,
+                double(subdivider.stencilBytes()) * 1e-6, double(subdivider.stencilBytes()) / double(refined));
 
     // The cage moves every frame (a travelling wave), as skinning moves it.
     std::vector<glm::vec3> moved = cage.positions;

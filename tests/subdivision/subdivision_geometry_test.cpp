@@ -173,6 +173,11 @@ TEST_F(SubdivisionGeometry, KeyAndCageErrorsNameTheirPlace) {
     EXPECT_EQ(tooBig.rfind(at(level6, "6}"), 0), 0u) << tooBig;
     EXPECT_NE(tooBig.find("4227072 triangles"), std::string::npos) << tooBig;
     EXPECT_EQ(error(R"({"type": "mesh", "file": "many.obj", "subdivision": {"level": 2}})", folder_), "");
+    // The limit surface is allowed a quarter: 4227072 / 4 triangles pass at level 5 (1056768) only
+    // in the refined surface's budget.
+    EXPECT_NE(error(R"({"type": "mesh", "file": "many.obj", "subdivision": {"level": 5, "surface": "limit"}})", folder_)
+                  .find("1056768 triangles from this cage of 516 faces, more than the 1048576 allowed on the limit surface"),
+              std::string::npos);
 }
 
 // The character subdivides its skinned triangles every frame: the same topology at every time,

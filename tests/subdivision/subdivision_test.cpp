@@ -106,9 +106,9 @@ std::uint32_t nearestVertex(const std::vector<glm::vec3>& positions, std::size_t
     return best;
 }
 
-std::string errorOf(const Cage& cage, int level) {
+std::string errorOf(const Cage& cage, int level, subdivision::Surface surface = subdivision::Surface::Refined) {
     try {
-        Subdivider subdivider(cage, level);
+        Subdivider subdivider(cage, level, surface);
     } catch (const engine::Error& e) {
         return e.what();
     }
@@ -458,6 +458,9 @@ TEST(Subdivision, BadCagesAndLevelsAreErrors) {
     const Cage big = gridCage(64, 1);
     EXPECT_GT(subdivision::refinedTriangleCount(big, 6), subdivision::kMaxRefinedTriangles);
     EXPECT_NE(errorOf(big, 6).find("more than the"), std::string::npos);
+    // At level 4, 2^21 triangles: within the refined surface's budget, past the limit surface's.
+    EXPECT_EQ(subdivision::refinedTriangleCount(big, 4), std::size_t(1) << 21);
+    EXPECT_NE(errorOf(big, 4, subdivision::Surface::Limit).find("2097152 triangles, more than the 1048576 allowed"), std::string::npos);
 }
 
 }  // namespace

@@ -99,7 +99,7 @@ std::unique_ptr<Far::TopologyRefiner> createRefiner(const Cage& cage) {
 }  // namespace
 
 Subdivider::Subdivider(const Cage& cage, int level, Surface surface) {
-    validateCage(cage, level);
+    validateCage(cage, level, surface);
     const std::unique_ptr<Far::TopologyRefiner> refiner = createRefiner(cage);
     Far::TopologyRefiner::UniformOptions refineOptions(level);
     refineOptions.fullTopologyInLastLevel = surface == Surface::Limit;  // PrimvarRefiner::Limit needs it

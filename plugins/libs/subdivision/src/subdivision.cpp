@@ -31,7 +31,7 @@ std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) {
 
 }  // namespace
 
-void validateCage(const Cage& cage, int level) {
+void validateCage(const Cage& cage, int level, Surface surface) {
     const std::size_t n = cage.positions.size();
     if (n == 0 || cage.faceSizes.empty()) throw engine::Error("subdivision cage: no faces");
     if (n >= std::size_t(INT32_MAX)) throw engine::Error("subdivision cage: too many vertices");
@@ -99,9 +99,9 @@ void validateCage(const Cage& cage, int level) {
             throw engine::Error("subdivision cage: corner " + std::to_string(c) + " has sharpness " +
                                 std::to_string(sharp.sharpness) + ", not >= 0");
     }
-    if (const std::size_t triangles = refinedTriangleCount(cage, level); triangles > kMaxRefinedTriangles)
+    if (const std::size_t triangles = refinedTriangleCount(cage, level); triangles > maxRefinedTriangles(surface))
         throw engine::Error("subdivision: level " + std::to_string(level) + " would make " + std::to_string(triangles) +
-                            " triangles, more than the " + std::to_string(kMaxRefinedTriangles) + " allowed");
+                            " triangles, more than the " + std::to_string(maxRefinedTriangles(surface)) + " allowed");
 }
 
 Cage cageFromTriangles(const engine::TriangleMesh& mesh) {
@@ -161,12 +161,13 @@ std::size_t refinedTriangleCount(const Cage& cage, int level) {
 }
 
 void checkRefinedSize(const engine::Properties& geometry, const Settings& settings, const Cage& cage) {
-    const std::size_t triangles = refinedTriangleCount(cage, settings.level);
-    if (triangles <= kMaxRefinedTriangles) return;
+    const std::size_t triangles = refinedTriangleCount(cage, settings.level), allowed = maxRefinedTriangles(settings.surface);
+    if (triangles <= allowed) return;
     throw geometry.getObject("subdivision")
         .error("level", "level " + std::to_string(settings.level) + " would make " + std::to_string(triangles) +
                             " triangles from this cage of " + std::to_string(cage.faceCount()) + " faces, more than the " +
-                            std::to_string(kMaxRefinedTriangles) + " allowed; ask for a lower level");
+                            std::to_string(allowed) + (settings.surface == Surface::Limit ? " allowed on the limit surface" : " allowed") +
+                            "; ask for a lower level");
 }
 
 void Subdivider::evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const {

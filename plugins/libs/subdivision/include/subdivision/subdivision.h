@@ -77,8 +77,14 @@ struct Settings {
 };
 constexpr int kMaxLevel = 6;
 // Refined triangles a subdivision may make: a cage is refused past it before anything is
-// refined, since the refinement and its stencil table grow with them.
+// refined, since the refinement and its stencil tables grow with them. The stencils take about
+// 110 bytes a refined vertex (there are half as many as triangles) at levels 3 and more, 370 on
+// the limit surface
+// (bench/subdivision_bench), so the limit surface is allowed a quarter as many.
 constexpr std::size_t kMaxRefinedTriangles = std::size_t(1) << 22;
+constexpr std::size_t maxRefinedTriangles(Surface surface) {
+    return surface == Surface::Limit ? kMaxRefinedTriangles / 4 : kMaxRefinedTriangles;
+}
 
 // Reads geometry's "subdivision" object (nothing if the key is absent).
 std::optional<Settings> readSettings(const engine::Properties& geometry);
@@ -88,7 +94,7 @@ std::optional<Settings> readSettings(const engine::Properties& geometry);
 std::size_t refinedTriangleCount(const Cage& cage, int level);
 
 // Throws the scene error at "subdivision.level" when the refinement would pass
-// kMaxRefinedTriangles.
+// maxRefinedTriangles(settings.surface).
 void checkRefinedSize(const engine::Properties& geometry, const Settings& settings, const Cage& cage);
 
 class Subdivider {
@@ -104,6 +110,8 @@ public:
     // How many positions evaluate() reads at least (the cage's, or up to its last sourceVertex).
     std::size_t inputSize() const { return inputSize_; }
     std::size_t refinedVertexCount() const { return positions_.rows(); }
+    // The memory of the stencil tables, in bytes.
+    std::size_t stencilBytes() const { return positions_.bytes() + tangentsU_.bytes() + tangentsV_.bytes(); }
 
     // Writes mesh.positions (the refined vertices of the cage at `input`, or their limit
     // positions) and mesh.normals (the area-weighted normals of the refined quads, or the limit
@@ -121,6 +129,7 @@ private:
         std::vector<float> weights;
 
         std::size_t rows() const { return offsets.size() - 1; }
+        std::size_t bytes() const { return (offsets.size() + sources.size()) * sizeof(std::uint32_t) + weights.size() * sizeof(float); }
         glm::vec3 apply(std::size_t row, std::span<const glm::vec3> input) const {
             glm::vec3 sum(0.0f);
             for (std::uint32_t k = offsets[row]; k < offsets[row + 1]; ++k) sum += weights[k] * input[sources[k]];
