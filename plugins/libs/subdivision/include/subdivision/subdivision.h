@@ -4,10 +4,11 @@
 //
 // A polygon cage (any face sizes, with creases and corner sharpness) is refined uniformly once,
 // when the Subdivider is made: the refined topology, its uvs (face-varying data) and a stencil
-// table that gives every refined vertex as a weighted sum of cage vertices. Each frame,
-// evaluate() moves a deformed cage's positions through the stencils into a triangle mesh of
-// the same topology, and recomputes its normals, without allocating: a skinned character
-// subdivided after skinning keeps its topology id, so the Embree backend refits.
+// table that gives every refined vertex as a weighted sum of cage vertices (on the limit
+// surface: tables of limit positions and tangents). Each frame, evaluate() moves a deformed
+// cage's positions through the stencils into a triangle mesh of the same topology, and
+// recomputes its normals, without allocating: a skinned character subdivided after skinning
+// keeps its topology id, so the Embree backend refits.
 //
 // Without OpenSubdiv (the library built with subdivision_unavailable.cpp) kAvailable is false
 // and making a Subdivider throws, so scenes asking for subdivision are errors at the key.
@@ -115,9 +116,8 @@ public:
 
     // Writes mesh.positions (the refined vertices of the cage at `input`, or their limit
     // positions) and mesh.normals (the area-weighted normals of the refined quads, or the limit
-    // surface's). mesh must have the sizes of mesh(), and input
-    // at least inputSize() positions. Allocates nothing; safe to call from several threads on
-    // different meshes.
+    // surface's). mesh must have the sizes of mesh(), and input at least inputSize() positions.
+    // Allocates nothing; safe to call from several threads on different meshes.
     void evaluate(std::span<const glm::vec3> input, engine::TriangleMesh& mesh) const;
 
 private:
