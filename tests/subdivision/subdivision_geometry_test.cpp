@@ -207,6 +207,18 @@ TEST_F(SubdivisionGeometry, CharacterIsSubdividedAfterSkinning) {
     float moved = 0.0f;
     for (std::size_t v = 0; v < a.positions.size(); ++v) moved = std::max(moved, glm::length(a.positions[v] - b.positions[v]));
     EXPECT_GT(moved, 1e-2f);
+
+    // On the limit surface: the same topology, other positions, inside the same hull.
+    const auto limit = create(R"({"type": "character", "file": "RiggedSimple.gltf", "subdivision": {"level": 2, "surface": "limit"}})", data);
+    const auto limit1 = limit->evaluate(1.0);
+    EXPECT_EQ(limit1->triangles()->indices, b.indices);
+    EXPECT_NE(limit1->triangles()->positions, b.positions);
+    const engine::Bounds3 hull = cage1->bounds();
+    for (const glm::vec3& p : limit1->triangles()->positions)
+        for (int axis = 0; axis < 3; ++axis) {
+            ASSERT_GE(p[axis], hull.lower[axis] - 1e-4f);
+            ASSERT_LE(p[axis], hull.upper[axis] + 1e-4f);
+        }
 }
 
 TEST_F(SubdivisionGeometry, CharacterCageTooBigIsRefusedAtTheLevel) {
