@@ -45,6 +45,15 @@ add_test(NAME configure_solid_needs_cgal_openvdb
                  "-DOPTIONS=${quick_options}|${no_solid_packages}" -DEXPECT_FAILURE=ON
                  "-DEXPECT_OUTPUT=solid plugin needs the brep and levelset libraries.*-DENGINE_WITH_SOLID=OFF" ${check_script})
 
+# No OpenSubdiv: the subdivision library is built without it, and the mesh and character
+# plugins that link it are still built.
+add_test(NAME configure_without_opensubdiv
+         COMMAND ${configure_check} -DBINARY=${output_root}/without-opensubdiv
+                 "-DOPTIONS=${quick_options}|-DENGINE_WITH_OPENSUBDIV=OFF"
+                 "-DEXPECT_OUTPUT=subdivision library: OpenSubdiv \\(libosd-dev\\) not found, built without it.*Plugins built: ([^;]* )?character( [^;]*)? mesh( [^;]*)?;"
+                 ${check_script})
+set_tests_properties(configure_without_opensubdiv PROPERTIES LABELS configure)
+
 # cross-plugin/: plugin b links a library from plugin a's folder, which the check refuses.
 add_test(NAME configure_refuses_cross_plugin_link
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/cross-plugin -DGENERATOR=${CMAKE_GENERATOR}

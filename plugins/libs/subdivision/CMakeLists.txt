@@ -3,10 +3,14 @@
 # character plugins need no conditions: without OpenSubdiv it is built with
 # subdivision_unavailable.cpp, and a scene's "subdivision" key is an error at the key.
 # Debian's OpenSubdivConfig.cmake names static libraries the package does not ship, so the
-# headers and osdCPU are found directly.
-find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h)
-find_library(OPENSUBDIV_CPU_LIBRARY osdCPU)
-if(OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
+# headers and osdCPU are found directly. ENGINE_WITH_OPENSUBDIV=OFF builds without it, as on a
+# machine that lacks it (tests/configure checks that this configures).
+option(ENGINE_WITH_OPENSUBDIV "Subdivision surfaces through OpenSubdiv (libosd-dev)" ON)
+if(ENGINE_WITH_OPENSUBDIV)
+  find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h)
+  find_library(OPENSUBDIV_CPU_LIBRARY osdCPU)
+endif()
+if(ENGINE_WITH_OPENSUBDIV AND OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
   add_library(subdivision STATIC src/subdivision.cpp src/far_refinement.cpp)
   target_include_directories(subdivision SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
   target_link_libraries(subdivision PRIVATE ${OPENSUBDIV_CPU_LIBRARY})
