@@ -9,7 +9,7 @@ namespace subdivision {
 
 const bool kAvailable = false;
 
-Subdivider::Subdivider(const Cage&, int) {
+Subdivider::Subdivider(const Cage&, int, Surface) {
     throw engine::Error("subdivision: this build has no OpenSubdiv (Debian: libosd-dev)");
 }
 
