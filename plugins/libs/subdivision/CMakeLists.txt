@@ -14,6 +14,12 @@ if(ENGINE_WITH_OPENSUBDIV AND OPENSUBDIV_INCLUDE_DIR AND OPENSUBDIV_CPU_LIBRARY)
   add_library(subdivision STATIC src/subdivision.cpp src/far_refinement.cpp)
   target_include_directories(subdivision SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
   target_link_libraries(subdivision PRIVATE ${OPENSUBDIV_CPU_LIBRARY})
+  # The variant without OpenSubdiv is compiled with it (never linked), so that it cannot fall
+  # behind the header unnoticed.
+  add_library(subdivision_without_opensubdiv OBJECT src/subdivision_unavailable.cpp)
+  target_include_directories(subdivision_without_opensubdiv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(subdivision_without_opensubdiv PRIVATE engine::core)
+  add_dependencies(subdivision subdivision_without_opensubdiv)
 else()
   message(STATUS "subdivision library: OpenSubdiv (libosd-dev) not found, built without it (\"subdivision\" keys are errors)")
   add_library(subdivision STATIC src/subdivision.cpp src/subdivision_unavailable.cpp)
