@@ -136,6 +136,10 @@ TEST_F(SubdivisionGeometry, KeyAndCageErrorsNameTheirPlace) {
     EXPECT_NE(error(R"({"type": "mesh", "file": "cube.obj", "subdivision": {"levels": 2}})", folder_).find("levels"), std::string::npos);
     EXPECT_NE(error(R"({"type": "mesh", "file": "cube.obj", "subdivision": {"surface": "exact"}})", folder_).find("\"limit\""),
               std::string::npos);
+    const std::string notObject = R"({"type": "mesh", "file": "cube.obj", "subdivision": 2})";
+    EXPECT_EQ(error(notObject, folder_).rfind(at(notObject, "2}"), 0), 0u) << error(notObject, folder_);
+    const std::string fraction = R"({"type": "mesh", "file": "cube.obj", "subdivision": {"level": 2.5}})";
+    EXPECT_EQ(error(fraction, folder_).rfind(at(fraction, "2.5"), 0), 0u) << error(fraction, folder_);
 
     write("bad_tag.obj", std::string(kCreasedCube) + "t crease 2/1/0 0 7 10\n");
     const std::string badTag = R"({"type": "mesh", "file": "bad_tag.obj", "subdivision": {}})";
