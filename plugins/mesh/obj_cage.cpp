@@ -57,8 +57,7 @@ std::vector<Tag> readTags(const std::filesystem::path& file, std::string_view te
         }
         for (int i = 0; i < floatCount; ++i) {
             float value = 0.0f;
-            if (!(words >> value) || !std::isfinite(value) || value < 0.0f)
-                throw bad("expected " + std::to_string(floatCount) + " sharpness values, finite and >= 0");
+            if (!(words >> value)) throw bad("expected " + std::to_string(floatCount) + " real numbers after the integers");
             tag.floats.push_back(value);
         }
         tags.push_back(std::move(tag));
@@ -139,6 +138,9 @@ subdivision::Cage objCage(const std::filesystem::path& file, std::string_view te
             return cageVertex[std::size_t(index)];
         };
         const std::size_t n = tag.ints.size();
+        if ((tag.name == "crease" || tag.name == "corner") &&
+            std::any_of(tag.floats.begin(), tag.floats.end(), [](float s) { return !std::isfinite(s) || s < 0.0f; }))
+            throw bad("a sharpness is not finite and >= 0");
         if (tag.name == "crease") {
             if (n < 2 || (tag.floats.size() != 1 && tag.floats.size() != n - 1))
                 throw bad("expected 2 or more vertices and 1 sharpness, or one per edge (t crease 2/1/0 a b s)");

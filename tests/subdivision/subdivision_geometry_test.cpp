@@ -147,13 +147,18 @@ TEST_F(SubdivisionGeometry, KeyAndCageErrorsNameTheirPlace) {
     EXPECT_EQ(notEdge.rfind(at(badTag, "\"bad_tag"), 0), 0u) << notEdge;
     EXPECT_NE(notEdge.find("is not an edge of the cage"), std::string::npos) << notEdge;
     write("bad_count.obj", std::string(kCreasedCube) + "t crease 2/1/0 0 1\n");
-    EXPECT_NE(error(R"({"type": "mesh", "file": "bad_count.obj", "subdivision": {}})", folder_).find("bad_count.obj: line 21: tag \"crease\": expected 1 sharpness"),
+    EXPECT_NE(error(R"({"type": "mesh", "file": "bad_count.obj", "subdivision": {}})", folder_).find("bad_count.obj: line 21: tag \"crease\": expected 1 real numbers"),
               std::string::npos);
     write("bad_counts.obj", std::string(kCreasedCube) + "t crease 2/x 0 1 10\n");
     EXPECT_NE(error(R"({"type": "mesh", "file": "bad_counts.obj", "subdivision": {}})", folder_).find("line 21: tag \"crease\": \"2/x\" is not a count"),
               std::string::npos);
     write("pair.obj", std::string(kCreasedCube) + "t crease 2/1 0 1 10\n");  // a count pair, no strings
     EXPECT_EQ(error(R"({"type": "mesh", "file": "pair.obj", "subdivision": {"level": 1}})", folder_), "");
+    write("negative.obj", std::string(kCreasedCube) + "t crease 2/1/0 0 1 -2\n");
+    EXPECT_NE(error(R"({"type": "mesh", "file": "negative.obj", "subdivision": {}})", folder_).find("line 21: tag \"crease\": a sharpness is not finite"),
+              std::string::npos);
+    write("other_tag.obj", std::string(kCreasedCube) + "t interpolateboundary 1/1/0 1 -0.5\n");  // skipped with a warning
+    EXPECT_EQ(error(R"({"type": "mesh", "file": "other_tag.obj", "subdivision": {"level": 1}})", folder_), "");
     write("far_vertex.obj", std::string(kCreasedCube) + "t corner 1/1/0 8 10\n");
     EXPECT_NE(error(R"({"type": "mesh", "file": "far_vertex.obj", "subdivision": {}})", folder_).find("line 21: tag \"corner\": vertex 8"),
               std::string::npos);
