@@ -1,5 +1,6 @@
 #include "obj_loader.h"
 
+#include "obj_cage.h"
 #include "text_file.h"
 
 #include <engine/document.h>
@@ -341,7 +342,7 @@ void keepPointsAndLinesApart(const fs::path& file, const ObjStatements& statemen
         lineCount += shape.lines.num_line_vertices.size();
         for (const tinyobj::index_t& point : shape.points.indices) pointVertices.push_back(point.vertex_index);
     }
-    const bool hasFaces = !result.mesh.indices.empty();
+    const bool hasFaces = !result.mesh.indices.empty() || !result.cage.faceSizes.empty();
     if (lineCount > 0) {
         report.warn(file, statements.firstLineLine, std::to_string(lineCount) + " line statements (l)",
                     "skipped: lines are not rendered");
@@ -377,7 +378,7 @@ void keepPointsAndLinesApart(const fs::path& file, const ObjStatements& statemen
 }  // namespace
 
 ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine::HostServices& services,
-                     ImportReport& report) {
+                     ImportReport& report, bool keepPolygons) {
     const std::string name = file.string();
     const std::string text = decodeText(readFileBytes(file), file, report);
     const ObjStatements statements = scanStatements(text);
@@ -399,7 +400,7 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
     std::istringstream stream(textForTinyObj(text, statements, file, report));
     PreloadedMaterials reader(library);
     const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &errors, &stream, &reader,
-                                     /*triangulate=*/true, /*default_vcols_fallback=*/false);
+                                     /*triangulate=*/!keepPolygons, /*default_vcols_fallback=*/false);
     if (!ok || !errors.empty()) throw engine::Error(name + ": " + trimmed(errors.empty() ? "cannot read the file" : errors));
     checkWarnings(name, warnings);
 
@@ -437,6 +438,12 @@ ImportedMesh loadObj(const fs::path& file, const Properties& properties, engine:
     if (useSlots && anyDefaultMaterial) {
         result.materials.push_back(nullptr);
         result.materialNames.emplace_back();
+    }
+    if (keepPolygons) {
+        result.cage = objCage(file, text, attrib, shapes, useSlots ? std::span<const std::uint32_t>(slotOf) : std::span<const std::uint32_t>(),
+                              defaultSlot, report);
+        keepPointsAndLinesApart(file, statements, attrib, shapes, result, report);
+        return result;
     }
 
     engine::TriangleMesh& mesh = result.mesh;
