@@ -3,12 +3,15 @@
 //   build/bin/cloth_bench [--benchmark_filter=Cloth/64]
 //
 // A sheet of N x N vertices (1 m x 1 m, 0.2 kg, the plugin's default springs) hangs from two
-// corners in a gusting wind, stepped at 60 steps per second with the fewest substeps its
-// stability bound allows and Provot's strain limit at 2%. Each benchmark iteration simulates
+// corners in a gusting wind, stepped at 60 steps per second and Provot's strain limit at 2%:
+// `Cloth` with symplectic Euler and the fewest substeps its stability bound allows,
+// `ClothImplicit` with implicit Euler (conjugate gradients at the plugin's default tolerance
+// and cap) and one substep per step. Each benchmark iteration simulates
 // half a second after a settling quarter second; the counters are `realtime_factor`
 // (simulated seconds per wall second), `realtime_factor_cpu` (per second of processor time),
 // `substeps` and `max_strain` (the largest structural strain at the end, which the strain
-// limit holds at 0.02). N is 64, 128 and 256. The last line is cloth_64_realtime_factor=<x>.
+// limit holds at 0.02). N is 64, 128 and 256. The last two lines are
+// cloth_64_implicit_realtime_factor=<x> and cloth_64_realtime_factor=<x> (symplectic Euler).
 
 #include "cloth.h"
 
@@ -22,7 +25,7 @@
 
 namespace {
 
-physics::ClothSettings benchSheet(int n) {
+physics::ClothSettings benchSheet(int n, physics::Integrator integrator) {
     physics::ClothSettings s;
     s.resolution = {n, n};
     s.plane = physics::ClothSettings::Plane::XY;
@@ -31,6 +34,11 @@ physics::ClothSettings benchSheet(int n) {
     s.gust = 0.5f;
     s.timeStep = 1.0 / 60.0;
     s.strainLimit = 0.02f;
+    s.integrator = integrator;
+    if (integrator == physics::Integrator::ImplicitEuler) {
+        s.substeps = 1;
+        return s;
+    }
     // The fewest substeps the symplectic Euler bound allows for these springs and masses
     // (read from a sheet with far more, which the bound accepts).
     s.substeps = 1000000;
@@ -39,11 +47,11 @@ physics::ClothSettings benchSheet(int n) {
     return s;
 }
 
-double realtimeFactor64 = 0.0;
+double realtimeFactor64 = 0.0, implicitRealtimeFactor64 = 0.0;
 
-void Cloth(benchmark::State& benchmarkState) {
+void simulateSheet(benchmark::State& benchmarkState, physics::Integrator integrator) {
     const int n = int(benchmarkState.range(0));
-    const physics::ClothSimulation cloth(benchSheet(n));
+    const physics::ClothSimulation cloth(benchSheet(n, integrator));
     std::unique_ptr<engine::SimulationState> state = cloth.initialState();
     engine::StepContext context;
     context.threads = 1;
@@ -73,10 +81,14 @@ void Cloth(benchmark::State& benchmarkState) {
     benchmarkState.counters["realtime_factor_cpu"] = simulated / cpu;
     benchmarkState.counters["substeps"] = cloth.settings().substeps;
     benchmarkState.counters["max_strain"] = cloth.maxStructuralStrain(static_cast<const physics::ClothState&>(*state));
-    if (n == 64) realtimeFactor64 = factor;
+    if (n == 64) (integrator == physics::Integrator::ImplicitEuler ? implicitRealtimeFactor64 : realtimeFactor64) = factor;
 }
 
+void Cloth(benchmark::State& state) { simulateSheet(state, physics::Integrator::SymplecticEuler); }
+void ClothImplicit(benchmark::State& state) { simulateSheet(state, physics::Integrator::ImplicitEuler); }
+
 BENCHMARK(Cloth)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(ClothImplicit)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 
@@ -85,6 +97,7 @@ int main(int argc, char** argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    std::printf("cloth_64_implicit_realtime_factor=%.3f\n", implicitRealtimeFactor64);
     std::printf("cloth_64_realtime_factor=%.3f\n", realtimeFactor64);
     return 0;
 }

@@ -73,7 +73,12 @@ MassSpringSystem buildSystem(const ClothSettings& settings, std::vector<Spring> 
 }
 
 const char* integratorName(Integrator integrator) {
-    return integrator == Integrator::SymplecticEuler ? "symplectic_euler" : "explicit_euler";
+    switch (integrator) {
+    case Integrator::SymplecticEuler: return "symplectic_euler";
+    case Integrator::ExplicitEuler: return "explicit_euler";
+    case Integrator::ImplicitEuler: return "implicit_euler";
+    }
+    return "?";
 }
 
 }  // namespace
@@ -88,6 +93,14 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
       system_(buildSystem(checkGrid(settings_), gridSprings(settings_))),
       topologyId_(engine::newTopologyId()) {
     if (settings_.substeps < 1) throw InvalidSetting("substeps", "at least 1 substep per step");
+    const ConjugateGradientSettings& cg = settings_.conjugateGradient;
+    if (!(cg.tolerance > 0.0 && cg.tolerance < 1.0))
+        throw InvalidSetting("cg_tolerance", "the conjugate gradients' relative tolerance must be in (0, 1); got " +
+                                                 std::to_string(cg.tolerance));
+    if (cg.maxIterations < 1 || cg.maxIterations > kMaxConjugateGradientIterations)
+        throw InvalidSetting("cg_iterations", "the conjugate gradients take 1 to " +
+                                                  std::to_string(kMaxConjugateGradientIterations) + " iterations; got " +
+                                                  std::to_string(cg.maxIterations));
     const double h = settings_.timeStep / settings_.substeps;
     const double bound = system_.stableStep(settings_.integrator, settings_.damping);
     if (h > bound) {
@@ -199,7 +212,11 @@ void ClothSimulation::substep(ClothState& state, double time, Scratch& scratch, 
     const float gust = 1.0f + settings_.gust * std::sin(engine::kTwoPi * float(time / settings_.gustPeriod));
     addWindDrag(state, settings_.wind * gust, scratch, context);
     scratch.startPositions = state.positions;
-    system_.advance(settings_.integrator, state.positions, state.velocities, scratch.forces, settings_.damping, h, context);
+    if (settings_.integrator == Integrator::ImplicitEuler)
+        scratch.implicitEuler.step(system_, state.positions, state.velocities, scratch.forces, settings_.damping, h,
+                                   settings_.conjugateGradient, context);
+    else
+        system_.advance(settings_.integrator, state.positions, state.velocities, scratch.forces, settings_.damping, h, context);
     limitStrain(state, h);
     if (settings_.colliders.empty()) return;
     const ContactResponse response{0.0f, settings_.friction};

@@ -8,6 +8,7 @@
 // collisions with planes, spheres and CSG solids. docs/physics.md has every setting.
 
 #include "colliders.h"
+#include "implicit_euler.h"
 #include "mass_spring.h"
 
 #include <engine/geometry.h>
@@ -48,6 +49,9 @@ struct ClothSettings {
     double timeStep = 1.0 / 60.0;  // s, one simulation step
     int substeps = 20;             // integrator steps per simulation step
     Integrator integrator = Integrator::SymplecticEuler;
+    // The conjugate gradients of implicit Euler (implicit_euler.h): a relative residual
+    // tolerance and an iteration cap per substep.
+    ConjugateGradientSettings conjugateGradient;
     // Provot's deformation constraint: after each substep, structural and shear springs
     // longer than (1 + strainLimit) times their rest length are shortened to it, in passes
     // (to 95% of the allowed stretch, so that the passes end), in passes over the springs
@@ -77,10 +81,12 @@ struct ClothState final : engine::SimulationState {
 class ClothSimulation final : public engine::Simulation {
 public:
     static constexpr int kMaxResolution = 512;  // vertices per side
+    static constexpr int kMaxConjugateGradientIterations = 10000;  // per substep
 
     // Throws InvalidSetting naming the key of a setting that cannot be simulated: a
     // resolution outside [2, kMaxResolution], a pinned vertex off the grid, a mass or spring
-    // the MassSpringSystem refuses, or a substep above the integrator's stability bound.
+    // the MassSpringSystem refuses, a substep above the integrator's stability bound, or a
+    // conjugate-gradient tolerance outside (0, 1) or iteration cap outside [1, 10000].
     explicit ClothSimulation(ClothSettings settings);
 
     std::string stateFormat() const override { return "physics.cloth/1"; }
@@ -104,6 +110,7 @@ private:
         std::vector<glm::vec3> forces;
         std::vector<glm::vec3> triangleForces;
         std::vector<glm::vec3> startPositions;
+        ImplicitEulerSolver implicitEuler;
     };
     void substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const;
     void addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch, const engine::StepContext& context) const;

@@ -75,6 +75,8 @@ void MassSpringSystem::springForces(const std::vector<glm::vec3>& positions, std
 void MassSpringSystem::advance(Integrator integrator, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& velocities,
                                const std::vector<glm::vec3>& forces, float damping, float h,
                                const engine::StepContext& context) const {
+    if (integrator == Integrator::ImplicitEuler)
+        throw engine::Error("MassSpringSystem::advance steps the explicit integrators; implicit Euler is ImplicitEulerSolver's");
     const float dampingFactor = 1.0f / (1.0f + h * damping);
     forChunks(context, masses_.size(), kMassesPerChunk, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
@@ -102,7 +104,7 @@ double MassSpringSystem::maxAngularFrequency() const {
 
 double MassSpringSystem::stableStep(Integrator integrator, double damping) const {
     const double omega = maxAngularFrequency();
-    if (omega == 0.0) return std::numeric_limits<double>::infinity();
+    if (integrator == Integrator::ImplicitEuler || omega == 0.0) return std::numeric_limits<double>::infinity();
     return integrator == Integrator::SymplecticEuler ? 2.0 / omega : damping / (omega * omega);
 }
 

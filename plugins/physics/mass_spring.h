@@ -9,6 +9,7 @@
 #include <engine/simulation.h>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace physics {
@@ -26,6 +27,9 @@ enum class Integrator : std::uint8_t {
     // x += h v (the old velocity); v += h a(x, v). Multiplies an undamped oscillator's energy
     // by 1 + (h omega)^2 every step: stable only with enough damping (h < damping / omega^2).
     ExplicitEuler,
+    // Linearised backward Euler (Baraff and Witkin 1998), solved by conjugate gradients
+    // (implicit_euler.h): stable for any step on springs, at the price of numerical damping.
+    ImplicitEuler,
 };
 
 class MassSpringSystem {
@@ -46,9 +50,10 @@ public:
     void springForces(const std::vector<glm::vec3>& positions, std::vector<glm::vec3>& forces,
                       const engine::StepContext& context) const;
 
-    // One step of length h with the given total forces (springs and anything else), a
-    // mass-proportional damping rate (1/s) applied implicitly (v /= 1 + h damping, which
-    // never adds energy) and pinned vertices held still.
+    // One step of length h of an explicit integrator (symplectic or explicit Euler; implicit
+    // Euler is ImplicitEulerSolver's) with the given total forces (springs and anything
+    // else), a mass-proportional damping rate (1/s) applied implicitly (v /= 1 + h damping,
+    // which never adds energy) and pinned vertices held still.
     void advance(Integrator integrator, std::vector<glm::vec3>& positions, std::vector<glm::vec3>& velocities,
                  const std::vector<glm::vec3>& forces, float damping, float h, const engine::StepContext& context) const;
 
@@ -57,18 +62,28 @@ public:
     // max over free vertices of 2 (sum of the stiffnesses of its springs) / mass.
     double maxAngularFrequency() const;
     // The largest step the integrator is stable with, from maxAngularFrequency(): symplectic
-    // Euler 2 / omega_max (for any damping); explicit Euler damping / omega_max^2.
+    // Euler 2 / omega_max (for any damping); explicit Euler damping / omega_max^2; implicit
+    // Euler infinity.
     double stableStep(Integrator integrator, double damping) const;
 
     double kineticEnergy(const std::vector<glm::vec3>& velocities) const;
     double potentialEnergy(const std::vector<glm::vec3>& positions) const;  // of the springs
 
-private:
+    // A spring as one of its ends sees it: the other end, the rest length and the stiffness.
     struct Neighbour {
         std::uint32_t vertex;
         float restLength;
         float stiffness;
     };
+    // Vertex i's springs, each seen from i, in the order springForces() adds them.
+    std::span<const Neighbour> neighbours(std::size_t vertex) const {
+        return {neighbours_.data() + first_[vertex], neighbours_.data() + first_[vertex + 1]};
+    }
+    // Where vertex i's springs start in the concatenation of every vertex's neighbours()
+    // (firstNeighbour(size()) is their count): for data kept per spring end.
+    std::size_t firstNeighbour(std::size_t vertex) const { return first_[vertex]; }
+
+private:
     std::vector<float> masses_;
     std::vector<Spring> springs_;
     std::vector<bool> pinned_;

@@ -80,9 +80,13 @@ physics::ClothSettings readClothSettings(const Properties& p, engine::HostServic
     s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.substeps = p.get<int>("substeps", s.substeps, Range{1, 10000});
-    s.integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler"}) == "symplectic_euler"
-                       ? physics::Integrator::SymplecticEuler
-                       : physics::Integrator::ExplicitEuler;
+    const std::string integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler", "implicit_euler"});
+    s.integrator = integrator == "symplectic_euler" ? physics::Integrator::SymplecticEuler
+                   : integrator == "explicit_euler" ? physics::Integrator::ExplicitEuler
+                                                    : physics::Integrator::ImplicitEuler;
+    s.conjugateGradient.tolerance = p.get<double>("cg_tolerance", s.conjugateGradient.tolerance, Range{0.0, 1.0, true});
+    s.conjugateGradient.maxIterations =
+        p.get<int>("cg_iterations", s.conjugateGradient.maxIterations, Range{1, physics::ClothSimulation::kMaxConjugateGradientIterations});
     s.strainLimit = p.get<float>("strain_limit", s.strainLimit, Range::nonNegative());
     s.strainIterations = p.get<int>("strain_iterations", s.strainIterations, Range{0, 1000});
     s.colliders = readColliders(p, services);
