@@ -1,11 +1,14 @@
 #include "cloth.h"
 
+#include "cloth_sheet.h"
 #include "invalid_setting.h"
 
 #include <engine/math.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <queue>
 #include <string>
 
 namespace physics {
@@ -13,64 +16,6 @@ namespace physics {
 namespace {
 
 constexpr std::size_t kElementsPerChunk = 1024;  // vertices or triangles
-
-// The checks that must pass before anything is allocated for the grid.
-const ClothSettings& checkGrid(const ClothSettings& settings) {
-    const glm::ivec2 r = settings.resolution;
-    if (r.x < 2 || r.y < 2 || r.x > ClothSimulation::kMaxResolution || r.y > ClothSimulation::kMaxResolution)
-        throw InvalidSetting("resolution", "a cloth has 2 to " + std::to_string(ClothSimulation::kMaxResolution) +
-                                               " vertices per side; got " + std::to_string(r.x) + " x " + std::to_string(r.y));
-    if (!(settings.size.x > 0.0f) || !(settings.size.y > 0.0f))
-        throw InvalidSetting("size", "a cloth's sides must be longer than 0 m (its springs would have no length)");
-    for (const glm::ivec2& pin : settings.pinned)
-        if (pin.x < 0 || pin.y < 0 || pin.x >= r.x || pin.y >= r.y)
-            throw InvalidSetting("pinned", "vertex [" + std::to_string(pin.x) + ", " + std::to_string(pin.y) +
-                                               "] is off the grid of " + std::to_string(r.x) + " x " + std::to_string(r.y) +
-                                               " vertices (columns 0.." + std::to_string(r.x - 1) + ", rows 0.." +
-                                               std::to_string(r.y - 1) + ")");
-    return settings;
-}
-
-glm::vec3 restPosition(const ClothSettings& settings, int column, int row) {
-    const glm::vec2 uv(float(column) / float(settings.resolution.x - 1), float(row) / float(settings.resolution.y - 1));
-    const glm::vec2 offset = (uv - 0.5f) * settings.size;
-    return settings.center + (settings.plane == ClothSettings::Plane::XZ ? glm::vec3(offset.x, 0.0f, -offset.y)
-                                                                         : glm::vec3(offset.x, offset.y, 0.0f));
-}
-
-// The sheet's springs in the order ClothSimulation keeps them: structural, shear, bend.
-std::vector<Spring> gridSprings(const ClothSettings& settings) {
-    const int nu = settings.resolution.x, nv = settings.resolution.y;
-    auto index = [nu](int column, int row) { return std::uint32_t(row * nu + column); };
-    std::vector<Spring> springs;
-    auto join = [&](int c0, int r0, int c1, int r1, float stiffness) {
-        const float length = glm::length(restPosition(settings, c1, r1) - restPosition(settings, c0, r0));
-        springs.push_back({index(c0, r0), index(c1, r1), length, stiffness});
-    };
-    for (int row = 0; row < nv; ++row)
-        for (int column = 0; column < nu; ++column) {
-            if (column + 1 < nu) join(column, row, column + 1, row, settings.stretchStiffness);
-            if (row + 1 < nv) join(column, row, column, row + 1, settings.stretchStiffness);
-        }
-    for (int row = 0; row + 1 < nv; ++row)
-        for (int column = 0; column + 1 < nu; ++column) {
-            join(column, row, column + 1, row + 1, settings.shearStiffness);
-            join(column + 1, row, column, row + 1, settings.shearStiffness);
-        }
-    for (int row = 0; row < nv; ++row)
-        for (int column = 0; column < nu; ++column) {
-            if (column + 2 < nu) join(column, row, column + 2, row, settings.bendStiffness);
-            if (row + 2 < nv) join(column, row, column, row + 2, settings.bendStiffness);
-        }
-    return springs;
-}
-
-MassSpringSystem buildSystem(const ClothSettings& settings, std::vector<Spring> springs) {
-    const std::size_t count = std::size_t(settings.resolution.x) * std::size_t(settings.resolution.y);
-    std::vector<bool> pinned(count, false);
-    for (const glm::ivec2& pin : settings.pinned) pinned[std::size_t(pin.y * settings.resolution.x + pin.x)] = true;
-    return MassSpringSystem(std::vector<float>(count, settings.mass / float(count)), std::move(springs), std::move(pinned));
-}
 
 const char* integratorName(Integrator integrator) {
     switch (integrator) {
@@ -89,8 +34,15 @@ void ClothState::write(engine::StateWriter& writer) const {
 }
 
 ClothSimulation::ClothSimulation(ClothSettings settings)
-    : settings_(std::move(settings)),
-      system_(buildSystem(checkGrid(settings_), gridSprings(settings_))),
+    : ClothSimulation(settings, settings.mesh ? meshSheet(settings) : gridSheet(settings)) {}
+
+ClothSimulation::ClothSimulation(const ClothSettings& settings, ClothSheet sheet)
+    : settings_(settings),
+      system_(std::move(sheet.masses), std::move(sheet.springs), std::move(sheet.pinned)),
+      structuralCount_(sheet.structuralCount),
+      restPositions_(std::move(sheet.positions)),
+      uvs_(std::move(sheet.uvs)),
+      indices_(std::move(sheet.indices)),
       topologyId_(engine::newTopologyId()) {
     if (settings_.substeps < 1) throw InvalidSetting("substeps", "at least 1 substep per step");
     const ConjugateGradientSettings& cg = settings_.conjugateGradient;
@@ -112,28 +64,13 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
                                                   ? "; use at least " + std::to_string(std::int64_t(needed)) + " substeps"
                                                   : std::string("; add damping")));
     }
-    const float density = settings_.mass / (settings_.size.x * settings_.size.y);
+    const float density = settings_.mass / sheet.area;
     if (float(h) * settings_.drag / density > 1.0f)
         throw InvalidSetting("drag", "drag / (mass per area) * time_step / substeps = " +
                                          std::to_string(float(h) * settings_.drag / density) +
                                          " is above 1: the drag would reverse the sheet's motion within a substep; use more substeps");
 
-    const auto nuCells = std::size_t(settings_.resolution.x - 1), nvCells = std::size_t(settings_.resolution.y - 1);
-    structuralCount_ = nuCells * (nvCells + 1) + (nuCells + 1) * nvCells;  // as gridSprings() lays them out
-    const std::size_t shearCount = 2 * nuCells * nvCells;
-
-    const int nu = settings_.resolution.x, nv = settings_.resolution.y;
-    for (int row = 0; row < nv; ++row)
-        for (int column = 0; column < nu; ++column) {
-            restPositions_.push_back(restPosition(settings_, column, row));
-            uvs_.emplace_back(float(column) / float(nu - 1), float(row) / float(nv - 1));
-        }
-    for (int row = 0; row + 1 < nv; ++row)
-        for (int column = 0; column + 1 < nu; ++column) {
-            const auto corner = std::uint32_t(vertexIndex(column, row)), above = corner + std::uint32_t(nu);
-            indices_.insert(indices_.end(), {corner, corner + 1, above + 1, corner, above + 1, above});
-        }
-    orderLimitedSprings(structuralCount_ + shearCount);
+    orderLimitedSprings(structuralCount_ + sheet.shearCount, sheet.flat);
     firstTriangle_.assign(restPositions_.size() + 1, 0);
     for (std::uint32_t v : indices_) ++firstTriangle_[v + 1];
     for (std::size_t i = 0; i < restPositions_.size(); ++i) firstTriangle_[i + 1] += firstTriangle_[i];
@@ -141,9 +78,28 @@ ClothSimulation::ClothSimulation(ClothSettings settings)
     std::vector<std::uint32_t> filled(firstTriangle_.begin(), firstTriangle_.end() - 1);
     for (std::size_t corner = 0; corner < indices_.size(); ++corner)
         vertexTriangles_[filled[indices_[corner]]++] = std::uint32_t(corner / 3);
+    restNormals_ = vertexNormals(restPositions_, glm::vec3(0.0f, 1.0f, 0.0f));
 }
 
-void ClothSimulation::orderLimitedSprings(std::size_t count) {
+std::vector<glm::vec3> ClothSimulation::vertexNormals(const std::vector<glm::vec3>& positions, const glm::vec3& fallback) const {
+    // Smooth normals: each vertex's area-weighted sum of its triangles' normals.
+    std::vector<glm::vec3> areaNormals(indices_.size() / 3);
+    for (std::size_t t = 0; t < areaNormals.size(); ++t) {
+        const glm::vec3 a = positions[indices_[3 * t]], b = positions[indices_[3 * t + 1]], c = positions[indices_[3 * t + 2]];
+        areaNormals[t] = glm::cross(b - a, c - a);
+    }
+    std::vector<glm::vec3> normals(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        glm::vec3 sum(0.0f);
+        for (std::uint32_t n = firstTriangle_[i]; n < firstTriangle_[i + 1]; ++n) sum += areaNormals[vertexTriangles_[n]];
+        const float length = glm::length(sum);
+        // A vertex whose triangles have collapsed keeps the rest normal.
+        normals[i] = length > 0.0f ? sum / length : (restNormals_.empty() ? fallback : restNormals_[i]);
+    }
+    return normals;
+}
+
+void ClothSimulation::orderLimitedSprings(std::size_t count, bool flat) {
     // Breadth-first hops from the pinned vertices over the limited springs.
     const std::vector<Spring>& springs = system_.springs();
     const std::size_t vertices = system_.size();
@@ -174,22 +130,54 @@ void ClothSimulation::orderLimitedSprings(std::size_t count) {
         return std::min(hops[springs[x.spring].a], hops[springs[x.spring].b]) <
                std::min(hops[springs[y.spring].a], hops[springs[y.spring].b]);
     });
-    // Each free vertex is tethered to its nearest pin. The sheet is flat at rest, so a straight
-    // line between two of its vertices lies in it: their rest distance is the shortest way
-    // along the sheet.
+    // Each free vertex is tethered to its nearest pin, at its rest distance along the sheet.
     if (settings_.strainIterations == 0) return;
     std::vector<std::uint32_t> pins;
     for (std::size_t i = 0; i < vertices; ++i)
         if (system_.pinned(i)) pins.push_back(std::uint32_t(i));
-    for (std::size_t i = 0; i < vertices && !pins.empty(); ++i) {
-        if (system_.pinned(i)) continue;
-        std::uint32_t nearest = pins.front();
-        for (std::uint32_t pin : pins)
-            if (glm::distance(restPositions_[i], restPositions_[pin]) < glm::distance(restPositions_[i], restPositions_[nearest]))
-                nearest = pin;
-        tethers_.push_back({std::uint32_t(i), nearest,
-                            (1.0f + settings_.strainLimit) * glm::distance(restPositions_[i], restPositions_[nearest])});
+    if (pins.empty()) return;
+    if (flat) {
+        // A straight line between two vertices of a flat sheet lies in it: their distance is
+        // the shortest way along the sheet.
+        for (std::size_t i = 0; i < vertices; ++i) {
+            if (system_.pinned(i)) continue;
+            std::uint32_t nearest = pins.front();
+            for (std::uint32_t pin : pins)
+                if (glm::distance(restPositions_[i], restPositions_[pin]) < glm::distance(restPositions_[i], restPositions_[nearest]))
+                    nearest = pin;
+            tethers_.push_back({std::uint32_t(i), nearest,
+                                (1.0f + settings_.strainLimit) * glm::distance(restPositions_[i], restPositions_[nearest])});
+        }
+        return;
     }
+    // A curved sheet: the shortest path along the limited springs (Dijkstra from every pin at
+    // once), which is never shorter than the way along the surface, so the tether never pulls
+    // a vertex that the springs' limits allow. Ties go to the lower vertex index.
+    std::vector<float> distance(vertices, std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> nearestPin(vertices, 0);
+    using Entry = std::pair<float, std::uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+    for (std::uint32_t pin : pins) {
+        distance[pin] = 0.0f;
+        nearestPin[pin] = pin;
+        open.push({0.0f, pin});
+    }
+    while (!open.empty()) {
+        const auto [reached, vertex] = open.top();
+        open.pop();
+        if (reached > distance[vertex]) continue;
+        for (std::uint32_t n : neighbours[vertex]) {
+            const float through = reached + glm::distance(restPositions_[vertex], restPositions_[n]);
+            if (through < distance[n]) {
+                distance[n] = through;
+                nearestPin[n] = nearestPin[vertex];
+                open.push({through, n});
+            }
+        }
+    }
+    for (std::size_t i = 0; i < vertices; ++i)
+        if (!system_.pinned(i) && std::isfinite(distance[i]))
+            tethers_.push_back({std::uint32_t(i), nearestPin[i], (1.0f + settings_.strainLimit) * distance[i]});
 }
 
 std::unique_ptr<engine::SimulationState> ClothSimulation::initialState() const {
@@ -328,22 +316,7 @@ std::shared_ptr<const engine::Shape> ClothSimulation::shape(const engine::Simula
     mesh.positions = state.positions;
     mesh.uvs = uvs_;
     mesh.indices = indices_;
-    // Smooth normals: each vertex's area-weighted sum of its triangles' normals.
-    std::vector<glm::vec3> areaNormals(indices_.size() / 3);
-    for (std::size_t t = 0; t < areaNormals.size(); ++t) {
-        const glm::vec3 a = mesh.positions[indices_[3 * t]], b = mesh.positions[indices_[3 * t + 1]],
-                        c = mesh.positions[indices_[3 * t + 2]];
-        areaNormals[t] = glm::cross(b - a, c - a);
-    }
-    mesh.normals.resize(mesh.positions.size());
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-        glm::vec3 sum(0.0f);
-        for (std::uint32_t n = firstTriangle_[i]; n < firstTriangle_[i + 1]; ++n) sum += areaNormals[vertexTriangles_[n]];
-        const float length = glm::length(sum);
-        // A vertex whose triangles have collapsed keeps the rest normal.
-        mesh.normals[i] = length > 0.0f ? sum / length
-                                        : (settings_.plane == ClothSettings::Plane::XZ ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
-    }
+    mesh.normals = vertexNormals(mesh.positions, glm::vec3(0.0f, 1.0f, 0.0f));
     return std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
 }
 

@@ -20,6 +20,16 @@
 
 namespace physics {
 
+struct ClothSheet;
+
+// A triangle mesh to make a cloth from, in metres: structural springs on its edges, bend
+// springs across the edges two triangles share (cloth_sheet.h).
+struct ClothMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::uvec3> triangles;  // vertex indices
+    std::vector<glm::vec2> uvs;         // one per vertex, or none
+};
+
 // What a "cloth" geometry's keys say, in SI units; the defaults are the scene's.
 struct ClothSettings {
     // The sheet at rest: resolution.x by resolution.y vertices spread over size (metres),
@@ -31,6 +41,11 @@ struct ClothSettings {
     Plane plane = Plane::XZ;
     glm::vec3 center{0.0f};
     std::vector<glm::ivec2> pinned;  // grid coordinates (column, row) of vertices held still
+    // A mesh instead of the grid (resolution, size, plane and center are then not used, nor
+    // the shear springs: the mesh's triangles resist shear through their edges), and the
+    // indices of its vertices held still.
+    std::shared_ptr<const ClothMesh> mesh;
+    std::vector<std::uint32_t> pinnedVertices;
 
     float mass = 0.2f;                // kg, the whole sheet, spread evenly over its vertices
     float stretchStiffness = 200.0f;  // N/m, each structural spring
@@ -81,10 +96,13 @@ struct ClothState final : engine::SimulationState {
 class ClothSimulation final : public engine::Simulation {
 public:
     static constexpr int kMaxResolution = 512;  // vertices per side
+    static constexpr std::size_t kMaxMeshVertices = std::size_t(kMaxResolution) * kMaxResolution;
     static constexpr int kMaxConjugateGradientIterations = 10000;  // per substep
 
     // Throws InvalidSetting naming the key of a setting that cannot be simulated: a
-    // resolution outside [2, kMaxResolution], a pinned vertex off the grid, a mass or spring
+    // resolution outside [2, kMaxResolution], a pinned vertex off the grid or the mesh, a
+    // mesh with more than kMaxMeshVertices vertices, a triangle without area or naming a
+    // vertex it does not have, a vertex in no triangle, a mass or spring
     // the MassSpringSystem refuses, a substep above the integrator's stability bound, or a
     // conjugate-gradient tolerance outside (0, 1) or iteration cap outside [1, 10000].
     explicit ClothSimulation(ClothSettings settings);
@@ -104,6 +122,8 @@ public:
     float maxStructuralStrain(const ClothState& state) const;
 
 private:
+    ClothSimulation(const ClothSettings& settings, ClothSheet sheet);
+
     // Buffers a step reuses across its substeps (allocated per step: the simulation itself
     // stays immutable).
     struct Scratch {
@@ -115,7 +135,12 @@ private:
     void substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const;
     void addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch, const engine::StepContext& context) const;
     void limitStrain(ClothState& state, float h) const;
-    void orderLimitedSprings(std::size_t count);
+    // The first `count` springs in the order strain limiting visits them, and the tethers;
+    // `flat`: the sheet is flat at rest (ClothSheet::flat).
+    void orderLimitedSprings(std::size_t count, bool flat);
+    // Smooth normals: each vertex's area-weighted sum of its triangles' normals (where that
+    // sum is zero, the rest normal, or `fallback` while the rest normals are being made).
+    std::vector<glm::vec3> vertexNormals(const std::vector<glm::vec3>& positions, const glm::vec3& fallback) const;
 
     ClothSettings settings_;
     MassSpringSystem system_;
@@ -134,6 +159,7 @@ private:
     };
     std::vector<Tether> tethers_;
     std::vector<glm::vec3> restPositions_;
+    std::vector<glm::vec3> restNormals_;  // a vertex whose triangles collapse keeps its rest normal
     std::vector<glm::vec2> uvs_;
     std::vector<std::uint32_t> indices_;
     // Each vertex's triangles in compressed rows: vertexTriangles_[firstTriangle_[i] .. firstTriangle_[i + 1]).

@@ -61,16 +61,84 @@ std::vector<glm::ivec2> readPinned(const Properties& properties) {
     return pinned;
 }
 
+// A list of lists of N finite numbers at `key` (whole numbers if `whole`), at most `limit` of
+// them, checked before anything is allocated for them.
+template <int N>
+std::vector<glm::vec<N, double>> readTuples(const Properties& properties, std::string_view key, const char* expected,
+                                            bool whole, std::size_t limit) {
+    const engine::Value* value = properties.getValue(key);
+    if (!value) throw properties.error(key, std::string("expected ") + expected);
+    if (!value->isArray()) throw properties.error(key, std::string("expected ") + expected);
+    if (value->items().size() > limit)
+        throw properties.error(key, std::to_string(value->items().size()) + " items; at most " + std::to_string(limit));
+    std::vector<glm::vec<N, double>> tuples;
+    tuples.reserve(value->items().size());
+    for (const engine::Value& item : value->items()) {
+        bool valid = item.isArray() && item.items().size() == std::size_t(N);
+        glm::vec<N, double> tuple(0.0);
+        for (int k = 0; valid && k < N; ++k) {
+            valid = item.items()[std::size_t(k)].isNumber();
+            if (valid) tuple[k] = item.items()[std::size_t(k)].asNumber();
+            valid = valid && std::abs(tuple[k]) < 1e30 && (!whole || (tuple[k] == std::floor(tuple[k]) && tuple[k] >= 0.0));
+        }
+        if (!valid)
+            throw properties.error(key, "item " + std::to_string(tuples.size()) + ": expected " + expected);
+        tuples.push_back(tuple);
+    }
+    return tuples;
+}
+
+// "mesh": {"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...], "uvs": [[u, v], ...]}.
+std::shared_ptr<const physics::ClothMesh> readClothMesh(const Properties& cloth) {
+    const Properties p = cloth.getObject("mesh");
+    constexpr std::size_t vertexLimit = physics::ClothSimulation::kMaxMeshVertices;
+    auto mesh = std::make_shared<physics::ClothMesh>();
+    for (const glm::dvec3& position : readTuples<3>(p, "positions", "a list of points [x, y, z] (m)", false, vertexLimit))
+        mesh->positions.emplace_back(position);
+    for (const glm::dvec3& triangle : readTuples<3>(p, "triangles", "a list of vertex indices [i, j, k]", true, 2 * vertexLimit)) {
+        // Beyond any vertex index, so that the cast is defined; the range is checked with the mesh.
+        const glm::dvec3 index = glm::min(triangle, glm::dvec3(double(vertexLimit)));
+        mesh->triangles.emplace_back(index);
+    }
+    if (p.has("uvs"))
+        for (const glm::dvec2& uv : readTuples<2>(p, "uvs", "a list of texture coordinates [u, v]", false, vertexLimit))
+            mesh->uvs.emplace_back(uv);
+    return mesh;
+}
+
+// A mesh cloth's "pinned": vertex indices.
+std::vector<std::uint32_t> readPinnedVertices(const Properties& properties) {
+    std::vector<std::uint32_t> pinned;
+    const engine::Value* value = properties.getValue("pinned");
+    if (!value) return pinned;
+    const char* expected = "a list of the mesh's vertex indices (whole numbers from 0)";
+    if (!value->isArray()) throw properties.error("pinned", std::string("expected ") + expected);
+    for (const engine::Value& item : value->items()) {
+        const double index = item.isNumber() ? item.asNumber() : -1.0;
+        if (!(index >= 0.0) || index != std::floor(index)) throw properties.error("pinned", std::string("expected ") + expected);
+        // Beyond any vertex index, so that the cast is defined; the range is checked with the mesh.
+        pinned.push_back(std::uint32_t(std::min(index, double(physics::ClothSimulation::kMaxMeshVertices))));
+    }
+    return pinned;
+}
+
 physics::ClothSettings readClothSettings(const Properties& p, engine::HostServices& services) {
     physics::ClothSettings s;
-    s.resolution = p.get<glm::ivec2>("resolution", s.resolution, Range{2, physics::ClothSimulation::kMaxResolution});
-    s.size = p.get<glm::vec2>("size", s.size, Range::positive());
-    s.plane = p.getEnum("plane", "xz", {"xz", "xy"}) == "xz" ? physics::ClothSettings::Plane::XZ : physics::ClothSettings::Plane::XY;
-    s.center = p.get<glm::vec3>("center", s.center);
-    s.pinned = readPinned(p);
+    if (p.has("mesh")) {
+        for (const char* key : {"resolution", "size", "plane", "center", "shear_stiffness"})
+            if (p.has(key)) throw p.error(key, std::string(key) + " is not used with a mesh (the mesh is the cloth at rest)");
+        s.mesh = readClothMesh(p);
+        s.pinnedVertices = readPinnedVertices(p);
+    } else {
+        s.resolution = p.get<glm::ivec2>("resolution", s.resolution, Range{2, physics::ClothSimulation::kMaxResolution});
+        s.size = p.get<glm::vec2>("size", s.size, Range::positive());
+        s.plane = p.getEnum("plane", "xz", {"xz", "xy"}) == "xz" ? physics::ClothSettings::Plane::XZ : physics::ClothSettings::Plane::XY;
+        s.center = p.get<glm::vec3>("center", s.center);
+        s.pinned = readPinned(p);
+        s.shearStiffness = p.get<float>("shear_stiffness", s.shearStiffness, Range::nonNegative());
+    }
     s.mass = p.get<float>("mass", s.mass, Range::positive());
     s.stretchStiffness = p.get<float>("stretch_stiffness", s.stretchStiffness, Range::nonNegative());
-    s.shearStiffness = p.get<float>("shear_stiffness", s.shearStiffness, Range::nonNegative());
     s.bendStiffness = p.get<float>("bend_stiffness", s.bendStiffness, Range::nonNegative());
     s.damping = p.get<float>("damping", s.damping, Range::nonNegative());
     s.gravity = p.get<glm::vec3>("gravity", s.gravity);

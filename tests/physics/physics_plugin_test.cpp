@@ -56,6 +56,23 @@ TEST_F(PhysicsPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
     EXPECT_LT(later->triangles()->positions[0].y, rest->triangles()->positions[0].y - 0.05f);
 }
 
+TEST_F(PhysicsPlugin, AClothFromAMeshKeepsItsVerticesAndUvsAndImplicitEulerTakesOneSubstepAFrame) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "cloth", "integrator": "implicit_euler", "substeps": 1, "pinned": [0, 1],
+            "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]], "triangles": [[0, 2, 1], [0, 3, 2]],
+                     "uvs": [[0, 0], [1, 0], [1, 1], [0, 1]]}})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    simulated->setThreads(1);
+    const auto rest = geometry->evaluate(0.0);
+    const auto later = geometry->evaluate(0.5);
+    ASSERT_TRUE(rest->triangles() && later->triangles());
+    EXPECT_EQ(rest->triangles()->positions.size(), 4u);
+    EXPECT_EQ(later->triangles()->uvs[2], glm::vec2(1.0f, 1.0f));
+    EXPECT_EQ(later->triangles()->positions[1], glm::vec3(1.0f, 0.0f, 0.0f));  // pinned
+    EXPECT_LT(later->triangles()->positions[2].y, -0.1f);                      // free, fallen
+}
+
 TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
     expectErrorsAtTheirKeys({
         {R"({"type": "cloth", "mass": -0.2})", "geometry.mass", "> 0"},
@@ -75,6 +92,25 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
         {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
         {R"({"type": "cloth", "stiffness": 3})", "geometry.stiffness", "unknown key"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 3]]}})",
+         "geometry.mesh", "names a vertex that is not one of the mesh's 3 vertices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [2, 0, 0]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh", "has no area"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh", "vertex 3 is in no triangle"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "pinned": [3]})",
+         "geometry.pinned", "not one of the mesh's 3 vertices (0..2)"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "pinned": [[0, 1]]})",
+         "geometry.pinned", "vertex indices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1.5, 2]]}})",
+         "geometry.mesh.triangles", "item 0"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh.positions", "item 1"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]], "uvs": [[0, 0]]}})",
+         "geometry.mesh", "1 uvs for its 3 vertices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "resolution": [4, 4]})",
+         "geometry.resolution", "not used with a mesh"},
+        {R"({"type": "cloth", "mesh": {"triangles": [[0, 1, 2]]}})", "geometry.mesh.positions", "expected a list of points"},
     });
 }
 
