@@ -65,10 +65,15 @@ ClothSimulation::ClothSimulation(const ClothSettings& settings, ClothSheet sheet
                                                   : std::string("; add damping")));
     }
     const float density = settings_.mass / sheet.area;
-    if (float(h) * settings_.drag / density > 1.0f)
-        throw InvalidSetting("drag", "drag / (mass per area) * time_step / substeps = " +
-                                         std::to_string(float(h) * settings_.drag / density) +
-                                         " is above 1: the drag would reverse the sheet's motion within a substep; use more substeps");
+    // How fast the air's force on a triangle changes with its velocity, per area: drag along
+    // the normal at most drag; lift, of size |u| sin(a) cos(a), at most sqrt(5) / 2 lift (its
+    // derivative along u is at most 1/2, across u at most 1, at right angles). A relative
+    // velocity change beyond 1 per substep would reverse the motion within it.
+    const float airRate = float(h) * (settings_.drag + 1.1180340f * settings_.lift) / density;
+    if (airRate > 1.0f)
+        throw InvalidSetting(float(h) * settings_.drag / density > 1.0f ? "drag" : "lift",
+                             "(drag + 1.118 lift) / (mass per area) * time_step / substeps = " + std::to_string(airRate) +
+                                 " is above 1: the air would reverse the sheet's motion within a substep; use more substeps");
 
     orderLimitedSprings(structuralCount_ + sheet.shearCount, sheet.flat);
     firstTriangle_.assign(restPositions_.size() + 1, 0);
@@ -223,7 +228,7 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
     // do not depend on the threads.
     const std::size_t triangles = indices_.size() / 3;
     scratch.triangleForces.resize(triangles);
-    const bool windy = settings_.drag > 0.0f;
+    const bool windy = settings_.drag > 0.0f || settings_.lift > 0.0f;
     if (windy)
         forChunks(context, triangles, kElementsPerChunk, [&](std::size_t begin, std::size_t end) {
             for (std::size_t t = begin; t < end; ++t) {
@@ -233,9 +238,7 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
                                                                state.positions[c] - state.positions[a]);
                 const float area = glm::length(areaNormal);
                 const glm::vec3 velocity = (state.velocities[a] + state.velocities[b] + state.velocities[c]) / 3.0f;
-                scratch.triangleForces[t] =
-                    area > 0.0f ? (settings_.drag * glm::dot(wind - velocity, areaNormal) / area / 3.0f) * areaNormal
-                                : glm::vec3(0.0f);
+                scratch.triangleForces[t] = area > 0.0f ? airForce(wind - velocity, areaNormal / area, area) / 3.0f : glm::vec3(0.0f);
             }
         });
     forChunks(context, state.positions.size(), kElementsPerChunk, [&](std::size_t begin, std::size_t end) {
@@ -247,6 +250,19 @@ void ClothSimulation::addWindDrag(const ClothState& state, glm::vec3 wind, Scrat
             scratch.forces[i] = force;
         }
     });
+}
+
+glm::vec3 ClothSimulation::airForce(const glm::vec3& air, const glm::vec3& normal, float area) const {
+    // Drag along the normal, from the air's normal component; lift across the air, in the
+    // plane of the air and the normal: (u . n) n_perp with n_perp = n - (n . u) u / |u|^2,
+    // of size |u| sin(a) cos(a) for the angle of attack a (a flat plate's), pointing to the side
+    // the air pushes the sheet to. Both are the same for either side's normal.
+    const float normalAir = glm::dot(air, normal);
+    glm::vec3 force = (settings_.drag * area * normalAir) * normal;
+    const float speedSquared = glm::dot(air, air);
+    if (settings_.lift > 0.0f && speedSquared > 0.0f)
+        force += (settings_.lift * area * normalAir) * (normal - (normalAir / speedSquared) * air);
+    return force;
 }
 
 void ClothSimulation::limitStrain(ClothState& state, float h) const {

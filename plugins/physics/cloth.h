@@ -60,6 +60,10 @@ struct ClothSettings {
     // Each triangle feels drag * area * ((wind - v) . n) n (N), spread over its corners: the
     // linear drag of air blowing against the sheet (v the triangle's mean velocity, n its normal).
     float drag = 1.0f;  // N s / m^3
+    // And lift * area * ((w - v) . n) n_perp across the relative air w - v, in the plane of it
+    // and n (n_perp = n - (n . (w - v)) (w - v) / |w - v|^2): a flat plate's lift, of size
+    // lift * area * |w - v| sin(a) cos(a) at the angle of attack a.
+    float lift = 0.0f;  // N s / m^3
 
     double timeStep = 1.0 / 60.0;  // s, one simulation step
     int substeps = 20;             // integrator steps per simulation step
@@ -134,6 +138,9 @@ private:
     };
     void substep(ClothState& state, double time, Scratch& scratch, const engine::StepContext& context) const;
     void addWindDrag(const ClothState& state, glm::vec3 wind, Scratch& scratch, const engine::StepContext& context) const;
+    // The drag and lift on a triangle of unit normal `normal` in the air `air` (the wind less
+    // the triangle's velocity), newtons.
+    glm::vec3 airForce(const glm::vec3& air, const glm::vec3& normal, float area) const;
     void limitStrain(ClothState& state, float h) const;
     // The first `count` springs in the order strain limiting visits them, and the tethers;
     // `flat`: the sheet is flat at rest (ClothSheet::flat).

@@ -146,6 +146,7 @@ physics::ClothSettings readClothSettings(const Properties& p, engine::HostServic
     s.gust = p.get<float>("gust", s.gust, Range::nonNegative());
     s.gustPeriod = p.get<float>("gust_period", s.gustPeriod, Range::positive());
     s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
+    s.lift = p.get<float>("lift", s.lift, Range::nonNegative());
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.substeps = p.get<int>("substeps", s.substeps, Range{1, 10000});
     const std::string integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler", "implicit_euler"});

@@ -88,6 +88,8 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "integrator": "implicit_euler", "cg_tolerance": 1})", "geometry.cg_tolerance", "(0, 1)"},
         {R"({"type": "cloth", "integrator": "implicit_euler", "cg_iterations": 0})", "geometry.cg_iterations", "in [1, 10000]"},
         {R"({"type": "cloth", "drag": 1000})", "geometry.drag", "more substeps"},
+        {R"({"type": "cloth", "lift": 1000})", "geometry.lift", "more substeps"},
+        {R"({"type": "cloth", "lift": -1})", "geometry.lift", ">= 0"},
         {R"({"type": "cloth", "colliders": [{"type": "box"}]})", "geometry.colliders[0].type", "plane"},
         {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
         {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
