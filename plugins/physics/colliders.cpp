@@ -1,5 +1,7 @@
 #include "colliders.h"
 
+#include "surface_colliders.h"
+
 #include <csg/solid.h>
 
 #include <cmath>
@@ -40,6 +42,8 @@ constexpr int kSolidPushIterations = 8;
 void Colliders::add(const PlaneCollider& plane) { planes_.push_back({plane.point, glm::normalize(plane.normal)}); }
 void Colliders::add(const SphereCollider& sphere) { spheres_.push_back(sphere); }
 void Colliders::add(std::shared_ptr<const csg::Solid> solid) { solids_.push_back(std::move(solid)); }
+void Colliders::add(std::shared_ptr<const HeightFieldCollider> terrain) { terrains_.push_back(std::move(terrain)); }
+void Colliders::add(std::shared_ptr<const MeshCollider> mesh) { meshes_.push_back(std::move(mesh)); }
 
 void Colliders::resolve(glm::vec3& position, glm::vec3& velocity, const glm::vec3& previous, float thickness,
                         const ContactResponse& response) const {
@@ -80,6 +84,34 @@ void Colliders::resolve(glm::vec3& position, glm::vec3& velocity, const glm::vec
         if (solid->contains(glm::dvec3(position))) position = previous;
         respond(velocity, glm::vec3(normal), response);
     }
+    for (const auto& terrain : terrains_) {
+        const std::optional<HeightFieldCollider::Surface> surface = terrain->under(position.x, position.z);
+        if (!surface) continue;
+        // Straight up, so the point stays over the same facet, to `thickness` from its plane.
+        const float lowest = surface->height + thickness / surface->normal.y;
+        if (position.y >= lowest) continue;
+        position.y = lowest;
+        respond(velocity, surface->normal, response);
+    }
+    for (const auto& mesh : meshes_) {
+        const bool inside = mesh->contains(position);
+        MeshCollider::Nearest nearest;
+        if (inside) {
+            nearest = mesh->nearest(position);
+        } else if (const auto near = mesh->nearest(position, thickness)) {
+            nearest = *near;
+        } else {
+            continue;
+        }
+        // Out through the nearest surface point: away from it when outside, towards and past
+        // it when inside; on the surface itself, along the triangle's normal, to the outside.
+        glm::vec3 normal = nearest.distance > 0.0f ? (inside ? -1.0f : 1.0f) * (position - nearest.point) / nearest.distance
+                                                   : mesh->triangleNormal(nearest.triangle);
+        if (nearest.distance == 0.0f && mesh->contains(nearest.point + thickness * normal)) normal = -normal;
+        position = nearest.point + thickness * normal;
+        if (mesh->contains(position)) position = previous;
+        respond(velocity, normal, response);
+    }
 }
 
 bool Colliders::inside(const glm::vec3& position) const {
@@ -89,6 +121,12 @@ bool Colliders::inside(const glm::vec3& position) const {
         if (glm::length(position - sphere.center) < sphere.radius) return true;
     for (const auto& solid : solids_)
         if (solid->contains(glm::dvec3(position))) return true;
+    for (const auto& terrain : terrains_) {
+        const auto surface = terrain->under(position.x, position.z);
+        if (surface && position.y < surface->height) return true;
+    }
+    for (const auto& mesh : meshes_)
+        if (mesh->contains(position)) return true;
     return false;
 }
 

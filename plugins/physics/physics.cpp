@@ -9,8 +9,10 @@
 #include "flock.h"
 #include "invalid_setting.h"
 #include "particles.h"
+#include "surface_colliders.h"
 
 #include <csg/parse.h>
+#include <terrain/terrain_params.h>
 
 #include <engine/plugin.h>
 #include <engine/properties.h>
@@ -22,44 +24,6 @@ namespace {
 
 using engine::Properties;
 using engine::Range;
-
-physics::Colliders readColliders(const Properties& properties, engine::HostServices& services) {
-    physics::Colliders colliders;
-    for (const Properties& collider : properties.getObjectArray("colliders")) {
-        const std::string type = collider.getEnum("type", "plane", {"plane", "sphere", "csg"});
-        if (type == "plane") {
-            const glm::vec3 normal = collider.get<glm::vec3>("normal", glm::vec3(0.0f, 1.0f, 0.0f));
-            if (!(glm::length(normal) > 0.0f)) throw collider.error("normal", "a plane's normal must not be zero");
-            colliders.add(physics::PlaneCollider{collider.get<glm::vec3>("point", glm::vec3(0.0f)), normal});
-        } else if (type == "sphere") {
-            colliders.add(physics::SphereCollider{collider.get<glm::vec3>("center", glm::vec3(0.0f)),
-                                                  collider.get<float>("radius", 1.0f, Range::positive())});
-        } else {
-            colliders.add(csg::readSolid(collider, services).solid);
-        }
-    }
-    return colliders;
-}
-
-std::vector<glm::ivec2> readPinned(const Properties& properties) {
-    std::vector<glm::ivec2> pinned;
-    const engine::Value* value = properties.getValue("pinned");
-    if (!value) return pinned;
-    const char* expected = "a list of grid coordinates [column, row] of whole numbers";
-    if (!value->isArray()) throw properties.error("pinned", std::string("expected ") + expected);
-    for (const engine::Value& item : value->items()) {
-        const bool pair = item.isArray() && item.items().size() == 2 && item.items()[0].isNumber() && item.items()[1].isNumber();
-        if (!pair) throw properties.error("pinned", std::string("expected ") + expected);
-        const double column = item.items()[0].asNumber(), row = item.items()[1].asNumber();
-        // Beyond the grid's limit, so that the cast is defined; the range is checked with the grid.
-        const double limit = 2.0 * physics::ClothSimulation::kMaxResolution;
-        if (column != std::floor(column) || row != std::floor(row) || std::abs(column) > limit || std::abs(row) > limit)
-            throw properties.error("pinned", "[" + std::to_string(column) + ", " + std::to_string(row) +
-                                                 "] is not a vertex of the grid (" + expected + ")");
-        pinned.emplace_back(int(column), int(row));
-    }
-    return pinned;
-}
 
 // A list of lists of N finite numbers at `key` (whole numbers if `whole`), at most `limit` of
 // them, checked before anything is allocated for them.
@@ -86,6 +50,73 @@ std::vector<glm::vec<N, double>> readTuples(const Properties& properties, std::s
         tuples.push_back(tuple);
     }
     return tuples;
+}
+
+// {"type": "terrain", the terrain.fractal geometry's generator keys, "extent", "center"}.
+std::shared_ptr<const physics::HeightFieldCollider> readTerrainCollider(const Properties& collider) {
+    const float extent = collider.get<float>("extent", 64.0f, Range::positive());
+    const glm::vec3 center = collider.get<glm::vec3>("center", glm::vec3(0.0f));
+    const terrain::HeightFieldConfig config = terrain::readHeightFieldConfig(collider);
+    terrain::HeightGrid grid = terrain::buildHeightGrid(config, collider);  // with its sea level
+    return std::make_shared<physics::HeightFieldCollider>(std::move(grid), extent, center);
+}
+
+// {"type": "mesh", "positions": [[x, y, z], ...], "triangles": [[i, j, k], ...]}, closed.
+std::shared_ptr<const physics::MeshCollider> readMeshCollider(const Properties& collider) {
+    constexpr std::size_t limit = 1u << 22;
+    std::vector<glm::vec3> positions;
+    for (const glm::dvec3& p : readTuples<3>(collider, "positions", "a list of points [x, y, z] (m)", false, limit))
+        positions.emplace_back(p);
+    std::vector<std::uint32_t> indices;
+    for (const glm::dvec3& t : readTuples<3>(collider, "triangles", "a list of vertex indices [i, j, k]", true, limit))
+        for (int k = 0; k < 3; ++k) indices.push_back(std::uint32_t(std::min(t[k], double(limit))));
+    try {
+        return std::make_shared<physics::MeshCollider>(std::move(positions), std::move(indices));
+    } catch (const engine::Error& e) {
+        throw collider.error("triangles", e.what());
+    }
+}
+
+physics::Colliders readColliders(const Properties& properties, engine::HostServices& services) {
+    physics::Colliders colliders;
+    for (const Properties& collider : properties.getObjectArray("colliders")) {
+        const std::string type = collider.getEnum("type", "plane", {"plane", "sphere", "csg", "terrain", "mesh"});
+        if (type == "plane") {
+            const glm::vec3 normal = collider.get<glm::vec3>("normal", glm::vec3(0.0f, 1.0f, 0.0f));
+            if (!(glm::length(normal) > 0.0f)) throw collider.error("normal", "a plane's normal must not be zero");
+            colliders.add(physics::PlaneCollider{collider.get<glm::vec3>("point", glm::vec3(0.0f)), normal});
+        } else if (type == "sphere") {
+            colliders.add(physics::SphereCollider{collider.get<glm::vec3>("center", glm::vec3(0.0f)),
+                                                  collider.get<float>("radius", 1.0f, Range::positive())});
+        } else if (type == "terrain") {
+            colliders.add(readTerrainCollider(collider));
+        } else if (type == "mesh") {
+            colliders.add(readMeshCollider(collider));
+        } else {
+            colliders.add(csg::readSolid(collider, services).solid);
+        }
+    }
+    return colliders;
+}
+
+std::vector<glm::ivec2> readPinned(const Properties& properties) {
+    std::vector<glm::ivec2> pinned;
+    const engine::Value* value = properties.getValue("pinned");
+    if (!value) return pinned;
+    const char* expected = "a list of grid coordinates [column, row] of whole numbers";
+    if (!value->isArray()) throw properties.error("pinned", std::string("expected ") + expected);
+    for (const engine::Value& item : value->items()) {
+        const bool pair = item.isArray() && item.items().size() == 2 && item.items()[0].isNumber() && item.items()[1].isNumber();
+        if (!pair) throw properties.error("pinned", std::string("expected ") + expected);
+        const double column = item.items()[0].asNumber(), row = item.items()[1].asNumber();
+        // Beyond the grid's limit, so that the cast is defined; the range is checked with the grid.
+        const double limit = 2.0 * physics::ClothSimulation::kMaxResolution;
+        if (column != std::floor(column) || row != std::floor(row) || std::abs(column) > limit || std::abs(row) > limit)
+            throw properties.error("pinned", "[" + std::to_string(column) + ", " + std::to_string(row) +
+                                                 "] is not a vertex of the grid (" + expected + ")");
+        pinned.emplace_back(int(column), int(row));
+    }
+    return pinned;
 }
 
 // "mesh": {"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...], "uvs": [[u, v], ...]}.

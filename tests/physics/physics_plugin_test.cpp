@@ -73,6 +73,26 @@ TEST_F(PhysicsPlugin, AClothFromAMeshKeepsItsVerticesAndUvsAndImplicitEulerTakes
     EXPECT_LT(later->triangles()->positions[2].y, -0.1f);                      // free, fallen
 }
 
+TEST_F(PhysicsPlugin, TerrainAndMeshCollidersHoldTheClothUp) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "cloth", "resolution": [8, 8], "center": [0, 3, 0],
+            "colliders": [{"type": "terrain", "size": 9, "extent": 8, "d": 0.3, "seed": 4, "center": [0, -2, 0]},
+                          {"type": "mesh", "positions": [[0, -1, 0], [1, 0, 0], [0, 0, 1], [-1, 0, 0], [0, 0, -1], [0, 1, 0]],
+                           "triangles": [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1], [5, 2, 1], [5, 3, 2], [5, 4, 3], [5, 1, 4]]}]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    simulated->setThreads(1);
+    const auto later = geometry->evaluate(2.0);
+    ASSERT_TRUE(later->triangles());
+    // The octahedron (|x| + |y| + |z| < 1) holds the sheet's middle up, 2 m above the terrain.
+    float highest = -1e9f;
+    for (const glm::vec3& p : later->triangles()->positions) {
+        highest = std::max(highest, p.y);
+        EXPECT_GE(std::abs(p.x) + std::abs(p.y) + std::abs(p.z), 1.0f - 1e-4f);
+    }
+    EXPECT_GT(highest, 0.5f);
+}
+
 TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
     expectErrorsAtTheirKeys({
         {R"({"type": "cloth", "mass": -0.2})", "geometry.mass", "> 0"},
@@ -91,6 +111,12 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "lift": 1000})", "geometry.lift", "more substeps"},
         {R"({"type": "cloth", "lift": -1})", "geometry.lift", ">= 0"},
         {R"({"type": "cloth", "colliders": [{"type": "box"}]})", "geometry.colliders[0].type", "plane"},
+        {R"({"type": "cloth", "colliders": [{"type": "terrain", "size": 66}]})", "geometry.colliders[0].size", "65"},
+        {R"({"type": "cloth", "colliders": [{"type": "terrain", "extent": 0}]})", "geometry.colliders[0].extent", "> 0"},
+        {R"({"type": "cloth", "colliders": [{"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}]})",
+         "geometry.colliders[0].triangles", "edge"},
+        {R"({"type": "cloth", "colliders": [{"type": "mesh", "positions": [[0, 0, 0]], "triangles": [[0, 0, 7]]}]})",
+         "geometry.colliders[0].triangles", ""},
         {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
         {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
         {R"({"type": "cloth", "stiffness": 3})", "geometry.stiffness", "unknown key"},
