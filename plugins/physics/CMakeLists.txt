@@ -4,7 +4,7 @@
 # library (plugins/libs/csg), never the csg plugin; particles are drawn with the sphere_set
 # library (plugins/libs/spheres); terrain colliders the terrain library's height fields
 # (plugins/libs/terrain), closed-mesh colliders the spatial library's octrees (plugins/libs/spatial).
-add_library(physics_core STATIC mass_spring.cpp implicit_euler.cpp colliders.cpp surface_colliders.cpp cloth_sheet.cpp cloth.cpp particles.cpp flock.cpp)
+add_library(physics_core STATIC mass_spring.cpp implicit_euler.cpp colliders.cpp surface_colliders.cpp self_collision.cpp cloth_sheet.cpp cloth.cpp particles.cpp flock.cpp)
 target_include_directories(physics_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(physics_core PUBLIC engine::core spatial terrain_generator PRIVATE csg_core sphere_set)
 

@@ -2,6 +2,7 @@
 
 #include "cloth_sheet.h"
 #include "invalid_setting.h"
+#include "self_collision.h"
 
 #include <engine/math.h>
 
@@ -84,6 +85,7 @@ ClothSimulation::ClothSimulation(const ClothSettings& settings, ClothSheet sheet
     for (std::size_t corner = 0; corner < indices_.size(); ++corner)
         vertexTriangles_[filled[indices_[corner]]++] = std::uint32_t(corner / 3);
     restNormals_ = vertexNormals(restPositions_, glm::vec3(0.0f, 1.0f, 0.0f));
+    if (settings_.selfCollision) checkSelfCollisionAtRest(indices_, restPositions_, settings_.thickness);
 }
 
 std::vector<glm::vec3> ClothSimulation::vertexNormals(const std::vector<glm::vec3>& positions, const glm::vec3& fallback) const {
@@ -211,6 +213,8 @@ void ClothSimulation::substep(ClothState& state, double time, Scratch& scratch, 
     else
         system_.advance(settings_.integrator, state.positions, state.velocities, scratch.forces, settings_.damping, h, context);
     limitStrain(state, h);
+    if (settings_.selfCollision)
+        repelSelfCollisions(system_, indices_, state.positions, state.velocities, scratch.startPositions, settings_.thickness, h);
     if (settings_.colliders.empty()) return;
     const ContactResponse response{0.0f, settings_.friction};
     forChunks(context, state.positions.size(), kElementsPerChunk, [&](std::size_t begin, std::size_t end) {

@@ -85,6 +85,9 @@ struct ClothSettings {
     Colliders colliders;
     float thickness = 0.01f;  // m, the distance kept from obstacles
     float friction = 0.3f;    // Coulomb coefficient against obstacles
+    // Proximity repulsion between the cloth's vertices and its triangles, to `thickness`
+    // (self_collision.h), after the strain limit and before the obstacles in every substep.
+    bool selfCollision = false;
     double startTime = 0.0;
 };
 

@@ -192,6 +192,7 @@ physics::ClothSettings readClothSettings(const Properties& p, engine::HostServic
     s.colliders = readColliders(p, services);
     s.thickness = p.get<float>("thickness", s.thickness, Range::nonNegative());
     s.friction = p.get<float>("friction", s.friction, Range::nonNegative());
+    s.selfCollision = p.get<bool>("self_collision", s.selfCollision);
     s.startTime = p.get<double>("start_time", s.startTime);
     return s;
 }

@@ -4,7 +4,7 @@
 # applications load it, and baking.
 if(TARGET physics)
   engine_add_test(physics_tests
-    SOURCES mass_spring_test.cpp implicit_euler_test.cpp cloth_test.cpp cloth_mesh_test.cpp cloth_air_test.cpp cloth_surface_collision_test.cpp particles_test.cpp flock_test.cpp physics_plugin_test.cpp
+    SOURCES mass_spring_test.cpp implicit_euler_test.cpp cloth_test.cpp cloth_mesh_test.cpp cloth_air_test.cpp cloth_surface_collision_test.cpp cloth_self_collision_test.cpp particles_test.cpp flock_test.cpp physics_plugin_test.cpp
     LIBRARIES physics_core csg_core engine::core engine_test_support
     INCLUDES ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/support
     DEFINITIONS

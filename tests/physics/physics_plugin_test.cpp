@@ -109,6 +109,8 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "integrator": "implicit_euler", "cg_iterations": 0})", "geometry.cg_iterations", "in [1, 10000]"},
         {R"({"type": "cloth", "drag": 1000})", "geometry.drag", "more substeps"},
         {R"({"type": "cloth", "lift": 1000})", "geometry.lift", "more substeps"},
+        {R"({"type": "cloth", "self_collision": true, "thickness": 0.05})", "geometry.thickness", "use a smaller thickness"},
+        {R"({"type": "cloth", "self_collision": 1})", "geometry.self_collision", "true or false"},
         {R"({"type": "cloth", "lift": -1})", "geometry.lift", ">= 0"},
         {R"({"type": "cloth", "colliders": [{"type": "box"}]})", "geometry.colliders[0].type", "plane"},
         {R"({"type": "cloth", "colliders": [{"type": "terrain", "size": 66}]})", "geometry.colliders[0].size", "65"},
