@@ -57,6 +57,7 @@ glm::vec3 nearestPointOnTriangle(const glm::vec3& p, const glm::vec3& a, const g
 
 MeshCollider::MeshCollider(std::vector<glm::vec3> positions, std::vector<std::uint32_t> indices)
     : positions_(std::move(positions)), indices_(std::move(indices)) {
+    if (indices_.empty()) throw engine::Error("a mesh collider needs at least one triangle");
     octree_.build(positions_, indices_);  // checks the indices, the positions and that it is closed
     std::vector<engine::Bounds3> boxes(indices_.size() / 3);
     normals_.resize(boxes.size());

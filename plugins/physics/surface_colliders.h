@@ -42,8 +42,8 @@ private:
 // A closed triangle mesh: every edge shared by an even number of triangles, of any orientation.
 class MeshCollider {
 public:
-    // Throws engine::Error naming the problem: an index past the positions, a non-finite
-    // position, a triangle without area, or an open mesh.
+    // Throws engine::Error naming the problem: no triangles, an index past the positions, a
+    // non-finite position, a triangle without area, or an open mesh.
     MeshCollider(std::vector<glm::vec3> positions, std::vector<std::uint32_t> indices);
 
     bool contains(const glm::vec3& point) const { return octree_.contains(point); }
