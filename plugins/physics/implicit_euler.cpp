@@ -6,7 +6,9 @@ namespace physics {
 
 namespace {
 
-constexpr std::size_t kVerticesPerChunk = 1024;
+// Each conjugate-gradient iteration is four passes over the vertices; below a few thousand
+// vertices a pass takes microseconds, less than waking the thread pool, so they run inline.
+constexpr std::size_t kVerticesPerChunk = 4096;
 
 // Every vertex's part of the filtered dot product a . b (pinned components are kept at 0).
 double dot(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b, const engine::StepContext& context) {

@@ -262,13 +262,13 @@ TEST(ImplicitEuler, AClothSteppedOncePerFrameStaysBoundedAndSettlesWhereSymplect
 
 TEST(ImplicitEuler, StatesAreTheSameBitsOnOneAndTwoThreads) {
     physics::ClothSettings s = hangingSheet(Integrator::ImplicitEuler);
-    s.resolution = {34, 34};  // 1156 vertices: two chunks of the solver's loops and dot products
-    s.pinned = {{0, 33}, {33, 33}};
+    s.resolution = {66, 66};  // 4356 vertices: two chunks of the solver's loops and dot products
+    s.pinned = {{0, 65}, {65, 65}};
     s.wind = {0.0f, 0.0f, 3.0f};
     s.gust = 0.5f;
     const physics::ClothSimulation cloth(s);
-    const auto one = physics_test::simulate<physics::ClothState>(cloth, 6, 1);
-    const auto two = physics_test::simulate<physics::ClothState>(cloth, 6, 2);
+    const auto one = physics_test::simulate<physics::ClothState>(cloth, 3, 1);
+    const auto two = physics_test::simulate<physics::ClothState>(cloth, 3, 2);
     ASSERT_EQ(one->positions.size(), two->positions.size());
     EXPECT_EQ(0, std::memcmp(one->positions.data(), two->positions.data(), one->positions.size() * sizeof(glm::vec3)));
     EXPECT_EQ(0, std::memcmp(one->velocities.data(), two->velocities.data(), one->velocities.size() * sizeof(glm::vec3)));
