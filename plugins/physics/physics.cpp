@@ -9,8 +9,10 @@
 #include "flock.h"
 #include "invalid_setting.h"
 #include "particles.h"
+#include "surface_colliders.h"
 
 #include <csg/parse.h>
+#include <terrain/terrain_params.h>
 
 #include <engine/plugin.h>
 #include <engine/properties.h>
@@ -23,10 +25,62 @@ namespace {
 using engine::Properties;
 using engine::Range;
 
+// A list of lists of N finite numbers at `key` (whole numbers if `whole`), at most `limit` of
+// them, checked before anything is allocated for them.
+template <int N>
+std::vector<glm::vec<N, double>> readTuples(const Properties& properties, std::string_view key, const char* expected,
+                                            bool whole, std::size_t limit) {
+    const engine::Value* value = properties.getValue(key);
+    if (!value) throw properties.error(key, std::string("expected ") + expected);
+    if (!value->isArray()) throw properties.error(key, std::string("expected ") + expected);
+    if (value->items().size() > limit)
+        throw properties.error(key, std::to_string(value->items().size()) + " items; at most " + std::to_string(limit));
+    std::vector<glm::vec<N, double>> tuples;
+    tuples.reserve(value->items().size());
+    for (const engine::Value& item : value->items()) {
+        bool valid = item.isArray() && item.items().size() == std::size_t(N);
+        glm::vec<N, double> tuple(0.0);
+        for (int k = 0; valid && k < N; ++k) {
+            valid = item.items()[std::size_t(k)].isNumber();
+            if (valid) tuple[k] = item.items()[std::size_t(k)].asNumber();
+            valid = valid && std::abs(tuple[k]) < 1e30 && (!whole || (tuple[k] == std::floor(tuple[k]) && tuple[k] >= 0.0));
+        }
+        if (!valid)
+            throw properties.error(key, "item " + std::to_string(tuples.size()) + ": expected " + expected);
+        tuples.push_back(tuple);
+    }
+    return tuples;
+}
+
+// {"type": "terrain", the terrain.fractal geometry's generator keys, "extent", "center"}.
+std::shared_ptr<const physics::HeightFieldCollider> readTerrainCollider(const Properties& collider) {
+    const float extent = collider.get<float>("extent", 64.0f, Range::positive());
+    const glm::vec3 center = collider.get<glm::vec3>("center", glm::vec3(0.0f));
+    const terrain::HeightFieldConfig config = terrain::readHeightFieldConfig(collider);
+    terrain::HeightGrid grid = terrain::buildHeightGrid(config, collider);  // with its sea level
+    return std::make_shared<physics::HeightFieldCollider>(std::move(grid), extent, center);
+}
+
+// {"type": "mesh", "positions": [[x, y, z], ...], "triangles": [[i, j, k], ...]}, closed.
+std::shared_ptr<const physics::MeshCollider> readMeshCollider(const Properties& collider) {
+    constexpr std::size_t limit = 1u << 22;
+    std::vector<glm::vec3> positions;
+    for (const glm::dvec3& p : readTuples<3>(collider, "positions", "a list of points [x, y, z] (m)", false, limit))
+        positions.emplace_back(p);
+    std::vector<std::uint32_t> indices;
+    for (const glm::dvec3& t : readTuples<3>(collider, "triangles", "a list of vertex indices [i, j, k]", true, limit))
+        for (int k = 0; k < 3; ++k) indices.push_back(std::uint32_t(std::min(t[k], double(limit))));
+    try {
+        return std::make_shared<physics::MeshCollider>(std::move(positions), std::move(indices));
+    } catch (const engine::Error& e) {
+        throw collider.error("triangles", e.what());
+    }
+}
+
 physics::Colliders readColliders(const Properties& properties, engine::HostServices& services) {
     physics::Colliders colliders;
     for (const Properties& collider : properties.getObjectArray("colliders")) {
-        const std::string type = collider.getEnum("type", "plane", {"plane", "sphere", "csg"});
+        const std::string type = collider.getEnum("type", "plane", {"plane", "sphere", "csg", "terrain", "mesh"});
         if (type == "plane") {
             const glm::vec3 normal = collider.get<glm::vec3>("normal", glm::vec3(0.0f, 1.0f, 0.0f));
             if (!(glm::length(normal) > 0.0f)) throw collider.error("normal", "a plane's normal must not be zero");
@@ -34,6 +88,10 @@ physics::Colliders readColliders(const Properties& properties, engine::HostServi
         } else if (type == "sphere") {
             colliders.add(physics::SphereCollider{collider.get<glm::vec3>("center", glm::vec3(0.0f)),
                                                   collider.get<float>("radius", 1.0f, Range::positive())});
+        } else if (type == "terrain") {
+            colliders.add(readTerrainCollider(collider));
+        } else if (type == "mesh") {
+            colliders.add(readMeshCollider(collider));
         } else {
             colliders.add(csg::readSolid(collider, services).solid);
         }
@@ -61,16 +119,57 @@ std::vector<glm::ivec2> readPinned(const Properties& properties) {
     return pinned;
 }
 
+// "mesh": {"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...], "uvs": [[u, v], ...]}.
+std::shared_ptr<const physics::ClothMesh> readClothMesh(const Properties& cloth) {
+    const Properties p = cloth.getObject("mesh");
+    constexpr std::size_t vertexLimit = physics::ClothSimulation::kMaxMeshVertices;
+    auto mesh = std::make_shared<physics::ClothMesh>();
+    for (const glm::dvec3& position : readTuples<3>(p, "positions", "a list of points [x, y, z] (m)", false, vertexLimit))
+        mesh->positions.emplace_back(position);
+    for (const glm::dvec3& triangle : readTuples<3>(p, "triangles", "a list of vertex indices [i, j, k]", true, 2 * vertexLimit)) {
+        // Beyond any vertex index, so that the cast is defined; the range is checked with the mesh.
+        const glm::dvec3 index = glm::min(triangle, glm::dvec3(double(vertexLimit)));
+        mesh->triangles.emplace_back(index);
+    }
+    if (p.has("uvs"))
+        for (const glm::dvec2& uv : readTuples<2>(p, "uvs", "a list of texture coordinates [u, v]", false, vertexLimit))
+            mesh->uvs.emplace_back(uv);
+    return mesh;
+}
+
+// A mesh cloth's "pinned": vertex indices.
+std::vector<std::uint32_t> readPinnedVertices(const Properties& properties) {
+    std::vector<std::uint32_t> pinned;
+    const engine::Value* value = properties.getValue("pinned");
+    if (!value) return pinned;
+    const char* expected = "a list of the mesh's vertex indices (whole numbers from 0)";
+    if (!value->isArray()) throw properties.error("pinned", std::string("expected ") + expected);
+    for (const engine::Value& item : value->items()) {
+        const double index = item.isNumber() ? item.asNumber() : -1.0;
+        if (!(index >= 0.0) || index != std::floor(index)) throw properties.error("pinned", std::string("expected ") + expected);
+        // Beyond any vertex index, so that the cast is defined; the range is checked with the mesh.
+        pinned.push_back(std::uint32_t(std::min(index, double(physics::ClothSimulation::kMaxMeshVertices))));
+    }
+    return pinned;
+}
+
 physics::ClothSettings readClothSettings(const Properties& p, engine::HostServices& services) {
     physics::ClothSettings s;
-    s.resolution = p.get<glm::ivec2>("resolution", s.resolution, Range{2, physics::ClothSimulation::kMaxResolution});
-    s.size = p.get<glm::vec2>("size", s.size, Range::positive());
-    s.plane = p.getEnum("plane", "xz", {"xz", "xy"}) == "xz" ? physics::ClothSettings::Plane::XZ : physics::ClothSettings::Plane::XY;
-    s.center = p.get<glm::vec3>("center", s.center);
-    s.pinned = readPinned(p);
+    if (p.has("mesh")) {
+        for (const char* key : {"resolution", "size", "plane", "center", "shear_stiffness"})
+            if (p.has(key)) throw p.error(key, std::string(key) + " is not used with a mesh (the mesh is the cloth at rest)");
+        s.mesh = readClothMesh(p);
+        s.pinnedVertices = readPinnedVertices(p);
+    } else {
+        s.resolution = p.get<glm::ivec2>("resolution", s.resolution, Range{2, physics::ClothSimulation::kMaxResolution});
+        s.size = p.get<glm::vec2>("size", s.size, Range::positive());
+        s.plane = p.getEnum("plane", "xz", {"xz", "xy"}) == "xz" ? physics::ClothSettings::Plane::XZ : physics::ClothSettings::Plane::XY;
+        s.center = p.get<glm::vec3>("center", s.center);
+        s.pinned = readPinned(p);
+        s.shearStiffness = p.get<float>("shear_stiffness", s.shearStiffness, Range::nonNegative());
+    }
     s.mass = p.get<float>("mass", s.mass, Range::positive());
     s.stretchStiffness = p.get<float>("stretch_stiffness", s.stretchStiffness, Range::nonNegative());
-    s.shearStiffness = p.get<float>("shear_stiffness", s.shearStiffness, Range::nonNegative());
     s.bendStiffness = p.get<float>("bend_stiffness", s.bendStiffness, Range::nonNegative());
     s.damping = p.get<float>("damping", s.damping, Range::nonNegative());
     s.gravity = p.get<glm::vec3>("gravity", s.gravity);
@@ -78,16 +177,22 @@ physics::ClothSettings readClothSettings(const Properties& p, engine::HostServic
     s.gust = p.get<float>("gust", s.gust, Range::nonNegative());
     s.gustPeriod = p.get<float>("gust_period", s.gustPeriod, Range::positive());
     s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
+    s.lift = p.get<float>("lift", s.lift, Range::nonNegative());
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.substeps = p.get<int>("substeps", s.substeps, Range{1, 10000});
-    s.integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler"}) == "symplectic_euler"
-                       ? physics::Integrator::SymplecticEuler
-                       : physics::Integrator::ExplicitEuler;
+    const std::string integrator = p.getEnum("integrator", "symplectic_euler", {"symplectic_euler", "explicit_euler", "implicit_euler"});
+    s.integrator = integrator == "symplectic_euler" ? physics::Integrator::SymplecticEuler
+                   : integrator == "explicit_euler" ? physics::Integrator::ExplicitEuler
+                                                    : physics::Integrator::ImplicitEuler;
+    s.conjugateGradient.tolerance = p.get<double>("cg_tolerance", s.conjugateGradient.tolerance, Range{0.0, 1.0, true});
+    s.conjugateGradient.maxIterations =
+        p.get<int>("cg_iterations", s.conjugateGradient.maxIterations, Range{1, physics::ClothSimulation::kMaxConjugateGradientIterations});
     s.strainLimit = p.get<float>("strain_limit", s.strainLimit, Range::nonNegative());
     s.strainIterations = p.get<int>("strain_iterations", s.strainIterations, Range{0, 1000});
     s.colliders = readColliders(p, services);
     s.thickness = p.get<float>("thickness", s.thickness, Range::nonNegative());
     s.friction = p.get<float>("friction", s.friction, Range::nonNegative());
+    s.selfCollision = p.get<bool>("self_collision", s.selfCollision);
     s.startTime = p.get<double>("start_time", s.startTime);
     return s;
 }

@@ -56,6 +56,43 @@ TEST_F(PhysicsPlugin, IsASimulatedGeometryWithAMeshOfTheGridsSize) {
     EXPECT_LT(later->triangles()->positions[0].y, rest->triangles()->positions[0].y - 0.05f);
 }
 
+TEST_F(PhysicsPlugin, AClothFromAMeshKeepsItsVerticesAndUvsAndImplicitEulerTakesOneSubstepAFrame) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "cloth", "integrator": "implicit_euler", "substeps": 1, "pinned": [0, 1],
+            "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]], "triangles": [[0, 2, 1], [0, 3, 2]],
+                     "uvs": [[0, 0], [1, 0], [1, 1], [0, 1]]}})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    simulated->setThreads(1);
+    const auto rest = geometry->evaluate(0.0);
+    const auto later = geometry->evaluate(0.5);
+    ASSERT_TRUE(rest->triangles() && later->triangles());
+    EXPECT_EQ(rest->triangles()->positions.size(), 4u);
+    EXPECT_EQ(later->triangles()->uvs[2], glm::vec2(1.0f, 1.0f));
+    EXPECT_EQ(later->triangles()->positions[1], glm::vec3(1.0f, 0.0f, 0.0f));  // pinned
+    EXPECT_LT(later->triangles()->positions[2].y, -0.1f);                      // free, fallen
+}
+
+TEST_F(PhysicsPlugin, TerrainAndMeshCollidersHoldTheClothUp) {
+    const auto geometry = createGeometry(plugintest::parseProperties(
+        R"({"type": "cloth", "resolution": [8, 8], "center": [0, 3, 0],
+            "colliders": [{"type": "terrain", "size": 9, "extent": 8, "d": 0.3, "seed": 4, "center": [0, -2, 0]},
+                          {"type": "mesh", "positions": [[0, -1, 0], [1, 0, 0], [0, 0, 1], [-1, 0, 0], [0, 0, -1], [0, 1, 0]],
+                           "triangles": [[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 1], [5, 2, 1], [5, 3, 2], [5, 4, 3], [5, 1, 4]]}]})"));
+    auto* simulated = dynamic_cast<engine::SimulatedGeometry*>(geometry.get());
+    ASSERT_NE(simulated, nullptr);
+    simulated->setThreads(1);
+    const auto later = geometry->evaluate(2.0);
+    ASSERT_TRUE(later->triangles());
+    // The octahedron (|x| + |y| + |z| < 1) holds the sheet's middle up, 2 m above the terrain.
+    float highest = -1e9f;
+    for (const glm::vec3& p : later->triangles()->positions) {
+        highest = std::max(highest, p.y);
+        EXPECT_GE(std::abs(p.x) + std::abs(p.y) + std::abs(p.z), 1.0f - 1e-4f);
+    }
+    EXPECT_GT(highest, 0.5f);
+}
+
 TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
     expectErrorsAtTheirKeys({
         {R"({"type": "cloth", "mass": -0.2})", "geometry.mass", "> 0"},
@@ -67,11 +104,45 @@ TEST_F(PhysicsPlugin, BadSettingsAreErrorsNamingTheKey) {
         {R"({"type": "cloth", "substeps": 1})", "geometry.substeps", "stability bound"},
         {R"({"type": "cloth", "integrator": "explicit_euler"})", "geometry.substeps", "stability bound"},
         {R"({"type": "cloth", "integrator": "verlet"})", "geometry.integrator", "symplectic_euler"},
+        {R"({"type": "cloth", "integrator": "implicit_euler", "cg_tolerance": 0})", "geometry.cg_tolerance", "in (0, 1]"},
+        {R"({"type": "cloth", "integrator": "implicit_euler", "cg_tolerance": 1})", "geometry.cg_tolerance", "(0, 1)"},
+        {R"({"type": "cloth", "integrator": "implicit_euler", "cg_iterations": 0})", "geometry.cg_iterations", "in [1, 10000]"},
         {R"({"type": "cloth", "drag": 1000})", "geometry.drag", "more substeps"},
+        {R"({"type": "cloth", "lift": 1000})", "geometry.lift", "more substeps"},
+        {R"({"type": "cloth", "self_collision": true, "thickness": 0.05})", "geometry.thickness", "use a smaller thickness"},
+        {R"({"type": "cloth", "self_collision": 1})", "geometry.self_collision", "true or false"},
+        {R"({"type": "cloth", "lift": -1})", "geometry.lift", ">= 0"},
         {R"({"type": "cloth", "colliders": [{"type": "box"}]})", "geometry.colliders[0].type", "plane"},
+        {R"({"type": "cloth", "colliders": [{"type": "terrain", "size": 66}]})", "geometry.colliders[0].size", "65"},
+        {R"({"type": "cloth", "colliders": [{"type": "terrain", "extent": 0}]})", "geometry.colliders[0].extent", "> 0"},
+        {R"({"type": "cloth", "colliders": [{"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}]})",
+         "geometry.colliders[0].triangles", "edge"},
+        {R"({"type": "cloth", "colliders": [{"type": "mesh", "positions": [[0, 0, 0]], "triangles": [[0, 0, 7]]}]})",
+         "geometry.colliders[0].triangles", "triangle 0 names"},
+        {R"({"type": "cloth", "colliders": [{"type": "mesh", "positions": [[0, 0, 0]], "triangles": []}]})",
+         "geometry.colliders[0].triangles", "at least one triangle"},
         {R"({"type": "cloth", "colliders": [{"type": "sphere", "radius": 0}]})", "geometry.colliders[0].radius", "> 0"},
         {R"({"type": "cloth", "colliders": [{"type": "plane", "normal": [0, 0, 0]}]})", "geometry.colliders[0].normal", "zero"},
         {R"({"type": "cloth", "stiffness": 3})", "geometry.stiffness", "unknown key"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 3]]}})",
+         "geometry.mesh", "names a vertex that is not one of the mesh's 3 vertices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [2, 0, 0]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh", "has no area"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh", "vertex 3 is in no triangle"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "pinned": [3]})",
+         "geometry.pinned", "not one of the mesh's 3 vertices (0..2)"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "pinned": [[0, 1]]})",
+         "geometry.pinned", "vertex indices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1.5, 2]]}})",
+         "geometry.mesh.triangles", "item 0"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0]], "triangles": [[0, 1, 2]]}})",
+         "geometry.mesh.positions", "item 1"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]], "uvs": [[0, 0]]}})",
+         "geometry.mesh", "1 uvs for its 3 vertices"},
+        {R"({"type": "cloth", "mesh": {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}, "resolution": [4, 4]})",
+         "geometry.resolution", "not used with a mesh"},
+        {R"({"type": "cloth", "mesh": {"triangles": [[0, 1, 2]]}})", "geometry.mesh.positions", "expected a list of points"},
     });
 }
 
@@ -130,7 +201,7 @@ TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
 }
 
 TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
-    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json", "flock.json"}) {
+    for (const char* name : {"flag.json", "cloth-drape.json", "cloth-terrain.json", "fountain.json", "flock.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
         const engine::Value* geometries = scene.find("geometries");
