@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace character {
 
@@ -253,73 +252,6 @@ bool LocalToModelJob::run() const {
     for (std::size_t j = 0; j < locals.size(); ++j) {
         const int parent = skeleton->parents[j];
         models[j] = (parent < 0 ? root : models[std::size_t(parent)]) * toMatrix(locals[j]);
-    }
-    return true;
-}
-
-void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning) {
-    for (std::size_t k = 0; k < mesh.palette.size(); ++k) skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k];
-}
-
-bool SkinningJob::validate() const {
-    const std::size_t n = positions.size();
-    if (joints.size() != n || weights.size() != n || outPositions.size() != n) return false;
-    if (!normals.empty() && normals.size() != n) return false;
-    if (outNormals.size() != normals.size()) return false;
-    const std::size_t paletteSize = skinning.size();
-    return std::all_of(joints.begin(), joints.end(), [paletteSize](const glm::u16vec4& j) {
-        return j.x < paletteSize && j.y < paletteSize && j.z < paletteSize && j.w < paletteSize;
-    });
-}
-
-namespace {
-
-// Four floats in one SIMD register through GCC's and Clang's vector extension, which lowers
-// to SSE on x86-64 and NEON on ARM: one code path, several times the speed of glm's scalar
-// mat4 arithmetic for the blend of four matrices below (bench/skinning_bench).
-using Float4 = float __attribute__((vector_size(16)));
-
-Float4 column(const glm::mat4& m, int c) {
-    Float4 v;
-    std::memcpy(&v, &m[c], sizeof v);  // glm::vec4 need not be 16-byte aligned
-    return v;
-}
-
-Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
-// cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
-Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
-
-}  // namespace
-
-bool SkinningJob::run() const {
-    if (!validate()) return false;
-    const bool withNormals = !normals.empty();
-    for (std::size_t v = 0; v < positions.size(); ++v) {
-        const glm::u16vec4 j = joints[v];
-        const glm::vec4 w = weights[v];
-        const glm::mat4 &m0 = skinning[j.x], &m1 = skinning[j.y], &m2 = skinning[j.z], &m3 = skinning[j.w];
-        // One blended matrix per vertex, then one transform: cheaper than four transforms,
-        // and normals need only the blended matrix's cofactors.
-        Float4 c[4];
-        for (int k = 0; k < 4; ++k) c[k] = w.x * column(m0, k) + w.y * column(m1, k) + w.z * column(m2, k) + w.w * column(m3, k);
-        const glm::vec3& p = positions[v];
-        const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
-        outPositions[v] = {moved[0], moved[1], moved[2]};
-        if (!withNormals) continue;
-        // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
-        // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
-        const Float4 cof0 = cross(c[1], c[2]), cof1 = cross(c[2], c[0]), cof2 = cross(c[0], c[1]);
-        const glm::vec3& n = normals[v];
-        const Float4 turned = cof0 * n.x + cof1 * n.y + cof2 * n.z;
-        const float det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
-        const float length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
-        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
-        if (!(length2 > 0.0f)) {
-            outNormals[v] = n;
-            continue;
-        }
-        const float scale = (det < 0.0f ? -1.0f : 1.0f) / std::sqrt(length2);
-        outNormals[v] = {turned[0] * scale, turned[1] * scale, turned[2] * scale};
     }
     return true;
 }

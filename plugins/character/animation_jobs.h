@@ -10,11 +10,13 @@
 //   MorphJob          morph weights, vertices     -> morphed vertices (before skinning)
 //   BlendingJob       weighted local poses        -> one local pose
 //   LocalToModelJob   local transforms            -> model-space matrices (one forward pass)
-//   SkinningJob       skinning matrices, vertices -> posed positions and normals
+//   SkinningJob       skinning matrices, vertices -> posed positions and normals (skinning_jobs.h,
+//                     with dual-quaternion skinning)
 //   TwoBoneIkJob      three joint positions, target, pole -> rotations that reach the target
 //   FabrikJob         a chain's joint positions, target  -> positions that reach the target
 
 #include "character_asset.h"
+#include "skinning_jobs.h"
 
 #include <span>
 #include <utility>
@@ -115,26 +117,6 @@ struct LocalToModelJob {
     std::span<glm::mat4> models;  // as many as joints
 
     bool validate() const;
-    bool run() const;
-};
-
-// skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k], the matrices SkinningJob blends.
-void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning);
-
-// Linear blend skinning with 4 influences: v' = sum_i w_i M_i v, where M_i = P_i B_i^-1 are the
-// skinning matrices. Normals are transformed by the inverse transpose of the blended matrix
-// (through its cofactors, which differ from it by the determinant, removed by normalising)
-// and are unit length. Weights must sum to 1 (the importer normalises them).
-struct SkinningJob {
-    std::span<const glm::mat4> skinning;
-    std::span<const glm::u16vec4> joints;
-    std::span<const glm::vec4> weights;
-    std::span<const glm::vec3> positions;
-    std::span<const glm::vec3> normals;  // empty, or one per position
-    std::span<glm::vec3> outPositions;   // one per position
-    std::span<glm::vec3> outNormals;     // as many as normals
-
-    bool validate() const;  // sizes agree, every joint index < skinning.size()
     bool run() const;
 };
 

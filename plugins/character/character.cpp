@@ -5,6 +5,7 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
+//   {"type": "character", "file": "Fox.glb", "skinning": "dual_quaternion"}
 //
 // Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
 // the CPU. All shapes of one character share a topology id, so the Embree backend refits its
@@ -32,7 +33,9 @@ namespace character {
 
 namespace {
 
-// Which clips play and how they mix.
+enum class SkinningMethod { Linear, DualQuaternion };
+
+// Which clips play, how they mix, and how the pose deforms the meshes.
 struct Motion {
     int clip = -1;  // -1: the rest pose
     Playback playback;
@@ -40,6 +43,7 @@ struct Motion {
     float blend = 0.5f;  // weight of blendClip
     bool synchronise = true;
     std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
+    SkinningMethod skinning = SkinningMethod::Linear;
 };
 
 // The clips at one scene time: which clip times to sample and the weight of the second.
@@ -70,6 +74,10 @@ public:
             }
         }
         skinning_.resize(paletteSize);
+        if (motion_.skinning == SkinningMethod::DualQuaternion) {
+            rigid_.resize(paletteSize);
+            stretch_.resize(paletteSize);
+        }
         weightsA_.resize(morphTargets);
         weightsB_.resize(morphTargets);
         morphedPositions_.resize(morphedVertices);
@@ -110,12 +118,8 @@ public:
                 positions = morphed;
                 partNormals = morphedNormals;
             }
-            const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
-            computeSkinningMatrices(part, models_, skinning);
-            SkinningJob job{skinning, part.joints, part.weights, positions, partNormals,
-                            std::span<glm::vec3>(mesh.positions).subspan(offset, n),
-                            normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>()};
-            if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
+            skin(part, positions, partNormals, std::span<glm::vec3>(mesh.positions).subspan(offset, n),
+                 normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>());
             offset += n;
         }
         auto shape = std::make_shared<engine::MeshShape>(std::move(mesh), topologyId_);
@@ -137,6 +141,23 @@ private:
             return {ta, tb, beta};
         }
         return {clipTime(a, time, m.playback), clipTime(b, time, m.playback), beta};
+    }
+
+    // Skins one mesh in the current pose (models_) by the motion's method.
+    void skin(const SkinnedMesh& part, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+              std::span<glm::vec3> outPositions, std::span<glm::vec3> outNormals) const {
+        const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
+        computeSkinningMatrices(part, models_, skinning);
+        bool done = false;  // the importer guarantees consistent data
+        if (motion_.skinning == SkinningMethod::DualQuaternion) {
+            const std::span<DualQuaternion> rigid(rigid_.data(), skinning.size());
+            const std::span<glm::mat3> stretch(stretch_.data(), skinning.size());
+            done = DualQuaternionPaletteJob{skinning, rigid, stretch}.run() &&
+                   DualQuaternionSkinningJob{rigid, stretch, part.joints, part.weights, positions, normals, outPositions, outNormals, part.moreJoints, part.moreWeights}.run();
+        } else {
+            done = SkinningJob{skinning, part.joints, part.weights, positions, normals, outPositions, outNormals, part.moreJoints, part.moreWeights}.run();
+        }
+        if (!done) throw engine::Error("character: inconsistent skinning data");
     }
 
     // The local pose of the sample, in pose_.
@@ -177,6 +198,8 @@ private:
     mutable std::vector<JointTransform> poseA_, poseB_, pose_;
     mutable std::vector<glm::mat4> models_;
     mutable std::vector<glm::mat4> skinning_;
+    mutable std::vector<DualQuaternion> rigid_;  // dual-quaternion skinning's palette
+    mutable std::vector<glm::mat3> stretch_;
     mutable std::vector<float> weightsA_, weightsB_;
     mutable std::vector<glm::vec3> morphedPositions_, morphedNormals_;
 };
@@ -288,13 +311,15 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
             motion.crossFade = std::pair<double, double>(fade->x, fade->y);
         }
     }
+    if (properties.getEnum("skinning", "linear", {"linear", "dual_quaternion"}) == "dual_quaternion")
+        motion.skinning = SkinningMethod::DualQuaternion;
     auto materials = createMaterials(asset, properties, services);
     return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
 }
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, skinning, bvh_unit}",
         &createCharacter);
 }
 

@@ -87,8 +87,8 @@ struct MorphTargets {
     std::uint32_t joint = 0;                // the mesh's node, whose weight channels animate them
 };
 
-// One glTF mesh primitive, ready to skin. Each vertex has 4 influences: indices into the
-// palette and weights that sum to 1. palette[k] is a skeleton joint; its model transform times
+// One glTF mesh primitive, ready to skin. Each vertex has 4 influences, or 8 when the file
+// gives a second set: indices into the palette and weights that together sum to 1. palette[k] is a skeleton joint; its model transform times
 // inverseBind[k] maps the bind-pose vertex to the posed one. A mesh without a skin, and the
 // vertices of a skinned mesh whose weights are all zero, follow the mesh's own node: the
 // importer gives them a palette entry for that node (with an identity inverse bind matrix).
@@ -99,6 +99,8 @@ struct SkinnedMesh {
     std::vector<std::uint32_t> indices;
     std::vector<glm::u16vec4> joints;  // into palette
     std::vector<glm::vec4> weights;
+    std::vector<glm::u16vec4> moreJoints;  // empty, or influences 5 to 8 (JOINTS_1, WEIGHTS_1)
+    std::vector<glm::vec4> moreWeights;
     std::vector<std::uint32_t> palette;  // skeleton joints
     std::vector<glm::mat4> inverseBind;  // one per palette entry
     std::uint32_t materialSlot = 0;

@@ -256,8 +256,9 @@ private:
                 for (std::size_t v = 0; v < n; ++v) out.indices.push_back(std::uint32_t(v));
             }
             if (out.indices.size() % 3 != 0) fail(element, std::to_string(out.indices.size()) + " indices do not make whole triangles");
-            importInfluences(out, skin, node.skin, nodeJoint, perVertex("JOINTS_0", {TINYGLTF_TYPE_VEC4}, false),
-                             perVertex("WEIGHTS_0", {TINYGLTF_TYPE_VEC4}, true), element);
+            importInfluences(out, skin, node.skin, nodeJoint,
+                             {perVertex("JOINTS_0", {TINYGLTF_TYPE_VEC4}, false), perVertex("JOINTS_1", {TINYGLTF_TYPE_VEC4}, false)},
+                             {perVertex("WEIGHTS_0", {TINYGLTF_TYPE_VEC4}, true), perVertex("WEIGHTS_1", {TINYGLTF_TYPE_VEC4}, true)}, element);
             importMorphTargets(out, primitive, mesh, nodeJoint, element);
             out.materialSlot = materialSlot(primitive.material);
             asset_.meshes.push_back(std::move(out));
@@ -300,12 +301,15 @@ private:
     }
 
     // The palette is the skin's joints and, last, the mesh's own node, which unskinned meshes
-    // and vertices of all-zero weight follow.
+    // and vertices of all-zero weight follow. joints[s] and weights[s] are the sets JOINTS_s and
+    // WEIGHTS_s (s = 0, 1; empty when absent); all 8 weights of a vertex are normalised together.
+    // The second set is kept only if some vertex gives it a weight, so that meshes that need 4
+    // influences are skinned by the 4-influence path.
     void importInfluences(SkinnedMesh& out, const tinygltf::Skin* skin, int skinIndex, std::uint32_t nodeJoint,
-                          const std::vector<double>& joints, const std::vector<double>& weights, const std::string& element) {
+                          const std::vector<double> (&joints)[2], const std::vector<double> (&weights)[2], const std::string& element) {
         const std::size_t n = out.positions.size();
         std::size_t skinJoints = 0;
-        if (skin && !joints.empty() && !weights.empty()) {
+        if (skin && !joints[0].empty() && !weights[0].empty()) {
             const std::string skinElement = "skin " + std::to_string(skinIndex);
             skinJoints = skin->joints.size();
             if (skinJoints == 0 || skinJoints >= 0xffff) fail(skinElement, "has " + std::to_string(skinJoints) + " joints");
@@ -331,28 +335,44 @@ private:
         out.palette.push_back(nodeJoint);
         out.inverseBind.push_back(glm::mat4(1.0f));
         const auto ownNode = std::uint16_t(skinJoints);
+        const int sets = skinJoints > 0 && !joints[1].empty() && !weights[1].empty() ? 2 : 1;
+        bool secondSetUsed = false;
         for (std::size_t v = 0; v < n; ++v) {
-            glm::u16vec4 j(ownNode, 0, 0, 0);
-            glm::vec4 w(1.0f, 0.0f, 0.0f, 0.0f);
+            glm::u16vec4 j[2] = {glm::u16vec4(ownNode, 0, 0, 0), glm::u16vec4(0)};
+            glm::vec4 w[2] = {glm::vec4(1.0f, 0.0f, 0.0f, 0.0f), glm::vec4(0.0f)};
             if (skinJoints > 0) {
-                glm::vec4 raw;
+                glm::vec4 raw[2] = {glm::vec4(0.0f), glm::vec4(0.0f)};
                 double sum = 0.0;
-                for (int i = 0; i < 4; ++i) {
-                    raw[i] = float(weights[4 * v + std::size_t(i)]);
-                    if (raw[i] < 0.0f) fail(element + " WEIGHTS_0", "vertex " + std::to_string(v) + " has a negative weight");
-                    sum += raw[i];
-                    const double joint = joints[4 * v + std::size_t(i)];
-                    // A joint index of zero weight is never read, but must still name a joint.
-                    if (!(joint >= 0.0 && joint < double(skinJoints)))
-                        fail(element + " JOINTS_0", "vertex " + std::to_string(v) + " names joint " + std::to_string(std::size_t(joint)) +
-                                                        ", past the skin's " + std::to_string(skinJoints) + " joints");
-                    j[i] = std::uint16_t(joint);
+                for (int s = 0; s < sets; ++s) {
+                    const std::string set = std::to_string(s);
+                    for (int i = 0; i < 4; ++i) {
+                        raw[s][i] = float(weights[s][4 * v + std::size_t(i)]);
+                        if (raw[s][i] < 0.0f) fail(element + " WEIGHTS_" + set, "vertex " + std::to_string(v) + " has a negative weight");
+                        sum += raw[s][i];
+                        const double joint = joints[s][4 * v + std::size_t(i)];
+                        // A joint index of zero weight is never read, but must still name a joint.
+                        if (!(joint >= 0.0 && joint < double(skinJoints)))
+                            fail(element + " JOINTS_" + set, "vertex " + std::to_string(v) + " names joint " + std::to_string(std::size_t(joint)) +
+                                                                 ", past the skin's " + std::to_string(skinJoints) + " joints");
+                        j[s][i] = std::uint16_t(joint);
+                    }
                 }
-                if (sum > 0.0) w = raw / float(sum);
-                else j = glm::u16vec4(ownNode, 0, 0, 0);
+                if (sum > 0.0) {
+                    w[0] = raw[0] / float(sum);
+                    w[1] = raw[1] / float(sum);
+                    secondSetUsed = secondSetUsed || raw[1] != glm::vec4(0.0f);
+                } else {
+                    j[0] = glm::u16vec4(ownNode, 0, 0, 0);
+                }
             }
-            out.joints.push_back(j);
-            out.weights.push_back(w);
+            out.joints.push_back(j[0]);
+            out.weights.push_back(w[0]);
+            out.moreJoints.push_back(j[1]);
+            out.moreWeights.push_back(w[1]);
+        }
+        if (!secondSetUsed) {
+            out.moreJoints = {};
+            out.moreWeights = {};
         }
     }
 
