@@ -11,4 +11,4 @@ target_include_directories(character_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(character_core PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(character_core PUBLIC engine::core PRIVATE nlohmann_json::nlohmann_json)
 
-engine_add_plugin(character SOURCES character.cpp LIBRARIES character_core)
+engine_add_plugin(character SOURCES character.cpp character_layers.cpp LIBRARIES character_core)

@@ -198,45 +198,102 @@ bool MorphJob::run() const {
     return true;
 }
 
-bool BlendingJob::validate() const {
-    if (rest.size() != output.size()) return false;
-    for (const BlendLayer& layer : layers)
-        if (layer.pose.size() != output.size() || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+namespace {
+
+bool layersValid(std::span<const BlendLayer> layers, std::size_t joints) {
+    for (const BlendLayer& layer : layers) {
+        if (layer.pose.size() != joints || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+        if (!layer.jointWeights.empty() && layer.jointWeights.size() != joints) return false;
+        for (float w : layer.jointWeights)
+            if (!std::isfinite(w) || w < 0.0f) return false;
+    }
     return true;
+}
+
+float weightAt(const BlendLayer& layer, std::size_t joint) {
+    return layer.jointWeights.empty() ? layer.weight : layer.weight * layer.jointWeights[joint];
+}
+
+// The unit quaternion `w` of the way from the identity to q (q itself at w = 1), by a
+// normalised lerp on q's side of the identity.
+glm::quat towards(const glm::quat& q, float w) {
+    if (w == 1.0f) return q;
+    const glm::quat near = q.w < 0.0f ? -q : q;
+    return glm::normalize(glm::quat(1.0f - w + w * near.w, w * near.x, w * near.y, w * near.z));
+}
+
+}  // namespace
+
+bool BlendingJob::validate() const {
+    return rest.size() == output.size() && layersValid(layers, output.size()) && layersValid(additive, output.size());
 }
 
 bool BlendingJob::run() const {
     if (!validate()) return false;
-    const BlendLayer* only = nullptr;
-    std::size_t contributing = 0;
-    float total = 0.0f;
-    for (const BlendLayer& layer : layers)
-        if (layer.weight > 0.0f) {
-            only = &layer;
-            ++contributing;
-            total += layer.weight;
-        }
-    if (contributing <= 1) {
-        const std::span<const JointTransform> source = only ? only->pose : rest;
-        std::copy(source.begin(), source.end(), output.begin());
-        return true;
-    }
     for (std::size_t j = 0; j < output.size(); ++j) {
-        glm::vec3 translation(0.0f), scale(0.0f);
-        glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
-        const glm::quat* reference = nullptr;
-        for (const BlendLayer& layer : layers) {
-            if (layer.weight <= 0.0f) continue;
-            const JointTransform& pose = layer.pose[j];
-            const float w = layer.weight / total;
-            translation += w * pose.translation;
-            scale += w * pose.scale;
-            // q and -q are the same rotation: add each in the hemisphere of the first.
-            if (!reference) reference = &pose.rotation;
-            rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+        const BlendLayer* only = nullptr;
+        std::size_t contributing = 0;
+        float total = 0.0f;
+        for (const BlendLayer& layer : layers)
+            if (const float w = weightAt(layer, j); w > 0.0f) {
+                only = &layer;
+                ++contributing;
+                total += w;
+            }
+        if (contributing <= 1) {
+            output[j] = only ? only->pose[j] : rest[j];
+        } else {
+            glm::vec3 translation(0.0f), scale(0.0f);
+            glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
+            const glm::quat* reference = nullptr;
+            for (const BlendLayer& layer : layers) {
+                const float weight = weightAt(layer, j);
+                if (weight <= 0.0f) continue;
+                const JointTransform& pose = layer.pose[j];
+                const float w = weight / total;
+                translation += w * pose.translation;
+                scale += w * pose.scale;
+                // q and -q are the same rotation: add each in the hemisphere of the first.
+                if (!reference) reference = &pose.rotation;
+                rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+            }
+            output[j] = {translation, glm::normalize(rotation), scale};
         }
-        output[j] = {translation, glm::normalize(rotation), scale};
+        for (const BlendLayer& layer : additive) {
+            const float w = weightAt(layer, j);
+            if (w <= 0.0f) continue;
+            const JointTransform& difference = layer.pose[j];
+            JointTransform& out = output[j];
+            out.translation += w * difference.translation;
+            out.rotation = glm::normalize(out.rotation * towards(difference.rotation, w));
+            out.scale *= w == 1.0f ? difference.scale : glm::vec3(1.0f) + w * (difference.scale - glm::vec3(1.0f));
+        }
     }
+    return true;
+}
+
+bool AdditiveDifferenceJob::validate() const {
+    if (reference.size() != pose.size() || output.size() != pose.size()) return false;
+    return std::all_of(reference.begin(), reference.end(),
+                       [](const JointTransform& r) { return r.scale.x != 0.0f && r.scale.y != 0.0f && r.scale.z != 0.0f; });
+}
+
+bool AdditiveDifferenceJob::run() const {
+    if (!validate()) return false;
+    for (std::size_t j = 0; j < pose.size(); ++j) {
+        const JointTransform &p = pose[j], &r = reference[j];
+        output[j] = {p.translation - r.translation, glm::normalize(glm::conjugate(r.rotation) * p.rotation), p.scale / r.scale};
+    }
+    return true;
+}
+
+bool jointMask(const Skeleton& skeleton, std::span<const std::uint32_t> roots, std::span<float> mask) {
+    if (mask.size() != skeleton.size()) return false;
+    if (std::any_of(roots.begin(), roots.end(), [&](std::uint32_t root) { return root >= skeleton.size(); })) return false;
+    std::fill(mask.begin(), mask.end(), 0.0f);
+    for (std::uint32_t root : roots) mask[root] = 1.0f;
+    for (std::size_t j = 0; j < skeleton.size(); ++j)
+        if (const int parent = skeleton.parents[j]; parent >= 0 && parent < int(j) && mask[std::size_t(parent)] == 1.0f) mask[j] = 1.0f;
     return true;
 }
 

@@ -8,7 +8,8 @@
 //   SamplingJob       a clip at a time            -> local joint transforms
 //   MorphWeightsJob   a clip at a time            -> one mesh's morph target weights
 //   MorphJob          morph weights, vertices     -> morphed vertices (before skinning)
-//   BlendingJob       weighted local poses        -> one local pose
+//   BlendingJob       weighted (masked) local poses, additive layers -> one local pose
+//   AdditiveDifferenceJob  a pose and its reference -> the difference an additive layer adds
 //   LocalToModelJob   local transforms            -> model-space matrices (one forward pass)
 //   SkinningJob       skinning matrices, vertices -> posed positions and normals (skinning_jobs.h,
 //                     with dual-quaternion skinning)
@@ -88,25 +89,50 @@ struct MorphJob {
     bool run() const;
 };
 
-// One pose of a blend and its weight (>= 0).
+// One pose of a blend and its weight (>= 0), optionally per joint: joint j's weight is
+// weight * jointWeights[j] (a mask: 1 on the joints the layer drives, 0 elsewhere).
 struct BlendLayer {
     std::span<const JointTransform> pose;
     float weight = 0.0f;
+    std::span<const float> jointWeights;  // empty (1 for every joint), or one per joint, each >= 0
 };
 
-// The weighted average of local poses: translations and scales averaged, rotations averaged as
-// quaternions turned into one hemisphere and normalised (exact for two layers at the ends,
-// close to SLERP in between). Layers of weight 0 contribute nothing, and a single contributing
-// layer is copied unchanged, so a blend at beta = 0 or 1 is exactly the clip. With no weight
-// at all the output is `rest`.
+// The weighted average of local poses, joint by joint: translations and scales averaged,
+// rotations averaged as quaternions turned into one hemisphere and normalised (exact for two
+// layers at the ends, close to SLERP in between). Layers of weight 0 at a joint contribute
+// nothing there, and a single contributing layer is copied unchanged, so a blend at beta = 0
+// or 1 is exactly the clip. A joint no layer weighs keeps `rest`.
+//
+// Then each additive layer, in order, adds a difference pose (AdditiveDifferenceJob) with its
+// weight w at each joint: translation + w dt, rotation times the unit quaternion w of the way
+// from identity to dr (normalised lerp; dr itself at w = 1), scale times 1 + w (ds - 1).
+// Weight 0 leaves the pose as it is; weight 1 on the reference pose gives back the clip.
 struct BlendingJob {
     std::span<const BlendLayer> layers;
     std::span<const JointTransform> rest;
-    std::span<JointTransform> output;  // as many as rest
+    std::span<JointTransform> output;      // as many as rest; must not overlap the inputs
+    std::span<const BlendLayer> additive;  // difference poses, added on top in order
 
-    bool validate() const;  // equal sizes, finite weights >= 0
+    bool validate() const;  // equal sizes, finite weights >= 0 (also per joint)
     bool run() const;
 };
+
+// An additive clip's difference from its reference pose, joint by joint: translation
+// p.t - r.t, rotation conj(r.r) p.r, scale p.s / r.s; BlendingJob adds it back on top of any
+// pose. With pose the sampled clip and reference the clip at its reference time.
+struct AdditiveDifferenceJob {
+    std::span<const JointTransform> pose;
+    std::span<const JointTransform> reference;  // as many as pose, scales without a zero component
+    std::span<JointTransform> output;           // as many as pose
+
+    bool validate() const;
+    bool run() const;
+};
+
+// A per-joint weight mask for BlendLayer::jointWeights: 1 on the joints listed in `roots` and
+// on all their descendants, 0 elsewhere (one forward pass: parents come before children).
+// `mask` must have one entry per joint; false if a root is out of range.
+bool jointMask(const Skeleton& skeleton, std::span<const std::uint32_t> roots, std::span<float> mask);
 
 // Model-space matrices: models[j] = models[parent[j]] * local[j], roots get root * local[j].
 // One forward pass, because parents come before children.

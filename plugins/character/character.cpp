@@ -6,8 +6,10 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
 //   {"type": "character", "file": "Fox.glb", "skinning": "dual_quaternion"}
+//   {"type": "character", "file": "Fox.glb", "animation": "Walk",
+//    "layers": [{"animation": "Survey", "weight": 0.5, "mode": "additive", "mask": ["b_Neck_04"]}]}
 //
-// Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
+// Every evaluation samples the clip(s), blends, applies the layers, runs forward kinematics and skins the meshes on
 // the CPU. All shapes of one character share a topology id, so the Embree backend refits its
 // BVH from frame to frame and the viewer re-uploads only positions and normals; both backends
 // draw the triangles directly (no RasterShape extension is needed for triangle shapes).
@@ -15,6 +17,7 @@
 
 #include "animation_jobs.h"
 #include "bvh_import.h"
+#include "character_layers.h"
 #include "gltf_import.h"
 
 #include <engine/error.h>
@@ -55,8 +58,9 @@ struct MotionSample {
 
 class CharacterGeometry final : public engine::Geometry {
 public:
-    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials)
-        : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), topologyId_(engine::newTopologyId()) {
+    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<Layer> layers, std::vector<std::shared_ptr<const engine::Material>> materials)
+        : asset_(std::move(asset)), motion_(motion), layers_(std::move(layers), asset_.skeleton.size()), materials_(std::move(materials)),
+          topologyId_(engine::newTopologyId()) {
         const std::size_t joints = asset_.skeleton.size();
         poseA_.resize(joints);
         poseB_.resize(joints);
@@ -97,12 +101,13 @@ public:
         const auto animated = [this](int clip) {
             return clip >= 0 && !(asset_.clips[std::size_t(clip)].channels.empty() && asset_.clips[std::size_t(clip)].weightChannels.empty());
         };
-        return animated(motion_.clip) || animated(motion_.blendClip);
+        return animated(motion_.clip) || animated(motion_.blendClip) || layers_.animates(asset_);
     }
 
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
         const MotionSample sample = motionAt(time);
         computePose(sample);
+        layers_.apply(asset_, time, motion_.playback, pose_);
         LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
         engine::TriangleMesh mesh = template_;
         const bool normals = !mesh.normals.empty();
@@ -191,6 +196,7 @@ private:
 
     CharacterAsset asset_;
     Motion motion_;
+    LayerStack layers_;
     std::vector<std::shared_ptr<const engine::Material>> materials_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
@@ -313,13 +319,14 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
     }
     if (properties.getEnum("skinning", "linear", {"linear", "dual_quaternion"}) == "dual_quaternion")
         motion.skinning = SkinningMethod::DualQuaternion;
+    std::vector<Layer> layers = parseLayers(properties, asset, file.string(), &clipIndex);
     auto materials = createMaterials(asset, properties, services);
-    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
+    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(layers), std::move(materials));
 }
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, skinning, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, layers, skinning, bvh_unit}",
         &createCharacter);
 }
 
