@@ -1,7 +1,11 @@
 // The skinning jobs (plugins/character/skinning_jobs.h): dual-quaternion skinning against
 // linear blending and against closed-form volumes, the split of scale and shear off the rigid
-// part, 8 influences against a sum computed here, and what the jobs refuse.
+// part, 8 influences against a sum computed here and through the glTF import, and what the
+// jobs refuse.
 
+#include "character_test_support.h"
+
+#include <gltf_import.h>
 #include <skinning_jobs.h>
 
 #include <gtest/gtest.h>
@@ -275,4 +279,29 @@ TEST(SkinningJobs, RefuseInconsistentInputsAndLeaveTheOutputs) {
     EXPECT_EQ(out[0], glm::vec3(7.0f));
     EXPECT_EQ(outNormals[0], glm::vec3(7.0f));
     EXPECT_EQ(rigid[1].real, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+}
+
+TEST(CharacterImport, ASecondSetOfInfluencesIsReadAndRenormalisedWithTheFirst) {
+    const CharacterAsset eight = importGltf(character_test::dataFile("variants/eight_influences.gltf"));
+    const CharacterAsset unused = importGltf(character_test::dataFile("variants/unused_second_influences.gltf"));
+    ASSERT_EQ(eight.meshes.size(), 1u);
+    EXPECT_EQ(eight.meshes[0].moreJoints.size(), eight.meshes[0].positions.size());
+    EXPECT_TRUE(unused.meshes[0].moreJoints.empty()) << "a second set of zero weights takes the 4-influence path";
+    const auto geometry = [](const std::string& file, const std::string& skinning) {
+        return character_test::createCharacter(R"({"type": "character", "file": ")" + file + R"(", "skinning": ")" + skinning + "\"}");
+    };
+    for (const char* skinning : {"linear", "dual_quaternion"}) {
+        const auto expected = geometry("SimpleSkin/SimpleSkin.gltf", skinning), split = geometry("variants/eight_influences.gltf", skinning);
+        for (double time : {0.0, 1.7, 3.1}) {
+            const auto a = expected->evaluate(time)->triangles()->positions, b = split->evaluate(time)->triangles()->positions;
+            ASSERT_EQ(a.size(), b.size());
+            for (std::size_t v = 0; v < a.size(); ++v) EXPECT_VEC3_NEAR(b[v], a[v], 1e-6f);
+        }
+    }
+    try {
+        importGltf(character_test::dataFile("broken/joint_1_past_skin.gltf"));
+        ADD_FAILURE() << "a JOINTS_1 index past the skin must be refused";
+    } catch (const engine::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("JOINTS_1: vertex 3 names joint 2, past the skin's 2 joints"), std::string::npos) << e.what();
+    }
 }
