@@ -10,5 +10,9 @@ add_library(character_core STATIC character_asset.cpp animation_jobs.cpp skinnin
 target_include_directories(character_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(character_core PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(character_core PUBLIC engine::core PRIVATE nlohmann_json::nlohmann_json)
+# The skinning loops are compiled twice (skinning_jobs.cpp: SSE and AVX2) and must give the
+# same bits on every machine: no fused multiply-adds. Nothing reads errno, and without it
+# square roots vectorise.
+target_compile_options(character_core PRIVATE -ffp-contract=off -fno-math-errno)
 
 engine_add_plugin(character SOURCES character.cpp character_layers.cpp LIBRARIES character_core)

@@ -24,10 +24,14 @@ bool influencesValid(std::span<const glm::u16vec4> joints, std::span<const glm::
                      std::span<const glm::vec4> moreWeights, std::size_t n, std::size_t paletteSize) {
     if (joints.size() != n || weights.size() != n) return false;
     if (moreJoints.size() != moreWeights.size() || (!moreJoints.empty() && moreJoints.size() != n)) return false;
-    const auto inPalette = [paletteSize](const glm::u16vec4& j) {
-        return j.x < paletteSize && j.y < paletteSize && j.z < paletteSize && j.w < paletteSize;
+    // The largest index, without a branch per vertex (a vector maximum: this pass reads as many
+    // joint indices as the skinning itself).
+    const auto highest = [](std::span<const glm::u16vec4> indices) {
+        glm::u16vec4 m(0);
+        for (const glm::u16vec4& j : indices) m = glm::max(m, j);
+        return std::max(std::max(m.x, m.y), std::max(m.z, m.w));
     };
-    return std::all_of(joints.begin(), joints.end(), inPalette) && std::all_of(moreJoints.begin(), moreJoints.end(), inPalette);
+    return (joints.empty() || highest(joints) < paletteSize) && (moreJoints.empty() || highest(moreJoints) < paletteSize);
 }
 
 bool verticesValid(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals, std::span<glm::vec3> outPositions,
@@ -36,58 +40,123 @@ bool verticesValid(std::span<const glm::vec3> positions, std::span<const glm::ve
     return outPositions.size() == n && (normals.empty() || normals.size() == n) && outNormals.size() == normals.size();
 }
 
-// Four floats in one SIMD register through GCC's and Clang's vector extension, which lowers
-// to SSE on x86-64 and NEON on ARM: one code path, several times the speed of glm's scalar
-// mat4 arithmetic for the blend of four matrices below (bench/skinning_bench).
+// Four and eight floats in one SIMD register through GCC's and Clang's vector extension,
+// which lowers to SSE on x86-64 (an 8-wide operation as two 4-wide ones), to AVX in the
+// x86-64-v3 clone below, and to NEON on ARM: one code path, several times the speed of glm's
+// scalar mat4 arithmetic for the blend of the matrices (bench/skinning_bench).
 using Float4 = float __attribute__((vector_size(16)));
-
-Float4 column(const glm::mat4& m, int c) {
-    Float4 v;
-    std::memcpy(&v, &m[c], sizeof v);  // glm::vec4 need not be 16-byte aligned
-    return v;
-}
+using Float8 = float __attribute__((vector_size(32)));
 
 Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
 // cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
 Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
+Float4 lowHalf(Float8 a) { return __builtin_shufflevector(a, a, 0, 1, 2, 3); }
+Float4 highHalf(Float8 a) { return __builtin_shufflevector(a, a, 4, 5, 6, 7); }
+// The cross products of the low halves and of the high halves of a and b, side by side in one
+// 8-wide operation.
+[[gnu::always_inline]] inline void crossHalves(Float8 a, Float8 b, Float4& low, Float4& high) {
+    const Float8 ayzx = __builtin_shufflevector(a, a, 1, 2, 0, 3, 5, 6, 4, 7), byzx = __builtin_shufflevector(b, b, 1, 2, 0, 3, 5, 6, 4, 7);
+    const Float8 product = a * byzx - ayzx * b;
+    const Float8 both = __builtin_shufflevector(product, product, 1, 2, 0, 3, 5, 6, 4, 7);
+    low = lowHalf(both);
+    high = highHalf(both);
+}
 
-// Adds the four matrices of (j, w), weighted, to the blended columns c.
-void accumulate(std::span<const glm::mat4> skinning, const glm::u16vec4& j, const glm::vec4& w, Float4 (&c)[4]) {
-    const glm::mat4 &m0 = skinning[j.x], &m1 = skinning[j.y], &m2 = skinning[j.z], &m3 = skinning[j.w];
-    for (int k = 0; k < 4; ++k) c[k] += w.x * column(m0, k) + w.y * column(m1, k) + w.z * column(m2, k) + w.w * column(m3, k);
+// A blended matrix as two registers: columns 0 and 1 in `front`, 2 and 3 in `back` (a glm
+// matrix is its 16 floats column after column, so each half is one load).
+struct BlendedMatrix {
+    Float8 front;
+    Float8 back;
+};
+
+// Matrix k of the palette, weighted.
+[[gnu::always_inline]] inline BlendedMatrix weighted(const glm::mat4* skinning, std::uint16_t k, float w) {
+    const float* m = &skinning[k][0][0];
+    Float8 front, back;
+    std::memcpy(&front, m, sizeof front);  // glm::mat4 need not be 32-byte aligned
+    std::memcpy(&back, m + 8, sizeof back);
+    return {w * front, w * back};
+}
+
+// The four matrices of (j, w), weighted and summed.
+[[gnu::always_inline]] inline BlendedMatrix blend(const glm::mat4* skinning, const glm::u16vec4& j, const glm::vec4& w) {
+    BlendedMatrix sum = weighted(skinning, j[0], w[0]);
+    for (int i = 1; i < 4; ++i) {
+        const BlendedMatrix term = weighted(skinning, j[i], w[i]);
+        sum.front += term.front;
+        sum.back += term.back;
+    }
+    return sum;
 }
 
 // Linear blend skinning of every vertex, with the second set of influences or without (the
-// 4-influence path does not test for it per vertex).
+// 4-influence path does not test for it per vertex). Inlined into the two functions below,
+// and so compiled for each of their versions.
 template <bool kEightInfluences>
-void skinLinear(const SkinningJob& job) {
+[[gnu::always_inline]] inline void skinLinearLoop(const SkinningJob& job) {
     const bool withNormals = !job.normals.empty();
-    for (std::size_t v = 0; v < job.positions.size(); ++v) {
-        // One blended matrix per vertex, then one transform: cheaper than four transforms,
-        // and normals need only the blended matrix's cofactors.
-        Float4 c[4] = {};
-        accumulate(job.skinning, job.joints[v], job.weights[v], c);
-        if constexpr (kEightInfluences) accumulate(job.skinning, job.moreJoints[v], job.moreWeights[v], c);
-        const glm::vec3& p = job.positions[v];
-        const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
-        job.outPositions[v] = {moved[0], moved[1], moved[2]};
-        if (!withNormals) continue;
-        // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
-        // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
-        const Float4 cof0 = cross(c[1], c[2]), cof1 = cross(c[2], c[0]), cof2 = cross(c[0], c[1]);
-        const glm::vec3& n = job.normals[v];
-        const Float4 turned = cof0 * n.x + cof1 * n.y + cof2 * n.z;
-        const float det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
-        const float length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
-        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
-        if (!(length2 > 0.0f)) {
-            job.outNormals[v] = n;
-            continue;
+    const glm::mat4* skinning = job.skinning.data();
+    const std::size_t n = job.positions.size();
+    // Vertices go in blocks whose normals are normalised together: one vector square root and
+    // division for the block instead of one per vertex, whose latency would stall the loop.
+    constexpr std::size_t kBlock = 8;
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t count = std::min(kBlock, n - first);
+        Float4 turned[kBlock];
+        float length2[kBlock], sign[kBlock], scale[kBlock];
+        std::fill(length2, length2 + kBlock, 1.0f);
+        std::fill(sign, sign + kBlock, 1.0f);
+        for (std::size_t l = 0; l < count; ++l) {
+            const std::size_t v = first + l;
+            // One blended matrix per vertex, then one transform: cheaper than four transforms,
+            // and normals need only the blended matrix's cofactors.
+            BlendedMatrix m = blend(skinning, job.joints[v], job.weights[v]);
+            if constexpr (kEightInfluences) {
+                const BlendedMatrix more = blend(skinning, job.moreJoints[v], job.moreWeights[v]);
+                m.front += more.front;
+                m.back += more.back;
+            }
+            const Float4 c[4] = {lowHalf(m.front), highHalf(m.front), lowHalf(m.back), highHalf(m.back)};
+            const glm::vec3& p = job.positions[v];
+            const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
+            job.outPositions[v] = {moved[0], moved[1], moved[2]};
+            if (!withNormals) continue;
+            // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
+            // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
+            // cross(c1, c2) and cross(c2, c0) together, from (c1 | c2) and (c2 | c0).
+            Float4 cof0, cof1;
+            crossHalves(__builtin_shufflevector(m.front, m.back, 4, 5, 6, 7, 8, 9, 10, 11),
+                        __builtin_shufflevector(m.back, m.front, 0, 1, 2, 3, 8, 9, 10, 11), cof0, cof1);
+            const Float4 cof2 = cross(c[0], c[1]);
+            const glm::vec3& normal = job.normals[v];
+            const Float4 t = cof0 * normal.x + cof1 * normal.y + cof2 * normal.z;
+            turned[l] = t;
+            length2[l] = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+            sign[l] = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2] < 0.0f ? -1.0f : 1.0f;
         }
-        const float scale = (det < 0.0f ? -1.0f : 1.0f) / std::sqrt(length2);
-        job.outNormals[v] = {turned[0] * scale, turned[1] * scale, turned[2] * scale};
+        if (!withNormals) continue;
+        for (std::size_t l = 0; l < kBlock; ++l) scale[l] = sign[l] / std::sqrt(length2[l]);
+        for (std::size_t l = 0; l < count; ++l) {
+            const std::size_t v = first + l;
+            // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
+            if (!(length2[l] > 0.0f)) job.outNormals[v] = job.normals[v];
+            else job.outNormals[v] = {turned[l][0] * scale[l], turned[l][1] * scale[l], turned[l][2] * scale[l]};
+        }
     }
 }
+
+// The loops are also compiled for x86-64-v3 (AVX2: the 8-wide blend in one instruction), and
+// the loader picks the version the processor runs. Both compute the same bits: the same
+// exactly rounded IEEE operations in the same order, and -ffp-contract=off (CMakeLists.txt)
+// keeps the compiler from fusing a multiply and an add in either.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CHARACTER_SKINNING_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define CHARACTER_SKINNING_CLONES
+#endif
+
+CHARACTER_SKINNING_CLONES void skinLinear4(const SkinningJob& job) { skinLinearLoop<false>(job); }
+CHARACTER_SKINNING_CLONES void skinLinear8(const SkinningJob& job) { skinLinearLoop<true>(job); }
 
 }  // namespace
 
@@ -98,8 +167,8 @@ bool SkinningJob::validate() const {
 
 bool SkinningJob::run() const {
     if (!validate()) return false;
-    if (moreJoints.empty()) skinLinear<false>(*this);
-    else skinLinear<true>(*this);
+    if (moreJoints.empty()) skinLinear4(*this);
+    else skinLinear8(*this);
     return true;
 }
 
