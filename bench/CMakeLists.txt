@@ -36,10 +36,14 @@ if(TARGET fic)
   target_compile_definitions(fic_bench PRIVATE FIC_TEST_IMAGES="${FIC_TEST_IMAGES}")
 endif()
 
-# Linear blend skinning against a plain scalar loop (see docs/characters.md).
+# Skinning against a plain scalar loop, sampling, and refit against rebuild of a skinned mesh (see docs/characters.md).
 if(TARGET character_core)
   add_executable(skinning_bench skinning_bench.cpp)
   target_link_libraries(skinning_bench PRIVATE character_core engine::core benchmark::benchmark)
+  # The Fox evaluated through the plugin, refitted and rebuilt in Embree.
+  target_compile_definitions(skinning_bench PRIVATE CHARACTER_PLUGIN="$<TARGET_FILE:character>"
+                                                    CHARACTER_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/character/data")
+  add_dependencies(skinning_bench character)
 endif()
 
 # The accel plugin's kd-tree against Embree on the same scenes (see docs/acceleration.md).
@@ -80,7 +84,7 @@ if(ENGINE_BUILD_TESTS)
     "terrain_bench --repeats 1 --no-numpy"
     "csg_bench --width 32 --height 24 --repeats 1 --no-povray"
     "fic_bench --ratios 16 --repeats 1"
-    "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
+    "skinning_bench --benchmark_filter=/100000$|/60$|foxFrames --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
     "flock_bench --benchmark_filter=Flock/1000$"
