@@ -12,18 +12,22 @@ bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y
 glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
 glm::quat asQuat(const glm::vec4& v) { return {v.w, v.x, v.y, v.z}; }
 
+// q divided by its length (non-zero here: a sum of quaternions in one hemisphere).
+glm::quat unit(const glm::quat& q) { return q * (1.0f / std::sqrt(glm::dot(q, q))); }
+
 // Shortest-arc spherical interpolation, normalised. Close to parallel quaternions fall back to
-// a normalised lerp, where sin(theta) would lose the precision of the division.
+// a normalised lerp, where sin(theta) would lose the precision of the division. sin(theta) is
+// sqrt(1 - cos^2): theta is in [0, pi/2] once b is in a's hemisphere.
 glm::quat slerp(const glm::quat& a, glm::quat b, float s) {
     float cosTheta = glm::dot(a, b);
     if (cosTheta < 0.0f) {
         b = -b;
         cosTheta = -cosTheta;
     }
-    if (cosTheta > 0.9995f) return glm::normalize(a * (1.0f - s) + b * s);
+    if (cosTheta > 0.9995f) return unit(a * (1.0f - s) + b * s);
     const float theta = std::acos(cosTheta);
-    const float sinTheta = std::sin(theta);
-    return glm::normalize(a * (std::sin((1.0f - s) * theta) / sinTheta) + b * (std::sin(s * theta) / sinTheta));
+    const float inverseSin = 1.0f / std::sqrt(1.0f - cosTheta * cosTheta);
+    return unit(a * (std::sin((1.0f - s) * theta) * inverseSin) + b * (std::sin(s * theta) * inverseSin));
 }
 
 // Cubic Hermite between values p0, p1 with out-tangent m0 of the first key and in-tangent m1

@@ -5,7 +5,7 @@
 if(TARGET character AND TARGET shapes)
   engine_add_test(character_tests
     SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp
-            skinning_jobs_test.cpp layers_test.cpp
+            skinning_jobs_test.cpp layers_test.cpp sampling_accuracy_test.cpp
     LIBRARIES character_core engine::core engine_test_support nlohmann_json::nlohmann_json
     DEFINITIONS
       CHARACTER_PLUGIN="$<TARGET_FILE:character>"
