@@ -9,8 +9,8 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk",
 //    "layers": [{"animation": "Survey", "weight": 0.5, "mode": "additive", "mask": ["b_Neck_04"]}]}
 //
-// Every evaluation samples the clip(s), blends, applies the layers, runs forward kinematics and skins the meshes on
-// the CPU. All shapes of one character share a topology id, so the Embree backend refits its
+// Every evaluation samples the clip(s), blends, applies the layers, runs forward kinematics and
+// skins the meshes on the CPU. All shapes of one character share a topology id, so the Embree backend refits its
 // BVH from frame to frame and the viewer re-uploads only positions and normals; both backends
 // draw the triangles directly (no RasterShape extension is needed for triangle shapes).
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
