@@ -40,27 +40,11 @@ bool verticesValid(std::span<const glm::vec3> positions, std::span<const glm::ve
     return outPositions.size() == n && (normals.empty() || normals.size() == n) && outNormals.size() == normals.size();
 }
 
-// Four and eight floats in one SIMD register through GCC's and Clang's vector extension,
-// which lowers to SSE on x86-64 (an 8-wide operation as two 4-wide ones), to AVX in the
-// x86-64-v3 clone below, and to NEON on ARM: one code path, several times the speed of glm's
-// scalar mat4 arithmetic for the blend of the matrices (bench/skinning_bench).
-using Float4 = float __attribute__((vector_size(16)));
+// Eight floats in one SIMD register through GCC's and Clang's vector extension, which lowers
+// to SSE on x86-64 (as two 4-wide operations), to AVX in the x86-64-v3 clone below, and to
+// NEON on ARM: one code path, several times the speed of glm's scalar mat4 arithmetic
+// (bench/skinning_bench).
 using Float8 = float __attribute__((vector_size(32)));
-
-Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
-// cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
-Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
-Float4 lowHalf(Float8 a) { return __builtin_shufflevector(a, a, 0, 1, 2, 3); }
-Float4 highHalf(Float8 a) { return __builtin_shufflevector(a, a, 4, 5, 6, 7); }
-// The cross products of the low halves and of the high halves of a and b, side by side in one
-// 8-wide operation.
-[[gnu::always_inline]] inline void crossHalves(Float8 a, Float8 b, Float4& low, Float4& high) {
-    const Float8 ayzx = __builtin_shufflevector(a, a, 1, 2, 0, 3, 5, 6, 4, 7), byzx = __builtin_shufflevector(b, b, 1, 2, 0, 3, 5, 6, 4, 7);
-    const Float8 product = a * byzx - ayzx * b;
-    const Float8 both = __builtin_shufflevector(product, product, 1, 2, 0, 3, 5, 6, 4, 7);
-    low = lowHalf(both);
-    high = highHalf(both);
-}
 
 // A blended matrix as two registers: columns 0 and 1 in `front`, 2 and 3 in `back` (a glm
 // matrix is its 16 floats column after column, so each half is one load).
@@ -89,60 +73,116 @@ struct BlendedMatrix {
     return sum;
 }
 
+// Element k of each of eight registers, as one register (lane l: rows[l][k]), for the
+// elements `kElements` lists: an 8 x 8 transpose in three rounds of shuffles (unpack, pairs,
+// halves), of which the compiler keeps what the listed elements need.
+template <int... kElements>
+[[gnu::always_inline]] inline void transpose(const Float8 (&rows)[8], Float8* out) {
+    Float8 t[8], u[8];
+    for (int i = 0; i < 8; i += 2) {
+        t[i] = __builtin_shufflevector(rows[i], rows[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[i + 1] = __builtin_shufflevector(rows[i], rows[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int i = 0; i < 8; i += 4)
+        for (int k = 0; k < 2; ++k) {
+            u[i + 2 * k] = __builtin_shufflevector(t[i + k], t[i + k + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+            u[i + 2 * k + 1] = __builtin_shufflevector(t[i + k], t[i + k + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+    // u[k] holds element k of rows 0-3 in its low half and element k + 4 in its high half;
+    // u[4 + k] the same of rows 4-7.
+    Float8 all[8];
+    for (int k = 0; k < 4; ++k) {
+        all[k] = __builtin_shufflevector(u[k], u[4 + k], 0, 1, 2, 3, 8, 9, 10, 11);
+        all[k + 4] = __builtin_shufflevector(u[k], u[4 + k], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+    int i = 0;
+    ((out[i++] = all[kElements]), ...);
+}
+
+// Eight vertices at once, first to first + count - 1 (count <= 8; lanes past count repeat the
+// last vertex and are not stored; kFull: count is 8, which the compiler then knows). Each vertex's matrices are blended as two 8-wide halves;
+// the blends are then transposed so that lane l of every register is vertex first + l, and
+// the transform, the cofactors and the normalisation run on all eight together.
+template <bool kEightInfluences, bool kFull>
+[[gnu::always_inline]] inline void skinLinearBlock(const SkinningJob& job, std::size_t first, std::size_t count) {
+    if constexpr (kFull) count = 8;
+    // The vertex of lane l.
+    const auto vertex = [first, count](std::size_t l) { return first + (kFull ? l : std::min(l, count - 1)); };
+    const glm::mat4* skinning = job.skinning.data();
+    Float8 front[8], back[8];
+    for (std::size_t l = 0; l < 8; ++l) {
+        const std::size_t v = vertex(l);
+        BlendedMatrix m = blend(skinning, job.joints[v], job.weights[v]);
+        if constexpr (kEightInfluences) {
+            const BlendedMatrix more = blend(skinning, job.moreJoints[v], job.moreWeights[v]);
+            m.front += more.front;
+            m.back += more.back;
+        }
+        front[l] = m.front;
+        back[l] = m.back;
+    }
+    // c[k][r]: row r of blended column k, lane l for vertex first + l.
+    Float8 c[4][3];
+    Float8 columns01[6], columns23[6];
+    transpose<0, 1, 2, 4, 5, 6>(front, columns01);
+    transpose<0, 1, 2, 4, 5, 6>(back, columns23);
+    for (int r = 0; r < 3; ++r) {
+        c[0][r] = columns01[r];
+        c[1][r] = columns01[3 + r];
+        c[2][r] = columns23[r];
+        c[3][r] = columns23[3 + r];
+    }
+    // The block's vectors, x, y and z in a register each.
+    const auto lanes = [&](std::span<const glm::vec3> vectors, Float8 (&out)[3]) {
+        float axes[3][8];
+        for (std::size_t l = 0; l < 8; ++l)
+            for (int axis = 0; axis < 3; ++axis) axes[axis][l] = vectors[vertex(l)][axis];
+        std::memcpy(out, axes, sizeof axes);
+    };
+    Float8 p[3];
+    lanes(job.positions, p);
+    Float8 moved[3];
+    for (int r = 0; r < 3; ++r) moved[r] = c[0][r] * p[0] + c[1][r] * p[1] + c[2][r] * p[2] + c[3][r];
+    for (std::size_t l = 0; l < count; ++l) job.outPositions[first + l] = {moved[0][l], moved[1][l], moved[2][l]};
+    if (job.normals.empty()) return;
+    // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
+    // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
+    const auto cross = [](const Float8 (&a)[3], const Float8 (&b)[3], Float8 (&out)[3]) {
+        out[0] = a[1] * b[2] - a[2] * b[1];
+        out[1] = a[2] * b[0] - a[0] * b[2];
+        out[2] = a[0] * b[1] - a[1] * b[0];
+    };
+    Float8 cof0[3], cof1[3], cof2[3];
+    cross(c[1], c[2], cof0);
+    cross(c[2], c[0], cof1);
+    cross(c[0], c[1], cof2);
+    Float8 n[3];
+    lanes(job.normals, n);
+    Float8 turned[3];
+    for (int r = 0; r < 3; ++r) turned[r] = cof0[r] * n[0] + cof1[r] * n[1] + cof2[r] * n[2];
+    const Float8 det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
+    const Float8 length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
+    // One vector square root and division for the eight (-fno-math-errno lets them vectorise).
+    float dets[8], lengths2[8], scale[8];
+    std::memcpy(dets, &det, sizeof dets);
+    std::memcpy(lengths2, &length2, sizeof lengths2);
+    for (int l = 0; l < 8; ++l) scale[l] = (dets[l] < 0.0f ? -1.0f : 1.0f) / std::sqrt(lengths2[l]);
+    for (std::size_t l = 0; l < count; ++l) {
+        const std::size_t v = first + l;
+        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
+        if (!(length2[l] > 0.0f)) job.outNormals[v] = job.normals[v];
+        else job.outNormals[v] = {turned[0][l] * scale[l], turned[1][l] * scale[l], turned[2][l] * scale[l]};
+    }
+}
+
 // Linear blend skinning of every vertex, with the second set of influences or without (the
 // 4-influence path does not test for it per vertex). Inlined into the two functions below,
 // and so compiled for each of their versions.
 template <bool kEightInfluences>
 [[gnu::always_inline]] inline void skinLinearLoop(const SkinningJob& job) {
-    const bool withNormals = !job.normals.empty();
-    const glm::mat4* skinning = job.skinning.data();
-    const std::size_t n = job.positions.size();
-    // Vertices go in blocks whose normals are normalised together: one vector square root and
-    // division for the block instead of one per vertex, whose latency would stall the loop.
-    constexpr std::size_t kBlock = 8;
-    for (std::size_t first = 0; first < n; first += kBlock) {
-        const std::size_t count = std::min(kBlock, n - first);
-        Float4 turned[kBlock];
-        float length2[kBlock], sign[kBlock], scale[kBlock];
-        std::fill(length2, length2 + kBlock, 1.0f);
-        std::fill(sign, sign + kBlock, 1.0f);
-        for (std::size_t l = 0; l < count; ++l) {
-            const std::size_t v = first + l;
-            // One blended matrix per vertex, then one transform: cheaper than four transforms,
-            // and normals need only the blended matrix's cofactors.
-            BlendedMatrix m = blend(skinning, job.joints[v], job.weights[v]);
-            if constexpr (kEightInfluences) {
-                const BlendedMatrix more = blend(skinning, job.moreJoints[v], job.moreWeights[v]);
-                m.front += more.front;
-                m.back += more.back;
-            }
-            const Float4 c[4] = {lowHalf(m.front), highHalf(m.front), lowHalf(m.back), highHalf(m.back)};
-            const glm::vec3& p = job.positions[v];
-            const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
-            job.outPositions[v] = {moved[0], moved[1], moved[2]};
-            if (!withNormals) continue;
-            // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
-            // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
-            // cross(c1, c2) and cross(c2, c0) together, from (c1 | c2) and (c2 | c0).
-            Float4 cof0, cof1;
-            crossHalves(__builtin_shufflevector(m.front, m.back, 4, 5, 6, 7, 8, 9, 10, 11),
-                        __builtin_shufflevector(m.back, m.front, 0, 1, 2, 3, 8, 9, 10, 11), cof0, cof1);
-            const Float4 cof2 = cross(c[0], c[1]);
-            const glm::vec3& normal = job.normals[v];
-            const Float4 t = cof0 * normal.x + cof1 * normal.y + cof2 * normal.z;
-            turned[l] = t;
-            length2[l] = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-            sign[l] = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2] < 0.0f ? -1.0f : 1.0f;
-        }
-        if (!withNormals) continue;
-        for (std::size_t l = 0; l < kBlock; ++l) scale[l] = sign[l] / std::sqrt(length2[l]);
-        for (std::size_t l = 0; l < count; ++l) {
-            const std::size_t v = first + l;
-            // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
-            if (!(length2[l] > 0.0f)) job.outNormals[v] = job.normals[v];
-            else job.outNormals[v] = {turned[l][0] * scale[l], turned[l][1] * scale[l], turned[l][2] * scale[l]};
-        }
-    }
+    const std::size_t n = job.positions.size(), full = n - n % 8;
+    for (std::size_t first = 0; first < full; first += 8) skinLinearBlock<kEightInfluences, true>(job, first, 8);
+    if (full < n) skinLinearBlock<kEightInfluences, false>(job, full, n - full);
 }
 
 // The loops are also compiled for x86-64-v3 (AVX2: the 8-wide blend in one instruction), and
