@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 
 namespace {
@@ -209,20 +210,25 @@ void foxFrames(benchmark::State& state, bool refit) {
 BENCHMARK_CAPTURE(foxFrames, Refit, true)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(foxFrames, Rebuild, false)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
 
-// Prints the usual table and keeps each run's vertices per second and CPU time per iteration
-// (in the benchmark's unit) for the figures.
+// Prints the usual table and keeps each benchmark's vertices per second and CPU time per
+// iteration (in the benchmark's unit) for the figures: of its run, or with
+// --benchmark_repetitions the median of its runs.
 class RateReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         ConsoleReporter::ReportRuns(runs);
         for (const Run& run : runs) {
-            if (run.run_type != Run::RT_Iteration) continue;
-            if (const auto rate = run.counters.find("items_per_second"); rate != run.counters.end())
-                rates[run.benchmark_name()] = rate->second.value;
-            times[run.benchmark_name()] = run.GetAdjustedCPUTime();
+            const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+            if (run.run_type != Run::RT_Iteration && !median) continue;
+            const std::string name = run.run_name.str();
+            if (!median && medians.count(name)) continue;
+            if (median) medians.insert(name);
+            if (const auto rate = run.counters.find("items_per_second"); rate != run.counters.end()) rates[name] = rate->second.value;
+            times[name] = run.GetAdjustedCPUTime();
         }
     }
     std::map<std::string, double> rates, times;
+    std::set<std::string> medians;
 };
 
 }  // namespace
