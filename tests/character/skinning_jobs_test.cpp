@@ -254,6 +254,51 @@ TEST(SkinningJobs, EightInfluencesMatchTheWeightedSumAndEqualFourMergedOnes) {
     }
 }
 
+TEST(SkinningJobs, LinearBlendingMatchesTheFormulasInDoublePrecisionForNonRigidMatrices) {
+    // Scaled, sheared and (one in four) mirrored matrices, 4 influences, 203 vertices: whole
+    // blocks of 8 and a remainder. v' = sum w_i M_i v, and n' the inverse transpose of the
+    // blended matrix times n, normalised, both computed here in double precision.
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), positive(0.05f, 1.0f);
+    std::vector<glm::mat4> skinning;
+    for (int k = 0; k < 12; ++k) {
+        glm::mat4 m = randomRigid(rng);
+        glm::mat4 shear(1.0f);
+        shear[1][0] = 0.3f * unit(rng);
+        shear[2][1] = 0.3f * unit(rng);
+        const float mirror = k % 4 == 0 ? -1.0f : 1.0f;
+        skinning.push_back(m * glm::scale(glm::mat4(1.0f), glm::vec3(mirror * (1.0f + 0.5f * unit(rng)), 1.0f + 0.5f * unit(rng), 1.0f)) * shear);
+    }
+    std::vector<glm::u16vec4> joints;
+    std::vector<glm::vec4> weights;
+    std::vector<glm::vec3> positions, normals;
+    for (int v = 0; v < 203; ++v) {
+        glm::u16vec4 j;
+        for (int i = 0; i < 4; ++i) j[i] = std::uint16_t(rng() % skinning.size());
+        // A mirrored joint alone, or unmirrored ones only, so that blends stay invertible.
+        if (j.x % 4 == 0) j = glm::u16vec4(j.x);
+        else
+            for (int i = 0; i < 4; ++i)
+                if (j[i] % 4 == 0) j[i] = std::uint16_t(j[i] + 1);
+        glm::vec4 w(positive(rng), positive(rng), positive(rng), positive(rng));
+        joints.push_back(j);
+        weights.push_back(w / (w.x + w.y + w.z + w.w));
+        positions.push_back({unit(rng), unit(rng), unit(rng)});
+        normals.push_back(glm::normalize(glm::vec3(unit(rng), unit(rng), unit(rng)) + glm::vec3(0.0f, 0.0f, 2.0f)));
+    }
+    const Skinned linear = skinLinear(skinning, joints, weights, positions, normals);
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+        glm::dmat4 blended(0.0);
+        for (int i = 0; i < 4; ++i) blended += double(weights[v][i]) * glm::dmat4(skinning[joints[v][i]]);
+        const glm::dvec3 position(blended * glm::dvec4(glm::dvec3(positions[v]), 1.0));
+        const glm::dmat3 linearPart(blended);
+        // (A mirror turns the cofactors against the inverse transpose; the job turns them back.)
+        const glm::dvec3 normal = glm::normalize(glm::transpose(glm::inverse(linearPart)) * glm::dvec3(normals[v]));
+        EXPECT_VEC3_NEAR(linear.positions[v], glm::vec3(position), 1e-5f);
+        EXPECT_VEC3_NEAR(linear.normals[v], glm::vec3(normal), 1e-4f);
+    }
+}
+
 TEST(SkinningJobs, RefuseInconsistentInputsAndLeaveTheOutputs) {
     const std::vector<glm::mat4> skinning{glm::mat4(1.0f), glm::mat4(1.0f)};
     std::vector<DualQuaternion> rigid(2);
