@@ -100,9 +100,10 @@ template <int... kElements>
 }
 
 // Eight vertices at once, first to first + count - 1 (count <= 8; lanes past count repeat the
-// last vertex and are not stored; kFull: count is 8, which the compiler then knows). Each vertex's matrices are blended as two 8-wide halves;
-// the blends are then transposed so that lane l of every register is vertex first + l, and
-// the transform, the cofactors and the normalisation run on all eight together.
+// last vertex and are not stored; kFull: a whole block, count = 8 known at compile time). Each
+// vertex's matrices are blended as two 8-wide halves; the blends are then transposed so that
+// lane l of every register is vertex first + l, and the transform, the cofactors and the
+// normalisation run on all eight together.
 template <bool kEightInfluences, bool kFull>
 [[gnu::always_inline]] inline void skinLinearBlock(const SkinningJob& job, std::size_t first, std::size_t count) {
     if constexpr (kFull) count = 8;
@@ -185,7 +186,7 @@ template <bool kEightInfluences>
     if (full < n) skinLinearBlock<kEightInfluences, false>(job, full, n - full);
 }
 
-// The loops are also compiled for x86-64-v3 (AVX2: the 8-wide blend in one instruction), and
+// The loops are also compiled for x86-64-v3 (AVX2: each 8-wide operation one instruction), and
 // the loader picks the version the processor runs. Both compute the same bits: the same
 // exactly rounded IEEE operations in the same order, and -ffp-contract=off (CMakeLists.txt)
 // keeps the compiler from fusing a multiply and an add in either.
