@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace character {
 
@@ -13,18 +12,22 @@ bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y
 glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
 glm::quat asQuat(const glm::vec4& v) { return {v.w, v.x, v.y, v.z}; }
 
+// q divided by its length (non-zero here: a sum of quaternions in one hemisphere).
+glm::quat unit(const glm::quat& q) { return q * (1.0f / std::sqrt(glm::dot(q, q))); }
+
 // Shortest-arc spherical interpolation, normalised. Close to parallel quaternions fall back to
-// a normalised lerp, where sin(theta) would lose the precision of the division.
+// a normalised lerp, where sin(theta) would lose the precision of the division. sin(theta) is
+// sqrt(1 - cos^2): theta is in [0, pi/2] once b is in a's hemisphere.
 glm::quat slerp(const glm::quat& a, glm::quat b, float s) {
     float cosTheta = glm::dot(a, b);
     if (cosTheta < 0.0f) {
         b = -b;
         cosTheta = -cosTheta;
     }
-    if (cosTheta > 0.9995f) return glm::normalize(a * (1.0f - s) + b * s);
+    if (cosTheta > 0.9995f) return unit(a * (1.0f - s) + b * s);
     const float theta = std::acos(cosTheta);
-    const float sinTheta = std::sin(theta);
-    return glm::normalize(a * (std::sin((1.0f - s) * theta) / sinTheta) + b * (std::sin(s * theta) / sinTheta));
+    const float inverseSin = 1.0f / std::sqrt(1.0f - cosTheta * cosTheta);
+    return unit(a * (std::sin((1.0f - s) * theta) * inverseSin) + b * (std::sin(s * theta) * inverseSin));
 }
 
 // Cubic Hermite between values p0, p1 with out-tangent m0 of the first key and in-tangent m1
@@ -199,45 +202,102 @@ bool MorphJob::run() const {
     return true;
 }
 
-bool BlendingJob::validate() const {
-    if (rest.size() != output.size()) return false;
-    for (const BlendLayer& layer : layers)
-        if (layer.pose.size() != output.size() || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+namespace {
+
+bool layersValid(std::span<const BlendLayer> layers, std::size_t joints) {
+    for (const BlendLayer& layer : layers) {
+        if (layer.pose.size() != joints || !std::isfinite(layer.weight) || layer.weight < 0.0f) return false;
+        if (!layer.jointWeights.empty() && layer.jointWeights.size() != joints) return false;
+        for (float w : layer.jointWeights)
+            if (!std::isfinite(w) || w < 0.0f) return false;
+    }
     return true;
+}
+
+float weightAt(const BlendLayer& layer, std::size_t joint) {
+    return layer.jointWeights.empty() ? layer.weight : layer.weight * layer.jointWeights[joint];
+}
+
+// The unit quaternion `w` of the way from the identity to q (q itself at w = 1), by a
+// normalised lerp on q's side of the identity.
+glm::quat towards(const glm::quat& q, float w) {
+    if (w == 1.0f) return q;
+    const glm::quat near = q.w < 0.0f ? -q : q;
+    return glm::normalize(glm::quat(1.0f - w + w * near.w, w * near.x, w * near.y, w * near.z));
+}
+
+}  // namespace
+
+bool BlendingJob::validate() const {
+    return rest.size() == output.size() && layersValid(layers, output.size()) && layersValid(additive, output.size());
 }
 
 bool BlendingJob::run() const {
     if (!validate()) return false;
-    const BlendLayer* only = nullptr;
-    std::size_t contributing = 0;
-    float total = 0.0f;
-    for (const BlendLayer& layer : layers)
-        if (layer.weight > 0.0f) {
-            only = &layer;
-            ++contributing;
-            total += layer.weight;
-        }
-    if (contributing <= 1) {
-        const std::span<const JointTransform> source = only ? only->pose : rest;
-        std::copy(source.begin(), source.end(), output.begin());
-        return true;
-    }
     for (std::size_t j = 0; j < output.size(); ++j) {
-        glm::vec3 translation(0.0f), scale(0.0f);
-        glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
-        const glm::quat* reference = nullptr;
-        for (const BlendLayer& layer : layers) {
-            if (layer.weight <= 0.0f) continue;
-            const JointTransform& pose = layer.pose[j];
-            const float w = layer.weight / total;
-            translation += w * pose.translation;
-            scale += w * pose.scale;
-            // q and -q are the same rotation: add each in the hemisphere of the first.
-            if (!reference) reference = &pose.rotation;
-            rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+        const BlendLayer* only = nullptr;
+        std::size_t contributing = 0;
+        float total = 0.0f;
+        for (const BlendLayer& layer : layers)
+            if (const float w = weightAt(layer, j); w > 0.0f) {
+                only = &layer;
+                ++contributing;
+                total += w;
+            }
+        if (contributing <= 1) {
+            output[j] = only ? only->pose[j] : rest[j];
+        } else {
+            glm::vec3 translation(0.0f), scale(0.0f);
+            glm::quat rotation(0.0f, 0.0f, 0.0f, 0.0f);
+            const glm::quat* reference = nullptr;
+            for (const BlendLayer& layer : layers) {
+                const float weight = weightAt(layer, j);
+                if (weight <= 0.0f) continue;
+                const JointTransform& pose = layer.pose[j];
+                const float w = weight / total;
+                translation += w * pose.translation;
+                scale += w * pose.scale;
+                // q and -q are the same rotation: add each in the hemisphere of the first.
+                if (!reference) reference = &pose.rotation;
+                rotation += (glm::dot(*reference, pose.rotation) < 0.0f ? -w : w) * pose.rotation;
+            }
+            output[j] = {translation, glm::normalize(rotation), scale};
         }
-        output[j] = {translation, glm::normalize(rotation), scale};
+        for (const BlendLayer& layer : additive) {
+            const float w = weightAt(layer, j);
+            if (w <= 0.0f) continue;
+            const JointTransform& difference = layer.pose[j];
+            JointTransform& out = output[j];
+            out.translation += w * difference.translation;
+            out.rotation = glm::normalize(out.rotation * towards(difference.rotation, w));
+            out.scale *= w == 1.0f ? difference.scale : glm::vec3(1.0f) + w * (difference.scale - glm::vec3(1.0f));
+        }
     }
+    return true;
+}
+
+bool AdditiveDifferenceJob::validate() const {
+    if (reference.size() != pose.size() || output.size() != pose.size()) return false;
+    return std::all_of(reference.begin(), reference.end(),
+                       [](const JointTransform& r) { return r.scale.x != 0.0f && r.scale.y != 0.0f && r.scale.z != 0.0f; });
+}
+
+bool AdditiveDifferenceJob::run() const {
+    if (!validate()) return false;
+    for (std::size_t j = 0; j < pose.size(); ++j) {
+        const JointTransform &p = pose[j], &r = reference[j];
+        output[j] = {p.translation - r.translation, glm::normalize(glm::conjugate(r.rotation) * p.rotation), p.scale / r.scale};
+    }
+    return true;
+}
+
+bool jointMask(const Skeleton& skeleton, std::span<const std::uint32_t> roots, std::span<float> mask) {
+    if (mask.size() != skeleton.size()) return false;
+    if (std::any_of(roots.begin(), roots.end(), [&](std::uint32_t root) { return root >= skeleton.size(); })) return false;
+    std::fill(mask.begin(), mask.end(), 0.0f);
+    for (std::uint32_t root : roots) mask[root] = 1.0f;
+    for (std::size_t j = 0; j < skeleton.size(); ++j)
+        if (const int parent = skeleton.parents[j]; parent >= 0 && parent < int(j) && mask[std::size_t(parent)] == 1.0f) mask[j] = 1.0f;
     return true;
 }
 
@@ -253,73 +313,6 @@ bool LocalToModelJob::run() const {
     for (std::size_t j = 0; j < locals.size(); ++j) {
         const int parent = skeleton->parents[j];
         models[j] = (parent < 0 ? root : models[std::size_t(parent)]) * toMatrix(locals[j]);
-    }
-    return true;
-}
-
-void computeSkinningMatrices(const SkinnedMesh& mesh, std::span<const glm::mat4> models, std::span<glm::mat4> skinning) {
-    for (std::size_t k = 0; k < mesh.palette.size(); ++k) skinning[k] = models[mesh.palette[k]] * mesh.inverseBind[k];
-}
-
-bool SkinningJob::validate() const {
-    const std::size_t n = positions.size();
-    if (joints.size() != n || weights.size() != n || outPositions.size() != n) return false;
-    if (!normals.empty() && normals.size() != n) return false;
-    if (outNormals.size() != normals.size()) return false;
-    const std::size_t paletteSize = skinning.size();
-    return std::all_of(joints.begin(), joints.end(), [paletteSize](const glm::u16vec4& j) {
-        return j.x < paletteSize && j.y < paletteSize && j.z < paletteSize && j.w < paletteSize;
-    });
-}
-
-namespace {
-
-// Four floats in one SIMD register through GCC's and Clang's vector extension, which lowers
-// to SSE on x86-64 and NEON on ARM: one code path, several times the speed of glm's scalar
-// mat4 arithmetic for the blend of four matrices below (bench/skinning_bench).
-using Float4 = float __attribute__((vector_size(16)));
-
-Float4 column(const glm::mat4& m, int c) {
-    Float4 v;
-    std::memcpy(&v, &m[c], sizeof v);  // glm::vec4 need not be 16-byte aligned
-    return v;
-}
-
-Float4 yzx(Float4 a) { return Float4{a[1], a[2], a[0], a[3]}; }
-// cross(a, b) in the first three lanes: (a * b.yzx - a.yzx * b).yzx.
-Float4 cross(Float4 a, Float4 b) { return yzx(a * yzx(b) - yzx(a) * b); }
-
-}  // namespace
-
-bool SkinningJob::run() const {
-    if (!validate()) return false;
-    const bool withNormals = !normals.empty();
-    for (std::size_t v = 0; v < positions.size(); ++v) {
-        const glm::u16vec4 j = joints[v];
-        const glm::vec4 w = weights[v];
-        const glm::mat4 &m0 = skinning[j.x], &m1 = skinning[j.y], &m2 = skinning[j.z], &m3 = skinning[j.w];
-        // One blended matrix per vertex, then one transform: cheaper than four transforms,
-        // and normals need only the blended matrix's cofactors.
-        Float4 c[4];
-        for (int k = 0; k < 4; ++k) c[k] = w.x * column(m0, k) + w.y * column(m1, k) + w.z * column(m2, k) + w.w * column(m3, k);
-        const glm::vec3& p = positions[v];
-        const Float4 moved = c[0] * p.x + c[1] * p.y + c[2] * p.z + c[3];
-        outPositions[v] = {moved[0], moved[1], moved[2]};
-        if (!withNormals) continue;
-        // The cofactor matrix is det(m) times the inverse transpose: normalising removes the
-        // factor, and the determinant's sign keeps a mirroring matrix from turning normals inside out.
-        const Float4 cof0 = cross(c[1], c[2]), cof1 = cross(c[2], c[0]), cof2 = cross(c[0], c[1]);
-        const glm::vec3& n = normals[v];
-        const Float4 turned = cof0 * n.x + cof1 * n.y + cof2 * n.z;
-        const float det = c[0][0] * cof0[0] + c[0][1] * cof0[1] + c[0][2] * cof0[2];
-        const float length2 = turned[0] * turned[0] + turned[1] * turned[1] + turned[2] * turned[2];
-        // A collapsed matrix has no normal direction; keep the bind normal rather than NaN.
-        if (!(length2 > 0.0f)) {
-            outNormals[v] = n;
-            continue;
-        }
-        const float scale = (det < 0.0f ? -1.0f : 1.0f) / std::sqrt(length2);
-        outNormals[v] = {turned[0] * scale, turned[1] * scale, turned[2] * scale};
     }
     return true;
 }

@@ -7,17 +7,22 @@
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
 //   {"type": "character", "file": "RiggedFigure.glb", "motion": "131_01.bvh", "joint_map": "cmu-131.json"}
 //   {"type": "character", "file": "CesiumMan.gltf", "subdivision": {"level": 2}}
+//   {"type": "character", "file": "Fox.glb", "skinning": "dual_quaternion"}
+//   {"type": "character", "file": "Fox.glb", "animation": "Walk",
+//    "layers": [{"animation": "Survey", "weight": 0.5, "mode": "additive", "mask": ["b_Neck_04"]}]}
 //
-// Every evaluation samples the clip(s), blends and runs forward kinematics. Characters without
-// morph targets give a SkinnedShape (skinned_shape.h), which skins its triangles when a backend
-// asks and offers the viewer its palette to skin on the GPU (engine::RasterSkin); the others
-// are skinned here on the CPU. All shapes of one character share a topology id, so the Embree
-// backend refits its BVH from frame to frame and the viewer re-uploads only the palette (or
-// the positions and normals).
+// Every evaluation samples the clip(s), blends, applies the layers and runs forward kinematics.
+// Characters skinned linearly by at most 4 influences, without morph targets or subdivision,
+// give a SkinnedShape (skinned_shape.h), which skins its triangles when a backend asks and
+// offers the viewer its palette to skin on the GPU (engine::RasterSkin); the others are skinned
+// here on the CPU. All shapes of one character share a topology id, so the Embree backend
+// refits its BVH from frame to frame and the viewer re-uploads only the palette (or the
+// positions and normals).
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
 
 #include "animation_jobs.h"
 #include "bvh_import.h"
+#include "character_layers.h"
 #include "gltf_import.h"
 #include "gltf_texture.h"
 #include "retarget.h"
@@ -41,7 +46,9 @@ namespace character {
 
 namespace {
 
-// Which clips play and how they mix.
+enum class SkinningMethod { Linear, DualQuaternion };
+
+// Which clips play, how they mix, and how the pose deforms the meshes.
 struct Motion {
     int clip = -1;  // -1: the rest pose
     Playback playback;
@@ -49,6 +56,7 @@ struct Motion {
     float blend = 0.5f;  // weight of blendClip
     bool synchronise = true;
     std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
+    SkinningMethod skinning = SkinningMethod::Linear;
 };
 
 // The clips at one scene time: which clip times to sample and the weight of the second.
@@ -60,9 +68,10 @@ struct MotionSample {
 
 class CharacterGeometry final : public engine::Geometry {
 public:
-    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials,
-                      const engine::Properties& properties)
-        : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), topologyId_(engine::newTopologyId()) {
+    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<Layer> layers,
+                      std::vector<std::shared_ptr<const engine::Material>> materials, const engine::Properties& properties)
+        : asset_(std::move(asset)), motion_(motion), layers_(std::move(layers), asset_.skeleton.size()), materials_(std::move(materials)),
+          topologyId_(engine::newTopologyId()) {
         const std::size_t joints = asset_.skeleton.size();
         poseA_.resize(joints);
         poseB_.resize(joints);
@@ -80,6 +89,10 @@ public:
             }
         }
         skinning_.resize(paletteSize);
+        if (motion_.skinning == SkinningMethod::DualQuaternion) {
+            rigid_.resize(paletteSize);
+            stretch_.resize(paletteSize);
+        }
         weightsA_.resize(morphTargets);
         weightsB_.resize(morphTargets);
         morphedPositions_.resize(morphedVertices);
@@ -99,20 +112,21 @@ public:
             subdivision::checkRefinedSize(properties, *settings, cage);
             subdivider_.emplace(cage, settings->level, settings->surface);
         }
-        // A subdivided character is refined here after skinning, so it is never skinned on the GPU.
-        if (!subdivider_) skin_ = CharacterSkin::make(asset_, template_);
+        // The GPU skins linearly; a subdivided character is refined here after skinning.
+        if (!subdivider_ && motion_.skinning == SkinningMethod::Linear) skin_ = CharacterSkin::make(asset_, template_);
     }
 
     bool isAnimated() const override {
         const auto animated = [this](int clip) {
             return clip >= 0 && !(asset_.clips[std::size_t(clip)].channels.empty() && asset_.clips[std::size_t(clip)].weightChannels.empty());
         };
-        return animated(motion_.clip) || animated(motion_.blendClip);
+        return animated(motion_.clip) || animated(motion_.blendClip) || layers_.animates(asset_);
     }
 
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
         const MotionSample sample = motionAt(time);
         computePose(sample);
+        layers_.apply(asset_, time, motion_.playback, pose_);
         LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
         // Skinned when a backend asks for triangles, or by a rasterizer on the GPU.
         if (skin_) return withMaterials(skin_->pose(asset_, models_, topologyId_));
@@ -130,12 +144,8 @@ public:
                 positions = morphed;
                 partNormals = morphedNormals;
             }
-            const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
-            computeSkinningMatrices(part, models_, skinning);
-            SkinningJob job{skinning, part.joints, part.weights, positions, partNormals,
-                            std::span<glm::vec3>(mesh.positions).subspan(offset, n),
-                            normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>()};
-            if (!job.run()) throw engine::Error("character: inconsistent skinning data");  // the importer guarantees it
+            skin(part, positions, partNormals, std::span<glm::vec3>(mesh.positions).subspan(offset, n),
+                 normals ? std::span<glm::vec3>(mesh.normals).subspan(offset, n) : std::span<glm::vec3>());
             offset += n;
         }
         if (subdivider_) {
@@ -165,6 +175,23 @@ private:
             return {ta, tb, beta};
         }
         return {clipTime(a, time, m.playback), clipTime(b, time, m.playback), beta};
+    }
+
+    // Skins one mesh in the current pose (models_) by the motion's method.
+    void skin(const SkinnedMesh& part, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+              std::span<glm::vec3> outPositions, std::span<glm::vec3> outNormals) const {
+        const std::span<glm::mat4> skinning(skinning_.data(), part.palette.size());
+        computeSkinningMatrices(part, models_, skinning);
+        bool done = false;  // the importer guarantees consistent data
+        if (motion_.skinning == SkinningMethod::DualQuaternion) {
+            const std::span<DualQuaternion> rigid(rigid_.data(), skinning.size());
+            const std::span<glm::mat3> stretch(stretch_.data(), skinning.size());
+            done = DualQuaternionPaletteJob{skinning, rigid, stretch}.run() &&
+                   DualQuaternionSkinningJob{rigid, stretch, part.joints, part.weights, positions, normals, outPositions, outNormals, part.moreJoints, part.moreWeights}.run();
+        } else {
+            done = SkinningJob{skinning, part.joints, part.weights, positions, normals, outPositions, outNormals, part.moreJoints, part.moreWeights}.run();
+        }
+        if (!done) throw engine::Error("character: inconsistent skinning data");
     }
 
     // The local pose of the sample, in pose_.
@@ -198,6 +225,7 @@ private:
 
     CharacterAsset asset_;
     Motion motion_;
+    LayerStack layers_;
     std::vector<std::shared_ptr<const engine::Material>> materials_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
@@ -207,6 +235,8 @@ private:
     mutable std::vector<JointTransform> poseA_, poseB_, pose_;
     mutable std::vector<glm::mat4> models_;
     mutable std::vector<glm::mat4> skinning_;
+    mutable std::vector<DualQuaternion> rigid_;  // dual-quaternion skinning's palette
+    mutable std::vector<glm::mat3> stretch_;
     mutable std::vector<float> weightsA_, weightsB_;
     mutable std::vector<glm::vec3> morphedPositions_, morphedNormals_;
 };
@@ -362,9 +392,12 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
             motion.crossFade = std::pair<double, double>(fade->x, fade->y);
         }
     }
+    if (properties.getEnum("skinning", "linear", {"linear", "dual_quaternion"}) == "dual_quaternion")
+        motion.skinning = SkinningMethod::DualQuaternion;
+    std::vector<Layer> layers = parseLayers(properties, asset, file.string(), &clipIndex);
     auto materials = createMaterials(asset, file, properties, services);
     try {
-        return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials), properties);
+        return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(layers), std::move(materials), properties);
     } catch (const engine::SceneError&) {
         throw;
     } catch (const engine::Error& e) {
@@ -375,7 +408,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::RasterSkin>();  // SkinnedShape
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, motion, joint_map, subdivision}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, layers, skinning, bvh_unit, motion, joint_map, subdivision}",
         &createCharacter);
     registrar.add<engine::Texture>("gltf_texture", "a glTF file's texture times a colour, with its sampler's wrap modes {file, texture, factor}",
                                    &createGltfTexture);

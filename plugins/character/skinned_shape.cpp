@@ -7,8 +7,9 @@
 namespace character {
 
 std::shared_ptr<const CharacterSkin> CharacterSkin::make(const CharacterAsset& asset, const engine::TriangleMesh& joined) {
+    // Morph targets and influences past the fourth are skinned on the CPU.
     for (const SkinnedMesh& mesh : asset.meshes)
-        if (mesh.morph.count > 0) return nullptr;
+        if (mesh.morph.count > 0 || !mesh.moreJoints.empty()) return nullptr;
     auto rest = std::make_shared<engine::SkinnedMeshRest>();
     rest->mesh = joined;
     auto skin = std::make_shared<CharacterSkin>();
