@@ -4,7 +4,7 @@
 # and scenes/cesium-man.json (which also uses the shapes plugin's quad).
 if(TARGET character AND TARGET shapes)
   engine_add_test(character_tests
-    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp
+    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp ik_jobs_test.cpp
     LIBRARIES character_core engine::core engine_test_support nlohmann_json::nlohmann_json
     DEFINITIONS
       CHARACTER_PLUGIN="$<TARGET_FILE:character>"
