@@ -15,6 +15,7 @@
 #include "animation_jobs.h"
 #include "bvh_import.h"
 #include "gltf_import.h"
+#include "planting_keys.h"
 
 #include <engine/error.h>
 #include <engine/geometry.h>
@@ -51,9 +52,12 @@ struct MotionSample {
 
 class CharacterGeometry final : public engine::Geometry {
 public:
-    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials)
-        : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), topologyId_(engine::newTopologyId()) {
+    CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<std::shared_ptr<const engine::Material>> materials,
+                      std::optional<FootPlanting> planting)
+        : asset_(std::move(asset)), motion_(motion), materials_(std::move(materials)), planting_(std::move(planting)),
+          topologyId_(engine::newTopologyId()) {
         const std::size_t joints = asset_.skeleton.size();
+        if (planting_) planted_.resize(joints);
         poseA_.resize(joints);
         poseB_.resize(joints);
         pose_.resize(joints);
@@ -95,7 +99,8 @@ public:
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
         const MotionSample sample = motionAt(time);
         computePose(sample);
-        LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
+        if (planting_) FootPlantingJob{&asset_.skeleton, planting_->legs, planting_->ground, glm::mat4(1.0f), pose_, planted_, models_}.run();
+        else LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
         engine::TriangleMesh mesh = template_;
         const bool normals = !mesh.normals.empty();
         std::size_t offset = 0;
@@ -171,10 +176,11 @@ private:
     CharacterAsset asset_;
     Motion motion_;
     std::vector<std::shared_ptr<const engine::Material>> materials_;
+    std::optional<FootPlanting> planting_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
     // Scratch buffers of evaluate(), sized once: Geometry::evaluate is called from one thread.
-    mutable std::vector<JointTransform> poseA_, poseB_, pose_;
+    mutable std::vector<JointTransform> poseA_, poseB_, pose_, planted_;
     mutable std::vector<glm::mat4> models_;
     mutable std::vector<glm::mat4> skinning_;
     mutable std::vector<float> weightsA_, weightsB_;
@@ -288,14 +294,16 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
             motion.crossFade = std::pair<double, double>(fade->x, fade->y);
         }
     }
+    std::optional<FootPlanting> planting = readFootPlanting(properties, services, asset.skeleton);
     auto materials = createMaterials(asset, properties, services);
-    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials));
+    return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(materials), std::move(planting));
 }
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, foot_planting}",
         &createCharacter);
+    registrar.uses<engine::Ground>();  // foot_planting's ground
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <terrain/terrain_params.h>
 
 #include <engine/geometry.h>
+#include <engine/ground.h>
 #include <engine/plugin.h>
 #include <engine/raster.h>
 #include <engine/properties.h>
@@ -23,6 +24,23 @@ namespace {
 
 constexpr int kAutoMeshMaxExponent = 10;  // 1025^2
 
+// A fractal terrain is a ground other geometries can stand on (engine/ground.h): the height of
+// the triangulated surface every representation draws, nothing outside the square.
+class FractalGeometry final : public engine::StaticGeometry, public engine::Ground {
+public:
+    FractalGeometry(std::shared_ptr<const engine::Shape> shape, Surface surface)
+        : engine::StaticGeometry(std::move(shape)), surface_(std::move(surface)) {}
+
+    std::optional<float> heightAt(float x, float z) const override {
+        const double half = 0.5 * surface_.extent(), gx = (x + half) / surface_.spacing(), gy = (z + half) / surface_.spacing();
+        if (!(gx >= 0.0 && gx <= surface_.cells() && gy >= 0.0 && gy <= surface_.cells())) return std::nullopt;
+        return surface_.interpolatedHeight(gx, gy);
+    }
+
+private:
+    Surface surface_;
+};
+
 std::shared_ptr<engine::Geometry> createFractal(const engine::Properties& properties, engine::HostServices&) {
     const HeightFieldConfig config = readHeightFieldConfig(properties);
     const float extent = properties.get<float>("extent", 64.0f, engine::Range::positive());
@@ -34,8 +52,10 @@ std::shared_ptr<engine::Geometry> createFractal(const engine::Properties& proper
                              (representation == "auto" && config.fractal.exponent > kAutoMeshMaxExponent);
     auto grid = std::make_shared<HeightGrid>(buildHeightGrid(config, properties));
     Surface surface(std::move(grid), extent, config.fractal.boundary == Boundary::Wrap);
-    if (heightField) return std::make_shared<engine::StaticGeometry>(std::make_shared<HeightFieldShape>(std::move(surface)));
-    return std::make_shared<engine::StaticGeometry>(std::make_shared<engine::MeshShape>(surface.fullMesh()));
+    std::shared_ptr<const engine::Shape> shape;
+    if (heightField) shape = std::make_shared<HeightFieldShape>(surface);
+    else shape = std::make_shared<engine::MeshShape>(surface.fullMesh());
+    return std::make_shared<FractalGeometry>(std::move(shape), std::move(surface));
 }
 
 std::shared_ptr<engine::Geometry> createPlanet(const engine::Properties& properties, engine::HostServices&) {
@@ -68,6 +88,7 @@ void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::RasterShape>();     // level of detail in the viewer
     registrar.uses<engine::RasterMaterial>();  // the altitude colours in GLSL
     registrar.uses<engine::Texture>();  // the altitude material's preview makes a ConstantTexture
+    registrar.uses<engine::Ground>();   // terrain.fractal is a ground for characters' feet
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 
-// Shared by the character tests: the built-in types with the character and shapes plugins loaded
-// from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
+// Shared by the character tests: the built-in types with the character, shapes and terrain plugins loaded
+// from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
 // geometries made from JSON text.
 
 #include <engine/error.h>
@@ -21,7 +21,7 @@ inline const engine::Registry& registry() {
     static engine::PluginHost host(registry);
     static const bool loaded = [] {
         engine::registerBuiltinTypes(registry);
-        for (const char* library : {CHARACTER_PLUGIN, SHAPES_PLUGIN})
+        for (const char* library : {CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN})
             if (const engine::LoadResult result = host.load(library); !result.ok()) throw engine::Error(result.message);
         return true;
     }();

@@ -53,6 +53,7 @@ extern "C" {
 #define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 1u
 #define ENGINE_RASTER_MATERIAL_INTERFACE_VERSION 1u
 #define ENGINE_SIMULATION_INTERFACE_VERSION 1u  /* <engine/simulation.h>: Simulation, SimulationState, StepContext... */
+#define ENGINE_GROUND_INTERFACE_VERSION 1u      /* <engine/ground.h>: Ground::heightAt (terrain under a character's feet) */
 
 typedef struct EnginePluginInterfaceVersion {
     const char* name; /* categoryName() of a core interface, or the kInterface of an extension */
@@ -74,7 +75,8 @@ typedef struct EnginePluginInterfaceVersion {
     {"accelerator", ENGINE_ACCELERATOR_INTERFACE_VERSION},          \
     {"raster.shape", ENGINE_RASTER_SHAPE_INTERFACE_VERSION},        \
     {"raster.material", ENGINE_RASTER_MATERIAL_INTERFACE_VERSION},  \
-    {"simulation", ENGINE_SIMULATION_INTERFACE_VERSION}
+    {"simulation", ENGINE_SIMULATION_INTERFACE_VERSION},            \
+    {"ground", ENGINE_GROUND_INTERFACE_VERSION}
 
 /* Opaque handle to the host's registrar, valid only during register_types. */
 typedef struct EngineRegistrarHandle EngineRegistrarHandle;

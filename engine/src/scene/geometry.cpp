@@ -1,4 +1,5 @@
 #include <engine/geometry.h>
+#include <engine/ground.h>
 #include <engine/material.h>
 #include <engine/raster.h>
 
@@ -19,6 +20,8 @@ Shape::~Shape() = default;
 RasterShape::~RasterShape() = default;
 
 RasterMaterial::~RasterMaterial() = default;
+
+Ground::~Ground() = default;
 
 Bounds3 Shape::primitiveBounds(std::uint32_t) const { return bounds(); }
 
