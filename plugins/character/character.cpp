@@ -41,6 +41,7 @@ struct Motion {
     float blend = 0.5f;  // weight of blendClip
     bool synchronise = true;
     std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
+    glm::vec3 travel{0.0f};  // the root's velocity, model units per second
 };
 
 // The clips at one scene time: which clip times to sample and the weight of the second.
@@ -93,14 +94,15 @@ public:
         const auto animated = [this](int clip) {
             return clip >= 0 && !(asset_.clips[std::size_t(clip)].channels.empty() && asset_.clips[std::size_t(clip)].weightChannels.empty());
         };
-        return animated(motion_.clip) || animated(motion_.blendClip);
+        return animated(motion_.clip) || animated(motion_.blendClip) || motion_.travel != glm::vec3(0.0f);
     }
 
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
         const MotionSample sample = motionAt(time);
         computePose(sample);
-        if (planting_) FootPlantingJob{&asset_.skeleton, planting_->legs, planting_->ground, glm::mat4(1.0f), pose_, planted_, models_}.run();
-        else LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
+        const glm::mat4 root = glm::translate(glm::mat4(1.0f), float(time) * motion_.travel);
+        if (planting_) FootPlantingJob{&asset_.skeleton, planting_->legs, planting_->ground, root, pose_, planted_, models_}.run();
+        else LocalToModelJob{&asset_.skeleton, pose_, root, models_}.run();
         engine::TriangleMesh mesh = template_;
         const bool normals = !mesh.normals.empty();
         std::size_t offset = 0;
@@ -283,6 +285,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
     else if (!asset.clips.empty()) motion.clip = 0;
     motion.playback.speed = properties.get<float>("speed", 1.0f, engine::Range{-1000.0, 1000.0});
     motion.playback.loop = properties.get<bool>("loop", true);
+    motion.travel = properties.get<glm::vec3>("travel", glm::vec3(0.0f), engine::Range{-1e4, 1e4});
     if (properties.has("blend_with")) {
         if (motion.clip < 0) throw properties.error("blend_with", "needs an animation to blend with");
         motion.blendClip = clipIndex(properties, "blend_with", asset, file.string());
@@ -301,7 +304,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 
 void registerTypes(engine::Registrar& registrar) {
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, foot_planting}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, bvh_unit, travel, foot_planting}",
         &createCharacter);
     registrar.uses<engine::Ground>();  // foot_planting's ground
 }

@@ -5,7 +5,7 @@
 # terrain plugin's terrain.fractal as its ground.
 if(TARGET character AND TARGET shapes AND TARGET terrain)
   engine_add_test(character_tests
-    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp ik_jobs_test.cpp foot_planting_test.cpp
+    SOURCES gltf_reference_test.cpp animation_jobs_test.cpp character_geometry_test.cpp bvh_import_test.cpp ik_jobs_test.cpp foot_planting_test.cpp fox_scene_test.cpp
     LIBRARIES character_core engine::core engine_test_support nlohmann_json::nlohmann_json
     DEFINITIONS
       CHARACTER_PLUGIN="$<TARGET_FILE:character>"

@@ -161,7 +161,8 @@ TEST(FootPlanting, TerrainHeightsAreThoseOfItsMesh) {
     const auto terrain = fractalTerrain();
     const engine::Ground* ground = engine::ground(*terrain);
     ASSERT_NE(ground, nullptr);
-    const engine::TriangleMesh* mesh = terrain->evaluate(0.0)->triangles();
+    const std::shared_ptr<const engine::Shape> shape = terrain->evaluate(0.0);
+    const engine::TriangleMesh* mesh = shape->triangles();
     ASSERT_NE(mesh, nullptr);
     for (const glm::vec3& p : mesh->positions) EXPECT_NEAR(*ground->heightAt(p.x, p.z), p.y, 1e-5f);
     for (std::size_t t = 0; t < mesh->triangleCount(); ++t) {
