@@ -1,6 +1,6 @@
 #pragma once
 
-// Shared by the character tests: the built-in types with the character, shapes and terrain plugins loaded
+// Shared by the character tests: the built-in types with the character, shapes and (where built) terrain plugins loaded
 // from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
 // geometries made from JSON text.
 
@@ -21,7 +21,12 @@ inline const engine::Registry& registry() {
     static engine::PluginHost host(registry);
     static const bool loaded = [] {
         engine::registerBuiltinTypes(registry);
-        for (const char* library : {CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN})
+#ifdef TERRAIN_PLUGIN
+        const char* const libraries[] = {CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN};
+#else
+        const char* const libraries[] = {CHARACTER_PLUGIN, SHAPES_PLUGIN};
+#endif
+        for (const char* library : libraries)
             if (const engine::LoadResult result = host.load(library); !result.ok()) throw engine::Error(result.message);
         return true;
     }();
