@@ -5,9 +5,11 @@
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "blend": 0.5}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk", "blend_with": "Run", "crossfade": [1, 0.5]}
 //   {"type": "character", "file": "131_01.bvh", "bvh_unit": 0.056444}
+//   {"type": "character", "file": "Fox.glb", "travel": [0, 0, 150],
+//    "foot_planting": {"ground": {"type": "terrain.fractal", ...}, "legs": [{"hip": ..., "knee": ..., "ankle": ...}]}}
 //
-// Every evaluation samples the clip(s), blends, runs forward kinematics and skins the meshes on
-// the CPU. All shapes of one character share a topology id, so the Embree backend refits its
+// Every evaluation samples the clip(s), blends, runs forward kinematics (planting the feet on
+// the ground, foot_planting.h, when asked) and skins the meshes on the CPU. All shapes of one character share a topology id, so the Embree backend refits its
 // BVH from frame to frame and the viewer re-uploads only positions and normals; both backends
 // draw the triangles directly (no RasterShape extension is needed for triangle shapes).
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
