@@ -13,12 +13,12 @@ target_compile_definitions(engine_test_support PRIVATE
 
 # Tests that need a plugin or a library are added only when it is built (docs/plugins.md,
 # "Build options"). The suites that render the shared scenes (tests/golden, scenes/) use the
-# shapes, mesh, csg and terrain plugins all together.
-if(TARGET shapes AND TARGET mesh AND TARGET csg AND TARGET terrain)
+# shapes, mesh, csg, terrain and character plugins all together.
+if(TARGET shapes AND TARGET mesh AND TARGET csg AND TARGET terrain AND TARGET character)
   set(ENGINE_SCENE_PLUGINS_BUILT TRUE)
 else()
   set(ENGINE_SCENE_PLUGINS_BUILT FALSE)
-  message(STATUS "Tests: the golden, viewer and command tests need the shapes, mesh, csg and terrain plugins; left out")
+  message(STATUS "Tests: the golden, viewer and command tests need the shapes, mesh, csg, terrain and character plugins; left out")
 endif()
 
 # Engine unit tests: one GoogleTest binary from tests/unit/*.cpp, less those whose plugin or
