@@ -10,14 +10,16 @@
 //   {"type": "character", "file": "Fox.glb", "skinning": "dual_quaternion"}
 //   {"type": "character", "file": "Fox.glb", "animation": "Walk",
 //    "layers": [{"animation": "Survey", "weight": 0.5, "mode": "additive", "mask": ["b_Neck_04"]}]}
+//   {"type": "character", "file": "Fox.glb", "travel": [0, 0, 150],
+//    "foot_planting": {"ground": {"type": "terrain.fractal", ...}, "legs": [{"hip": ..., "knee": ..., "ankle": ...}]}}
 //
-// Every evaluation samples the clip(s), blends, applies the layers and runs forward kinematics.
-// Characters skinned linearly by at most 4 influences, without morph targets or subdivision,
-// give a SkinnedShape (skinned_shape.h), which skins its triangles when a backend asks and
-// offers the viewer its palette to skin on the GPU (engine::RasterSkin); the others are skinned
-// here on the CPU. All shapes of one character share a topology id, so the Embree backend
-// refits its BVH from frame to frame and the viewer re-uploads only the palette (or the
-// positions and normals).
+// Every evaluation samples the clip(s), blends, applies the layers and runs forward kinematics
+// (planting the feet on the ground, foot_planting.h, when asked). Characters skinned linearly
+// by at most 4 influences, without morph targets or subdivision, give a SkinnedShape
+// (skinned_shape.h), which skins its triangles when a backend asks and offers the viewer its
+// palette to skin on the GPU (engine::RasterSkin); the others are skinned here on the CPU. All
+// shapes of one character share a topology id, so the Embree backend refits its BVH from frame
+// to frame and the viewer re-uploads only the palette (or the positions and normals).
 // Keys: docs/scene-format.md; the whole pipeline: docs/characters.md.
 
 #include "animation_jobs.h"
@@ -25,6 +27,7 @@
 #include "character_layers.h"
 #include "gltf_import.h"
 #include "gltf_texture.h"
+#include "planting_keys.h"
 #include "retarget.h"
 #include "skinned_shape.h"
 
@@ -57,6 +60,7 @@ struct Motion {
     bool synchronise = true;
     std::optional<std::pair<double, double>> crossFade;  // start, duration (seconds)
     SkinningMethod skinning = SkinningMethod::Linear;
+    glm::vec3 travel{0.0f};  // the root's velocity, model units per second
 };
 
 // The clips at one scene time: which clip times to sample and the weight of the second.
@@ -69,10 +73,13 @@ struct MotionSample {
 class CharacterGeometry final : public engine::Geometry {
 public:
     CharacterGeometry(CharacterAsset asset, Motion motion, std::vector<Layer> layers,
-                      std::vector<std::shared_ptr<const engine::Material>> materials, const engine::Properties& properties)
+                      std::vector<std::shared_ptr<const engine::Material>> materials, std::optional<FootPlanting> planting,
+                      const engine::Properties& properties)
         : asset_(std::move(asset)), motion_(motion), layers_(std::move(layers), asset_.skeleton.size()), materials_(std::move(materials)),
+          planting_(std::move(planting)),
           topologyId_(engine::newTopologyId()) {
         const std::size_t joints = asset_.skeleton.size();
+        if (planting_) planted_.resize(joints);
         poseA_.resize(joints);
         poseB_.resize(joints);
         pose_.resize(joints);
@@ -120,14 +127,16 @@ public:
         const auto animated = [this](int clip) {
             return clip >= 0 && !(asset_.clips[std::size_t(clip)].channels.empty() && asset_.clips[std::size_t(clip)].weightChannels.empty());
         };
-        return animated(motion_.clip) || animated(motion_.blendClip) || layers_.animates(asset_);
+        return animated(motion_.clip) || animated(motion_.blendClip) || layers_.animates(asset_) || motion_.travel != glm::vec3(0.0f);
     }
 
     std::shared_ptr<const engine::Shape> evaluate(double time) const override {
         const MotionSample sample = motionAt(time);
         computePose(sample);
         layers_.apply(asset_, time, motion_.playback, pose_);
-        LocalToModelJob{&asset_.skeleton, pose_, glm::mat4(1.0f), models_}.run();
+        const glm::mat4 root = glm::translate(glm::mat4(1.0f), float(time) * motion_.travel);
+        if (planting_) FootPlantingJob{&asset_.skeleton, planting_->legs, planting_->ground, root, pose_, planted_, models_}.run();
+        else LocalToModelJob{&asset_.skeleton, pose_, root, models_}.run();
         // Skinned when a backend asks for triangles, or by a rasterizer on the GPU.
         if (skin_) return withMaterials(skin_->pose(asset_, models_, topologyId_));
         engine::TriangleMesh mesh = template_;
@@ -227,12 +236,13 @@ private:
     Motion motion_;
     LayerStack layers_;
     std::vector<std::shared_ptr<const engine::Material>> materials_;
+    std::optional<FootPlanting> planting_;
     std::uint64_t topologyId_;
     engine::TriangleMesh template_;
     std::shared_ptr<const CharacterSkin> skin_;  // null: morphed and skinned on the CPU here
     std::optional<subdivision::Subdivider> subdivider_;  // set with a "subdivision" key
     // Scratch buffers of evaluate(), sized once: Geometry::evaluate is called from one thread.
-    mutable std::vector<JointTransform> poseA_, poseB_, pose_;
+    mutable std::vector<JointTransform> poseA_, poseB_, pose_, planted_;
     mutable std::vector<glm::mat4> models_;
     mutable std::vector<glm::mat4> skinning_;
     mutable std::vector<DualQuaternion> rigid_;  // dual-quaternion skinning's palette
@@ -381,6 +391,7 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
     else if (!asset.clips.empty()) motion.clip = 0;
     motion.playback.speed = properties.get<float>("speed", 1.0f, engine::Range{-1000.0, 1000.0});
     motion.playback.loop = properties.get<bool>("loop", true);
+    motion.travel = properties.get<glm::vec3>("travel", glm::vec3(0.0f), engine::Range{-1e4, 1e4});
     if (properties.has("blend_with")) {
         if (motion.clip < 0) throw properties.error("blend_with", "needs an animation to blend with");
         motion.blendClip = clipIndex(properties, "blend_with", asset, file.string());
@@ -395,9 +406,11 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
     if (properties.getEnum("skinning", "linear", {"linear", "dual_quaternion"}) == "dual_quaternion")
         motion.skinning = SkinningMethod::DualQuaternion;
     std::vector<Layer> layers = parseLayers(properties, asset, file.string(), &clipIndex);
+    std::optional<FootPlanting> planting = readFootPlanting(properties, services, asset.skeleton);
     auto materials = createMaterials(asset, file, properties, services);
     try {
-        return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(layers), std::move(materials), properties);
+        return std::make_shared<CharacterGeometry>(std::move(asset), motion, std::move(layers), std::move(materials), std::move(planting),
+                                                   properties);
     } catch (const engine::SceneError&) {
         throw;
     } catch (const engine::Error& e) {
@@ -408,10 +421,11 @@ std::shared_ptr<engine::Geometry> createCharacter(const engine::Properties& prop
 void registerTypes(engine::Registrar& registrar) {
     registrar.uses<engine::RasterSkin>();  // SkinnedShape
     registrar.add<engine::Geometry>(
-        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, layers, skinning, bvh_unit, motion, joint_map, subdivision}",
+        "character", "a skinned, animated glTF 2.0 character or BVH skeleton {file, animation, speed, loop, blend_with, blend, sync, crossfade, layers, skinning, bvh_unit, motion, joint_map, subdivision, travel, foot_planting}",
         &createCharacter);
     registrar.add<engine::Texture>("gltf_texture", "a glTF file's texture times a colour, with its sampler's wrap modes {file, texture, factor}",
                                    &createGltfTexture);
+    registrar.uses<engine::Ground>();  // foot_planting's ground
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 
-// Shared by the character tests: the built-in types with the character and shapes plugins loaded
-// from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
+// Shared by the character tests: the built-in types with the character, shapes and (where built) terrain plugins loaded
+// from the build tree (CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN), the test data (CHARACTER_TEST_DATA, tests/character/data) and
 // geometries made from JSON text.
 
 #include <engine/error.h>
@@ -22,7 +22,12 @@ inline const engine::Registry& registry() {
     static engine::PluginHost host(registry);
     static const bool loaded = [] {
         engine::registerBuiltinTypes(registry);
-        for (const char* library : {CHARACTER_PLUGIN, SHAPES_PLUGIN})
+#ifdef TERRAIN_PLUGIN
+        const char* const libraries[] = {CHARACTER_PLUGIN, SHAPES_PLUGIN, TERRAIN_PLUGIN};
+#else
+        const char* const libraries[] = {CHARACTER_PLUGIN, SHAPES_PLUGIN};
+#endif
+        for (const char* library : libraries)
             if (const engine::LoadResult result = host.load(library); !result.ok()) throw engine::Error(result.message);
         return true;
     }();

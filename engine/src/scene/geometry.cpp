@@ -1,4 +1,5 @@
 #include <engine/geometry.h>
+#include <engine/ground.h>
 #include <engine/material.h>
 #include <engine/raster.h>
 
@@ -21,6 +22,7 @@ RasterShape::~RasterShape() = default;
 RasterMaterial::~RasterMaterial() = default;
 
 RasterSkin::~RasterSkin() = default;
+Ground::~Ground() = default;
 
 Bounds3 Shape::primitiveBounds(std::uint32_t) const { return bounds(); }
 
