@@ -28,10 +28,13 @@ class Material;
 
 // An indexed triangle mesh in the shape's local space. normals and uvs are either empty or
 // one per position. faceMaterials is empty (every face uses slot 0) or one slot per triangle.
+// colors is empty (white) or one linear RGB colour per position, interpolated over each
+// triangle into SurfaceInteraction::color, which tints the material (<engine/material.h>).
 struct ENGINE_API TriangleMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
+    std::vector<glm::vec3> colors;
     std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise seen from outside
     std::vector<std::uint32_t> faceMaterials;
 
@@ -46,6 +49,7 @@ struct ShapeHit {
     glm::vec3 shadingNormal{0.0f};    // unit; zero means "use the geometric normal"
     glm::vec2 uv{0.0f};
     std::uint32_t materialSlot = 0;
+    glm::vec3 color{1.0f};  // linear RGB tint of the material at the hit (SurfaceInteraction::color)
 };
 
 // A geometry evaluated at one time.
@@ -56,8 +60,8 @@ public:
     virtual Bounds3 bounds() const = 0;
 
     // Shapes evaluated from one deforming geometry at different times that return the same
-    // non-zero topologyId() have the same vertex count, triangle indices, uvs and face
-    // materials; only positions and normals differ. Backends keep their buffers and BVH per
+    // non-zero topologyId() have the same vertex count, triangle indices, uvs, colours and
+    // face materials; only positions and normals differ. Backends keep their buffers and BVH per
     // id and update vertex data in place (Embree refits; the GL backend re-uploads only the
     // positions and normals). Ids come from engine::newTopologyId() and are never reused.
     virtual std::uint64_t topologyId() const { return 0; }

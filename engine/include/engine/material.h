@@ -22,6 +22,10 @@ struct SurfaceInteraction {
     glm::vec3 shadingNormal{0.0f, 0.0f, 1.0f};    // unit, same side as geometricNormal
     glm::vec2 uv{0.0f};
     glm::vec2 duvdx{0.0f}, duvdy{0.0f};           // pixel footprint in uv (texture filtering)
+    // The shape's colour at the point (TriangleMesh::colors, ShapeHit::color; white when the
+    // shape has none), linear RGB. It multiplies the colour a material shows, the texture of
+    // its MaterialPreview::color: what the built-in materials do and the viewer draws.
+    glm::vec3 color{1.0f};
     const class Material* material = nullptr;
     std::uint32_t objectId = 0;                    // index of the scene node that was hit
     int lightIndex = -1;                           // >= 0 when the surface is an area light

@@ -38,14 +38,16 @@ extern "C" {
  * material 2, texture 2: TextureCoord::time and SurfaceInteraction::sceneTime (animated textures).
  * texture 3: Texture::changesOverTime (the viewer bakes animated textures again as time runs).
  * accelerator 2: Accelerator::intersectBatch and occludedBatch (packets of rays).
- * integrator 3: Integrator::radianceBatch (camera rays of a tile traced together). */
-#define ENGINE_GEOMETRY_INTERFACE_VERSION 1u    /* <engine/geometry.h>: Geometry, Shape, TriangleMesh... */
-#define ENGINE_MATERIAL_INTERFACE_VERSION 2u    /* <engine/material.h>: Material, BsdfSample... */
+ * integrator 3: Integrator::radianceBatch (camera rays of a tile traced together).
+ * geometry 2, material 3, integrator 4: TriangleMesh::colors, ShapeHit::color and
+ * SurfaceInteraction::color (a shape's colour per vertex or per primitive tints its material). */
+#define ENGINE_GEOMETRY_INTERFACE_VERSION 2u    /* <engine/geometry.h>: Geometry, Shape, TriangleMesh... */
+#define ENGINE_MATERIAL_INTERFACE_VERSION 3u    /* <engine/material.h>: Material, BsdfSample... */
 #define ENGINE_TEXTURE_INTERFACE_VERSION 3u     /* <engine/texture.h> */
 #define ENGINE_LIGHT_INTERFACE_VERSION 1u       /* <engine/light.h>: Light, LightPreview */
 #define ENGINE_ENVIRONMENT_INTERFACE_VERSION 1u /* Environment and its Light base: raised with light */
 #define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* <engine/camera.h> */
-#define ENGINE_INTEGRATOR_INTERFACE_VERSION 3u  /* <engine/integrator.h>: Integrator, RenderContext */
+#define ENGINE_INTEGRATOR_INTERFACE_VERSION 4u  /* <engine/integrator.h>: Integrator, RenderContext */
 #define ENGINE_ACCELERATOR_INTERFACE_VERSION 2u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).

@@ -84,6 +84,8 @@ SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) co
         glm::vec2 uv0(0.0f, 0.0f), uv1(1.0f, 0.0f), uv2(0.0f, 1.0f);
         if (!mesh->uvs.empty()) uv0 = mesh->uvs[index[0]], uv1 = mesh->uvs[index[1]], uv2 = mesh->uvs[index[2]];
         si.uv = b0 * uv0 + b1 * uv1 + b2 * uv2;
+        if (!mesh->colors.empty())
+            si.color = b0 * mesh->colors[index[0]] + b1 * mesh->colors[index[1]] + b2 * mesh->colors[index[2]];
         const glm::vec2 duv02 = uv0 - uv2, duv12 = uv1 - uv2;
         const float determinant = duv02.x * duv12.y - duv02.y * duv12.x;
         if (std::abs(determinant) > 1e-12f) {
@@ -102,6 +104,7 @@ SurfaceInteraction RenderContext::interaction(const Ray& ray, const Hit& hit) co
                                                                   : glm::normalize(normalMatrix * local.shadingNormal);
         if (glm::dot(si.geometricNormal, si.shadingNormal) < 0.0f) si.shadingNormal = -si.shadingNormal;
         si.uv = local.uv;
+        si.color = local.color;
         slot = local.materialSlot;
     }
     // The texture footprint of one pixel, from the camera's ray cone (pbrt's approximation).

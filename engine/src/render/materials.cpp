@@ -54,7 +54,7 @@ public:
         const LocalFrame local(si, wo);
         glm::vec3 wiLocal;
         if (!local.reflected(wi, wiLocal)) return glm::vec3(0.0f);
-        return albedo_->eval(si.textureCoord()) * (kInvPi * wiLocal.z);
+        return si.color * albedo_->eval(si.textureCoord()) * (kInvPi * wiLocal.z);
     }
 
     float pdf(const SurfaceInteraction& si, const glm::vec3& wo, const glm::vec3& wi) const override {
@@ -72,10 +72,10 @@ public:
         const glm::vec3 wi = local.frame.toWorld(wiLocal);
         if (wiLocal.z <= 0.0f || glm::dot(wi, local.frontNormal) <= 0.0f) return std::nullopt;
         // f cos / pdf = (albedo / pi) cos / (cos / pi).
-        return BsdfSample{wi, albedo_->eval(si.textureCoord()), sampling::cosineHemispherePdf(wiLocal.z), false};
+        return BsdfSample{wi, si.color * albedo_->eval(si.textureCoord()), sampling::cosineHemispherePdf(wiLocal.z), false};
     }
 
-    glm::vec3 albedo(const SurfaceInteraction& si) const override { return albedo_->eval(si.textureCoord()); }
+    glm::vec3 albedo(const SurfaceInteraction& si) const override { return si.color * albedo_->eval(si.textureCoord()); }
     MaterialPreview preview() const override { return {MaterialPreview::Model::Diffuse, albedo_}; }
 
 private:
@@ -130,7 +130,7 @@ public:
         return BsdfSample{wi, evalLocal(lobes, local.wo, wiLocal) / pdf, pdf, false};
     }
 
-    glm::vec3 albedo(const SurfaceInteraction& si) const override { return albedo_->eval(si.textureCoord()); }
+    glm::vec3 albedo(const SurfaceInteraction& si) const override { return si.color * albedo_->eval(si.textureCoord()); }
     MaterialPreview preview() const override {
         MaterialPreview preview{MaterialPreview::Model::Glossy, albedo_, specular_};
         preview.roughness = roughness_;
@@ -145,7 +145,7 @@ private:
 
     Lobes lookup(const SurfaceInteraction& si) const {
         const TextureCoord coord = si.textureCoord();
-        return {albedo_->eval(coord), specular_->eval(coord)};
+        return {si.color * albedo_->eval(coord), specular_->eval(coord)};
     }
 
     // Probability of sampling the specular lobe, from estimates of both lobes' albedos seen
@@ -198,11 +198,11 @@ public:
         if (!local.valid) return std::nullopt;
         const glm::vec3 wi = local.frame.toWorld(glm::vec3(-local.wo.x, -local.wo.y, local.wo.z));
         if (glm::dot(wi, local.frontNormal) <= 0.0f) return std::nullopt;
-        return BsdfSample{wi, reflectance_->eval(si.textureCoord()), 1.0f, true};
+        return BsdfSample{wi, si.color * reflectance_->eval(si.textureCoord()), 1.0f, true};
     }
 
     bool isDelta() const override { return true; }
-    glm::vec3 albedo(const SurfaceInteraction& si) const override { return reflectance_->eval(si.textureCoord()); }
+    glm::vec3 albedo(const SurfaceInteraction& si) const override { return si.color * reflectance_->eval(si.textureCoord()); }
     MaterialPreview preview() const override { return {MaterialPreview::Model::Mirror, reflectance_}; }
 
 private:
@@ -249,11 +249,11 @@ public:
         const float eta = entering ? ior_ : 1.0f / ior_;  // n_transmitted / n_incident
         if (!sampling::refract(wo, facing, eta, wi)) return std::nullopt;  // only when reflectance == 1
         if ((glm::dot(wi, si.geometricNormal) < 0.0f) != entering) return std::nullopt;
-        return BsdfSample{glm::normalize(wi), transmittance_->eval(coord), 1.0f - reflectance, true};
+        return BsdfSample{glm::normalize(wi), si.color * transmittance_->eval(coord), 1.0f - reflectance, true};
     }
 
     bool isDelta() const override { return true; }
-    glm::vec3 albedo(const SurfaceInteraction& si) const override { return transmittance_->eval(si.textureCoord()); }
+    glm::vec3 albedo(const SurfaceInteraction& si) const override { return si.color * transmittance_->eval(si.textureCoord()); }
     MaterialPreview preview() const override {
         MaterialPreview preview{MaterialPreview::Model::Glass, transmittance_};
         preview.ior = ior_;
@@ -280,7 +280,7 @@ public:
 
     glm::vec3 emitted(const SurfaceInteraction& si, const glm::vec3& wo) const override {
         if (glm::dot(si.geometricNormal, wo) <= 0.0f) return glm::vec3(0.0f);
-        return scale_ * radiance_->eval(si.textureCoord());
+        return scale_ * si.color * radiance_->eval(si.textureCoord());
     }
 
     glm::vec3 albedo(const SurfaceInteraction&) const override { return glm::vec3(0.0f); }

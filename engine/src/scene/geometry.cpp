@@ -44,6 +44,7 @@ void validateMesh(const TriangleMesh& mesh, const std::string& what) {
     if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
         fail("normals and positions differ in count");
     if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size()) fail("uvs and positions differ in count");
+    if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) fail("colors and positions differ in count");
     if (!mesh.faceMaterials.empty() && mesh.faceMaterials.size() != mesh.triangleCount())
         fail("there is not one material slot per triangle");
     for (std::size_t i = 0; i < mesh.indices.size(); ++i) {
