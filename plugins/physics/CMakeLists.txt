@@ -3,7 +3,7 @@
 # the plugin's code; the plugin itself only reads scene keys. CSG colliders use the csg
 # library (plugins/libs/csg), never the csg plugin; particles are drawn with the sphere_set
 # library (plugins/libs/spheres).
-add_library(physics_core STATIC mass_spring.cpp colliders.cpp cloth.cpp particles.cpp flock.cpp)
+add_library(physics_core STATIC mass_spring.cpp colliders.cpp cloth.cpp particles.cpp flock.cpp air_flow.cpp emitter_shapes.cpp)
 target_include_directories(physics_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(physics_core PUBLIC engine::core PRIVATE csg_core sphere_set)
 

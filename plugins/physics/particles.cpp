@@ -15,7 +15,17 @@ namespace physics {
 namespace {
 
 constexpr std::size_t kParticlesPerChunk = 4096;
-constexpr std::uint64_t kDrawsPerParticle = 6;  // direction (2), speed, lifetime, disk position (2)
+// Direction (2), speed, lifetime, a point on the disk or in a mesh's triangle (2), the mesh's
+// triangle, then the tries of a point in a solid (3 each).
+constexpr std::uint64_t kFirstVolumeDraw = 7;
+constexpr std::uint64_t kDrawsPerParticle = kFirstVolumeDraw + 3 * VolumeSampler::kTries;
+
+// Two unit vectors across `axis` (unit), making a right-handed frame with it.
+void frameAbout(const glm::vec3& axis, glm::vec3& tangent, glm::vec3& bitangent) {
+    const glm::vec3 helper = std::abs(axis.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    tangent = glm::normalize(glm::cross(helper, axis));
+    bitangent = glm::cross(axis, tangent);
+}
 
 }  // namespace
 
@@ -36,11 +46,15 @@ ParticleSimulation::ParticleSimulation(ParticleSettings settings) : settings_(st
     if (settings_.timeStep * settings_.drag > 1.0)
         throw InvalidSetting("drag", "drag * time_step = " + std::to_string(settings_.timeStep * settings_.drag) +
                                          " is above 1: the drag would reverse a particle's motion within a step; take a smaller time_step");
+    if (settings_.emitter == ParticleSettings::Emitter::Mesh && !settings_.surface)
+        throw InvalidSetting("mesh", "a mesh emitter needs the mesh to emit from");
+    if (settings_.emitter == ParticleSettings::Emitter::Solid && !settings_.volume)
+        throw InvalidSetting("solid", "a solid emitter needs the solid to emit from");
+    if (!(settings_.vortex.coreRadius > 0.0f)) throw InvalidSetting("vortex_radius", "the vortex's core radius must be > 0");
+    if (!(glm::length(settings_.vortex.axis) > 0.0f)) throw InvalidSetting("vortex_axis", "the vortex's axis must not be zero");
+    settings_.vortex.axis = glm::normalize(settings_.vortex.axis);
     axis_ = glm::normalize(settings_.direction);
-    // Any unit vector across the axis, then the third: the emitter's frame.
-    const glm::vec3 helper = std::abs(axis_.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-    tangent_ = glm::normalize(glm::cross(helper, axis_));
-    bitangent_ = glm::cross(axis_, tangent_);
+    frameAbout(axis_, tangent_, bitangent_);
 }
 
 std::unique_ptr<engine::SimulationState> ParticleSimulation::initialState() const { return std::make_unique<ParticleState>(); }
@@ -61,20 +75,35 @@ void ParticleSimulation::emit(ParticleState& state, const engine::StepContext& c
     for (std::size_t k = 0; k < count; ++k) {
         // Draws depend on (seed, step, particle of the step, which draw) only.
         auto draw = [&](std::uint64_t which) { return context.random(settings_.seed, k * kDrawsPerParticle + which); };
+        glm::vec3 position = settings_.position;
+        glm::vec3 axis = axis_, tangent = tangent_, bitangent = bitangent_;
+        switch (settings_.emitter) {
+            case ParticleSettings::Emitter::Point: break;
+            case ParticleSettings::Emitter::Disk: {
+                // Uniform over the disk: radius from the square root of a uniform number.
+                const float r = settings_.emitterRadius * std::sqrt(draw(4)), angle = engine::kTwoPi * draw(5);
+                position += r * (std::cos(angle) * tangent_ + std::sin(angle) * bitangent_);
+                break;
+            }
+            case ParticleSettings::Emitter::Mesh: {
+                // The cone is about the surface's normal there.
+                const SurfaceSampler::Point point = settings_.surface->sample(draw(6), draw(4), draw(5));
+                position = point.position;
+                axis = point.normal;
+                frameAbout(axis, tangent, bitangent);
+                break;
+            }
+            case ParticleSettings::Emitter::Solid:
+                if (!settings_.volume->sample([&](std::uint64_t i) { return draw(kFirstVolumeDraw + i); }, position)) continue;
+                break;
+        }
         // A direction uniform in the cone: cos(theta) uniform in [cos(spread), 1].
         const float cosTheta = 1.0f - draw(0) * (1.0f - cosSpread);
         const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
         const float phi = engine::kTwoPi * draw(1);
-        const glm::vec3 direction =
-            cosTheta * axis_ + sinTheta * (std::cos(phi) * tangent_ + std::sin(phi) * bitangent_);
+        const glm::vec3 direction = cosTheta * axis + sinTheta * (std::cos(phi) * tangent + std::sin(phi) * bitangent);
         const float speed = settings_.speed * (1.0f + settings_.speedJitter * (2.0f * draw(2) - 1.0f));
         const float lifetime = settings_.lifetime * (1.0f + settings_.lifetimeJitter * (2.0f * draw(3) - 1.0f));
-        glm::vec3 position = settings_.position;
-        if (settings_.emitter == ParticleSettings::Emitter::Disk) {
-            // Uniform over the disk: radius from the square root of a uniform number.
-            const float r = settings_.emitterRadius * std::sqrt(draw(4)), angle = engine::kTwoPi * draw(5);
-            position += r * (std::cos(angle) * tangent_ + std::sin(angle) * bitangent_);
-        }
         state.positions.push_back(position);
         state.velocities.push_back(speed * direction);
         state.ages.push_back(0.0f);
@@ -90,7 +119,8 @@ void ParticleSimulation::step(engine::SimulationState& base, const engine::StepC
         for (std::size_t i = begin; i < end; ++i) {
             glm::vec3& x = state.positions[i];
             glm::vec3& v = state.velocities[i];
-            glm::vec3 acceleration = settings_.gravity + settings_.drag * (settings_.wind - v);
+            glm::vec3 acceleration = settings_.gravity;
+            if (settings_.drag != 0.0f) acceleration += settings_.drag * (airVelocity(x) - v);
             if (settings_.attraction != 0.0f) {
                 // Softened by the particle's radius, so a particle at the attractor feels no infinite pull.
                 const glm::vec3 d = settings_.attractor - x;
@@ -100,8 +130,9 @@ void ParticleSimulation::step(engine::SimulationState& base, const engine::StepC
             const glm::vec3 previous = x;
             v += h * acceleration;
             x += h * v;
-            settings_.colliders.resolve(x, v, previous, settings_.radius, settings_.response);
             state.ages[i] += h;
+            const float radius = radiusAt(lifeFraction(state.ages[i], state.lifetimes[i]));
+            settings_.colliders.resolve(x, v, previous, radius, settings_.response);
         }
     });
     // Remove the expired particles, keeping the others in order.
@@ -137,7 +168,16 @@ std::unique_ptr<engine::SimulationState> ParticleSimulation::readState(engine::S
 }
 
 std::shared_ptr<const engine::Shape> ParticleSimulation::shape(const engine::SimulationState& base) const {
-    return std::make_shared<spheres::SphereSetShape>(static_cast<const ParticleState&>(base).positions, settings_.radius);
+    const auto& state = static_cast<const ParticleState&>(base);
+    const bool white = settings_.color == glm::vec3(1.0f) && settings_.endColor == glm::vec3(1.0f);
+    std::vector<float> radii(state.positions.size());
+    std::vector<glm::vec3> colors(white ? 0 : state.positions.size());
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+        const float life = lifeFraction(state.ages[i], state.lifetimes[i]);
+        radii[i] = radiusAt(life);
+        if (!white) colors[i] = colorAt(life);
+    }
+    return std::make_shared<spheres::SphereSetShape>(state.positions, std::move(radii), std::move(colors));
 }
 
 }  // namespace physics

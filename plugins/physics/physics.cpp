@@ -101,10 +101,25 @@ std::shared_ptr<engine::Geometry> createCloth(const Properties& properties, engi
     }
 }
 
+// The triangles of a geometry given inline ("mesh": {"type": "mesh", "file": ...}), made by
+// whichever plugin serves its type, at time 0; a procedural shape gives its rasterizer's mesh.
+engine::TriangleMesh readEmitterMesh(const Properties& p, engine::HostServices& services) {
+    const Properties object = p.getObject("mesh");
+    const std::string type = object.getRequired<std::string>("type");
+    const auto geometry = services.create<engine::Geometry>(type, object);
+    const auto shape = geometry ? geometry->evaluate(0.0) : nullptr;
+    if (shape && shape->triangles()) return *shape->triangles();
+    if (const engine::RasterShape* raster = shape ? engine::rasterShape(*shape) : nullptr) return raster->tessellate(1e-3f);
+    throw p.error("mesh", "the " + type + " geometry gives no triangles to emit from");
+}
+
 physics::ParticleSettings readParticleSettings(const Properties& p, engine::HostServices& services) {
+    using Emitter = physics::ParticleSettings::Emitter;
     physics::ParticleSettings s;
-    s.emitter = p.getEnum("emitter", "point", {"point", "disk"}) == "point" ? physics::ParticleSettings::Emitter::Point
-                                                                           : physics::ParticleSettings::Emitter::Disk;
+    const std::string emitter = p.getEnum("emitter", "point", {"point", "disk", "mesh", "solid"});
+    s.emitter = emitter == "point" ? Emitter::Point : emitter == "disk" ? Emitter::Disk : emitter == "mesh" ? Emitter::Mesh : Emitter::Solid;
+    if (s.emitter == Emitter::Mesh) s.surface = std::make_shared<physics::SurfaceSampler>(readEmitterMesh(p, services));
+    if (s.emitter == Emitter::Solid) s.volume = std::make_shared<physics::VolumeSampler>(csg::readSolid(p, services).solid);
     s.position = p.get<glm::vec3>("position", s.position);
     s.direction = p.get<glm::vec3>("direction", s.direction);
     s.emitterRadius = p.get<float>("emitter_radius", s.emitterRadius, Range::nonNegative());
@@ -118,6 +133,13 @@ physics::ParticleSettings readParticleSettings(const Properties& p, engine::Host
     s.maxParticles = p.get<int>("max_particles", s.maxParticles, Range{0, physics::ParticleSimulation::kMaxParticles});
     s.gravity = p.get<glm::vec3>("gravity", s.gravity);
     s.wind = p.get<glm::vec3>("wind", s.wind);
+    s.vortex.speed = p.get<float>("vortex", s.vortex.speed);
+    s.vortex.center = p.get<glm::vec3>("vortex_center", s.vortex.center);
+    s.vortex.axis = p.get<glm::vec3>("vortex_axis", s.vortex.axis);
+    s.vortex.coreRadius = p.get<float>("vortex_radius", s.vortex.coreRadius, Range::positive());
+    const float turbulence = p.get<float>("turbulence", 0.0f, Range::nonNegative());
+    const float turbulenceScale = p.get<float>("turbulence_scale", 1.0f, Range::positive());
+    s.turbulence = physics::CurlNoise(turbulence, turbulenceScale, s.seed);
     s.drag = p.get<float>("drag", s.drag, Range::nonNegative());
     s.attractor = p.get<glm::vec3>("attractor", s.attractor);
     s.attraction = p.get<float>("attraction", s.attraction);
@@ -125,6 +147,9 @@ physics::ParticleSettings readParticleSettings(const Properties& p, engine::Host
     s.response.restitution = p.get<float>("restitution", s.response.restitution, Range::unit());
     s.response.friction = p.get<float>("friction", s.response.friction, Range::nonNegative());
     s.radius = p.get<float>("radius", s.radius, Range::positive());
+    s.endRadius = p.get<float>("end_radius", s.radius, Range::positive());
+    s.color = p.getColor("color", s.color);
+    s.endColor = p.getColor("end_color", s.color);
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.startTime = p.get<double>("start_time", s.startTime);
     return s;
