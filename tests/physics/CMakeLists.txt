@@ -6,7 +6,7 @@ if(TARGET physics)
   engine_add_test(physics_tests
     SOURCES mass_spring_test.cpp cloth_test.cpp particles_test.cpp flock_test.cpp physics_plugin_test.cpp
             air_flow_test.cpp particle_emitters_test.cpp particle_render_test.cpp
-    LIBRARIES physics_core csg_core engine::core engine_test_support
+    LIBRARIES physics_core csg_core sphere_set engine::core engine_test_support
     INCLUDES ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/support
     DEFINITIONS
       ENGINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

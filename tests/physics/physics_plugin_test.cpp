@@ -9,6 +9,7 @@
 #include <engine/image.h>
 #include <engine/raster.h>
 #include <engine/simulation.h>
+#include <spheres/sphere_set.h>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,46 @@ TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
         {R"({"type": "particles", "restitution": 1.5})", "geometry.restitution", "in [0, 1]"},
         {R"({"type": "particles", "emitter": "cube"})", "geometry.emitter", "disk"},
         {R"({"type": "particles", "lifetime": 0})", "geometry.lifetime", "> 0"},
+    });
+}
+
+TEST_F(PhysicsPlugin, ParticlesAreBornOnAnInlineGeometrysSurfaceOrInAnInlineSolid) {
+    // Any geometry type the scene can make: here the plugin's own cloth, flat at time 0 (2 x 2 m
+    // in the xz plane, facing +y).
+    const auto onSheet = createGeometry(plugintest::parseProperties(R"({"type": "particles", "emitter": "mesh",
+        "mesh": {"type": "cloth", "resolution": [3, 3], "size": [2, 2]}, "rate": 600, "speed": 1, "spread": 0,
+        "gravity": [0, 0, 0], "time_step": 0.1})"));
+    static_cast<engine::SimulatedGeometry&>(*onSheet).setThreads(1);
+    const auto* sheet = dynamic_cast<const spheres::SphereSetShape*>(onSheet->evaluate(0.1).get());
+    ASSERT_NE(sheet, nullptr);
+    ASSERT_EQ(sheet->primitiveCount(), 60u);
+    for (std::uint32_t i = 0; i < sheet->primitiveCount(); ++i) {
+        // Born on the sheet, then a step of 0.1 s at 1 m/s along its normal.
+        const engine::Bounds3 b = sheet->primitiveBounds(i);
+        const glm::vec3 center = 0.5f * (b.lower + b.upper);
+        EXPECT_NEAR(center.y, 0.1f, 1e-5f);
+        EXPECT_LE(std::max(std::abs(center.x), std::abs(center.z)), 1.0f + 1e-5f);
+    }
+    const auto inBox = createGeometry(plugintest::parseProperties(R"({"type": "particles", "emitter": "solid",
+        "solid": {"type": "box", "size": [1, 2, 3]}, "rate": 6000, "speed": 0, "gravity": [0, 0, 0]})"));
+    static_cast<engine::SimulatedGeometry&>(*inBox).setThreads(1);
+    const auto shape = inBox->evaluate(1.0 / 60.0);
+    ASSERT_EQ(shape->primitiveCount(), 100u);
+    const engine::Bounds3 bounds = shape->bounds();
+    EXPECT_GE(bounds.lower.y, -1.0f - 0.02f - 1e-5f);  // the box's half-height and a particle's radius
+    EXPECT_LE(bounds.upper.z, 1.5f + 0.02f + 1e-5f);
+
+    expectErrorsAtTheirKeys({
+        {R"({"type": "particles", "emitter": "mesh"})", "geometry.mesh", "missing"},
+        {R"({"type": "particles", "emitter": "mesh", "mesh": {"type": "teapot"}})", "geometry.mesh.type", "teapot"},
+        {R"({"type": "particles", "emitter": "solid"})", "geometry.solid", "missing"},
+        {R"({"type": "particles", "mesh": {"type": "cloth"}})", "geometry.mesh", "unknown key"},
+        {R"({"type": "particles", "vortex_axis": [0, 0, 0]})", "geometry.vortex_axis", "zero"},
+        {R"({"type": "particles", "vortex_radius": 0})", "geometry.vortex_radius", "> 0"},
+        {R"({"type": "particles", "turbulence": -1})", "geometry.turbulence", ">= 0"},
+        {R"({"type": "particles", "turbulence_scale": 0})", "geometry.turbulence_scale", "> 0"},
+        {R"({"type": "particles", "end_radius": 0})", "geometry.end_radius", "> 0"},
+        {R"({"type": "particles", "end_color": [1, -1, 0]})", "geometry.end_color[1]", ">= 0"},
     });
 }
 
