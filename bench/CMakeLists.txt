@@ -58,6 +58,9 @@ if(TARGET physics_core)
   # Boids: one step's time per boid (see docs/physics.md).
   add_executable(flock_bench flock_bench.cpp)
   target_link_libraries(flock_bench PRIVATE physics_core engine::core benchmark::benchmark)
+  # Particles: one step's time per particle, colliding with a CSG solid (see docs/physics.md).
+  add_executable(particle_bench particle_bench.cpp)
+  target_link_libraries(particle_bench PRIVATE physics_core csg_core engine::core benchmark::benchmark)
 endif()
 
 # Inside/outside a closed mesh: the spatial library's octree against ray parity (docs/acceleration.md).
@@ -84,6 +87,7 @@ if(ENGINE_BUILD_TESTS)
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
     "flock_bench --benchmark_filter=Flock/1000$"
+    "particle_bench --benchmark_filter=Particles/10000/"
     "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
   foreach(run ${bench_smoke_runs})
     separate_arguments(arguments UNIX_COMMAND "${run}")
