@@ -4,6 +4,7 @@
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 uv;
+in vec3 shapeColor;
 
 out vec4 fragColor;
 
@@ -14,5 +15,6 @@ uniform float materialParameters[32];
 
 void main() {
     vec3 ng = cross(dFdx(worldPosition), dFdy(worldPosition));
+    surfaceTint = shapeColor;
     fragColor = vec4(shade(worldPosition, normalize(worldNormal), normalize(ng), uv, dFdx(uv), dFdy(uv), gl_FrontFacing), 1.0);
 }

@@ -133,6 +133,11 @@ float shadow(int light, vec3 position) {
     return texture(shadowMaps, vec4(p.xy, float(layer), p.z));
 }
 
+// The shape's colour at the point (SurfaceInteraction::color): it multiplies the material's
+// colour, as in the renderer. Rasterized meshes set it from their vertex colours; ray-cast
+// shapes leave it white.
+vec3 surfaceTint = vec3(1.0);
+
 // The radiance leaving a surface point towards the viewer. n: the interpolated (or exact)
 // normal; ngIn: the geometric normal, either side; uvDx, uvDy: the change of uv to the next
 // pixel (texture filtering); frontFacing: the viewer sees the side the shape's outside faces
@@ -153,6 +158,7 @@ vec3 shade(vec3 worldPosition, vec3 n, vec3 ngIn, vec2 uv, vec2 uvDx, vec2 uvDy,
     // materialColor() comes from the including file's <material>: the material's own GLSL
     // (MaterialPreview::shader) or the texture's colour unchanged.
     if (model == MODEL_DIFFUSE || model == MODEL_GLOSSY) color = materialColor(worldPosition, n, uv, color);
+    color *= surfaceTint;
     if (model == MODEL_EMISSIVE) {
         return frontFacing ? emissionScale * color : vec3(0.0);
     }

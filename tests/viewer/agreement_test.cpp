@@ -256,3 +256,22 @@ TEST(ColourAgreement, MorphTextureFollowsTheViewersTime) {
 }
 
 }  // namespace
+
+namespace {
+
+// Particles coloured over their lives (a shape's colour, TriangleMesh::colors in the viewer,
+// ShapeHit::color in the renderer) tint their emissive material alike in both backends: at
+// 0.5 s five glowing spheres from orange to blue, compared inside both masks (the viewer's
+// octahedra cover less than the spheres, the interior is what both cover). Drawn without the
+// vertex colours every sphere would be the material's grey and fail.
+TEST(ColourAgreement, ParticleColoursTintTheMaterialAsInTheRenderer) {
+    const auto scene = engine::loadScene(fs::path(ENGINE_SOURCE_DIR) / "tests/viewer/data/particle-colours.json",
+                                         engine_test::fullRegistry());
+    const engine::RenderResult embree = engine_test::renderScene(*scene, scene->settings, {}, true, 0, 0.5);
+    const gl_test::GlFrame gl = gl_test::drawScene(*scene, 0.5);
+    // Measured: mean 0.00014, no pixel over five levels, among about 900 interior pixels.
+    expectWithin(compareImages(gl.color, gl.mask, embree.color, embree.mask, "particle colours"), "particle colours",
+                 {0.004f, 0.004, 0.02}, 500);
+}
+
+}  // namespace

@@ -34,9 +34,9 @@ struct ENGINE_API TriangleMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
-    std::vector<glm::vec3> colors;
     std::vector<std::uint32_t> indices;  // 3 per triangle, counter-clockwise seen from outside
     std::vector<std::uint32_t> faceMaterials;
+    std::vector<glm::vec3> colors;  // last, so that aggregate initialisers written before it still hold
 
     std::size_t triangleCount() const { return indices.size() / 3; }
     Bounds3 bounds() const;

@@ -158,6 +158,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
                                RaycastMode::Shade);
         glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
     }
+    useWhiteWhereMeshesHaveNoColors();
     for (std::size_t index = 0; index < scene.instances.size(); ++index) {
         const Instance& instance = scene.instances[index];
         if (resources.raycast.find(instance.shape)) continue;

@@ -45,12 +45,15 @@ void GpuMesh::release() const {
     glDeleteVertexArrays(1, &vao);
     glDeleteBuffers(1, &surfaceBuffer);
     glDeleteBuffers(1, &uvBuffer);
+    if (colorBuffer) glDeleteBuffers(1, &colorBuffer);
     glDeleteBuffers(1, &indexBuffer);
     if (normalVao) {
         glDeleteVertexArrays(1, &normalVao);
         glDeleteBuffers(1, &normalBuffer);
     }
 }
+
+void useWhiteWhereMeshesHaveNoColors() { glVertexAttrib3f(kColorAttribute, 1.0f, 1.0f, 1.0f); }
 
 void GpuMesh::drawAll() const { glDrawElements(GL_TRIANGLES, GLsizei(3 * triangles), GL_UNSIGNED_INT, nullptr); }
 
@@ -81,6 +84,15 @@ std::vector<SurfaceVertex> surfaceVertices(const TriangleMesh& m) {
         for (std::size_t v = 0; v < m.positions.size(); ++v) vertices[v] = {m.positions[v], m.normals[v]};
     }
     return vertices;
+}
+
+// One colour per vertex of the surface buffer, as surfaceVertices lays them out.
+std::vector<glm::vec3> vertexColors(const TriangleMesh& m) {
+    if (!perCorner(m)) return m.colors;
+    std::vector<glm::vec3> colors;
+    colors.reserve(m.indices.size());
+    for (const std::uint32_t index : m.indices) colors.push_back(m.colors[index]);
+    return colors;
 }
 
 std::vector<glm::vec2> vertexUvs(const TriangleMesh& m) {
@@ -157,6 +169,14 @@ GpuMesh uploadMesh(const std::shared_ptr<const Shape>& shape, const TriangleMesh
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(uvs.size() * sizeof(glm::vec2)), uvs.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(glm::vec2), nullptr);
+    if (!m.colors.empty()) {
+        const std::vector<glm::vec3> colors = vertexColors(m);
+        glGenBuffers(1, &gpu.colorBuffer);
+        glBindBuffer(GL_ARRAY_BUFFER, gpu.colorBuffer);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(colors.size() * sizeof(glm::vec3)), colors.data(), GL_STATIC_DRAW);
+        glEnableVertexAttribArray(kColorAttribute);
+        glVertexAttribPointer(kColorAttribute, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    }
     glGenBuffers(1, &gpu.indexBuffer);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.indexBuffer);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);

@@ -22,6 +22,12 @@ struct LineVertex {
 // Sets attributes 0 (position) and 1 (colour) of the bound vertex array to LineVertex.
 void lineVertexLayout();
 
+// The vertex attribute of a mesh's colours (TriangleMesh::colors; scene.vert.glsl's inColor).
+// A mesh without colours leaves it disabled, and drawing sets its constant value to white
+// (useWhiteWhereMeshesHaveNoColors).
+constexpr GLuint kColorAttribute = 7;
+void useWhiteWhereMeshesHaveNoColors();
+
 // The faces of one material slot: a range of the index buffer.
 struct SlotRange {
     std::uint32_t slot = 0;
@@ -34,6 +40,7 @@ struct SlotRange {
 struct GpuMesh {
     std::shared_ptr<const Shape> shape;
     GLuint vao = 0, surfaceBuffer = 0, uvBuffer = 0, indexBuffer = 0;
+    GLuint colorBuffer = 0;  // TriangleMesh::colors at attribute kColorAttribute; 0 if the mesh has none
     std::size_t vertices = 0;  // in each vertex buffer
     std::vector<SlotRange> slots;
     std::size_t triangles = 0;
