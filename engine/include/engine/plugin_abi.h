@@ -39,8 +39,9 @@ extern "C" {
  * texture 3: Texture::changesOverTime (the viewer bakes animated textures again as time runs).
  * accelerator 2: Accelerator::intersectBatch and occludedBatch (packets of rays).
  * integrator 3: Integrator::radianceBatch (camera rays of a tile traced together).
- * geometry 2, material 3, integrator 4: TriangleMesh::colors, ShapeHit::color and
- * SurfaceInteraction::color (a shape's colour per vertex or per primitive tints its material). */
+ * geometry 2, material 3, integrator 4, accelerator 3: TriangleMesh::colors, ShapeHit::color
+ * (also in Hit) and SurfaceInteraction::color (a shape's colour per vertex or per primitive
+ * tints its material). */
 #define ENGINE_GEOMETRY_INTERFACE_VERSION 2u    /* <engine/geometry.h>: Geometry, Shape, TriangleMesh... */
 #define ENGINE_MATERIAL_INTERFACE_VERSION 3u    /* <engine/material.h>: Material, BsdfSample... */
 #define ENGINE_TEXTURE_INTERFACE_VERSION 3u     /* <engine/texture.h> */
@@ -48,7 +49,7 @@ extern "C" {
 #define ENGINE_ENVIRONMENT_INTERFACE_VERSION 1u /* Environment and its Light base: raised with light */
 #define ENGINE_CAMERA_INTERFACE_VERSION 1u      /* <engine/camera.h> */
 #define ENGINE_INTEGRATOR_INTERFACE_VERSION 4u  /* <engine/integrator.h>: Integrator, RenderContext */
-#define ENGINE_ACCELERATOR_INTERFACE_VERSION 2u /* <engine/accelerator.h> */
+#define ENGINE_ACCELERATOR_INTERFACE_VERSION 3u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).
  * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5). */

@@ -36,11 +36,23 @@ namespace engine {
 namespace {
 
 // Embree passes this through rtcIntersect1 and rtcIntersect16 to the user-geometry callbacks,
-// which store the full ShapeHit of an accepted procedural hit in hits[ray id].
+// which store the full ShapeHit of an accepted procedural hit in hits[ray id] for ids below
+// count. Embree 3.13.5 splits a packet of 16 into halves of 8 and then passes the padding lanes
+// of a partly valid packet to the callbacks as valid (seen on a render region 1 pixel wide), so
+// the padding rays are empty (tnear > tfar) and their ids are checked.
 struct EngineIntersectContext {
     RTCIntersectContext embree;
     Hit* hits;
+    unsigned count = 1;  // the valid rays, ids 0 .. count - 1
 };
+
+// What fills the lanes of a packet beyond its rays: a ray no traversal can hit anything on.
+Ray paddingRay() {
+    Ray ray;
+    ray.tMin = 1.0f;
+    ray.tMax = 0.0f;
+    return ray;
+}
 
 // Embree calls this from C code, where no exception may pass: keep the first message and
 // throw it once the Embree call has returned.
@@ -74,6 +86,9 @@ void proceduralIntersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
         if (!args->valid[i]) continue;
+        const unsigned id = RTCRayN_id(rays, args->N, i);
+        auto* context = reinterpret_cast<EngineIntersectContext*>(args->context);
+        if (id >= context->count) continue;  // a padding lane passed as valid (above)
         const Ray ray = rayOfLane(rays, args->N, i);
         ShapeHit hit;
         if (!shape->intersect(ray, args->primID, hit) || !(hit.t > ray.tMin && hit.t < ray.tMax)) continue;
@@ -87,7 +102,7 @@ void proceduralIntersect(const RTCIntersectFunctionNArguments* args) {
         RTCHitN_geomID(hits, args->N, i) = args->geomID;
         for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
             RTCHitN_instID(hits, args->N, i, level) = args->context->instID[level];
-        reinterpret_cast<EngineIntersectContext*>(args->context)->hits[RTCRayN_id(rays, args->N, i)].shapeHit = hit;
+        context->hits[id].shapeHit = hit;
     }
 }
 
@@ -208,12 +223,13 @@ public:
             EngineIntersectContext context;
             rtcInitIntersectContext(&context.embree);
             context.hits = &hits[first];
+            context.count = unsigned(count);
             alignas(64) int valid[kPacketSize];
             alignas(64) RTCRayHit16 packet;
             RTCRayHitN* lanes = reinterpret_cast<RTCRayHitN*>(&packet);
             for (std::size_t i = 0; i < kPacketSize; ++i) {
                 valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, RTCRayHitN_RayN(lanes, kPacketSize), unsigned(i));
+                setLane(i < count ? rays[first + i] : paddingRay(), RTCRayHitN_RayN(lanes, kPacketSize), unsigned(i));
                 packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
                 packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
             }
@@ -234,7 +250,7 @@ public:
             alignas(64) RTCRay16 packet;
             for (std::size_t i = 0; i < kPacketSize; ++i) {
                 valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, reinterpret_cast<RTCRayN*>(&packet), unsigned(i));
+                setLane(i < count ? rays[first + i] : paddingRay(), reinterpret_cast<RTCRayN*>(&packet), unsigned(i));
             }
             rtcOccluded16(valid, top_, &context.embree, &packet);
             for (std::size_t i = 0; i < count; ++i) blocked[first + i] = packet.tfar[i] < 0.0f;
