@@ -171,7 +171,7 @@ TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
 }
 
 TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
-    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json", "flock.json"}) {
+    for (const char* name : {"flag.json", "cloth-drape.json", "fountain.json", "flock.json", "embers.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
         const engine::Value* geometries = scene.find("geometries");
