@@ -354,6 +354,33 @@ TEST(InstancedScene, BatchesAnswerAsSingleRays) {
     }
 }
 
+// Embree's packets of 16 part into halves of 8, and Embree 3.13.5 once passed the padding
+// lanes of a partly valid half to the user-geometry callback as valid: a batch of 9 rays on a
+// procedural sphere wrote a hit record past the 9 it was given (what crashed the render of a
+// 1-pixel-wide region). Records beyond the batch must stay as they were.
+TEST(ProceduralBatches, APartlyValidPacketWritesOnlyItsOwnHits) {
+    const auto scene = loadText(R"({"version": 1, "geometries": {"ball": {"type": "sphere", "radius": 1}},
+        "cameras": [{"name": "c", "type": "perspective", "from": [0, 0, 5], "to": [0, 0, 0]}],
+        "nodes": [{"name": "ball", "geometry": "ball"}]})", "procedural_batches");
+    const engine::EvaluatedScene evaluated = scene->evaluate(0.0);
+    const auto embree = newAccelerator(R"({"type": "embree"})");
+    embree->build(evaluated);
+    for (std::size_t count = 1; count <= 16; ++count) {
+        // Every ray of the batch hits the ball.
+        std::vector<engine::Ray> rays(count);
+        for (std::size_t i = 0; i < count; ++i)
+            rays[i] = {{0.05f * float(i), 0.0f, 5.0f}, {0.0f, 0.0f, -1.0f}, 0.0f, engine::kInfinity, 0.0f};
+        std::vector<engine::Hit> hits(16);
+        for (engine::Hit& hit : hits) hit.shapeHit.t = -2.0f;  // a mark no hit writes
+        embree->intersectBatch(rays, std::span<engine::Hit>(hits.data(), count));
+        for (std::size_t i = 0; i < 16; ++i) {
+            const float x = 0.05f * float(i);  // the ray's offset from the ball's centre
+            if (i < count) EXPECT_NEAR(hits[i].t, 5.0f - std::sqrt(1.0f - x * x), 1e-4f) << count << " rays, ray " << i;
+            else EXPECT_EQ(hits[i].shapeHit.t, -2.0f) << count << " rays: record " << i << " was written";
+        }
+    }
+}
+
 const char* const kMotionScene = R"({"version": 1,
       "render": {"width": 64, "height": 48, "spp": 1, "fps": 1, "shutter": [0, 0.5], "motion_steps": 3},
       "geometries": {"ball": {"type": "sphere", "radius": 1},
