@@ -75,6 +75,10 @@ FlockSimulation::FlockSimulation(FlockSettings settings) : settings_(std::move(s
     if (!(s.pathRadius > 0.0f)) throw InvalidSetting("path_radius", "must be positive");
     if (!(s.bankLimit >= 0.0f && s.bankLimit <= 89.0f)) throw InvalidSetting("bank_limit", "in [0, 89] degrees");
     if (!(s.size > 0.0f)) throw InvalidSetting("size", "must be positive");
+    if (s.model && (s.model->triangleCount() == 0 || s.model->triangleCount() > kMaxTriangles / std::size_t(s.count)))
+        throw InvalidSetting("model", "the model has " + std::to_string(s.model->triangleCount()) + " triangles; " +
+                                          std::to_string(s.count) + " boids may draw from 1 to " +
+                                          std::to_string(kMaxTriangles / std::size_t(s.count)) + " each");
 }
 
 std::unique_ptr<engine::SimulationState> FlockSimulation::initialState() const {
@@ -193,15 +197,30 @@ std::unique_ptr<engine::SimulationState> FlockSimulation::readState(engine::Stat
     return state;
 }
 
+namespace {
+
+// Appends `model` turned by `frame` (a rotation) and moved to `origin`.
+void appendPlaced(engine::TriangleMesh& mesh, const engine::TriangleMesh& model, const glm::mat3& frame, const glm::vec3& origin) {
+    const auto first = std::uint32_t(mesh.positions.size());
+    for (const glm::vec3& p : model.positions) mesh.positions.push_back(origin + frame * p);
+    for (const glm::vec3& n : model.normals) mesh.normals.push_back(frame * n);
+    mesh.uvs.insert(mesh.uvs.end(), model.uvs.begin(), model.uvs.end());
+    for (const std::uint32_t index : model.indices) mesh.indices.push_back(first + index);
+}
+
+}  // namespace
+
 std::shared_ptr<const engine::Shape> FlockSimulation::shape(const engine::SimulationState& base) const {
     const auto& state = static_cast<const FlockState&>(base);
     const float length = settings_.size, maxBank = glm::radians(settings_.bankLimit);
     engine::TriangleMesh mesh;
     const std::size_t count = state.positions.size();
-    mesh.positions.reserve(12 * count);
-    mesh.normals.reserve(12 * count);
-    mesh.uvs.reserve(12 * count);
-    mesh.indices.reserve(12 * count);
+    const std::size_t vertices = settings_.model ? settings_.model->positions.size() : 12;
+    const std::size_t indices = settings_.model ? settings_.model->indices.size() : 12;
+    mesh.positions.reserve(vertices * count);
+    mesh.normals.reserve(vertices * count);
+    mesh.uvs.reserve(vertices * count);
+    mesh.indices.reserve(indices * count);
     for (std::size_t i = 0; i < count; ++i) {
         const glm::vec3 v = state.velocities[i];
         const glm::vec3 forward = glm::length(v) > 0.0f ? glm::normalize(v) : glm::vec3(0.0f, 0.0f, 1.0f);
@@ -216,6 +235,12 @@ std::shared_ptr<const engine::Shape> FlockSimulation::shape(const engine::Simula
         const glm::vec3 up = std::cos(bank) * level + std::sin(bank) * side;
         const glm::vec3 right = glm::cross(forward, up);
         const glm::vec3 x = state.positions[i];
+        if (settings_.model) {
+            // The model's x, y and z along the boid's left, up and forward (right-handed).
+            const glm::mat3 frame(-right, up, forward);
+            appendPlaced(mesh, *settings_.model, frame, x);
+            continue;
+        }
         // A dart: a nose, two wing tips and a raised back, as a closed tetrahedron.
         const glm::vec3 nose = x + 0.6f * length * forward, leftWing = x - 0.4f * length * forward - 0.5f * length * right,
                         rightWing = x - 0.4f * length * forward + 0.5f * length * right, back = x - 0.3f * length * forward + 0.15f * length * up;

@@ -45,6 +45,9 @@ struct FlockSettings {
     float avoidance = 4.0f;             // weight of steering around them
     float size = 0.15f;                 // m: a boid's length, and the distance it keeps from obstacles
     float bankLimit = 60.0f;            // degrees of roll into a turn, at most
+    // What each boid is drawn as, instead of a dart: a mesh in the boid's frame (+z forward,
+    // +y up, metres, its origin at the boid), turned and banked with the boid. Null: the dart.
+    std::shared_ptr<const engine::TriangleMesh> model;
 
     double timeStep = 1.0 / 60.0;       // s
     double startTime = 0.0;
@@ -105,6 +108,9 @@ void NeighbourGrid::forEachWithin(const glm::vec3& p, float radius, Visit&& visi
 class FlockSimulation final : public engine::Simulation {
 public:
     static constexpr int kMaxBoids = 100000;
+    // The flock's mesh holds at most this many triangles (count times the model's), checked
+    // before anything is allocated: about 1.4 GB of vertices.
+    static constexpr std::size_t kMaxTriangles = std::size_t(1) << 24;
 
     // Throws InvalidSetting naming the key of a setting it cannot simulate.
     explicit FlockSimulation(FlockSettings settings);

@@ -101,16 +101,16 @@ std::shared_ptr<engine::Geometry> createCloth(const Properties& properties, engi
     }
 }
 
-// The triangles of a geometry given inline ("mesh": {"type": "mesh", "file": ...}), made by
+// The triangles of a geometry given inline at `key` ({"type": "mesh", "file": ...}), made by
 // whichever plugin serves its type, at time 0; a procedural shape gives its rasterizer's mesh.
-engine::TriangleMesh readEmitterMesh(const Properties& p, engine::HostServices& services) {
-    const Properties object = p.getObject("mesh");
+engine::TriangleMesh readInlineMesh(const Properties& p, const std::string& key, engine::HostServices& services) {
+    const Properties object = p.getObject(key);
     const std::string type = object.getRequired<std::string>("type");
     const auto geometry = services.create<engine::Geometry>(type, object);
     const auto shape = geometry ? geometry->evaluate(0.0) : nullptr;
     if (shape && shape->triangles()) return *shape->triangles();
     if (const engine::RasterShape* raster = shape ? engine::rasterShape(*shape) : nullptr) return raster->tessellate(1e-3f);
-    throw p.error("mesh", "the " + type + " geometry gives no triangles to emit from");
+    throw p.error(key, "the " + type + " geometry gives no triangles");
 }
 
 physics::ParticleSettings readParticleSettings(const Properties& p, engine::HostServices& services) {
@@ -118,7 +118,7 @@ physics::ParticleSettings readParticleSettings(const Properties& p, engine::Host
     physics::ParticleSettings s;
     const std::string emitter = p.getEnum("emitter", "point", {"point", "disk", "mesh", "solid"});
     s.emitter = emitter == "point" ? Emitter::Point : emitter == "disk" ? Emitter::Disk : emitter == "mesh" ? Emitter::Mesh : Emitter::Solid;
-    if (s.emitter == Emitter::Mesh) s.surface = std::make_shared<physics::SurfaceSampler>(readEmitterMesh(p, services));
+    if (s.emitter == Emitter::Mesh) s.surface = std::make_shared<physics::SurfaceSampler>(readInlineMesh(p, "mesh", services));
     if (s.emitter == Emitter::Solid) s.volume = std::make_shared<physics::VolumeSampler>(csg::readSolid(p, services).solid);
     s.position = p.get<glm::vec3>("position", s.position);
     s.direction = p.get<glm::vec3>("direction", s.direction);
@@ -209,6 +209,7 @@ physics::FlockSettings readFlockSettings(const Properties& p, engine::HostServic
     s.avoidance = p.get<float>("avoidance", s.avoidance, Range::nonNegative());
     s.size = p.get<float>("size", s.size, Range::positive());
     s.bankLimit = p.get<float>("bank_limit", s.bankLimit, Range{0.0, 89.0});
+    if (p.has("model")) s.model = std::make_shared<const engine::TriangleMesh>(readInlineMesh(p, "model", services));
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.startTime = p.get<double>("start_time", s.startTime);
     return s;

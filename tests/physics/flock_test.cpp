@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace {
@@ -249,6 +251,46 @@ TEST(Flock, SettingsItCannotSimulateAreErrorsNamingTheKey) {
     s.bankLimit = 90.0f;
     EXPECT_EQ(key(s), "bank_limit");
     EXPECT_EQ(key(FlockSettings{}), "none");
+}
+
+TEST(Flock, EachBoidDrawsTheModelTurnedAndBankedWithIt) {
+    // One triangle: a nose 1 m ahead (+z), a point 0.5 m to the left (+x) and one 0.2 m up (+y).
+    auto model = std::make_shared<engine::TriangleMesh>();
+    model->positions = {{0, 0, 1}, {0.5f, 0, 0}, {0, 0.2f, 0}};
+    model->indices = {0, 1, 2};
+    FlockSettings s = quietFlock(40);
+    s.cohesion = 1.0f;  // turning boids, so that they bank
+    s.model = model;
+    const FlockSimulation flock(s);
+    const auto state = simulate<FlockState>(flock, 30);
+    const auto shape = flock.shape(*state);
+    const engine::TriangleMesh& mesh = *shape->triangles();
+    ASSERT_EQ(mesh.positions.size(), 3u * 40u);
+    ASSERT_EQ(mesh.triangleCount(), 40u);
+    float largestBank = 0.0f;
+    for (std::size_t i = 0; i < 40; ++i) {
+        const glm::vec3 x = state->positions[i], forward = glm::normalize(state->velocities[i]);
+        const glm::vec3 nose = mesh.positions[3 * i] - x, left = mesh.positions[3 * i + 1] - x, up = mesh.positions[3 * i + 2] - x;
+        // Rigid: lengths kept, the nose along the velocity, the three at right angles and right-handed.
+        EXPECT_NEAR(glm::distance(nose, forward), 0.0f, 1e-5f);
+        EXPECT_NEAR(glm::length(left), 0.5f, 1e-5f);
+        EXPECT_NEAR(glm::length(up), 0.2f, 1e-5f);
+        EXPECT_NEAR(glm::dot(left, up), 0.0f, 1e-5f);
+        EXPECT_NEAR(glm::dot(left, forward), 0.0f, 1e-5f);
+        EXPECT_GT(glm::dot(glm::cross(left, up), forward), 0.0f);
+        // Banked: the up point leaves the vertical plane of the heading by the bank angle.
+        const glm::vec3 level = glm::normalize(glm::vec3(0, 1, 0) - forward.y * forward);
+        largestBank = std::max(largestBank, std::acos(std::clamp(glm::dot(up / 0.2f, level), -1.0f, 1.0f)));
+    }
+    EXPECT_GT(largestBank, glm::radians(2.0f));
+    EXPECT_EQ(shape->topologyId(), flock.shape(*simulate<FlockState>(flock, 31))->topologyId());
+
+    // A flock of too many triangles is refused before it is drawn.
+    s.count = 100000;
+    model->positions.resize(3 * 200, glm::vec3(0.0f));
+    model->indices.resize(3 * 200, 0);
+    s.model = model;
+    EXPECT_THROW(FlockSimulation{s}, physics::InvalidSetting);
 }
 
 }  // namespace

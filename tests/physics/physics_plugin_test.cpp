@@ -157,7 +157,14 @@ TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
         {R"({"type": "flock", "goal": [1, 2, 3], "path": [[1, 2, 3]]})", "geometry.goal", "one of goal and path"},
         {R"({"type": "flock", "bank_limit": 95})", "geometry.bank_limit", "in [0, 89]"},
         {R"({"type": "flock", "colliders": [{"type": "sphere", "radius": -1}]})", "geometry.colliders[0].radius", "> 0"},
+        {R"({"type": "flock", "model": {"type": "teapot"}})", "geometry.model.type", "teapot"},
+        {R"({"type": "flock", "count": 100000, "model": {"type": "cloth"}})", "geometry.model", "triangles"},  // 450 each
     });
+    // A model per boid, any geometry the scene can make: a cloth of 2 x 2 vertices is 2 triangles.
+    const auto modelled = createGeometry(plugintest::parseProperties(
+        R"({"type": "flock", "count": 5, "model": {"type": "cloth", "resolution": [2, 2], "size": [0.3, 0.3]}})"));
+    static_cast<engine::SimulatedGeometry&>(*modelled).setThreads(1);
+    EXPECT_EQ(modelled->evaluate(0.1)->triangles()->triangleCount(), 5u * 2u);
 }
 
 TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
