@@ -59,7 +59,6 @@ physics::ParticleSettings benchParticles(int count) {
     s.colliders.add(physics::PlaneCollider{glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f)});
     s.colliders.add(bowl());
     s.radius = 0.01f;
-    s.endRadius = 0.01f;
     return s;
 }
 

@@ -169,7 +169,7 @@ std::unique_ptr<engine::SimulationState> ParticleSimulation::readState(engine::S
 
 std::shared_ptr<const engine::Shape> ParticleSimulation::shape(const engine::SimulationState& base) const {
     const auto& state = static_cast<const ParticleState&>(base);
-    const bool white = settings_.color == glm::vec3(1.0f) && settings_.endColor == glm::vec3(1.0f);
+    const bool white = settings_.color == glm::vec3(1.0f) && settings_.endColor.value_or(settings_.color) == glm::vec3(1.0f);
     std::vector<float> radii(state.positions.size());
     std::vector<glm::vec3> colors(white ? 0 : state.positions.size());
     for (std::size_t i = 0; i < radii.size(); ++i) {

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace physics {
@@ -47,9 +48,9 @@ struct ParticleSettings {
     Colliders colliders;
     ContactResponse response{0.5f, 0.2f};
     float radius = 0.02f;                // m: the drawn sphere at birth, and the distance kept from colliders
-    float endRadius = 0.02f;             // m: the same at the end of the particle's life (linear in between)
+    std::optional<float> endRadius;      // m: the same at the end of the particle's life (linear in between); none: radius
     glm::vec3 color{1.0f};               // linear RGB at birth: tints the material
-    glm::vec3 endColor{1.0f};            // at the end of the life (linear in between)
+    std::optional<glm::vec3> endColor;   // at the end of the life (linear in between); none: color
 
     double timeStep = 1.0 / 60.0;        // s
     double startTime = 0.0;
@@ -89,8 +90,12 @@ public:
     std::uint64_t bornBefore(std::int64_t step) const;
     // The share of its life a particle has lived, in [0, 1].
     static float lifeFraction(float age, float lifetime) { return std::clamp(age / lifetime, 0.0f, 1.0f); }
-    float radiusAt(float lifeFraction) const { return settings_.radius + lifeFraction * (settings_.endRadius - settings_.radius); }
-    glm::vec3 colorAt(float lifeFraction) const { return settings_.color + lifeFraction * (settings_.endColor - settings_.color); }
+    float radiusAt(float lifeFraction) const {
+        return settings_.radius + lifeFraction * (settings_.endRadius.value_or(settings_.radius) - settings_.radius);
+    }
+    glm::vec3 colorAt(float lifeFraction) const {
+        return settings_.color + lifeFraction * (settings_.endColor.value_or(settings_.color) - settings_.color);
+    }
     // The velocity of the air at a point: wind, vortex and turbulence.
     glm::vec3 airVelocity(const glm::vec3& position) const {
         return settings_.wind + settings_.vortex.velocity(position) + settings_.turbulence.velocity(position);

@@ -147,9 +147,9 @@ physics::ParticleSettings readParticleSettings(const Properties& p, engine::Host
     s.response.restitution = p.get<float>("restitution", s.response.restitution, Range::unit());
     s.response.friction = p.get<float>("friction", s.response.friction, Range::nonNegative());
     s.radius = p.get<float>("radius", s.radius, Range::positive());
-    s.endRadius = p.get<float>("end_radius", s.radius, Range::positive());
+    s.endRadius = p.getOptional<float>("end_radius", Range::positive());
     s.color = p.getColor("color", s.color);
-    s.endColor = p.getColor("end_color", s.color);
+    if (p.has("end_color")) s.endColor = p.getColor("end_color", s.color);
     s.timeStep = p.get<double>("time_step", s.timeStep, Range::positive());
     s.startTime = p.get<double>("start_time", s.startTime);
     return s;
