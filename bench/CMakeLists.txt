@@ -86,7 +86,7 @@ if(ENGINE_BUILD_TESTS)
     "skinning_bench --benchmark_filter=/100000 --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
-    "flock_bench --benchmark_filter=Flock/1000$"
+    "flock_bench --benchmark_filter=Flock/1000/"
     "particle_bench --benchmark_filter=Particles/10000/"
     "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100")
   foreach(run ${bench_smoke_runs})
