@@ -63,6 +63,9 @@ if(TARGET physics_core)
   # Boids: one step's time per boid (see docs/physics.md).
   add_executable(flock_bench flock_bench.cpp)
   target_link_libraries(flock_bench PRIVATE physics_core engine::core benchmark::benchmark)
+  # Particles: one step's time per particle, colliding with a CSG solid (see docs/physics.md).
+  add_executable(particle_bench particle_bench.cpp)
+  target_link_libraries(particle_bench PRIVATE physics_core csg_core engine::core benchmark::benchmark)
 endif()
 
 # Inside/outside a closed mesh: the spatial library's octree against ray parity (docs/acceleration.md).
@@ -92,7 +95,8 @@ if(ENGINE_BUILD_TESTS)
     "skinning_bench --benchmark_filter=/100000$|/60$|foxFrames --benchmark_min_time=0.01"
     "accel_bench --benchmark_filter=Build/csg --benchmark_min_time=0.01"
     "cloth_bench --benchmark_filter=Cloth/64"
-    "flock_bench --benchmark_filter=Flock/1000$"
+    "flock_bench --benchmark_filter=Flock/1000/"
+    "particle_bench --benchmark_filter=Particles/10000/"
     "spatial_bench --rings 32 --segments 16 --points 1000 --parity-points 100"
     "subdivision_bench --rings 8 --segments 6 --frames 2 --surface limit")
   foreach(run ${bench_smoke_runs})

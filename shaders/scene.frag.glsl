@@ -4,6 +4,7 @@
 in vec3 worldPosition;
 in vec3 worldNormal;
 in vec2 uv;
+in vec3 shapeColor;
 
 out vec4 fragColor;
 
@@ -18,5 +19,6 @@ uniform bool faceNormals;
 void main() {
     vec3 ng = cross(dFdx(worldPosition), dFdy(worldPosition));
     vec3 normal = faceNormals ? (gl_FrontFacing ? ng : -ng) : worldNormal;
+    surfaceTint = shapeColor;
     fragColor = vec4(shade(worldPosition, normalize(normal), normalize(ng), uv, dFdx(uv), dFdy(uv), gl_FrontFacing), 1.0);
 }

@@ -9,6 +9,7 @@
 #include <engine/image.h>
 #include <engine/raster.h>
 #include <engine/simulation.h>
+#include <spheres/sphere_set.h>
 
 #include <gtest/gtest.h>
 
@@ -168,6 +169,46 @@ TEST_F(PhysicsPlugin, ParticlesAreSimulatedSpheresAndBadSettingsNameTheirKey) {
     });
 }
 
+TEST_F(PhysicsPlugin, ParticlesAreBornOnAnInlineGeometrysSurfaceOrInAnInlineSolid) {
+    // Any geometry type the scene can make: here the plugin's own cloth, flat at time 0 (2 x 2 m
+    // in the xz plane, facing +y).
+    const auto onSheet = createGeometry(plugintest::parseProperties(R"({"type": "particles", "emitter": "mesh",
+        "mesh": {"type": "cloth", "resolution": [3, 3], "size": [2, 2]}, "rate": 600, "speed": 1, "spread": 0,
+        "gravity": [0, 0, 0], "time_step": 0.1})"));
+    static_cast<engine::SimulatedGeometry&>(*onSheet).setThreads(1);
+    const auto* sheet = dynamic_cast<const spheres::SphereSetShape*>(onSheet->evaluate(0.1).get());
+    ASSERT_NE(sheet, nullptr);
+    ASSERT_EQ(sheet->primitiveCount(), 60u);
+    for (std::uint32_t i = 0; i < sheet->primitiveCount(); ++i) {
+        // Born on the sheet, then a step of 0.1 s at 1 m/s along its normal.
+        const engine::Bounds3 b = sheet->primitiveBounds(i);
+        const glm::vec3 center = 0.5f * (b.lower + b.upper);
+        EXPECT_NEAR(center.y, 0.1f, 1e-5f);
+        EXPECT_LE(std::max(std::abs(center.x), std::abs(center.z)), 1.0f + 1e-5f);
+    }
+    const auto inBox = createGeometry(plugintest::parseProperties(R"({"type": "particles", "emitter": "solid",
+        "solid": {"type": "box", "size": [1, 2, 3]}, "rate": 6000, "speed": 0, "gravity": [0, 0, 0]})"));
+    static_cast<engine::SimulatedGeometry&>(*inBox).setThreads(1);
+    const auto shape = inBox->evaluate(1.0 / 60.0);
+    ASSERT_EQ(shape->primitiveCount(), 100u);
+    const engine::Bounds3 bounds = shape->bounds();
+    EXPECT_GE(bounds.lower.y, -1.0f - 0.02f - 1e-5f);  // the box's half-height and a particle's radius
+    EXPECT_LE(bounds.upper.z, 1.5f + 0.02f + 1e-5f);
+
+    expectErrorsAtTheirKeys({
+        {R"({"type": "particles", "emitter": "mesh"})", "geometry.mesh", "missing"},
+        {R"({"type": "particles", "emitter": "mesh", "mesh": {"type": "teapot"}})", "geometry.mesh.type", "teapot"},
+        {R"({"type": "particles", "emitter": "solid"})", "geometry.solid", "missing"},
+        {R"({"type": "particles", "mesh": {"type": "cloth"}})", "geometry.mesh", "unknown key"},
+        {R"({"type": "particles", "vortex_axis": [0, 0, 0]})", "geometry.vortex_axis", "zero"},
+        {R"({"type": "particles", "vortex_radius": 0})", "geometry.vortex_radius", "> 0"},
+        {R"({"type": "particles", "turbulence": -1})", "geometry.turbulence", ">= 0"},
+        {R"({"type": "particles", "turbulence_scale": 0})", "geometry.turbulence_scale", "> 0"},
+        {R"({"type": "particles", "end_radius": 0})", "geometry.end_radius", "> 0"},
+        {R"({"type": "particles", "end_color": [1, -1, 0]})", "geometry.end_color[1]", ">= 0"},
+    });
+}
+
 TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
     const auto geometry = createGeometry(plugintest::parseProperties(
         R"({"type": "flock", "count": 30, "path": [[4, 0, 0], [0, 0, 4]], "colliders": [{"type": "sphere", "radius": 1}]})"));
@@ -187,7 +228,14 @@ TEST_F(PhysicsPlugin, FlocksAreSimulatedMeshesAndBadSettingsNameTheirKey) {
         {R"({"type": "flock", "goal": [1, 2, 3], "path": [[1, 2, 3]]})", "geometry.goal", "one of goal and path"},
         {R"({"type": "flock", "bank_limit": 95})", "geometry.bank_limit", "in [0, 89]"},
         {R"({"type": "flock", "colliders": [{"type": "sphere", "radius": -1}]})", "geometry.colliders[0].radius", "> 0"},
+        {R"({"type": "flock", "model": {"type": "teapot"}})", "geometry.model.type", "teapot"},
+        {R"({"type": "flock", "count": 100000, "model": {"type": "cloth"}})", "geometry.model", "triangles"},  // 450 each
     });
+    // A model per boid, any geometry the scene can make: a cloth of 2 x 2 vertices is 2 triangles.
+    const auto modelled = createGeometry(plugintest::parseProperties(
+        R"({"type": "flock", "count": 5, "model": {"type": "cloth", "resolution": [2, 2], "size": [0.3, 0.3]}})"));
+    static_cast<engine::SimulatedGeometry&>(*modelled).setThreads(1);
+    EXPECT_EQ(modelled->evaluate(0.1)->triangles()->triangleCount(), 5u * 2u);
 }
 
 TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
@@ -201,7 +249,7 @@ TEST_F(PhysicsPlugin, ACsgColliderReadsTheCsgTreeFormat) {
 }
 
 TEST_F(PhysicsPlugin, TheShippedScenesLoadAndStep) {
-    for (const char* name : {"flag.json", "cloth-drape.json", "cloth-terrain.json", "fountain.json", "flock.json"}) {
+    for (const char* name : {"flag.json", "cloth-drape.json", "cloth-terrain.json", "fountain.json", "flock.json", "embers.json"}) {
         const fs::path file = fs::path(ENGINE_SOURCE_DIR) / "scenes" / name;
         const engine::Value scene = engine::parseJsonFile(file);
         const engine::Value* geometries = scene.find("geometries");

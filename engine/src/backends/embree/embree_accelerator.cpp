@@ -36,15 +36,26 @@ namespace engine {
 namespace {
 
 // Embree passes this through rtcIntersect1 and the packet calls to the user-geometry callbacks,
-// which store the full ShapeHit of an accepted procedural hit in hits[ray id]. A ray that
-// reaches a callback without the id it was given (Embree's ray-stream path, which serves packet
-// widths the CPU has no kernels for, does not keep ids) sets lostHit instead of writing.
+// which store the full ShapeHit of an accepted procedural hit in hits[ray id]. A hit on a ray
+// that reaches a callback without the id it was given (Embree's ray-stream path, which serves
+// packet widths the CPU has no kernels for, does not keep ids) sets lostHit instead of
+// writing. Embree 3.13.5 may also pass the padding lanes of a partly valid packet to the
+// callbacks as valid (seen on a render region 1 pixel wide), so padding rays are empty
+// (tnear > tfar): they never hit.
 struct EngineIntersectContext {
     RTCIntersectContext embree;
     Hit* hits;
     unsigned hitCount = 0;
     bool lostHit = false;
 };
+
+// What fills the lanes of a packet beyond its rays: a ray no traversal can hit anything on.
+Ray paddingRay() {
+    Ray ray;
+    ray.tMin = 1.0f;
+    ray.tMax = 0.0f;
+    return ray;
+}
 
 // Embree calls this from C code, where no exception may pass: keep the first message and
 // throw it once the Embree call has returned.
@@ -65,7 +76,7 @@ void proceduralBounds(const RTCBoundsFunctionArguments* args) {
     *args->bounds_o = {b.lower.x, b.lower.y, b.lower.z, 0.0f, b.upper.x, b.upper.y, b.upper.z, 0.0f};
 }
 
-// The callbacks serve single rays (N = 1) and packets (N = 16, only the valid lanes).
+// The callbacks serve single rays (N = 1) and packets (N = 4, 8 or 16: the valid lanes).
 Ray rayOfLane(RTCRayN* rays, unsigned n, unsigned i) {
     return {{RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i)},
             {RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i)},
@@ -305,7 +316,7 @@ private:
             RTCRayHitN* lanes = reinterpret_cast<RTCRayHitN*>(&packet);
             for (unsigned i = 0; i < unsigned(K); ++i) {
                 valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, RTCRayHitN_RayN(lanes, K), i, K);
+                setLane(i < count ? rays[first + i] : paddingRay(), RTCRayHitN_RayN(lanes, K), i, K);
                 packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
                 packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
             }
@@ -333,7 +344,7 @@ private:
             alignas(64) typename Packet::Ray packet;
             for (unsigned i = 0; i < unsigned(K); ++i) {
                 valid[i] = i < count ? -1 : 0;
-                setLane(i < count ? rays[first + i] : Ray{}, reinterpret_cast<RTCRayN*>(&packet), i, K);
+                setLane(i < count ? rays[first + i] : paddingRay(), reinterpret_cast<RTCRayN*>(&packet), i, K);
             }
             Packet::occluded(valid, top_, &context.embree, &packet);
             for (std::size_t i = 0; i < count; ++i) blocked[first + i] = packet.tfar[i] < 0.0f;
