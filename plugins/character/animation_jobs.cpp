@@ -1,4 +1,5 @@
 #include "animation_jobs.h"
+#include "rotation_math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,6 @@
 namespace character {
 
 namespace {
-
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 glm::vec3 xyz(const glm::vec4& v) { return {v.x, v.y, v.z}; }
 glm::quat asQuat(const glm::vec4& v) { return {v.w, v.x, v.y, v.z}; }
@@ -319,25 +318,11 @@ bool LocalToModelJob::run() const {
 
 bool TwoBoneIkJob::validate() const {
     if (!rootRotation || !midRotation || !newMid || !newEnd) return false;
-    if (!finite(root) || !finite(mid) || !finite(end) || !finite(target) || !finite(pole)) return false;
+    if (!allFinite(root) || !allFinite(mid) || !allFinite(end) || !allFinite(target) || !allFinite(pole)) return false;
     return glm::length(mid - root) > 0.0f && glm::length(end - mid) > 0.0f;
 }
 
 namespace {
-
-// The shortest rotation taking direction `from` to direction `to` (both non-zero).
-glm::quat rotationBetween(const glm::vec3& from, const glm::vec3& to) {
-    const glm::vec3 a = glm::normalize(from), b = glm::normalize(to);
-    const float c = glm::dot(a, b);
-    if (c < -0.999999f) {
-        // Opposite: half a turn about any axis perpendicular to a.
-        glm::vec3 axis = glm::cross(glm::vec3(1.0f, 0.0f, 0.0f), a);
-        if (glm::dot(axis, axis) < 1e-6f) axis = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), a);
-        return glm::angleAxis(engine::kPi, glm::normalize(axis));
-    }
-    const glm::vec3 axis = glm::cross(a, b);
-    return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
-}
 
 // A unit vector perpendicular to unit `u`, towards `towards` where that is not parallel to u.
 glm::vec3 perpendicularTowards(const glm::vec3& u, const glm::vec3& towards, const glm::vec3& fallback) {
@@ -371,7 +356,7 @@ bool TwoBoneIkJob::run() const {
     // into the pole's plane), then the mid joint turns the second link onto newEnd.
     const glm::vec3 oldNormal = glm::cross(mid - root, end - mid);
     const glm::vec3 newNormal = glm::cross(*newMid - root, *newEnd - *newMid);
-    glm::quat first = rotationBetween(mid - root, *newMid - root);
+    glm::quat first = shortestArc(mid - root, *newMid - root);
     if (glm::dot(oldNormal, oldNormal) > 0.0f && glm::dot(newNormal, newNormal) > 0.0f) {
         // Twist about the new first link so that the old bend plane's normal lines up with the new one.
         const glm::vec3 link = glm::normalize(*newMid - root);
@@ -381,14 +366,14 @@ bool TwoBoneIkJob::run() const {
             first = glm::angleAxis(std::atan2(glm::dot(glm::cross(a, b), link), glm::dot(a, b)), link) * first;
     }
     *rootRotation = first;
-    *midRotation = rotationBetween(first * (end - mid), *newEnd - *newMid);
+    *midRotation = shortestArc(first * (end - mid), *newEnd - *newMid);
     return true;
 }
 
 bool FabrikJob::validate() const {
-    if (chain.size() < 2 || output.size() != chain.size() || !finite(target) || !(tolerance >= 0.0f) || maxIterations < 1) return false;
+    if (chain.size() < 2 || output.size() != chain.size() || !allFinite(target) || !(tolerance >= 0.0f) || maxIterations < 1) return false;
     for (std::size_t i = 0; i < chain.size(); ++i) {
-        if (!finite(chain[i])) return false;
+        if (!allFinite(chain[i])) return false;
         if (i > 0 && !(glm::length(chain[i] - chain[i - 1]) > 0.0f)) return false;
     }
     return true;

@@ -1,7 +1,6 @@
 #pragma once
 
-// Small vector and rotation helpers of the IK jobs (ik_jobs.cpp). animation_jobs.cpp keeps
-// private copies of the same two functions; they are to move here when that file is next free.
+// Small vector and rotation helpers of the animation and IK jobs (animation_jobs.cpp, ik_jobs.cpp).
 
 #include <engine/math.h>
 
