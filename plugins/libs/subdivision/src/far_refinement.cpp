@@ -105,16 +105,19 @@ Subdivider::Subdivider(const Cage& cage, int level, Surface surface) {
     refineOptions.fullTopologyInLastLevel = surface == Surface::Limit;  // PrimvarRefiner::Limit needs it
     refiner->RefineUniform(refineOptions);
 
-    Far::StencilTableFactory::Options stencilOptions;
+    // The float factory itself: Far::StencilTableFactory::Create downcasts the table it makes
+    // to a derived class it is not (undefined behaviour, which UBSan reports).
+    using StencilFactory = Far::StencilTableFactoryReal<float>;
+    StencilFactory::Options stencilOptions;
     stencilOptions.generateIntermediateLevels = false;  // the last level's vertices only
     stencilOptions.generateOffsets = true;
-    const std::unique_ptr<const Far::StencilTable> stencils(Far::StencilTableFactory::Create(*refiner, stencilOptions));
+    const std::unique_ptr<const Far::StencilTableReal<float>> stencils(StencilFactory::Create(*refiner, stencilOptions));
     const int refined = stencils->GetNumStencils();
     positions_.offsets.reserve(std::size_t(refined) + 1);
     positions_.sources.reserve(stencils->GetControlIndices().size());
     positions_.weights.reserve(stencils->GetWeights().size());
     for (int v = 0; v < refined; ++v) {
-        const Far::Stencil stencil = stencils->GetStencil(v);
+        const Far::StencilReal<float> stencil = stencils->GetStencil(v);
         for (int k = 0; k < stencil.GetSize(); ++k) {
             const auto control = std::uint32_t(stencil.GetVertexIndices()[k]);
             positions_.sources.push_back(cage.sourceVertex.empty() ? control : cage.sourceVertex[control]);
