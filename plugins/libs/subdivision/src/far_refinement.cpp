@@ -41,7 +41,8 @@ struct LastLevelMask {
     void Clear() { terms.clear(); }
     void AddWithWeight(const LastLevelMask& source, float weight) {
         for (const auto& [vertex, w] : source.terms) {
-            const auto same = std::find_if(terms.begin(), terms.end(), [&](const auto& term) { return term.first == vertex; });
+            const std::uint32_t index = vertex;  // Clang 14 cannot capture a structured binding
+            const auto same = std::find_if(terms.begin(), terms.end(), [index](const auto& term) { return term.first == index; });
             if (same != terms.end()) same->second += weight * w;
             else terms.emplace_back(vertex, weight * w);
         }
