@@ -8,12 +8,12 @@
 // the shading normal and uv interpolated from the vertices), reduced to a colour. Two ways:
 //   single: Integrator::radiance, one ray at a time through Accelerator::intersect/occluded;
 //   packet: Integrator::radianceBatch over the tile's camera rays, through
-//           Accelerator::intersectBatch/occludedBatch (Embree: rtcIntersect16/rtcOccluded16),
-//           as the built-in integrators render.
+//           Accelerator::intersectBatch/occludedBatch (Embree: packets of the CPU's native
+//           width, 16, 8 or 4 rays), as the built-in integrators render.
 // The bare loops generate the same pixel-centre camera rays and call rtcIntersect1 (single) or
-// rtcIntersect16 on 16 rays in the renderer's order (packet), and normalize Ng; nothing more.
-// Shadow: each hit also casts one shadow ray towards a point light (rtcOccluded1 /
-// rtcOccluded16 on the hits' rays); rays are counted as traced, camera rays plus one per hit.
+// rtcIntersect16/8/4 on packets of the same native width in the renderer's order (packet), and
+// normalize Ng; nothing more. Shadow: each hit also casts one shadow ray towards a point light
+// (rtcOccluded1 / rtcOccluded16/8/4 on the hits' rays); rays are counted as traced, camera rays plus one per hit.
 // Every loop runs over the same 32x32 tiles with TBB on every core; each figure is the best
 // of N repeats, the engine and bare runs alternating. The last line is
 // engine_vs_embree_primary_ratio=<engine packet Mrays/s / bare packet Mrays/s>.
@@ -189,10 +189,36 @@ double bestSeconds(int repeats, F&& run) {
     return best;
 }
 
-// The bare loops: same tiles, same pixel-centre rays, Embree called directly. Packets take 16
-// rays in the renderer's order (rows of the tile). Returns the seconds; `hits` counts the hits.
+// Embree's packet calls by width.
+template <int K>
+struct EmbreeCalls;
+template <>
+struct EmbreeCalls<4> {
+    using RayHit = RTCRayHit4;
+    using Ray = RTCRay4;
+    static constexpr auto intersect = rtcIntersect4;
+    static constexpr auto occluded = rtcOccluded4;
+};
+template <>
+struct EmbreeCalls<8> {
+    using RayHit = RTCRayHit8;
+    using Ray = RTCRay8;
+    static constexpr auto intersect = rtcIntersect8;
+    static constexpr auto occluded = rtcOccluded8;
+};
+template <>
+struct EmbreeCalls<16> {
+    using RayHit = RTCRayHit16;
+    using Ray = RTCRay16;
+    static constexpr auto intersect = rtcIntersect16;
+    static constexpr auto occluded = rtcOccluded16;
+};
+
+// The bare loops: same tiles, same pixel-centre rays, Embree called directly. Packets take
+// packetWidth rays (16, 8 or 4) in the renderer's order (rows of the tile). Returns the seconds;
+// `hits` counts the hits.
 double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const BenchOptions& options, bool shadows,
-                         bool packets, std::vector<float>& sink, std::atomic<std::size_t>& hits) {
+                         bool packets, int packetWidth, std::vector<float>& sink, std::atomic<std::size_t>& hits) {
     const int w = options.width, h = options.height, tilesX = (w + 31) / 32, tiles = tilesX * ((h + 31) / 32);
     const float aspect = float(w) / float(h);
     hits = 0;
@@ -234,51 +260,58 @@ double bareEmbreeSeconds(RTCScene scene, const engine::Camera& camera, const Ben
                 hits += tileHits;
                 return;
             }
-            for (int first = 0; first < pixels; first += 16) {
-                const int count = std::min(16, pixels - first);
-                alignas(64) int valid[16];
-                alignas(64) RTCRayHit16 rh;
-                for (int k = 0; k < 16; ++k) {
-                    const int p = first + std::min(k, count - 1), x = x0 + p % tileWidth, y = y0 + p / tileWidth;
-                    const engine::Ray ray = camera.generateRay({{(x + 0.5f) / w, (y + 0.5f) / h}, {0.5f, 0.5f}}, aspect);
-                    valid[k] = k < count ? -1 : 0;
-                    rh.ray.org_x[k] = ray.origin.x, rh.ray.org_y[k] = ray.origin.y, rh.ray.org_z[k] = ray.origin.z;
-                    rh.ray.dir_x[k] = ray.direction.x, rh.ray.dir_y[k] = ray.direction.y, rh.ray.dir_z[k] = ray.direction.z;
-                    rh.ray.tnear[k] = 0.0f, rh.ray.tfar[k] = engine::kInfinity, rh.ray.time[k] = 0.0f;
-                    rh.ray.mask[k] = 0xffffffffu, rh.ray.id[k] = unsigned(k), rh.ray.flags[k] = 0;
-                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            // K rays a packet, K the CPU's native width: Embree serves other widths through its
+            // slower ray-stream path.
+            const auto tracePackets = [&]<int K>() {
+                for (int first = 0; first < pixels; first += K) {
+                    const int count = std::min(K, pixels - first);
+                    alignas(64) int valid[K];
+                    alignas(64) RTCRayHitNt<K> rh;
+                    for (int k = 0; k < K; ++k) {
+                        const int p = first + std::min(k, count - 1), x = x0 + p % tileWidth, y = y0 + p / tileWidth;
+                        const engine::Ray ray = camera.generateRay({{(x + 0.5f) / w, (y + 0.5f) / h}, {0.5f, 0.5f}}, aspect);
+                        valid[k] = k < count ? -1 : 0;
+                        rh.ray.org_x[k] = ray.origin.x, rh.ray.org_y[k] = ray.origin.y, rh.ray.org_z[k] = ray.origin.z;
+                        rh.ray.dir_x[k] = ray.direction.x, rh.ray.dir_y[k] = ray.direction.y, rh.ray.dir_z[k] = ray.direction.z;
+                        rh.ray.tnear[k] = 0.0f, rh.ray.tfar[k] = engine::kInfinity, rh.ray.time[k] = 0.0f;
+                        rh.ray.mask[k] = 0xffffffffu, rh.ray.id[k] = unsigned(k), rh.ray.flags[k] = 0;
+                        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                    }
+                    EmbreeCalls<K>::intersect(valid, scene, &context, reinterpret_cast<typename EmbreeCalls<K>::RayHit*>(&rh));
+                    alignas(64) int shadowValid[K];
+                    alignas(64) RTCRayNt<K> shadow;
+                    float value[K];
+                    for (int k = 0; k < K; ++k) {
+                        shadowValid[k] = 0;
+                        value[k] = 0.0f;
+                        shadow.org_x[k] = shadow.org_y[k] = shadow.org_z[k] = 0.0f;
+                        shadow.dir_x[k] = shadow.dir_y[k] = 0.0f, shadow.dir_z[k] = 1.0f;
+                        shadow.tnear[k] = 0.0f, shadow.tfar[k] = 0.0f, shadow.time[k] = 0.0f;
+                        shadow.mask[k] = 0xffffffffu, shadow.id[k] = unsigned(k), shadow.flags[k] = 0;
+                        if (k >= count || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+                        ++tileHits;
+                        const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+                        value[k] = n.y;
+                        if (!shadows) continue;
+                        const glm::vec3 p = glm::vec3(rh.ray.org_x[k], rh.ray.org_y[k], rh.ray.org_z[k]) +
+                                            rh.ray.tfar[k] * glm::vec3(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]) + 1e-4f * n;
+                        const glm::vec3 toLight = kLightPosition - p;
+                        const float distance = glm::length(toLight);
+                        shadowValid[k] = -1;
+                        shadow.org_x[k] = p.x, shadow.org_y[k] = p.y, shadow.org_z[k] = p.z;
+                        shadow.dir_x[k] = toLight.x / distance, shadow.dir_y[k] = toLight.y / distance, shadow.dir_z[k] = toLight.z / distance;
+                        shadow.tfar[k] = distance * (1.0f - 1e-4f);
+                    }
+                    if (shadows) EmbreeCalls<K>::occluded(shadowValid, scene, &context, reinterpret_cast<typename EmbreeCalls<K>::Ray*>(&shadow));
+                    for (int k = 0; k < count; ++k) {
+                        const int p = first + k, x = x0 + p % tileWidth, y = y0 + p / tileWidth;
+                        sink[std::size_t(y) * w + x] = shadowValid[k] && shadow.tfar[k] < 0.0f ? 0.0f : value[k];
+                    }
                 }
-                rtcIntersect16(valid, scene, &context, &rh);
-                alignas(64) int shadowValid[16];
-                alignas(64) RTCRay16 shadow;
-                float value[16];
-                for (int k = 0; k < 16; ++k) {
-                    shadowValid[k] = 0;
-                    value[k] = 0.0f;
-                    shadow.org_x[k] = shadow.org_y[k] = shadow.org_z[k] = 0.0f;
-                    shadow.dir_x[k] = shadow.dir_y[k] = 0.0f, shadow.dir_z[k] = 1.0f;
-                    shadow.tnear[k] = 0.0f, shadow.tfar[k] = 0.0f, shadow.time[k] = 0.0f;
-                    shadow.mask[k] = 0xffffffffu, shadow.id[k] = unsigned(k), shadow.flags[k] = 0;
-                    if (k >= count || rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
-                    ++tileHits;
-                    const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
-                    value[k] = n.y;
-                    if (!shadows) continue;
-                    const glm::vec3 p = glm::vec3(rh.ray.org_x[k], rh.ray.org_y[k], rh.ray.org_z[k]) +
-                                        rh.ray.tfar[k] * glm::vec3(rh.ray.dir_x[k], rh.ray.dir_y[k], rh.ray.dir_z[k]) + 1e-4f * n;
-                    const glm::vec3 toLight = kLightPosition - p;
-                    const float distance = glm::length(toLight);
-                    shadowValid[k] = -1;
-                    shadow.org_x[k] = p.x, shadow.org_y[k] = p.y, shadow.org_z[k] = p.z;
-                    shadow.dir_x[k] = toLight.x / distance, shadow.dir_y[k] = toLight.y / distance, shadow.dir_z[k] = toLight.z / distance;
-                    shadow.tfar[k] = distance * (1.0f - 1e-4f);
-                }
-                if (shadows) rtcOccluded16(shadowValid, scene, &context, &shadow);
-                for (int k = 0; k < count; ++k) {
-                    const int p = first + k, x = x0 + p % tileWidth, y = y0 + p / tileWidth;
-                    sink[std::size_t(y) * w + x] = shadowValid[k] && shadow.tfar[k] < 0.0f ? 0.0f : value[k];
-                }
-            }
+            };
+            if (packetWidth == 16) tracePackets.template operator()<16>();
+            else if (packetWidth == 8) tracePackets.template operator()<8>();
+            else tracePackets.template operator()<4>();
             hits += tileHits;
         });
     });
@@ -330,6 +363,10 @@ int main(int argc, char** argv) {
 
     // The bare side: the same triangles in one Embree scene of the same build quality.
     RTCDevice device = rtcNewDevice("threads=0");
+    // The widest packets this CPU has kernels for, as the engine's accelerator takes them.
+    const int packetWidth = rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? 16
+                            : rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ? 8
+                                                                                                       : 4;
     RTCScene bare = rtcNewScene(device);
     rtcSetSceneBuildQuality(bare, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -351,7 +388,7 @@ int main(int argc, char** argv) {
     const engine::RenderResult first = renderer.render(request);  // builds the BVH, warms up
     const double engineBuild = first.accelerator.buildSeconds;
     const std::size_t engineBytes = first.accelerator.memoryBytes;
-    bareEmbreeSeconds(bare, *camera, options, false, false, sink, hitCount);  // warms up, counts the hits
+    bareEmbreeSeconds(bare, *camera, options, false, false, packetWidth, sink, hitCount);  // warms up, counts the hits
     const double shadowRays = rays + double(hitCount.load());
 
     // Engine and bare runs alternate, so that a change in machine load during the benchmark
@@ -372,7 +409,7 @@ int main(int argc, char** argv) {
                 std::atomic<std::size_t> unused{0};
                 cpuStart = std::clock();
                 bareTimes[shadows][packets] =
-                    std::min(bareTimes[shadows][packets], bareEmbreeSeconds(bare, *camera, options, shadows, packets, sink, unused));
+                    std::min(bareTimes[shadows][packets], bareEmbreeSeconds(bare, *camera, options, shadows, packets, packetWidth, sink, unused));
                 bareCpu[shadows][packets] = std::min(bareCpu[shadows][packets], double(std::clock() - cpuStart) / CLOCKS_PER_SEC);
             }
     rtcReleaseScene(bare);
@@ -380,8 +417,8 @@ int main(int argc, char** argv) {
 
     std::printf("scene: heightfield, %zu triangles; image %dx%d, 1 ray per pixel, %zu hits, best of %d\n", triangles,
                 options.width, options.height, hitCount.load(), options.repeats);
-    std::printf("bvh build: engine %.3f s (%s), bare embree %.3f s\n", engineBuild, first.accelerator.description.c_str(),
-                bareBuild);
+    std::printf("bvh build: engine %.3f s (%s), bare embree %.3f s, packets of %d\n", engineBuild,
+                first.accelerator.description.c_str(), bareBuild, packetWidth);
     std::printf("bvh memory: engine %.1f bytes/triangle\n", double(engineBytes) / double(triangles));
     const char* kinds[2] = {"single", "packet"};
     for (int shadows = 0; shadows < 2; ++shadows)
