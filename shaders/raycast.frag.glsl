@@ -10,6 +10,8 @@
 // antialiasing as rasterized edges (a discard alone would cover all samples or none).
 
 uniform float shapeParameters[16];
+uniform samplerBuffer shapeData;  // ShaderShape::data, one float per texel
+uniform int shapeMaterialSlot;    // the slot this pass draws, -1 for all (ShaderShape::materialSlots)
 uniform mat4 clipFromWorld;
 uniform mat4 worldFromClip;   // inverse of clipFromWorld
 uniform mat4 localFromWorld;

@@ -49,8 +49,9 @@ extern "C" {
 #define ENGINE_ACCELERATOR_INTERFACE_VERSION 2u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).
+ * raster.shape 2: ShaderShape::data (a texture buffer) and materialSlots.
  * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5). */
-#define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 1u
+#define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 2u
 #define ENGINE_RASTER_MATERIAL_INTERFACE_VERSION 1u
 #define ENGINE_SIMULATION_INTERFACE_VERSION 1u  /* <engine/simulation.h>: Simulation, SimulationState, StepContext... */
 

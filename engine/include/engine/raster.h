@@ -18,6 +18,7 @@
 #include <engine/material.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,11 +35,18 @@ namespace engine {
 // (direction is not unit length), its outward normal (any length) and uv, as intersect()
 // computes them. The shape's numbers are in `uniform float shapeParameters[16]`, filled from
 // `parameters`. Shapes of one type share `source` (one program each); only `parameters`
-// differ. Materials: the shape's slot 0. See docs/plugins.md.
+// differ. Shapes that need more numbers (a CSG solid's program) put them in `data`, which the
+// shader reads as `uniform samplerBuffer shapeData` (one float per texel: texelFetch(shapeData,
+// i).r). Materials: the shape's slot 0, unless `materialSlots` > 1: then the backend draws the
+// shape once per slot with `uniform int shapeMaterialSlot` set to it, and shapeIntersect()
+// returns false when the nearest hit belongs to another slot (-1 means any: masks and shadows).
+// See docs/plugins.md.
 struct ShaderShape {
     static constexpr std::size_t kMaxParameters = 16;
     std::string source;
     std::vector<float> parameters;  // at most kMaxParameters
+    std::vector<float> data;        // any size the GL implementation's texture buffers allow
+    std::uint32_t materialSlots = 1;
 };
 
 // What a rasterizing backend's camera sees of a shape, in the shape's local space, for

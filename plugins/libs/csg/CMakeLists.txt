@@ -4,6 +4,6 @@
 # is not called `csg`: that is the plugin's.
 add_library(csg_core STATIC
   src/solid.cpp src/primitives.cpp src/polynomial.cpp src/parse.cpp src/mass.cpp src/tessellate.cpp
-  src/csg_shape.cpp src/scene_solids.cpp)
+  src/csg_shape.cpp src/scene_solids.cpp src/shader_program.cpp)
 target_include_directories(csg_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(csg_core PUBLIC engine::core)

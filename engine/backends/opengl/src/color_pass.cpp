@@ -135,28 +135,33 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
         }
     };
 
-    // Ray-cast shapes first, each type's program in turn.
+    // Ray-cast shapes first, each type's program in turn, and a shape of several material slots
+    // once per slot.
     for (const Instance& instance : scene.instances) {
         RaycastShape* entry = resources.raycast.find(instance.shape);
         if (!entry) continue;
-        const MaterialLook look = instance.lightIndex >= 0 ? MaterialLook{} : MaterialLook(*instance.materialBySlot[0]);
-        const ShadingProgram& caster = resources.programs.raycast(entry->shader.source, look.source());
-        useProgram(caster);
-        if (instance.lightIndex >= 0) {
-            // The outside of a ray-cast light is its front: the side its preview's lobe
-            // faces, else any (a sphere's every side).
-            const std::optional<LightPreview> light = scene.lights[std::size_t(instance.lightIndex)]->preview();
-            const glm::vec3 axis = light && glm::dot(light->direction, light->direction) > 0.0f ? light->direction
-                                                                                                : glm::vec3(0.0f, 1.0f, 0.0f);
-            setLightSurface(caster.program, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
-        } else {
-            bindMaterial(caster, look, resources.textures);
+        const bool perSlot = instance.lightIndex < 0 && entry->shader.materialSlots > 1;
+        for (std::uint32_t slot = 0; slot < (perSlot ? entry->shader.materialSlots : 1u); ++slot) {
+            const Material& material = *instance.materialBySlot[std::min<std::size_t>(slot, instance.materialBySlot.size() - 1)];
+            const MaterialLook look = instance.lightIndex >= 0 ? MaterialLook{} : MaterialLook(material);
+            const ShadingProgram& caster = resources.programs.raycast(entry->shader.source, look.source());
+            useProgram(caster);
+            if (instance.lightIndex >= 0) {
+                // The outside of a ray-cast light is its front: the side its preview's lobe
+                // faces, else any (a sphere's every side).
+                const std::optional<LightPreview> light = scene.lights[std::size_t(instance.lightIndex)]->preview();
+                const glm::vec3 axis = light && glm::dot(light->direction, light->direction) > 0.0f ? light->direction
+                                                                                                    : glm::vec3(0.0f, 1.0f, 0.0f);
+                setLightSurface(caster.program, scene, instance, glm::transpose(glm::mat3(instance.worldFromLocal)) * axis);
+            } else {
+                bindMaterial(caster, look, resources.textures);
+            }
+            caster.program.set("subsamples", samples > 1 ? 4 : 1);
+            if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
+            resources.raycast.draw(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height),
+                                   RaycastMode::Shade, perSlot ? int(slot) : -1);
+            glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
-        caster.program.set("subsamples", samples > 1 ? 4 : 1);
-        if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-        resources.raycast.draw(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height),
-                               RaycastMode::Shade);
-        glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
     }
     for (std::size_t index = 0; index < scene.instances.size(); ++index) {
         const Instance& instance = scene.instances[index];

@@ -38,6 +38,7 @@ void assignSamplerUnits(const ShaderProgram& program) {
     program.set("specularTexture", 1);
     program.set("shadowMaps", 2);
     program.set("environmentMap", 3);
+    program.set("shapeData", kShapeDataUnit);
 }
 
 }  // namespace

@@ -22,6 +22,10 @@ namespace engine::gl {
 // RasterMaterial::previewShader: the texture's colour as it is.
 extern const std::string kDefaultMaterialSource;
 
+// The texture unit of raycast.frag.glsl's shapeData (ShaderShape::data); units 0-3 are the
+// material's and the frame's textures (assignSamplerUnits in program_cache.cpp).
+inline constexpr int kShapeDataUnit = 4;
+
 // What a material slot is drawn with: its preview and, from its rasterizer extension, the
 // GLSL that colours it.
 struct MaterialLook {

@@ -24,7 +24,17 @@ RaycastShapes::RaycastShapes() {
     glBindVertexArray(0);
 }
 
+namespace {
+
+void release(const RaycastShape& entry) {
+    glDeleteTextures(1, &entry.dataTexture);
+    glDeleteBuffers(1, &entry.dataBuffer);
+}
+
+}  // namespace
+
 RaycastShapes::~RaycastShapes() {
+    for (const auto& [shape, entry] : shapes_) release(entry);
     glDeleteVertexArrays(1, &cubeVao_);
     glDeleteBuffers(1, &cubeVertices_);
     glDeleteBuffers(1, &cubeIndices_);
@@ -42,15 +52,34 @@ RaycastShape* RaycastShapes::find(const std::shared_ptr<const Shape>& shape) {
         if (shader->parameters.size() > ShaderShape::kMaxParameters)
             throw Error("a shape's shaderShape() has " + std::to_string(shader->parameters.size()) + " parameters; at most " +
                         std::to_string(ShaderShape::kMaxParameters) + " are allowed");
+        GLint maxTexels = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+        if (shader->data.size() > std::size_t(maxTexels)) return nullptr;  // too big for this GL: tessellate it
         it = shapes_.emplace(shape.get(), RaycastShape{shape, std::move(*shader), shape->bounds()}).first;
+        RaycastShape& entry = it->second;
+        if (!entry.shader.data.empty()) {
+            glGenBuffers(1, &entry.dataBuffer);
+            glBindBuffer(GL_TEXTURE_BUFFER, entry.dataBuffer);
+            glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(entry.shader.data.size() * sizeof(float)), entry.shader.data.data(),
+                         GL_STATIC_DRAW);
+            glGenTextures(1, &entry.dataTexture);
+            glBindTexture(GL_TEXTURE_BUFFER, entry.dataTexture);
+            glTexBuffer(GL_TEXTURE_BUFFER, GL_R32F, entry.dataBuffer);
+            glBindTexture(GL_TEXTURE_BUFFER, 0);
+            glBindBuffer(GL_TEXTURE_BUFFER, 0);
+        }
     }
     it->second.lastUsed = frame_;
     return &it->second;
 }
 
 void RaycastShapes::draw(const ShadingProgram& shading, const RaycastShape& entry, const Instance& instance,
-                         const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode) const {
+                         const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode, int materialSlot) const {
     const ShaderProgram& program = shading.program;
+    glActiveTexture(GL_TEXTURE0 + kShapeDataUnit);
+    glBindTexture(GL_TEXTURE_BUFFER, entry.dataTexture);
+    glActiveTexture(GL_TEXTURE0);
+    program.set("shapeMaterialSlot", materialSlot);
     for (std::size_t i = 0; i < ShaderShape::kMaxParameters; ++i)
         setUniform(shading.shapeParameters[i], i < entry.shader.parameters.size() ? entry.shader.parameters[i] : 0.0f);
     program.set("boundsLower", entry.bounds.lower);
@@ -68,6 +97,6 @@ void RaycastShapes::draw(const ShadingProgram& shading, const RaycastShape& entr
     glDisable(GL_CULL_FACE);
 }
 
-void RaycastShapes::dropUnused() { gl::dropUnused(shapes_, frame_, [](const RaycastShape&) {}); }
+void RaycastShapes::dropUnused() { gl::dropUnused(shapes_, frame_, [](const RaycastShape& entry) { release(entry); }); }
 
 }  // namespace engine::gl

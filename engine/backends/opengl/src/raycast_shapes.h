@@ -20,6 +20,8 @@ struct RaycastShape {
     ShaderShape shader;
     Bounds3 bounds;  // local
     std::uint64_t lastUsed = 0;
+    // ShaderShape::data as a texture buffer (0 when it has none); freed by RaycastShapes.
+    GLuint dataBuffer = 0, dataTexture = 0;
 };
 
 // What raycast.frag.glsl writes: shaded colour, coverage only, or depth only.
@@ -39,9 +41,10 @@ public:
 
     // Draws a ray-cast shape's bounding box with its program (in use, with the camera's or
     // the light's uniforms set): back faces only, so that the box also covers the view when
-    // the eye is inside it.
+    // the eye is inside it. `materialSlot`: the slot whose hits to draw (ShaderShape::
+    // materialSlots), -1 for all.
     void draw(const ShadingProgram& program, const RaycastShape& entry, const Instance& instance,
-              const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode) const;
+              const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode, int materialSlot = -1) const;
 
     void dropUnused();
     std::size_t size() const { return shapes_.size(); }

@@ -1,6 +1,10 @@
 #include <csg/csg_shape.h>
+#include <csg/shader_program.h>
 #include <csg/tessellate.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 
 namespace csg {
@@ -60,5 +64,15 @@ bool CsgShape::occluded(const engine::Ray& ray, std::uint32_t) const {
 }
 
 engine::TriangleMesh CsgShape::tessellate(float tolerance) const { return csg::tessellate(*solid_, tolerance); }
+
+std::optional<engine::ShaderShape> CsgShape::shaderShape() const {
+    std::vector<float> program = packForShader(*solid_);
+    if (program.empty()) return std::nullopt;
+    if (std::getenv("CSG_DUMP")) { for (float f : program) std::fprintf(stderr, "%g ", f); std::fprintf(stderr, "\n"); }
+    engine::ShaderShape shader{csgShaderSource(), {}};
+    shader.data = std::move(program);
+    shader.materialSlots = static_cast<std::uint32_t>(std::max<std::size_t>(1, materialNames.size()));
+    return shader;
+}
 
 }  // namespace csg

@@ -1,8 +1,8 @@
 #pragma once
 
 // A CSG solid as an engine Shape: one Embree user-geometry primitive whose intersect and
-// occluded callbacks evaluate the tree's interval booleans, and a trimmed tessellation for
-// backends that cannot ray-cast it.
+// occluded callbacks evaluate the tree's interval booleans; for rasterizers, the same program
+// ray-cast in GLSL (csg/shader_program.h) and a trimmed tessellation for solids too large for it.
 
 #include <csg/parse.h>
 #include <csg/solid.h>
@@ -24,6 +24,7 @@ public:
     bool intersect(const engine::Ray& ray, std::uint32_t primitive, engine::ShapeHit& hit) const override;
     bool occluded(const engine::Ray& ray, std::uint32_t primitive) const override;
     engine::TriangleMesh tessellate(float tolerance) const override;
+    std::optional<engine::ShaderShape> shaderShape() const override;
 
     const Solid& solid() const { return *solid_; }
 

@@ -238,6 +238,7 @@ public:
 
 private:
     friend class Workspace;
+    friend std::vector<float> packForShader(const Solid& solid);
     enum class Instruction : std::uint8_t { Leaf, Begin, Middle, End };
     struct Step {
         Instruction instruction;
