@@ -13,10 +13,14 @@ uniform float shapeParameters[16];
 uniform samplerBuffer shapeData;  // ShaderShape::data, one float per texel
 uniform int shapeMaterialSlot;    // the slot this pass draws, -1 for all (ShaderShape::materialSlots)
 uniform mat4 clipFromWorld;
-uniform mat4 worldFromClip;   // inverse of clipFromWorld
+// Where rays start: the projection's centre, or (orthographic, rayFromCentre false) a point
+// rayDirection before the box point, rayDirection spanning the whole view's depth.
+uniform bool rayFromCentre;
+uniform vec3 rayCentre;
+uniform vec3 rayDirection;
+in vec3 boxPoint;
 uniform mat4 localFromWorld;
 uniform mat3 normalMatrix;    // world from local, for normals
-uniform vec2 viewportSize;
 uniform int mode;
 uniform int subsamples;       // 1 or 4 rays per pixel
 
@@ -35,19 +39,25 @@ struct Hit {
     vec2 uv;
 };
 
-// The ray through window position `pixel`, intersected in local space. t runs from 0 at the
-// near plane to 1 at the far plane.
+// The ray through window position `pixel` (the fragment's own or a sub-pixel offset of it),
+// intersected in local space: from the projection's centre (perspective) or from behind the
+// film (orthographic) to the point of the box's back face, interpolated per fragment, which
+// keeps silhouettes where the renderer has them (a ray from unprojected near and far points
+// moved them by hundredths of a pixel when the far plane was far). t runs from 0 at the origin
+// to 1 at the box.
 Hit castRay(vec2 pixel) {
-    vec2 ndc = 2.0 * pixel / viewportSize - 1.0;
-    vec4 nearPoint = worldFromClip * vec4(ndc, -1.0, 1.0);
-    vec4 farPoint = worldFromClip * vec4(ndc, 1.0, 1.0);
-    vec3 worldOrigin = nearPoint.xyz / nearPoint.w;
-    vec3 worldDirection = farPoint.xyz / farPoint.w - worldOrigin;
+    vec2 offset = pixel - gl_FragCoord.xy;
+    vec3 target = boxPoint + offset.x * dFdx(boxPoint) + offset.y * dFdy(boxPoint);
+    vec3 worldOrigin = rayFromCentre ? rayCentre : target - rayDirection;
+    vec3 worldDirection = target - worldOrigin;
     Hit hit;
     float t;
     hit.found = shapeIntersect((localFromWorld * vec4(worldOrigin, 1.0)).xyz, mat3(localFromWorld) * worldDirection, t,
                                hit.normal, hit.uv) && t <= 1.0;
     hit.worldPosition = worldOrigin + t * worldDirection;
+    // Nothing in front of the near plane.
+    vec4 clip = clipFromWorld * vec4(hit.worldPosition, 1.0);
+    hit.found = hit.found && clip.z >= -clip.w;
     return hit;
 }
 

@@ -8,4 +8,10 @@ uniform vec3 boundsExtent;
 uniform mat4 worldFromLocal;
 uniform mat4 clipFromWorld;
 
-void main() { gl_Position = clipFromWorld * worldFromLocal * vec4(boundsLower + inCorner * boundsExtent, 1.0); }
+out vec3 boxPoint;  // world space: the point of the box's back face this fragment sees
+
+void main() {
+    vec4 world = worldFromLocal * vec4(boundsLower + inCorner * boundsExtent, 1.0);
+    boxPoint = world.xyz / world.w;
+    gl_Position = clipFromWorld * world;
+}

@@ -22,8 +22,11 @@ namespace fs = std::filesystem;
 
 const fs::path kGoldenFolder = fs::path(ENGINE_SOURCE_DIR) / "tests" / "golden";
 
-// At most this fraction of pixels may differ between the two masks (the 0.5%).
+// At most this fraction of pixels may differ between the two masks (the 0.5%), and
+// for CSG scenes, which the viewer ray-casts with the renderer's own interval booleans, 0.1%
+// (measured: no pixel differs in csg-notes, csg-glass-lens or csg-machined-part).
 constexpr double kMaskTolerance = 0.005;
+constexpr double kRaycastCsgMaskTolerance = 0.001;
 
 // Colour agreement, in sRGB-encoded [0, 1] units (8-bit levels / 255) over interior pixels
 // (see gl_support.h): a pixel differs when some channel differs by more than
@@ -66,8 +69,12 @@ TEST_P(MaskAgreement, BothBackendsCoverTheSamePixels) {
     }
     const double fraction = double(differing) / double(gl.mask.pixels.size());
     EXPECT_GT(covered, 0u) << name << ": the renderer's mask is empty, so the comparison proves nothing";
-    EXPECT_LE(fraction, kMaskTolerance) << name << ": " << differing << " of " << gl.mask.pixels.size()
-                                        << " mask pixels differ between OpenGL and Embree";
+    const bool raycastCsg = name.starts_with("csg-");
+    if (raycastCsg) {
+        EXPECT_GT(gl.raycastShapes, 0u) << name << ": the viewer did not ray-cast the CSG solid";
+    }
+    EXPECT_LE(fraction, raycastCsg ? kRaycastCsgMaskTolerance : kMaskTolerance)
+        << name << ": " << differing << " of " << gl.mask.pixels.size() << " mask pixels differ between OpenGL and Embree";
 }
 
 INSTANTIATE_TEST_SUITE_P(GoldenScenes, MaskAgreement, testing::ValuesIn(goldenScenes()),

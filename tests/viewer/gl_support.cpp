@@ -22,6 +22,7 @@ GlFrame drawScene(const engine::Scene& scene, double time, const engine::gl::Dra
     renderer.draw(evaluated, view, options);
     GlFrame frame;
     frame.color = renderer.readColor();
+    frame.raycastShapes = renderer.stats().raycastShapes;
     frame.mask = renderer.drawMask(evaluated, view);
     return frame;
 }

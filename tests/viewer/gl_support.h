@@ -20,6 +20,7 @@ std::filesystem::path shaderFolder();
 struct GlFrame {
     engine::Image color;  // linear RGB
     engine::Image mask;
+    std::size_t raycastShapes = 0;  // of the colour frame (FrameStats::raycastShapes)
 };
 
 // Draws `scene` at `time` with its render settings' size through a fresh SceneRenderer.

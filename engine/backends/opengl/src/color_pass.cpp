@@ -158,8 +158,7 @@ void ColorPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
             }
             caster.program.set("subsamples", samples > 1 ? 4 : 1);
             if (samples > 1) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
-            resources.raycast.draw(caster, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height),
-                                   RaycastMode::Shade, perSlot ? int(slot) : -1);
+            resources.raycast.draw(caster, *entry, instance, camera.clipFromWorld, RaycastMode::Shade, perSlot ? int(slot) : -1);
             glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
         }
     }

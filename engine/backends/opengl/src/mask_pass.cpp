@@ -31,8 +31,7 @@ Image MaskPass::draw(const EvaluatedScene& scene, const View& view, const FrameC
         if (!entry) continue;
         const ShadingProgram& program = resources.programs.raycast(entry->shader.source);
         program.program.use();
-        resources.raycast.draw(program, *entry, instance, camera.clipFromWorld, glm::vec2(view.width, view.height),
-                               RaycastMode::Mask);
+        resources.raycast.draw(program, *entry, instance, camera.clipFromWorld, RaycastMode::Mask);
     }
     glFrontFace(GL_CCW);
     std::vector<unsigned char> pixels(std::size_t(view.width) * std::size_t(view.height));

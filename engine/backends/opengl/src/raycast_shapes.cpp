@@ -74,7 +74,7 @@ RaycastShape* RaycastShapes::find(const std::shared_ptr<const Shape>& shape) {
 }
 
 void RaycastShapes::draw(const ShadingProgram& shading, const RaycastShape& entry, const Instance& instance,
-                         const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode, int materialSlot) const {
+                         const glm::mat4& clipFromWorld, RaycastMode mode, int materialSlot) const {
     const ShaderProgram& program = shading.program;
     glActiveTexture(GL_TEXTURE0 + kShapeDataUnit);
     glBindTexture(GL_TEXTURE_BUFFER, entry.dataTexture);
@@ -85,9 +85,20 @@ void RaycastShapes::draw(const ShadingProgram& shading, const RaycastShape& entr
     program.set("boundsLower", entry.bounds.lower);
     program.set("boundsExtent", glm::max(entry.bounds.extent(), glm::vec3(1e-6f)));
     program.set("clipFromWorld", clipFromWorld);
-    program.set("worldFromClip", glm::inverse(clipFromWorld));
+    // The rays' origin, in double precision: a perspective's centre is the point clip space
+    // sends to w = 0; an orthographic view's rays run along its depth axis.
+    const glm::dmat4 clip(clipFromWorld);
+    const glm::dmat4 worldFromClip = glm::inverse(clip);
+    const bool perspective = clip[0][3] != 0.0 || clip[1][3] != 0.0 || clip[2][3] != 0.0;
+    program.set("rayFromCentre", perspective);
+    if (perspective) {
+        const glm::dvec4 centre = worldFromClip * glm::dvec4(0.0, 0.0, 1.0, 0.0);
+        program.set("rayCentre", glm::vec3(glm::dvec3(centre) / centre.w));
+    } else {
+        const glm::dvec4 nearPoint = worldFromClip * glm::dvec4(0.0, 0.0, -1.0, 1.0), farPoint = worldFromClip * glm::dvec4(0.0, 0.0, 1.0, 1.0);
+        program.set("rayDirection", glm::vec3(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
+    }
     program.set("localFromWorld", glm::inverse(instance.worldFromLocal));
-    program.set("viewportSize", viewport);
     program.set("mode", int(mode));
     setInstance(program, instance);
     glEnable(GL_CULL_FACE);

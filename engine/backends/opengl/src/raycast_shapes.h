@@ -44,7 +44,7 @@ public:
     // the eye is inside it. `materialSlot`: the slot whose hits to draw (ShaderShape::
     // materialSlots), -1 for all.
     void draw(const ShadingProgram& program, const RaycastShape& entry, const Instance& instance,
-              const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode, int materialSlot = -1) const;
+              const glm::mat4& clipFromWorld, RaycastMode mode, int materialSlot = -1) const;
 
     void dropUnused();
     std::size_t size() const { return shapes_.size(); }

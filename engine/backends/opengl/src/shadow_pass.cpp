@@ -153,13 +153,12 @@ void ShadowPass::draw(const EvaluatedScene& scene, std::vector<ShadowLight>& lig
             glBindVertexArray(gpu.vao);
             gpu.drawAll();
         }
-        const glm::vec2 viewport(float(options.shadowMapSize));
         for (const Instance& instance : scene.instances) {
             if (instance.lightIndex >= 0) continue;
             if (RaycastShape* entry = raycast.find(instance.shape)) {
                 const ShadingProgram& caster = programs.raycast(entry->shader.source);
                 caster.program.use();
-                raycast.draw(caster, *entry, instance, matrices[std::size_t(layer)], viewport, RaycastMode::Shadow);
+                raycast.draw(caster, *entry, instance, matrices[std::size_t(layer)], RaycastMode::Shadow);
                 program_.use();
             }
         }

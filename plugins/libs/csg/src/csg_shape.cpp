@@ -3,8 +3,6 @@
 #include <csg/tessellate.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 
 namespace csg {
@@ -68,7 +66,6 @@ engine::TriangleMesh CsgShape::tessellate(float tolerance) const { return csg::t
 std::optional<engine::ShaderShape> CsgShape::shaderShape() const {
     std::vector<float> program = packForShader(*solid_);
     if (program.empty()) return std::nullopt;
-    if (std::getenv("CSG_DUMP")) { for (float f : program) std::fprintf(stderr, "%g ", f); std::fprintf(stderr, "\n"); }
     engine::ShaderShape shader{csgShaderSource(), {}};
     shader.data = std::move(program);
     shader.materialSlots = static_cast<std::uint32_t>(std::max<std::size_t>(1, materialNames.size()));

@@ -6,7 +6,7 @@
 //     1 intersection, 2 difference), culled, jump, leaf, 0, culling box lower x y z, upper x y z
 //   leaves, kLeafFloats each: kind, radius, top radius, half height, major radius, minor radius,
 //     half size x y z, material slot, 0, 0, local-from-solid linear part (columns) and translation,
-//     normal matrix (columns)
+//     normal matrix (columns), 0, 0, 0
 //
 // The GLSL mirrors Solid::run, combine, the primitive span functions, primitiveNormal and
 // primitiveUv; a change to one of those is a change here.
@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace csg {
 
@@ -66,15 +67,15 @@ std::vector<float> packForShader(const Solid& solid) {
         for (int row = 0; row < 3; ++row) data.push_back(float(localFromSolid.translation[row]));
         for (int column = 0; column < 3; ++column)
             for (int row = 0; row < 3; ++row) data.push_back(float(solid.normalMatrix_[i][column][row]));
+        data.resize(leafOffset + kLeafFloats * (i + 1), 0.0f);
     }
     return data;
 }
 
-const char* csgShaderSource() {
-    return R"glsl(
+const std::string& csgShaderSource() {
+    static const std::string source = "const int CSG_MAX_SPANS = " + std::to_string(kShaderMaxSpans) +
+                                      ";\nconst int CSG_MAX_LISTS = " + std::to_string(kShaderMaxLists) + ";\n" + R"glsl(
 // csg::Solid's program run per ray (csg/shader_program.cpp packs shapeData).
-const int CSG_MAX_SPANS = 64;
-const int CSG_MAX_LISTS = 32;
 const int CSG_STEP_FLOATS = 12;
 const int CSG_LEAF_FLOATS = 36;
 const float CSG_TWO_PI = 6.28318530717959;
@@ -533,6 +534,7 @@ bool shapeIntersect(vec3 origin, vec3 direction, out float t, out vec3 normal, o
     return false;
 }
 )glsl";
+    return source;
 }
 
 }  // namespace csg
