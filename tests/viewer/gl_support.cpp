@@ -22,7 +22,8 @@ GlFrame drawScene(const engine::Scene& scene, double time, const engine::gl::Dra
     renderer.draw(evaluated, view, options);
     GlFrame frame;
     frame.color = renderer.readColor();
-    frame.mask = renderer.drawMask(evaluated, view);
+    frame.raycastShapes = renderer.stats().raycastShapes;
+    frame.mask = renderer.drawMask(evaluated, view, options);
     return frame;
 }
 

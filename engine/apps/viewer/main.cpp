@@ -33,6 +33,7 @@ int runHeadless(const viewer::Options& options, const engine::Scene& scene, std:
     drawOptions.samples = options.samples;
     drawOptions.shadows = options.shadows;
     drawOptions.raycast = options.raycast;
+    drawOptions.raycastCostly = options.raycastCostly;
     drawOptions.skeletons = options.skeletons;
     drawOptions.gpuSkinning = options.gpuSkinning;
     drawOptions.pixelError = options.pixelError;

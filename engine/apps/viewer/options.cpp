@@ -46,6 +46,8 @@ Options parseOptions(const std::vector<std::string>& arguments) {
             options.offline = true;
         } else if (argument == "--tessellate") {
             options.raycast = false;
+        } else if (argument == "--exact-csg") {
+            options.raycastCostly = true;
         } else if (argument == "--skeletons") {
             options.skeletons = true;
         } else if (argument == "--cpu-skinning") {
@@ -104,6 +106,9 @@ control), or headless through OSMesa into an image.
                          draw at a lower resolution, without MSAA and with a smaller triangle
                          budget, until the view rests (default 100; 0: always full quality)
       --tessellate       draw shapes that offer GLSL ray-casting (spheres) as triangles
+      --exact-csg        ray-cast CSG solids with the renderer's interval booleans: exact
+                         silhouettes and holes, but seconds a frame on a software rasterizer
+                         (default: their tessellation)
       --skeletons        draw skinned characters' skeletons over the scene (the K key)
       --cpu-skinning     draw skinned characters from their CPU-skinned triangles instead of
                          skinning them in the vertex shader

@@ -38,6 +38,7 @@ struct Options {
     // MSAA and with a proportionally smaller triangle budget (0: always at full quality).
     double frameTimeTargetMs = kDefaultFrameTimeTargetMs;
     bool raycast = true;                           // false: --tessellate
+    bool raycastCostly = false;                    // --exact-csg
     bool skeletons = false;                        // --skeletons: the skeleton overlay (the K key)
     bool gpuSkinning = true;                       // false: --cpu-skinning
     bool offline = false;                          // window: start in the offline (Embree) view

@@ -98,6 +98,7 @@ public:
         drawOptions_.samples = options.samples;
         drawOptions_.shadows = options.shadows;
         drawOptions_.raycast = options.raycast;
+        drawOptions_.raycastCostly = options.raycastCostly;
         drawOptions_.skeletons = options.skeletons;
         drawOptions_.gpuSkinning = options.gpuSkinning;
         drawOptions_.pixelError = options.pixelError;

@@ -52,9 +52,10 @@ extern "C" {
 #define ENGINE_ACCELERATOR_INTERFACE_VERSION 3u /* <engine/accelerator.h> */
 /* The rasterizer extensions of <engine/raster.h>, which a shape or material may implement.
  * raster.shape 1: tessellate, shaderShape and viewTessellation, formerly Shape's (ABI 5).
+ * raster.shape 2: ShaderShape::data (a texture buffer), materialSlots and costly.
  * raster.material 1: previewShader, formerly MaterialPreview::shader (ABI 5).
  * raster.skin 1: skinRest, skinPalette, jointPositions, jointParents (GPU skinning). */
-#define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 1u
+#define ENGINE_RASTER_SHAPE_INTERFACE_VERSION 2u
 #define ENGINE_RASTER_MATERIAL_INTERFACE_VERSION 1u
 #define ENGINE_RASTER_SKIN_INTERFACE_VERSION 1u
 #define ENGINE_SIMULATION_INTERFACE_VERSION 1u  /* <engine/simulation.h>: Simulation, SimulationState, StepContext... */

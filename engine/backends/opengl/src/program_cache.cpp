@@ -39,6 +39,7 @@ void assignSamplerUnits(const ShaderProgram& program) {
     program.set("shadowMaps", 2);
     program.set("environmentMap", 3);
     program.set("skinPalette", kSkinPaletteUnit);
+    program.set("shapeData", kShapeDataUnit);
 }
 
 }  // namespace

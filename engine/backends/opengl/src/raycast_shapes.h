@@ -20,6 +20,8 @@ struct RaycastShape {
     ShaderShape shader;
     Bounds3 bounds;  // local
     std::uint64_t lastUsed = 0;
+    // ShaderShape::data as a texture buffer (0 when it has none); freed by RaycastShapes.
+    GLuint dataBuffer = 0, dataTexture = 0;
 };
 
 // What raycast.frag.glsl writes: shaded colour, coverage only, or depth only.
@@ -32,16 +34,18 @@ public:
     RaycastShapes(const RaycastShapes&) = delete;
     RaycastShapes& operator=(const RaycastShapes&) = delete;
 
-    // enabled: the frame's DrawOptions::raycast.
-    void beginFrame(std::uint64_t frame, bool enabled) { frame_ = frame, enabled_ = enabled; }
-    // The ray-cast form of a shape, or null if it has none (or ray-casting is off this frame).
+    // enabled, costly: the frame's DrawOptions::raycast and raycastCostly.
+    void beginFrame(std::uint64_t frame, bool enabled, bool costly) { frame_ = frame, enabled_ = enabled, costly_ = costly; }
+    // The ray-cast form of a shape, or null if it has none (or ray-casting is off this frame, or
+    // the shape is costly and costly shapes are off).
     RaycastShape* find(const std::shared_ptr<const Shape>& shape);
 
     // Draws a ray-cast shape's bounding box with its program (in use, with the camera's or
     // the light's uniforms set): back faces only, so that the box also covers the view when
-    // the eye is inside it.
+    // the eye is inside it. `materialSlot`: the slot whose hits to draw (ShaderShape::
+    // materialSlots), -1 for all.
     void draw(const ShadingProgram& program, const RaycastShape& entry, const Instance& instance,
-              const glm::mat4& clipFromWorld, glm::vec2 viewport, RaycastMode mode) const;
+              const glm::mat4& clipFromWorld, RaycastMode mode, int materialSlot = -1) const;
 
     void dropUnused();
     std::size_t size() const { return shapes_.size(); }
@@ -51,6 +55,7 @@ private:
     GLuint cubeVao_ = 0, cubeVertices_ = 0, cubeIndices_ = 0;  // the unit cube, outward winding
     std::uint64_t frame_ = 0;
     bool enabled_ = true;
+    bool costly_ = false;
 };
 
 }  // namespace engine::gl

@@ -25,7 +25,7 @@ struct SceneResources {
     // time: the scene's, which animated textures are baked at.
     void beginFrame(const DrawOptions& options, double time) {
         ++frame;
-        raycast.beginFrame(frame, options.raycast);
+        raycast.beginFrame(frame, options.raycast, options.raycastCostly);
         meshes.beginFrame(frame);
         meshes.setGpuSkinning(options.gpuSkinning);
         textures.beginFrame(frame, time);

@@ -40,6 +40,7 @@ struct DrawOptions {
     bool bounds = false;      // each instance's world-space bounding box
     bool lights = false;      // markers at the lights
     bool raycast = true;      // ray-cast shapes that offer RasterShape::shaderShape() (else tessellate them)
+    bool raycastCostly = false;  // with raycast: also shapes whose ShaderShape is costly (CSG solids)
     bool gpuSkinning = true;  // skin shapes that offer engine::RasterSkin in the vertex shader (else draw their triangles())
     bool skeletons = false;   // each skinned shape's skeleton (RasterSkin::jointPositions), over the scene
     int shadowMapSize = 1024; // texels per side of each shadow-map layer
@@ -93,7 +94,7 @@ public:
     Image readColor();
     // Coverage at pixel centres, without multisampling: 1 where the camera sees geometry, else
     // 0, as the renderer's mask (render --mask) from its pixel-centre rays. Of the options only
-    // `raycast` matters.
+    // `raycast` and `raycastCostly` matter.
     Image drawMask(const EvaluatedScene& scene, const View& view, const DrawOptions& options = {});
 
     // Shows the last draw() on framebuffer 0 (the window), sRGB-encoded, over the viewport.
